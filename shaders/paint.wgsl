@@ -1,0 +1,15 @@
+// Colour after interpolation: a raster word through the palette into the display texture.
+// Imported by scan_convert (which paints each pixel as it writes it) and colorize (which
+// repaints after a palette change); bindings 8 and 9 of group 0.
+
+// 256 amplitude colours then the no-data colour, RGBA8 packed low byte first (sRGB-encoded).
+@group(0) @binding(8) var<storage, read> palette: array<u32>;
+@group(0) @binding(9) var out_image: texture_storage_2d<rgba8unorm, write>;
+
+fn paint(x: u32, y: u32, word: u32) {
+    var colour = palette[PALETTE_NO_DATA];
+    if (word & RASTER_VALID) != 0u {
+        colour = palette[word & 0xFFu];
+    }
+    textureStore(out_image, vec2<i32>(i32(x), i32(y)), unpack4x8unorm(colour));
+}

@@ -1,0 +1,284 @@
+//! `radar-ppi bench`: the pipeline on the GPU and on the CPU reference, in one process, against
+//! a full-redraw baseline (every pixel recomputed from a polar store each display frame, the
+//! way radar_pi and mayara draw).
+//!
+//! Scene: assets/scenarios/bench.toml, 2048 spokes × 1024 samples at 24 rpm, 2048² raster.
+//! (a) sustained spokes/s fed as fast as possible (despeckle + scan conversion + colour, GPU
+//! work waited for); (b) process CPU-seconds per radar-second when paced at the real-time rate
+//! with a 20 fps display: every 50 ms of wall time the frame's sweeps are pushed (the display
+//! samples the texture on the GPU queue, so nothing blocks); (c) the same for the baseline,
+//! paced the same way, one full redraw per frame; (d) peak RSS after each backend. CPU time is
+//! the whole process's (getrusage), so lavapipe's worker threads count: on this machine "GPU"
+//! work is CPU work too.
+
+use crate::config::{PaletteKind, PpiConfig};
+use crate::cpu::full_redraw::full_redraw;
+use crate::gpu::GpuContext;
+use crate::gpu::full_redraw::FullRedraw;
+use crate::layout::RedrawParams;
+use crate::palette::palette;
+use crate::ppi::Ppi;
+use crate::raster::{PixelTable, RasterGeometry, TURN};
+use crate::scenario::Scenario;
+use crate::sim::Simulator;
+use crate::sweep::Sweep;
+use std::time::{Duration, Instant};
+
+const SCENE: &str = include_str!("../assets/scenarios/bench.toml");
+const SIZE: u32 = 2048;
+const FPS: f64 = 20.0;
+
+pub struct Row {
+    pub backend: String,
+    pub spokes_per_s: f64,
+    pub cpu_per_radar_s: f64,
+    pub baseline_cpu_per_radar_s: f64,
+    pub peak_rss_mib: f64,
+}
+
+pub struct Report {
+    pub machine: String,
+    pub rows: Vec<Row>,
+}
+
+/// Process CPU time (user + system, all threads), seconds.
+fn cpu_seconds() -> f64 {
+    // SAFETY: getrusage only writes the struct we pass.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
+    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    tv(u.ru_utime) + tv(u.ru_stime)
+}
+
+/// Peak resident set size so far, MiB.
+fn peak_rss_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kib| kib / 1024.0)
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{cpu}, {cores} cores")
+}
+
+/// `rotations` rotations of the bench scene (the first one simulated, the rest copies of it
+/// with their time and heading carried on, so the stream is valid and generation is cheap).
+fn sweeps(rotations: u32) -> (Vec<Sweep>, f64) {
+    let scenario = Scenario::parse(SCENE).expect("the bench scene is valid");
+    let rate = scenario.radar.prf_hz;
+    let mut sim = Simulator::new(scenario);
+    let per = sim.sweeps_per_rotation();
+    let first = sim.take(per);
+    let period = per as f64 / rate;
+    let mut out = Vec::with_capacity(first.len() * rotations as usize);
+    for r in 0..rotations {
+        out.extend(first.iter().map(|s| Sweep {
+            time_s: s.time_s + r as f64 * period,
+            ..s.clone()
+        }));
+    }
+    (out, rate)
+}
+
+fn config(samples: u32) -> PpiConfig {
+    let mut c = PpiConfig::new(SIZE, 3000.0, samples);
+    c.palette = PaletteKind::Day;
+    c
+}
+
+/// (a): spokes per second, fed as fast as possible.
+fn sustained(ppi: &mut Ppi, sweeps: &[Sweep]) -> Result<f64, String> {
+    let t = Instant::now();
+    ppi.push(sweeps);
+    ppi.finish().map_err(|e| e.to_string())?;
+    Ok(sweeps.len() as f64 / t.elapsed().as_secs_f64())
+}
+
+/// Calls `frame` once per display frame on a real-time 20 fps clock with that frame's sweeps;
+/// returns process CPU-seconds per radar-second.
+fn paced(
+    sweeps: &[Sweep],
+    rate: f64,
+    mut frame: impl FnMut(&[Sweep]) -> Result<(), String>,
+) -> Result<f64, String> {
+    let per_frame = (rate / FPS).round() as usize;
+    let start = Instant::now();
+    let c = cpu_seconds();
+    for (i, chunk) in sweeps.chunks(per_frame).enumerate() {
+        frame(chunk)?;
+        let due = Duration::from_secs_f64((i + 1) as f64 / FPS);
+        if let Some(wait) = due.checked_sub(start.elapsed()) {
+            std::thread::sleep(wait);
+        }
+    }
+    Ok((cpu_seconds() - c) / (sweeps.len() as f64 / rate))
+}
+
+/// (b): the pipeline at the real-time rate.
+fn real_time(ppi: &mut Ppi, sweeps: &[Sweep], rate: f64) -> Result<f64, String> {
+    let cost = paced(sweeps, rate, |frame| {
+        ppi.push(frame);
+        Ok(())
+    })?;
+    ppi.finish().map_err(|e| e.to_string())?;
+    Ok(cost)
+}
+
+/// (c): CPU-seconds per radar-second of the full-redraw baseline at 20 fps.
+fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64, String> {
+    let samples = sweeps[0].amplitude.len() as u32;
+    let spokes = (rate * 60.0 / 24.0).round() as u32;
+    let geometry = RasterGeometry {
+        size: SIZE,
+        display_range_m: 3000.0,
+    };
+    let table = PixelTable::new(&geometry);
+    let colours = palette(PaletteKind::Day);
+    let redraw = RedrawParams {
+        spokes,
+        samples,
+        size: SIZE,
+        spoke_width: (TURN / spokes as f64).ceil() as u32,
+        scale: geometry.sample_scale(samples, sweeps[0].range_m),
+        _pad0: 0,
+        _pad1: 0,
+        _pad2: 0,
+    };
+    let spoke_of = |s: &Sweep| {
+        ((s.azimuth_deg as f64 + s.heading_deg.unwrap_or(0.0) as f64).rem_euclid(360.0) / 360.0
+            * spokes as f64) as u32
+            % spokes
+    };
+    match gpu {
+        Some(ctx) => {
+            let redrawer = FullRedraw::new(ctx, redraw, &table, &colours);
+            paced(sweeps, rate, |frame| {
+                for s in frame {
+                    let row: Vec<u32> = s.amplitude.iter().map(|&v| v as u32).collect();
+                    redrawer.store_spoke(spoke_of(s), &row);
+                }
+                redrawer.frame();
+                Ok(())
+            })
+            .and_then(|cost| redrawer.finish().map(|_| cost).map_err(|e| e.to_string()))
+        }
+        None => {
+            let mut polar = vec![0u32; (spokes * samples) as usize];
+            let mut image = image::RgbaImage::new(SIZE, SIZE);
+            paced(sweeps, rate, |frame| {
+                for s in frame {
+                    let at = (spoke_of(s) * samples) as usize;
+                    for (d, &v) in polar[at..at + samples as usize]
+                        .iter_mut()
+                        .zip(&s.amplitude)
+                    {
+                        *d = v as u32;
+                    }
+                }
+                full_redraw(&redraw, &table, &polar, &colours, &mut image);
+                Ok(())
+            })
+        }
+    }
+}
+
+/// Runs the whole benchmark; `seconds` of radar data for (b) and (c).
+pub fn run(seconds: f64) -> Result<Report, String> {
+    let (stream, rate) = sweeps(8);
+    let samples = stream[0].amplitude.len() as u32;
+    let realtime_n = ((seconds * rate) as usize).clamp(1, stream.len());
+    let mut rows = Vec::new();
+
+    match GpuContext::new() {
+        Ok(ctx) => {
+            let mut ppi = Ppi::new_gpu(config(samples), &ctx)?;
+            let a = sustained(&mut ppi, &stream)?;
+            let mut ppi = Ppi::new_gpu(config(samples), &ctx)?;
+            let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
+            drop(ppi);
+            let c = baseline(&stream[..realtime_n], rate, Some(&ctx))?;
+            rows.push(Row {
+                backend: format!("gpu ({})", ctx.adapter_info.name),
+                spokes_per_s: a,
+                cpu_per_radar_s: b,
+                baseline_cpu_per_radar_s: c,
+                peak_rss_mib: peak_rss_mib(),
+            });
+        }
+        Err(e) => eprintln!("bench: {e}; measuring the CPU reference only"),
+    }
+
+    let mut ppi = Ppi::new_cpu(config(samples))?;
+    let a = sustained(&mut ppi, &stream[..stream.len() / 4])?;
+    let mut ppi = Ppi::new_cpu(config(samples))?;
+    let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
+    drop(ppi);
+    let c = baseline(&stream[..realtime_n], rate, None)?;
+    rows.push(Row {
+        backend: "cpu reference".into(),
+        spokes_per_s: a,
+        cpu_per_radar_s: b,
+        baseline_cpu_per_radar_s: c,
+        peak_rss_mib: peak_rss_mib(),
+    });
+    Ok(Report {
+        machine: machine(),
+        rows,
+    })
+}
+
+impl Report {
+    pub fn to_table(&self) -> String {
+        let mut s = format!(
+            "radar-ppi bench: 2048 spokes × 1024 samples, 24 rpm, {SIZE}² raster; {}\n\
+             | backend | (a) spokes/s | × real time | (b) CPU-s per radar-s | (c) full redraw CPU-s per radar-s | (b)/(c) | (d) peak RSS MiB |\n\
+             |---|---|---|---|---|---|---|\n",
+            self.machine
+        );
+        for r in &self.rows {
+            s += &format!(
+                "| {} | {:.0} | {:.1} | {:.4} | {:.3} | 1/{:.0} | {:.0} |\n",
+                r.backend,
+                r.spokes_per_s,
+                r.spokes_per_s / 819.2,
+                r.cpu_per_radar_s,
+                r.baseline_cpu_per_radar_s,
+                r.baseline_cpu_per_radar_s / r.cpu_per_radar_s,
+                r.peak_rss_mib
+            );
+        }
+        s
+    }
+
+    pub fn to_json(&self) -> String {
+        let rows: Vec<String> = self
+            .rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "{{\"backend\":{:?},\"spokes_per_s\":{:.1},\"cpu_s_per_radar_s\":{:.5},\"full_redraw_cpu_s_per_radar_s\":{:.5},\"peak_rss_mib\":{:.1}}}",
+                    r.backend, r.spokes_per_s, r.cpu_per_radar_s, r.baseline_cpu_per_radar_s, r.peak_rss_mib
+                )
+            })
+            .collect();
+        format!(
+            "{{\"machine\":{:?},\"spokes\":2048,\"samples\":1024,\"rpm\":24,\"raster\":{SIZE},\"rows\":[{}]}}",
+            self.machine,
+            rows.join(",")
+        )
+    }
+}

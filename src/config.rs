@@ -1,0 +1,188 @@
+//! Display settings shared by the planner and both backends.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// Which way is up on the raster.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Orientation {
+    /// Up is true north: a sweep is drawn at antenna azimuth + heading.
+    NorthUp,
+    /// Up is the bow: a sweep is drawn at the antenna azimuth alone.
+    HeadUp,
+}
+
+/// How interpolated sweeps between two real sweeps get their data (seed, Tables 1 and 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// b + i·(a−b)/N: the invention's linear interpolation (default).
+    Linear,
+    /// b: the conventional method, every interpolated sweep repeats the previous real sweep.
+    Hold,
+    /// (a+b)/2 for every interpolated sweep.
+    Average,
+}
+
+impl Interpolation {
+    /// The code the shaders use (see `INTERP_*` in shaders/common.wgsl).
+    pub fn code(self) -> u32 {
+        match self {
+            Interpolation::Linear => 0,
+            Interpolation::Hold => 1,
+            Interpolation::Average => 2,
+        }
+    }
+}
+
+/// Solitary-data removal settings (seed, FIG. 5–8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DespeckleConfig {
+    /// Off: samples pass through unchanged.
+    pub enabled: bool,
+    /// A sample at or above this is a candidate for removal.
+    pub threshold: u8,
+    /// Neighbours checked towards the antenna.
+    pub n1: u32,
+    /// Neighbours checked away from the antenna.
+    pub n2: u32,
+    /// Also require the same range cell of the previous and next sweep to be below threshold.
+    /// Costs one sweep of latency: a sweep is drawn when its successor arrives.
+    pub along_azimuth: bool,
+}
+
+impl Default for DespeckleConfig {
+    fn default() -> Self {
+        DespeckleConfig {
+            enabled: true,
+            threshold: 32,
+            n1: 1,
+            n2: 1,
+            along_azimuth: false,
+        }
+    }
+}
+
+impl DespeckleConfig {
+    /// Largest n1/n2 accepted: the shader loops over the window per sample.
+    pub const MAX_WINDOW: u32 = 16;
+
+    /// The mode code the shaders use (see `DESPECKLE_*` in shaders/common.wgsl).
+    pub fn mode(&self) -> u32 {
+        match (self.enabled, self.along_azimuth) {
+            (false, _) => 0,
+            (true, false) => 1,
+            (true, true) => 2,
+        }
+    }
+}
+
+/// Operator palettes. Colour is applied after interpolation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PaletteKind {
+    /// R=G=B=amplitude, alpha 255 where written: for tests and measurement.
+    Gray,
+    /// Bright echoes on a dark blue screen.
+    Day,
+    /// Dim red-amber echoes on black, to keep night vision.
+    Night,
+}
+
+/// Everything that fixes the display: the raster, the radar's sample count and the processing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PpiConfig {
+    /// Raster width and height in pixels.
+    pub size: u32,
+    /// Range on the inscribed circle, metres.
+    pub display_range_m: f32,
+    /// Samples per sweep the pipeline is built for; sweeps with another count are skipped.
+    pub samples: u32,
+    pub orientation: Orientation,
+    pub interpolation: Interpolation,
+    pub despeckle: DespeckleConfig,
+    /// Widest display-azimuth gap still interpolated; a wider one is drawn as no-data.
+    pub max_gap_deg: f32,
+    pub palette: PaletteKind,
+    /// Most sweeps processed in one batch (sizes the GPU ring buffer).
+    pub max_batch: u32,
+}
+
+impl PpiConfig {
+    /// A configuration with the defaults the CLI uses.
+    pub fn new(size: u32, display_range_m: f32, samples: u32) -> Self {
+        PpiConfig {
+            size,
+            display_range_m,
+            samples,
+            orientation: Orientation::NorthUp,
+            interpolation: Interpolation::Linear,
+            despeckle: DespeckleConfig::default(),
+            max_gap_deg: 30.0,
+            palette: PaletteKind::Gray,
+            max_batch: 256,
+        }
+    }
+
+    /// Checks the values a backend relies on; the message names the setting.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(16..=4096).contains(&self.size) {
+            return Err(format!("size must be 16..=4096 pixels, got {}", self.size));
+        }
+        if !(self.display_range_m.is_finite() && self.display_range_m > 0.0) {
+            return Err(format!(
+                "display range must be a positive number of metres, got {}",
+                self.display_range_m
+            ));
+        }
+        if !(1..=65536).contains(&self.samples) {
+            return Err(format!(
+                "samples per sweep must be 1..=65536, got {}",
+                self.samples
+            ));
+        }
+        if self.despeckle.n1 > DespeckleConfig::MAX_WINDOW
+            || self.despeckle.n2 > DespeckleConfig::MAX_WINDOW
+        {
+            return Err(format!(
+                "despeckle n1 and n2 must be at most {}",
+                DespeckleConfig::MAX_WINDOW
+            ));
+        }
+        if !(self.max_gap_deg.is_finite() && self.max_gap_deg > 0.0 && self.max_gap_deg < 180.0) {
+            return Err(format!(
+                "max gap must be in (0, 180) degrees, got {}",
+                self.max_gap_deg
+            ));
+        }
+        if !(1..=4096).contains(&self.max_batch) {
+            return Err(format!(
+                "max batch must be 1..=4096 sweeps, got {}",
+                self.max_batch
+            ));
+        }
+        Ok(())
+    }
+}
+
+macro_rules! parse_enum {
+    ($ty:ty, $what:literal, { $($name:literal => $val:expr),+ $(,)? }) => {
+        impl FromStr for $ty {
+            type Err = String;
+            fn from_str(s: &str) -> Result<Self, String> {
+                match s {
+                    $($name => Ok($val),)+
+                    _ => Err(format!(concat!("unknown ", $what, " '{}' (expected {})"), s, [$($name),+].join("|"))),
+                }
+            }
+        }
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                $(if *self == $val { return f.write_str($name); })+
+                unreachable!()
+            }
+        }
+    };
+}
+
+parse_enum!(Orientation, "orientation", { "north-up" => Orientation::NorthUp, "head-up" => Orientation::HeadUp });
+parse_enum!(Interpolation, "interpolation", { "linear" => Interpolation::Linear, "hold" => Interpolation::Hold, "average" => Interpolation::Average });
+parse_enum!(PaletteKind, "palette", { "gray" => PaletteKind::Gray, "day" => PaletteKind::Day, "night" => PaletteKind::Night });

@@ -1,0 +1,441 @@
+//! The long-lived GPU resources and the encoding of one batch.
+//!
+//! Created once per display: the three pipelines, the raw and despeckled sweep rings, the
+//! angle-sorted pixel table, the raster words and the display texture. Per batch only the new
+//! sweeps, their despeckle jobs and the sector list are uploaded (a few KiB), then one compute
+//! pass runs despeckle and, for each dispatch group, scan_convert (which also paints the
+//! texture). wgpu orders dispatches within a pass, which is what lets a later group overwrite
+//! an earlier one. colorize runs only after a palette change.
+
+use std::num::NonZeroU64;
+
+use super::context::{GpuContext, GpuError};
+use super::readback;
+use super::shaders::create_module;
+use crate::layout::{DespeckleJob, Group, Params, Sector, WORKGROUP};
+use crate::plan::BatchPlan;
+use crate::raster::PixelTable;
+use bytemuck::{bytes_of, cast_slice};
+use image::RgbaImage;
+use wgpu::util::DeviceExt;
+
+/// Display texture format: gamma-encoded RGBA8, what egui's `register_native_texture` takes.
+pub const IMAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+pub struct GpuBackend {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter: String,
+    params: Params,
+    size: u32,
+    max_jobs: u32,
+    max_sectors: u32,
+    group_stride: u64,
+    raw: wgpu::Buffer,
+    jobs: wgpu::Buffer,
+    sectors: wgpu::Buffer,
+    groups: wgpu::Buffer,
+    despeckled: wgpu::Buffer,
+    raster: wgpu::Buffer,
+    palette: wgpu::Buffer,
+    texture: wgpu::Texture,
+    despeckle: (wgpu::ComputePipeline, wgpu::BindGroup),
+    scan_convert: (wgpu::ComputePipeline, wgpu::BindGroup),
+    colorize: (wgpu::ComputePipeline, wgpu::BindGroup),
+}
+
+pub(crate) fn layout_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty,
+        count: None,
+    }
+}
+
+pub(crate) fn storage(read_only: bool) -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
+pub(crate) fn uniform(dynamic: bool) -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Uniform,
+        has_dynamic_offset: dynamic,
+        min_binding_size: None,
+    }
+}
+
+pub(crate) fn image_binding() -> wgpu::BindingType {
+    wgpu::BindingType::StorageTexture {
+        access: wgpu::StorageTextureAccess::WriteOnly,
+        format: IMAGE_FORMAT,
+        view_dimension: wgpu::TextureViewDimension::D2,
+    }
+}
+
+/// A compute pipeline for `stage` with one bind group of `entries` bound to `resources`.
+pub(crate) fn pipeline(
+    device: &wgpu::Device,
+    stage: &str,
+    entries: &[wgpu::BindGroupLayoutEntry],
+    resources: Vec<wgpu::BindingResource<'_>>,
+) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
+    let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(stage),
+        entries,
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(stage),
+        bind_group_layouts: &[Some(&bgl)],
+        immediate_size: 0,
+    });
+    let module = create_module(device, stage);
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(stage),
+        layout: Some(&layout),
+        module: &module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let bind_entries: Vec<wgpu::BindGroupEntry> = entries
+        .iter()
+        .zip(resources)
+        .map(|(e, resource)| wgpu::BindGroupEntry {
+            binding: e.binding,
+            resource,
+        })
+        .collect();
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(stage),
+        layout: &bgl,
+        entries: &bind_entries,
+    });
+    (pipeline, bind_group)
+}
+
+pub(crate) fn storage_buffer(device: &wgpu::Device, label: &str, contents: &[u8]) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents,
+        usage: wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC,
+    })
+}
+
+pub(crate) fn image_texture(device: &wgpu::Device, size: u32) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("ppi image"),
+        size: wgpu::Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: IMAGE_FORMAT,
+        usage: wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+impl GpuBackend {
+    pub fn new(
+        ctx: &GpuContext,
+        params: Params,
+        ring_capacity: u32,
+        max_batch: u32,
+        table: &PixelTable,
+        palette: &[u32],
+    ) -> Self {
+        let device = &ctx.device;
+        let size = params.size;
+        let max_jobs = max_batch + 1;
+        // Each sweep yields at most two no-data runs and two drawn runs (at the 0° seam).
+        let max_sectors = 4 * max_batch + 4;
+        let group_stride = device.limits().min_uniform_buffer_offset_alignment.max(16) as u64;
+
+        let params_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("params"),
+            contents: bytes_of(&params),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let zeros = |n: usize| vec![0u8; n.max(4)];
+        let raw = storage_buffer(
+            device,
+            "raw ring",
+            &zeros((ring_capacity * params.sweep_words * 4) as usize),
+        );
+        let despeckled = storage_buffer(
+            device,
+            "despeckled ring",
+            &zeros((ring_capacity * params.samples * 4) as usize),
+        );
+        let jobs = storage_buffer(
+            device,
+            "jobs",
+            &zeros(max_jobs as usize * size_of::<DespeckleJob>()),
+        );
+        let sectors = storage_buffer(
+            device,
+            "sectors",
+            &zeros(max_sectors as usize * size_of::<Sector>()),
+        );
+        let groups = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("groups"),
+            size: group_stride * max_sectors as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let pixel = storage_buffer(device, "table pixel", cast_slice(&table.pixel));
+        let angle = storage_buffer(device, "table angle", cast_slice(&table.angle));
+        let radius = storage_buffer(device, "table radius", cast_slice(&table.radius));
+        let raster = storage_buffer(device, "raster", &zeros((size * size * 4) as usize));
+        let palette_buf = storage_buffer(device, "palette", cast_slice(palette));
+        let texture = image_texture(device, size);
+        let view = texture.create_view(&Default::default());
+        let group_binding = || {
+            wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &groups,
+                offset: 0,
+                size: NonZeroU64::new(size_of::<Group>() as u64),
+            })
+        };
+
+        let despeckle = pipeline(
+            device,
+            "despeckle",
+            &[
+                layout_entry(0, uniform(false)),
+                layout_entry(1, storage(true)),
+                layout_entry(2, storage(true)),
+                layout_entry(3, storage(false)),
+            ],
+            vec![
+                params_buf.as_entire_binding(),
+                jobs.as_entire_binding(),
+                raw.as_entire_binding(),
+                despeckled.as_entire_binding(),
+            ],
+        );
+        let scan_convert = pipeline(
+            device,
+            "scan_convert",
+            &[
+                layout_entry(0, uniform(false)),
+                layout_entry(1, uniform(true)),
+                layout_entry(2, storage(true)),
+                layout_entry(3, storage(true)),
+                layout_entry(4, storage(true)),
+                layout_entry(5, storage(true)),
+                layout_entry(6, storage(true)),
+                layout_entry(7, storage(false)),
+                layout_entry(8, storage(true)),
+                layout_entry(9, image_binding()),
+            ],
+            vec![
+                params_buf.as_entire_binding(),
+                group_binding(),
+                sectors.as_entire_binding(),
+                pixel.as_entire_binding(),
+                angle.as_entire_binding(),
+                radius.as_entire_binding(),
+                despeckled.as_entire_binding(),
+                raster.as_entire_binding(),
+                palette_buf.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&view),
+            ],
+        );
+        let colorize = pipeline(
+            device,
+            "colorize",
+            &[
+                layout_entry(0, uniform(false)),
+                layout_entry(1, uniform(true)),
+                layout_entry(2, storage(true)),
+                layout_entry(3, storage(true)),
+                layout_entry(7, storage(true)),
+                layout_entry(8, storage(true)),
+                layout_entry(9, image_binding()),
+            ],
+            vec![
+                params_buf.as_entire_binding(),
+                group_binding(),
+                sectors.as_entire_binding(),
+                pixel.as_entire_binding(),
+                raster.as_entire_binding(),
+                palette_buf.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&view),
+            ],
+        );
+        GpuBackend {
+            device: ctx.device.clone(),
+            queue: ctx.queue.clone(),
+            adapter: ctx.adapter_info.name.clone(),
+            params,
+            size,
+            max_jobs,
+            max_sectors,
+            group_stride,
+            raw,
+            jobs,
+            sectors,
+            groups,
+            despeckled,
+            raster,
+            palette: palette_buf,
+            texture,
+            despeckle,
+            scan_convert,
+            colorize,
+        }
+    }
+
+    /// Uploads the batch's new data and encodes its passes; does not wait for the GPU.
+    pub fn execute(&mut self, plan: &BatchPlan) {
+        assert!(
+            plan.jobs.len() as u32 <= self.max_jobs
+                && plan.sectors.len() as u32 <= self.max_sectors,
+            "planner bounds"
+        );
+        // Slots run consecutively round the ring, so a batch's sweeps are one or two runs: one
+        // write each (a write per sweep cost more CPU on lavapipe than the shaders did).
+        let bytes = self.params.sweep_words as u64 * 4;
+        let mut run: Vec<u32> = Vec::new();
+        let mut run_start = 0;
+        for (i, upload) in plan.uploads.iter().enumerate() {
+            if run.is_empty() {
+                run_start = upload.slot;
+            }
+            run.extend_from_slice(&upload.words);
+            let next_follows = plan
+                .uploads
+                .get(i + 1)
+                .is_some_and(|n| n.slot == upload.slot + 1);
+            if !next_follows {
+                self.queue
+                    .write_buffer(&self.raw, run_start as u64 * bytes, cast_slice(&run));
+                run.clear();
+            }
+        }
+        if !plan.jobs.is_empty() {
+            self.queue
+                .write_buffer(&self.jobs, 0, cast_slice(&plan.jobs));
+        }
+        if !plan.sectors.is_empty() {
+            self.queue
+                .write_buffer(&self.sectors, 0, cast_slice(&plan.sectors));
+            let mut staged = vec![0u8; self.group_stride as usize * plan.groups.len()];
+            for (i, g) in plan.groups.iter().enumerate() {
+                let at = i * self.group_stride as usize;
+                staged[at..at + size_of::<Group>()].copy_from_slice(bytes_of(g));
+            }
+            self.queue.write_buffer(&self.groups, 0, &staged);
+        }
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("batch"),
+            });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("batch"),
+                timestamp_writes: None,
+            });
+            if !plan.jobs.is_empty() {
+                pass.set_pipeline(&self.despeckle.0);
+                pass.set_bind_group(0, &self.despeckle.1, &[]);
+                pass.dispatch_workgroups(
+                    self.params.samples.div_ceil(WORKGROUP),
+                    plan.jobs.len() as u32,
+                    1,
+                );
+            }
+            for (i, g) in plan.groups.iter().enumerate() {
+                let offset = [(i as u64 * self.group_stride) as u32];
+                let (x, y) = g.workgroups();
+                if x == 0 {
+                    continue;
+                }
+                pass.set_pipeline(&self.scan_convert.0);
+                pass.set_bind_group(0, &self.scan_convert.1, &offset);
+                pass.dispatch_workgroups(x, y, 1);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+    }
+
+    /// Recolours with a plan from `Planner::whole_table` after a palette upload (colorize only).
+    pub fn recolor(&mut self, palette: &[u32], plan: &BatchPlan) {
+        self.queue
+            .write_buffer(&self.palette, 0, cast_slice(palette));
+        self.queue
+            .write_buffer(&self.sectors, 0, cast_slice(&plan.sectors));
+        self.queue
+            .write_buffer(&self.groups, 0, bytes_of(&plan.groups[0]));
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("recolor"),
+            });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("recolor"),
+                timestamp_writes: None,
+            });
+            let (x, y) = plan.groups[0].workgroups();
+            pass.set_pipeline(&self.colorize.0);
+            pass.set_bind_group(0, &self.colorize.1, &[0]);
+            pass.dispatch_workgroups(x, y, 1);
+        }
+        self.queue.submit([encoder.finish()]);
+    }
+
+    pub fn adapter_name(&self) -> &str {
+        &self.adapter
+    }
+
+    /// The display texture (Rgba8Unorm, sRGB-encoded values), for a caller to sample.
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.texture
+    }
+
+    pub fn read_image(&self) -> Result<RgbaImage, GpuError> {
+        readback::read_texture(&self.device, &self.queue, &self.texture, self.size)
+    }
+
+    /// Raster words, row-major (bit 8 = data, bits 0–7 amplitude).
+    pub fn read_raster(&self) -> Result<Vec<u32>, GpuError> {
+        let bytes = readback::read_buffer(
+            &self.device,
+            &self.queue,
+            &self.raster,
+            (self.size * self.size * 4) as u64,
+        )?;
+        Ok(cast_slice(&bytes).to_vec())
+    }
+
+    /// The despeckled ring, slot-major.
+    pub fn read_despeckled(&self) -> Result<Vec<u32>, GpuError> {
+        let bytes = readback::read_buffer(
+            &self.device,
+            &self.queue,
+            &self.despeckled,
+            self.despeckled.size(),
+        )?;
+        Ok(cast_slice(&bytes).to_vec())
+    }
+
+    /// Blocks until the submitted batches are done.
+    pub fn wait(&self) -> Result<(), GpuError> {
+        super::context::wait(&self.device)
+    }
+}

@@ -1,0 +1,130 @@
+//! Adapter and device choice.
+//!
+//! Vulkan by default (Mesa lavapipe where there is no GPU), `WGPU_BACKEND` and
+//! `WGPU_ADAPTER_NAME` honoured. A hardware adapter is preferred over a CPU one when both are
+//! present. The viewer builds a `GpuContext` from eframe's own device instead.
+
+use std::fmt;
+use std::time::Duration;
+
+/// How long any wait on the GPU may take before it is reported as an error; lavapipe is slow,
+/// but a wait without a bound could hang CI.
+pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// A GPU device and queue to run the pipeline on.
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter_info: wgpu::AdapterInfo,
+}
+
+#[derive(Debug)]
+pub enum GpuError {
+    NoAdapter(String),
+    Device(String),
+    Timeout(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GpuError::NoAdapter(m) => write!(f, "no GPU adapter: {m}"),
+            GpuError::Device(m) => write!(f, "GPU device: {m}"),
+            GpuError::Timeout(m) => write!(f, "GPU timeout: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+impl GpuContext {
+    /// Opens the adapter the environment asks for (see the module docs).
+    pub fn new() -> Result<Self, GpuError> {
+        pollster::block_on(Self::new_async())
+    }
+
+    async fn new_async() -> Result<Self, GpuError> {
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
+        desc.backends = backends;
+        let instance = wgpu::Instance::new(desc);
+        let wanted = std::env::var("WGPU_ADAPTER_NAME")
+            .ok()
+            .map(|s| s.to_lowercase());
+        let mut adapters: Vec<wgpu::Adapter> = instance
+            .enumerate_adapters(backends)
+            .await
+            .into_iter()
+            .filter(|a| {
+                wanted
+                    .as_ref()
+                    .is_none_or(|w| a.get_info().name.to_lowercase().contains(w))
+            })
+            .collect();
+        adapters.sort_by_key(|a| match a.get_info().device_type {
+            wgpu::DeviceType::DiscreteGpu => 0,
+            wgpu::DeviceType::IntegratedGpu => 1,
+            wgpu::DeviceType::VirtualGpu => 2,
+            wgpu::DeviceType::Cpu => 3,
+            wgpu::DeviceType::Other => 4,
+        });
+        let Some(adapter) = adapters.into_iter().next() else {
+            return Err(GpuError::NoAdapter(format!(
+                "none found for backends {backends:?}{} (install mesa-vulkan-drivers for lavapipe)",
+                wanted
+                    .map(|w| format!(" matching WGPU_ADAPTER_NAME '{w}'"))
+                    .unwrap_or_default()
+            )));
+        };
+        let adapter_info = adapter.get_info();
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("radar-ppi"),
+                required_features: wgpu::Features::empty(),
+                required_limits: wgpu::Limits::default(),
+                experimental_features: wgpu::ExperimentalFeatures::disabled(),
+                memory_hints: wgpu::MemoryHints::Performance,
+                trace: wgpu::Trace::Off,
+            })
+            .await
+            .map_err(|e| GpuError::Device(e.to_string()))?;
+        Ok(GpuContext {
+            device,
+            queue,
+            adapter_info,
+        })
+    }
+
+    /// Wraps a device someone else opened (eframe's, in the viewer).
+    pub fn from_device(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter_info: wgpu::AdapterInfo,
+    ) -> Self {
+        GpuContext {
+            device,
+            queue,
+            adapter_info,
+        }
+    }
+
+    /// One line naming the adapter, its backend and driver.
+    pub fn describe(&self) -> String {
+        let i = &self.adapter_info;
+        format!(
+            "{} ({:?}, {:?}, driver {} {})",
+            i.name, i.backend, i.device_type, i.driver, i.driver_info
+        )
+    }
+}
+
+/// Blocks until all work submitted to `device` is done, or fails after `GPU_TIMEOUT`.
+pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: Some(GPU_TIMEOUT),
+        })
+        .map(|_| ())
+        .map_err(|e| GpuError::Timeout(e.to_string()))
+}

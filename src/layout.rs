@@ -1,0 +1,118 @@
+//! The data both backends consume, laid out exactly as the WGSL in shaders/common.wgsl sees it.
+//!
+//! The planner fills these; the GPU backend uploads them byte for byte and the CPU reference
+//! reads the very same values. `tests/shaders.rs` checks every offset and size against naga's
+//! layout of the WGSL structs, so a field added on one side only fails a test.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Sentinel ring slot: "no neighbouring sweep" for along-azimuth despeckle.
+pub const NO_SLOT: u32 = u32::MAX;
+/// Raster word flag: the pixel holds data (bits 0–7 are the amplitude). A word without it is no-data.
+pub const RASTER_VALID: u32 = 0x100;
+/// Sector kinds.
+pub const SECTOR_INTERPOLATE: u32 = 0;
+pub const SECTOR_NO_DATA: u32 = 1;
+/// Threads per workgroup in every 1-D pass (`WORKGROUP` in common.wgsl).
+pub const WORKGROUP: u32 = 256;
+/// Most workgroups along x; larger passes spill into y (WebGPU's per-dimension limit).
+pub const MAX_GROUPS_X: u32 = 65535;
+
+/// Per-pipeline constants (uniform).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct Params {
+    /// Samples per sweep.
+    pub samples: u32,
+    /// u32 words per packed raw sweep (4 samples a word, low byte first).
+    pub sweep_words: u32,
+    /// Raster width in pixels (the raster is square).
+    pub size: u32,
+    /// `Interpolation::code()`.
+    pub interp: u32,
+    /// `DespeckleConfig::mode()`.
+    pub despeckle_mode: u32,
+    pub threshold: u32,
+    pub n1: u32,
+    pub n2: u32,
+}
+
+/// One sweep to despeckle: where it and its azimuth neighbours sit in the ring.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct DespeckleJob {
+    pub slot: u32,
+    /// Previous sweep's slot, or `NO_SLOT` (only read in along-azimuth mode).
+    pub prev_slot: u32,
+    /// Next sweep's slot, or `NO_SLOT`.
+    pub next_slot: u32,
+    pub _pad: u32,
+}
+
+/// A run of the angle-sorted pixel table written from one pair of real sweeps.
+///
+/// Pixel k of the run is table entry `first + k`. Drawn sweeps stand at β, β+δ, …, β+(N−1)δ
+/// and α = β + span; a pixel takes the nearest one, i, and its data comes from the sweeps in
+/// `slot_b` (i = 0) and `slot_a` (i = N) as the interpolation mode says.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct Sector {
+    pub first: u32,
+    pub count: u32,
+    /// Threads of its dispatch group before this sector (prefix sum of `count`).
+    pub offset: u32,
+    /// `SECTOR_INTERPOLATE` or `SECTOR_NO_DATA`.
+    pub kind: u32,
+    /// Display azimuth of the previous real sweep, fixed point (2³² = 360°).
+    pub beta: u32,
+    /// Angular step δ between drawn sweeps, fixed point.
+    pub delta: u32,
+    /// N: the number of divisions between the two real sweeps (N − 1 interpolated sweeps).
+    pub divisions: u32,
+    pub slot_a: u32,
+    pub slot_b: u32,
+    /// Pixel radius → sample index for sweep a: n = floor(radius_px · scale_a).
+    pub scale_a: f32,
+    pub scale_b: f32,
+    /// α − β, fixed point: the real sweep a is drawn at β + span, not at β + N·δ.
+    pub span: u32,
+}
+
+/// One dispatch: sectors `first_sector .. first_sector + sector_count`, none overlapping another,
+/// so their pixels can be written in any order. Sectors of later groups overwrite earlier ones.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct Group {
+    pub first_sector: u32,
+    pub sector_count: u32,
+    pub thread_count: u32,
+    pub _pad: u32,
+}
+
+impl Group {
+    /// Workgroups to dispatch for this group, as (x, y).
+    pub fn workgroups(&self) -> (u32, u32) {
+        let n = self.thread_count.div_ceil(WORKGROUP);
+        if n <= MAX_GROUPS_X {
+            (n, 1)
+        } else {
+            (MAX_GROUPS_X, n.div_ceil(MAX_GROUPS_X))
+        }
+    }
+}
+
+/// Constants of the full-redraw baseline (benchmark only; shaders/full_redraw.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct RedrawParams {
+    pub spokes: u32,
+    pub samples: u32,
+    pub size: u32,
+    /// Fixed-point angle per spoke (2³² / spokes).
+    pub spoke_width: u32,
+    /// Pixel radius → sample index.
+    pub scale: f32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
+}

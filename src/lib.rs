@@ -1,0 +1,58 @@
+//! radar-ppi: a ship-radar PPI display engine. Sweeps stream in; solitary-data removal,
+//! azimuth-interpolated scan conversion and colour run as WGSL compute shaders on wgpu, each
+//! with a CPU reference written to read side by side with its shader.
+//!
+//! # How it works
+//!
+//! 1. **Sweeps** ([`sweep::Sweep`]) arrive from the simulator ([`sim`], driven by a
+//!    [`scenario::Scenario`] file) or, later, from real radars.
+//! 2. **Planning** ([`plan::Planner`], on the CPU, shared by both backends). Each accepted sweep
+//!    gets a slot in a ring buffer, a despeckle job, and the *sectors* it rewrites: the pixels
+//!    whose own angle lies between the previous real sweep's display azimuth β and this one's α
+//!    (north-up: antenna azimuth + heading; head-up: antenna azimuth). Every pixel inside the
+//!    range circle sits in an angle-sorted table ([`raster::PixelTable`]), so a sector is one
+//!    contiguous run of it and costs exactly its area. Heading jumps wider than the maximum gap
+//!    become no-data; backward swings draw only the sweep itself; bad sweeps are counted and
+//!    skipped. Sectors are grouped so that no two in a group overlap.
+//! 3. **despeckle** (`shaders/despeckle.wgsl` ↔ [`cpu::despeckle`]): a sample at or above the
+//!    threshold whose neighbours within (n1, n2) along range (optionally also the same cell of
+//!    the neighbouring sweeps) are all below it becomes the smaller adjacent sample.
+//! 4. **scan_convert** (`shaders/scan_convert.wgsl` ↔ [`cpu::scan_convert`]): each pixel of a
+//!    sector quantises its angle to the δ grid from β (δ = one pixel of arc at the display
+//!    edge), i = round((θ−β)/δ) of N = ⌈(α−β)/δ⌉, and takes b + i·(a−b)/N of the two despeckled
+//!    sweeps (or the conventional hold, or the average), in integer arithmetic.
+//! 5. **colorize** (`shaders/colorize.wgsl` ↔ [`cpu::colorize`]): the same pixels, raster word
+//!    to palette colour, into an Rgba8Unorm texture (gamma-encoded values) the caller samples
+//!    or reads back.
+//!
+//! Only the new sweeps and the sector list travel to the GPU per batch; the raster is never
+//! re-uploaded or redrawn whole. Because angles are fixed point (2³² per turn) and the
+//! interpolation is integer, the GPU and the CPU reference agree bit for bit, so golden
+//! images come from the CPU and hold for the GPU.
+//!
+//! # Conventions
+//!
+//! Azimuth clockwise in degrees; antenna azimuth from the bow, true bearing from north. Range
+//! in metres; sample n of N covers [n·L/N, (n+1)·L/N). Amplitudes are u8. Raster: own ship at
+//! (size/2, size/2), the display range on the inscribed circle, an echo at range r and display
+//! angle θ at x = xc + r·sin θ, y = yc − r·cos θ (pixels, y down).
+
+pub mod config;
+pub mod cpu;
+pub mod gpu;
+pub mod layout;
+pub mod palette;
+pub mod plan;
+pub mod ppi;
+pub mod raster;
+pub mod scenario;
+pub mod sim;
+pub mod sweep;
+
+pub use config::{DespeckleConfig, Interpolation, Orientation, PaletteKind, PpiConfig};
+pub use ppi::Ppi;
+pub use scenario::Scenario;
+pub use sim::Simulator;
+pub use sweep::Sweep;
+pub mod bench;
+pub mod cli;

@@ -1,0 +1,158 @@
+//! The `radar-ppi` command: `render` a scenario to PNG, `bench` the pipeline.
+
+use radar_ppi::bench;
+use radar_ppi::cli::Options;
+use radar_ppi::gpu::GpuContext;
+use radar_ppi::{Orientation, Ppi, PpiConfig, Scenario, Simulator};
+use std::path::Path;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage:
+  radar-ppi render --scenario FILE --out FILE.png [--size 1024] [--range METRES]
+                   [--orientation north-up|head-up] [--palette gray|day|night] [--rotations 1]
+                   [--interp linear|hold|average] [--despeckle on|off] [--despeckle-threshold 32]
+                   [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG]
+                   [--backend gpu|cpu] [--verbose]
+  radar-ppi bench [--json] [--seconds 2]";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("render") => render(&args[1..]),
+        Some("bench") => bench_command(&args[1..]),
+        Some("--help" | "-h" | "help") => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        Some(other) => Err(Failure::Usage(format!("unknown command '{other}'"))),
+        None => Err(Failure::Usage("no command given".into())),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Usage(m)) => {
+            eprintln!("radar-ppi: {m}\n{USAGE}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(m)) => {
+            eprintln!("radar-ppi: {m}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+enum Failure {
+    Usage(String),
+    Run(String),
+}
+
+fn usage(m: String) -> Failure {
+    Failure::Usage(m)
+}
+
+fn render(args: &[String]) -> Result<(), Failure> {
+    let o = Options::parse(
+        args,
+        &[
+            "scenario",
+            "out",
+            "size",
+            "range",
+            "orientation",
+            "palette",
+            "rotations",
+            "interp",
+            "despeckle",
+            "despeckle-threshold",
+            "n1",
+            "n2",
+            "despeckle-azimuth",
+            "max-gap",
+            "backend",
+        ],
+        &["verbose"],
+    )
+    .map_err(usage)?;
+    let scenario =
+        Scenario::load(Path::new(o.required("scenario").map_err(usage)?)).map_err(Failure::Run)?;
+    let out = o.required("out").map_err(usage)?.to_string();
+    let mut config = PpiConfig::new(
+        o.get("size", 1024).map_err(usage)?,
+        o.get("range", scenario.radar.range_m as f32)
+            .map_err(usage)?,
+        scenario.radar.samples,
+    );
+    config.orientation = o.get("orientation", Orientation::NorthUp).map_err(usage)?;
+    config.palette = o.get("palette", config.palette).map_err(usage)?;
+    config.interpolation = o.get("interp", config.interpolation).map_err(usage)?;
+    config.despeckle.enabled = o.switch("despeckle", true).map_err(usage)?;
+    config.despeckle.threshold = o
+        .get("despeckle-threshold", config.despeckle.threshold)
+        .map_err(usage)?;
+    config.despeckle.n1 = o.get("n1", config.despeckle.n1).map_err(usage)?;
+    config.despeckle.n2 = o.get("n2", config.despeckle.n2).map_err(usage)?;
+    config.despeckle.along_azimuth = o.switch("despeckle-azimuth", false).map_err(usage)?;
+    config.max_gap_deg = o.get("max-gap", config.max_gap_deg).map_err(usage)?;
+    config.validate().map_err(usage)?;
+    let rotations: u32 = o.get("rotations", 1).map_err(usage)?;
+    if rotations == 0 {
+        return Err(usage("--rotations must be at least 1".into()));
+    }
+    let backend = o.text("backend").unwrap_or("gpu");
+    let verbose = o.flag("verbose");
+
+    let mut ppi = match backend {
+        "cpu" => Ppi::new_cpu(config).map_err(Failure::Run)?,
+        "gpu" => match GpuContext::new() {
+            Ok(ctx) => {
+                if verbose {
+                    eprintln!("adapter: {}", ctx.describe());
+                }
+                Ppi::new_gpu(config, &ctx).map_err(Failure::Run)?
+            }
+            Err(e) => {
+                eprintln!("radar-ppi: {e}; rendering with the CPU backend instead");
+                Ppi::new_cpu(config).map_err(Failure::Run)?
+            }
+        },
+        other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
+    };
+    let mut sim = Simulator::new(scenario);
+    // One sweep past the last rotation closes the circle back to where the first sweep began.
+    let mut left = rotations as u64 * sim.sweeps_per_rotation() + 1;
+    while left > 0 {
+        let n = left.min(256);
+        ppi.push(&sim.take(n));
+        left -= n;
+    }
+    ppi.flush();
+    let image = ppi.image().map_err(|e| Failure::Run(e.to_string()))?;
+    image
+        .save(&out)
+        .map_err(|e| Failure::Run(format!("{out}: {e}")))?;
+    let path = std::fs::canonicalize(&out).unwrap_or_else(|_| out.clone().into());
+    eprintln!("{}", ppi.counters().summary());
+    println!(
+        "wrote {} ({}×{} px, {} rotation(s), {})",
+        path.display(),
+        image.width(),
+        image.height(),
+        rotations,
+        ppi.backend_name()
+    );
+    Ok(())
+}
+
+fn bench_command(args: &[String]) -> Result<(), Failure> {
+    let o = Options::parse(args, &["seconds"], &["json"]).map_err(usage)?;
+    let seconds: f64 = o.get("seconds", 2.0).map_err(usage)?;
+    if !(seconds.is_finite() && seconds > 0.0) {
+        return Err(usage("--seconds must be positive".into()));
+    }
+    let report = bench::run(seconds).map_err(Failure::Run)?;
+    if o.flag("json") {
+        println!("{}", report.to_json());
+    } else {
+        println!("{}", report.to_table());
+    }
+    Ok(())
+}

@@ -1,0 +1,52 @@
+//! Palettes: amplitude (0–255) to sRGB-encoded RGBA8, plus the no-data colour.
+//!
+//! Packed low byte first (r | g<<8 | b<<16 | a<<24), the layout WGSL's `unpack4x8unorm` reads.
+
+use crate::config::PaletteKind;
+
+/// Entries in a palette buffer: 256 amplitude colours, then no-data.
+pub const PALETTE_LEN: usize = 257;
+/// Index of the no-data colour.
+pub const NO_DATA: usize = 256;
+
+pub fn pack(rgba: [u8; 4]) -> u32 {
+    u32::from_le_bytes(rgba)
+}
+
+/// The palette table for `kind`.
+pub fn palette(kind: PaletteKind) -> Vec<u32> {
+    let mut p = vec![0u32; PALETTE_LEN];
+    for v in 0..256 {
+        p[v] = pack(match kind {
+            PaletteKind::Gray => [v as u8, v as u8, v as u8, 255],
+            PaletteKind::Day => ramp(v as f32 / 255.0, &DAY),
+            PaletteKind::Night => ramp(v as f32 / 255.0, &NIGHT),
+        });
+    }
+    // No-data is transparent in every palette: the caller's background shows through.
+    p[NO_DATA] = pack([0, 0, 0, 0]);
+    p
+}
+
+/// Piecewise-linear colour ramp over stops (position, rgb).
+fn ramp(t: f32, stops: &[(f32, [u8; 3])]) -> [u8; 4] {
+    let mut k = 0;
+    while k + 2 < stops.len() && t > stops[k + 1].0 {
+        k += 1;
+    }
+    let (t0, c0) = stops[k];
+    let (t1, c1) = stops[k + 1];
+    let f = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+    let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * f).round() as u8;
+    [mix(c0[0], c1[0]), mix(c0[1], c1[1]), mix(c0[2], c1[2]), 255]
+}
+
+// Day: a dark blue screen, echoes through green and yellow to red (what radar_pi users know).
+const DAY: [(f32, [u8; 3]); 4] = [
+    (0.0, [0, 16, 48]),
+    (0.25, [0, 160, 64]),
+    (0.6, [255, 220, 0]),
+    (1.0, [255, 40, 0]),
+];
+// Night: black to dim red and amber, nothing bright enough to spoil night vision.
+const NIGHT: [(f32, [u8; 3]); 3] = [(0.0, [0, 0, 0]), (0.5, [110, 20, 0]), (1.0, [200, 110, 0])];

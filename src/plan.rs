@@ -1,0 +1,426 @@
+//! The planner: turns a stream of sweeps into the work of one batch, the same for both backends.
+//!
+//! For every accepted sweep it picks a ring slot, a despeckle job, and the sectors of the
+//! angle-sorted pixel table that the sweep rewrites (seed 002: the interpolated sweeps between
+//! the previous real sweep at β and this one at α):
+//!
+//! * forward by at most `max_gap_deg`: one sector (β, α] with N = ⌈(α−β)/δ⌉ divisions;
+//! * forward by more (a heading jump, lost spokes): (β, α−δ] becomes no-data, never stale,
+//!   and the sweep itself is drawn one δ wide;
+//! * backwards (the heading swung back faster than the antenna turns): only the sweep's own
+//!   δ-wide sector is drawn, so nothing is smeared across the swing and nothing is left behind —
+//!   the antenna is about to rewrite that arc anyway;
+//! * the very first sweep: its own δ-wide sector.
+//!
+//! Sectors of one dispatch group never overlap, so their pixels can be written in parallel in
+//! any order; a sector that overlaps one already in the group starts the next group, which the
+//! backends run after it: a later sweep always wins. Bad sweeps are counted and skipped here,
+//! before any backend sees them.
+
+use crate::config::{Orientation, PpiConfig};
+use crate::layout::{DespeckleJob, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector};
+use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
+use crate::sweep::Sweep;
+
+/// What happened to the sweeps pushed so far. Nothing is dropped without being counted here.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SweepCounters {
+    /// Sweeps handed to the pipeline.
+    pub received: u64,
+    /// Sweeps accepted and drawn (or waiting for their successor in along-azimuth mode).
+    pub accepted: u64,
+    /// Skipped: sample count differs from the pipeline's.
+    pub wrong_samples: u64,
+    /// Skipped: NaN or infinite time, azimuth or range, or range ≤ 0.
+    pub bad_values: u64,
+    /// Skipped: north-up without any heading seen yet.
+    pub no_heading: u64,
+    /// Skipped: time earlier than the previous sweep's.
+    pub time_backwards: u64,
+    /// Accepted sweeps whose display azimuth went backwards (drawn without interpolation).
+    pub backward_swings: u64,
+    /// Gaps wider than the maximum that were drawn as no-data.
+    pub gaps_no_data: u64,
+}
+
+impl SweepCounters {
+    /// Sweeps skipped for any reason.
+    pub fn skipped(&self) -> u64 {
+        self.wrong_samples + self.bad_values + self.no_heading + self.time_backwards
+    }
+
+    /// One line for the end of a run.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} sweeps: {} drawn, {} skipped (wrong sample count {}, bad values {}, no heading {}, time backwards {}); {} backward swings, {} gaps drawn as no-data",
+            self.received,
+            self.accepted,
+            self.skipped(),
+            self.wrong_samples,
+            self.bad_values,
+            self.no_heading,
+            self.time_backwards,
+            self.backward_swings,
+            self.gaps_no_data
+        )
+    }
+}
+
+/// A raw sweep to place in the ring: samples packed four to a u32, low byte first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Upload {
+    pub slot: u32,
+    pub words: Vec<u32>,
+}
+
+/// The work of one batch, in execution order: uploads, despeckle jobs, then the sector groups.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BatchPlan {
+    pub uploads: Vec<Upload>,
+    pub jobs: Vec<DespeckleJob>,
+    pub sectors: Vec<Sector>,
+    pub groups: Vec<Group>,
+}
+
+impl BatchPlan {
+    pub fn is_empty(&self) -> bool {
+        self.uploads.is_empty() && self.jobs.is_empty() && self.sectors.is_empty()
+    }
+
+    /// Pixels written by the batch (counting rewrites).
+    pub fn pixel_writes(&self) -> u64 {
+        self.groups.iter().map(|g| g.thread_count as u64).sum()
+    }
+
+    fn push_sector(&mut self, sector: Sector) {
+        let overlaps = self.groups.last().is_some_and(|g| {
+            let group = &self.sectors[g.first_sector as usize..];
+            group
+                .iter()
+                .any(|s| s.first < sector.first + sector.count && sector.first < s.first + s.count)
+        });
+        if overlaps || self.groups.is_empty() {
+            self.groups.push(Group {
+                first_sector: self.sectors.len() as u32,
+                sector_count: 0,
+                thread_count: 0,
+                _pad: 0,
+            });
+        }
+        let group = self.groups.last_mut().expect("a group was just ensured");
+        self.sectors.push(Sector {
+            offset: group.thread_count,
+            ..sector
+        });
+        group.sector_count += 1;
+        group.thread_count += sector.count;
+    }
+}
+
+/// An accepted sweep as the planner remembers it.
+#[derive(Clone, Copy, Debug)]
+struct Placed {
+    slot: u32,
+    /// Display azimuth, fixed point.
+    display: u32,
+    antenna_deg: f64,
+    /// Heading used for the display azimuth (0 in head-up).
+    heading_deg: f64,
+    scale: f32,
+    /// Slot of the sweep accepted before this one, for along-azimuth despeckle.
+    prev_slot: u32,
+}
+
+/// Stateful planner for one display.
+pub struct Planner {
+    config: PpiConfig,
+    geometry: RasterGeometry,
+    delta: u32,
+    capacity: u32,
+    next_slot: u32,
+    last_time: Option<f64>,
+    last_heading: Option<f64>,
+    /// Along-azimuth mode: the newest sweep, waiting for its successor.
+    pending: Option<Placed>,
+    /// The last real sweep drawn: β for the next sector.
+    drawn: Option<Placed>,
+    last_slot: u32,
+    counters: SweepCounters,
+}
+
+impl Planner {
+    pub fn new(config: &PpiConfig) -> Self {
+        let geometry = RasterGeometry {
+            size: config.size,
+            display_range_m: config.display_range_m,
+        };
+        Planner {
+            config: config.clone(),
+            geometry,
+            delta: geometry.delta(),
+            capacity: Self::ring_capacity(config),
+            next_slot: 0,
+            last_time: None,
+            last_heading: None,
+            pending: None,
+            drawn: None,
+            last_slot: NO_SLOT,
+            counters: SweepCounters::default(),
+        }
+    }
+
+    /// Ring slots needed: a whole batch plus the pending sweep and the last drawn one.
+    pub fn ring_capacity(config: &PpiConfig) -> u32 {
+        config.max_batch + 4
+    }
+
+    pub fn counters(&self) -> SweepCounters {
+        self.counters
+    }
+
+    pub fn geometry(&self) -> RasterGeometry {
+        self.geometry
+    }
+
+    /// Plans a batch of at most `max_batch` sweeps.
+    pub fn plan(&mut self, table: &PixelTable, sweeps: &[Sweep]) -> BatchPlan {
+        assert!(
+            sweeps.len() <= self.config.max_batch as usize,
+            "the caller splits batches"
+        );
+        let mut plan = BatchPlan::default();
+        for sweep in sweeps {
+            self.counters.received += 1;
+            let Some(placed) = self.accept(sweep) else {
+                continue;
+            };
+            plan.uploads.push(Upload {
+                slot: placed.slot,
+                words: pack_samples(&sweep.amplitude),
+            });
+            if self.config.despeckle.along_azimuth {
+                if let Some(p) = self.pending.replace(placed) {
+                    plan.jobs.push(DespeckleJob {
+                        slot: p.slot,
+                        prev_slot: p.prev_slot,
+                        next_slot: placed.slot,
+                        _pad: 0,
+                    });
+                    self.draw(table, &mut plan, p);
+                }
+            } else {
+                plan.jobs.push(DespeckleJob {
+                    slot: placed.slot,
+                    prev_slot: NO_SLOT,
+                    next_slot: NO_SLOT,
+                    _pad: 0,
+                });
+                self.draw(table, &mut plan, placed);
+            }
+        }
+        plan
+    }
+
+    /// Draws the sweep still waiting for a successor (along-azimuth mode); empty otherwise.
+    pub fn flush(&mut self, table: &PixelTable) -> BatchPlan {
+        let mut plan = BatchPlan::default();
+        if let Some(p) = self.pending.take() {
+            plan.jobs.push(DespeckleJob {
+                slot: p.slot,
+                prev_slot: p.prev_slot,
+                next_slot: NO_SLOT,
+                _pad: 0,
+            });
+            self.draw(table, &mut plan, p);
+        }
+        plan
+    }
+
+    /// A plan that recolours every pixel (after a palette change): one sector over the table.
+    pub fn whole_table(table: &PixelTable) -> BatchPlan {
+        let mut plan = BatchPlan::default();
+        if !table.is_empty() {
+            plan.push_sector(Sector {
+                first: 0,
+                count: table.len() as u32,
+                offset: 0,
+                kind: SECTOR_NO_DATA,
+                beta: 0,
+                delta: 1,
+                divisions: 1,
+                slot_a: 0,
+                slot_b: 0,
+                scale_a: 0.0,
+                scale_b: 0.0,
+                span: 0,
+            });
+        }
+        plan
+    }
+
+    fn accept(&mut self, sweep: &Sweep) -> Option<Placed> {
+        if sweep.amplitude.len() != self.config.samples as usize {
+            self.counters.wrong_samples += 1;
+            return None;
+        }
+        if !(sweep.time_s.is_finite()
+            && sweep.azimuth_deg.is_finite()
+            && sweep.range_m.is_finite()
+            && sweep.range_m > 0.0)
+        {
+            self.counters.bad_values += 1;
+            return None;
+        }
+        if self.last_time.is_some_and(|t| sweep.time_s < t) {
+            self.counters.time_backwards += 1;
+            return None;
+        }
+        if let Some(h) = sweep.heading_deg.filter(|h| h.is_finite()) {
+            self.last_heading = Some(h as f64);
+        }
+        let heading_deg = match self.config.orientation {
+            Orientation::HeadUp => 0.0,
+            Orientation::NorthUp => match self.last_heading {
+                Some(h) => h,
+                None => {
+                    self.counters.no_heading += 1;
+                    return None;
+                }
+            },
+        };
+        self.last_time = Some(sweep.time_s);
+        self.counters.accepted += 1;
+        let slot = self.next_slot;
+        self.next_slot = (self.next_slot + 1) % self.capacity;
+        let antenna_deg = sweep.azimuth_deg as f64;
+        let placed = Placed {
+            slot,
+            display: deg_to_fixed(antenna_deg + heading_deg),
+            antenna_deg,
+            heading_deg,
+            scale: self
+                .geometry
+                .sample_scale(self.config.samples, sweep.range_m),
+            prev_slot: self.last_slot,
+        };
+        self.last_slot = slot;
+        Some(placed)
+    }
+
+    fn draw(&mut self, table: &PixelTable, plan: &mut BatchPlan, a: Placed) {
+        let delta = self.delta;
+        let own_sector = |plan: &mut BatchPlan| {
+            let from = a.display.wrapping_sub(delta);
+            for (first, end) in table.arc(from, a.display) {
+                plan.push_sector(sector(
+                    first,
+                    end,
+                    SECTOR_INTERPOLATE,
+                    from,
+                    delta,
+                    delta,
+                    1,
+                    &a,
+                    &a,
+                ));
+            }
+        };
+        match self.drawn {
+            None => own_sector(plan),
+            Some(b) => {
+                let forward =
+                    wrap180(a.antenna_deg - b.antenna_deg) + wrap180(a.heading_deg - b.heading_deg);
+                let span = a.display.wrapping_sub(b.display);
+                if forward <= 0.0 || span == 0 {
+                    if forward < 0.0 {
+                        self.counters.backward_swings += 1;
+                    }
+                    own_sector(plan);
+                } else if forward > self.config.max_gap_deg as f64 {
+                    self.counters.gaps_no_data += 1;
+                    let ranges = if forward >= 360.0 {
+                        vec![(0, table.len() as u32)]
+                    } else {
+                        table.arc(b.display, a.display.wrapping_sub(delta))
+                    };
+                    for (first, end) in ranges {
+                        plan.push_sector(sector(
+                            first,
+                            end,
+                            SECTOR_NO_DATA,
+                            b.display,
+                            span,
+                            delta,
+                            1,
+                            &a,
+                            &b,
+                        ));
+                    }
+                    own_sector(plan);
+                } else {
+                    let divisions = span.div_ceil(delta);
+                    for (first, end) in table.arc(b.display, a.display) {
+                        plan.push_sector(sector(
+                            first,
+                            end,
+                            SECTOR_INTERPOLATE,
+                            b.display,
+                            span,
+                            delta,
+                            divisions,
+                            &a,
+                            &b,
+                        ));
+                    }
+                }
+            }
+        }
+        self.drawn = Some(a);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sector(
+    first: u32,
+    end: u32,
+    kind: u32,
+    beta: u32,
+    span: u32,
+    delta: u32,
+    divisions: u32,
+    a: &Placed,
+    b: &Placed,
+) -> Sector {
+    Sector {
+        first,
+        count: end - first,
+        offset: 0,
+        kind,
+        beta,
+        delta,
+        divisions,
+        slot_a: a.slot,
+        slot_b: b.slot,
+        scale_a: a.scale,
+        scale_b: b.scale,
+        span,
+    }
+}
+
+/// Degrees wrapped into (−180, 180].
+fn wrap180(d: f64) -> f64 {
+    let w = d.rem_euclid(360.0);
+    if w > 180.0 { w - 360.0 } else { w }
+}
+
+/// Packs u8 samples four to a word, low byte first (the ring layout `raw_sample` reads).
+pub fn pack_samples(samples: &[u8]) -> Vec<u32> {
+    samples
+        .chunks(4)
+        .map(|c| {
+            c.iter()
+                .enumerate()
+                .fold(0u32, |w, (i, &v)| w | (v as u32) << (8 * i))
+        })
+        .collect()
+}

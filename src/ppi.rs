@@ -1,0 +1,196 @@
+//! `Ppi`: one display. Sweeps in, a raster out, on the GPU or the CPU reference.
+//!
+//! Long-lived state (config, pixel table, planner, backend buffers) is built once; each call to
+//! `push` plans and runs batches of at most `max_batch` sweeps.
+
+use crate::config::{PaletteKind, PpiConfig};
+use crate::cpu::CpuBackend;
+use crate::gpu::{GpuBackend, GpuContext, GpuError};
+use crate::layout::Params;
+use crate::palette::palette;
+use crate::plan::{BatchPlan, Planner, SweepCounters};
+use crate::raster::{PixelTable, RasterGeometry};
+use crate::sweep::Sweep;
+use image::RgbaImage;
+
+/// Which backend a display runs on.
+pub enum Backend {
+    Cpu(Box<CpuBackend>),
+    Gpu(Box<GpuBackend>),
+}
+
+pub struct Ppi {
+    config: PpiConfig,
+    table: PixelTable,
+    planner: Planner,
+    backend: Backend,
+    pixel_writes: u64,
+}
+
+/// The shader constants for a configuration.
+pub fn params(config: &PpiConfig) -> Params {
+    Params {
+        samples: config.samples,
+        sweep_words: config.samples.div_ceil(4),
+        size: config.size,
+        interp: config.interpolation.code(),
+        despeckle_mode: config.despeckle.mode(),
+        threshold: config.despeckle.threshold as u32,
+        n1: config.despeckle.n1,
+        n2: config.despeckle.n2,
+    }
+}
+
+impl Ppi {
+    /// A display on the CPU reference backend.
+    pub fn new_cpu(config: PpiConfig) -> Result<Self, String> {
+        config.validate()?;
+        let table = PixelTable::new(&geometry(&config));
+        let backend = Backend::Cpu(Box::new(CpuBackend::new(
+            params(&config),
+            Planner::ring_capacity(&config),
+            palette(config.palette),
+        )));
+        Ok(Self::with_backend(config, table, backend))
+    }
+
+    /// A display on the GPU.
+    pub fn new_gpu(config: PpiConfig, ctx: &GpuContext) -> Result<Self, String> {
+        config.validate()?;
+        let table = PixelTable::new(&geometry(&config));
+        let backend = GpuBackend::new(
+            ctx,
+            params(&config),
+            Planner::ring_capacity(&config),
+            config.max_batch,
+            &table,
+            &palette(config.palette),
+        );
+        Ok(Self::with_backend(
+            config,
+            table,
+            Backend::Gpu(Box::new(backend)),
+        ))
+    }
+
+    fn with_backend(config: PpiConfig, table: PixelTable, backend: Backend) -> Self {
+        Ppi {
+            planner: Planner::new(&config),
+            config,
+            table,
+            backend,
+            pixel_writes: 0,
+        }
+    }
+
+    pub fn config(&self) -> &PpiConfig {
+        &self.config
+    }
+
+    pub fn geometry(&self) -> RasterGeometry {
+        geometry(&self.config)
+    }
+
+    /// Feeds sweeps in arrival order. Bad ones are counted (see `counters`) and skipped.
+    pub fn push(&mut self, sweeps: &[Sweep]) {
+        for chunk in sweeps.chunks(self.config.max_batch as usize) {
+            let plan = self.planner.plan(&self.table, chunk);
+            self.run(&plan);
+        }
+    }
+
+    /// Draws any sweep still held back (along-azimuth despeckle waits for the next sweep).
+    pub fn flush(&mut self) {
+        let plan = self.planner.flush(&self.table);
+        self.run(&plan);
+    }
+
+    fn run(&mut self, plan: &BatchPlan) {
+        if plan.is_empty() {
+            return;
+        }
+        self.pixel_writes += plan.pixel_writes();
+        match &mut self.backend {
+            Backend::Cpu(b) => b.execute(&self.table, plan),
+            Backend::Gpu(b) => b.execute(plan),
+        }
+    }
+
+    /// Switches palette and recolours every pixel from the raster (no sweep is needed again).
+    pub fn set_palette(&mut self, kind: PaletteKind) {
+        self.config.palette = kind;
+        let colours = palette(kind);
+        let plan = Planner::whole_table(&self.table);
+        match &mut self.backend {
+            Backend::Cpu(b) => {
+                b.set_palette(colours);
+                b.recolor(&self.table, &plan);
+            }
+            Backend::Gpu(b) => b.recolor(&colours, &plan),
+        }
+    }
+
+    pub fn counters(&self) -> SweepCounters {
+        self.planner.counters()
+    }
+
+    /// Pixels written so far, rewrites included (work done, for benchmarks).
+    pub fn pixel_writes(&self) -> u64 {
+        self.pixel_writes
+    }
+
+    /// The displayed image (waits for the GPU).
+    pub fn image(&self) -> Result<RgbaImage, GpuError> {
+        match &self.backend {
+            Backend::Cpu(b) => Ok(b.image()),
+            Backend::Gpu(b) => b.read_image(),
+        }
+    }
+
+    /// Raster words, row-major: bit 8 = data, bits 0–7 amplitude (waits for the GPU).
+    pub fn raster(&self) -> Result<Vec<u32>, GpuError> {
+        match &self.backend {
+            Backend::Cpu(b) => Ok(b.raster().to_vec()),
+            Backend::Gpu(b) => b.read_raster(),
+        }
+    }
+
+    /// The despeckled sweep ring, slot-major (`samples` words a slot): for comparing stages.
+    pub fn despeckled(&self) -> Result<Vec<u32>, GpuError> {
+        match &self.backend {
+            Backend::Cpu(b) => Ok(b.despeckled().to_vec()),
+            Backend::Gpu(b) => b.read_despeckled(),
+        }
+    }
+
+    /// Blocks until the backend has finished all work pushed so far.
+    pub fn finish(&self) -> Result<(), GpuError> {
+        match &self.backend {
+            Backend::Cpu(_) => Ok(()),
+            Backend::Gpu(b) => b.wait(),
+        }
+    }
+
+    /// "cpu" or the GPU adapter's name.
+    pub fn backend_name(&self) -> String {
+        match &self.backend {
+            Backend::Cpu(_) => "cpu reference".into(),
+            Backend::Gpu(b) => format!("gpu: {}", b.adapter_name()),
+        }
+    }
+
+    /// The GPU texture the display is drawn into, when on the GPU.
+    pub fn texture(&self) -> Option<&wgpu::Texture> {
+        match &self.backend {
+            Backend::Cpu(_) => None,
+            Backend::Gpu(b) => Some(b.texture()),
+        }
+    }
+}
+
+fn geometry(config: &PpiConfig) -> RasterGeometry {
+    RasterGeometry {
+        size: config.size,
+        display_range_m: config.display_range_m,
+    }
+}

@@ -1,0 +1,131 @@
+//! Raster geometry: where each pixel is in range and angle, and the angle-sorted pixel table.
+//!
+//! Scan conversion writes, for each real sweep, the pixels whose own angle lies between the
+//! previous sweep's azimuth and this one's. Sorting every pixel inside the range circle by its
+//! angle turns that wedge into one contiguous run of the table (two at the 0° seam), so a
+//! sector costs exactly its area and no pixel is missed or written twice. The table is built
+//! once per raster size on the CPU and shared, read-only, by both backends.
+//!
+//! Angles are fixed point, 2³² units per turn, clockwise from up: CPU and GPU then agree on
+//! every quantisation step bit for bit.
+
+/// Fixed-point units per turn.
+pub const TURN: f64 = 4_294_967_296.0;
+
+/// Degrees (any value) to fixed-point turns.
+pub fn deg_to_fixed(deg: f64) -> u32 {
+    let turns = (deg / 360.0).rem_euclid(1.0);
+    ((turns * TURN) as u64 & 0xFFFF_FFFF) as u32
+}
+
+/// Fixed-point turns to degrees in [0, 360).
+pub fn fixed_to_deg(a: u32) -> f64 {
+    a as f64 / TURN * 360.0
+}
+
+/// Size and scale of the raster.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RasterGeometry {
+    pub size: u32,
+    pub display_range_m: f32,
+}
+
+impl RasterGeometry {
+    /// Radius of the inscribed circle in pixels.
+    pub fn radius_px(&self) -> f64 {
+        self.size as f64 / 2.0
+    }
+
+    /// Metres per pixel.
+    pub fn metres_per_px(&self) -> f64 {
+        self.display_range_m as f64 / self.radius_px()
+    }
+
+    /// δ: the angle between drawn sweeps, one pixel of arc at the display edge, fixed point.
+    pub fn delta(&self) -> u32 {
+        (TURN / (std::f64::consts::TAU * self.radius_px())).floor() as u32
+    }
+
+    /// Pixel (column, row) of an echo at `range_m` and display angle `theta_deg`
+    /// (x = xc + r·sin θ, y = yc − r·cos θ), as continuous coordinates.
+    pub fn echo_position(&self, range_m: f64, theta_deg: f64) -> (f64, f64) {
+        let c = self.radius_px();
+        let r = range_m / self.metres_per_px();
+        let t = theta_deg.to_radians();
+        (c + r * t.sin(), c - r * t.cos())
+    }
+
+    /// Range (m) and display angle (deg) of a pixel's centre.
+    pub fn pixel_polar(&self, x: u32, y: u32) -> (f64, f64) {
+        let c = self.radius_px();
+        let dx = x as f64 + 0.5 - c;
+        let dy = y as f64 + 0.5 - c;
+        let r = (dx * dx + dy * dy).sqrt() * self.metres_per_px();
+        let theta = dx.atan2(-dy).to_degrees().rem_euclid(360.0);
+        (r, theta)
+    }
+
+    /// Scale from pixel radius to sample index for a sweep of `samples` reaching `range_m`.
+    pub fn sample_scale(&self, samples: u32, range_m: f32) -> f32 {
+        (self.metres_per_px() * samples as f64 / range_m as f64) as f32
+    }
+}
+
+/// Every pixel inside the range circle, sorted by angle.
+pub struct PixelTable {
+    /// Packed pixel coordinates: x | y << 16.
+    pub pixel: Vec<u32>,
+    /// Pixel-centre angle, fixed point, ascending.
+    pub angle: Vec<u32>,
+    /// Pixel-centre distance from the centre in pixels.
+    pub radius: Vec<f32>,
+}
+
+impl PixelTable {
+    pub fn new(geometry: &RasterGeometry) -> Self {
+        let size = geometry.size;
+        let c = geometry.radius_px();
+        let mut entries: Vec<(u32, u32, f32)> = Vec::with_capacity((size as usize).pow(2) * 4 / 5);
+        for y in 0..size {
+            for x in 0..size {
+                let dx = x as f64 + 0.5 - c;
+                let dy = y as f64 + 0.5 - c;
+                let r = (dx * dx + dy * dy).sqrt();
+                if r < c {
+                    let theta = dx.atan2(-dy).to_degrees();
+                    entries.push((deg_to_fixed(theta), x | (y << 16), r as f32));
+                }
+            }
+        }
+        entries.sort_unstable_by_key(|e| (e.0, e.1));
+        PixelTable {
+            pixel: entries.iter().map(|e| e.1).collect(),
+            angle: entries.iter().map(|e| e.0).collect(),
+            radius: entries.iter().map(|e| e.2).collect(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.pixel.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pixel.is_empty()
+    }
+
+    /// Table index range(s) of the pixels with angle in the half-open arc (from, to],
+    /// walking clockwise. Two ranges when the arc crosses 0°; none when from == to.
+    pub fn arc(&self, from: u32, to: u32) -> Vec<(u32, u32)> {
+        let lo = self.angle.partition_point(|&a| a <= from) as u32;
+        let hi = self.angle.partition_point(|&a| a <= to) as u32;
+        let n = self.len() as u32;
+        let ranges = if from < to {
+            vec![(lo, hi)]
+        } else if from > to {
+            vec![(lo, n), (0, hi)]
+        } else {
+            vec![]
+        };
+        ranges.into_iter().filter(|(s, e)| e > s).collect()
+    }
+}

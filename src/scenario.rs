@@ -1,0 +1,246 @@
+//! The scenario file (TOML): radar, own ship, targets, land and sea, read strictly.
+//!
+//! Unknown keys, missing required keys and negative or non-finite values are errors that name
+//! the file and the key. The key names are an interface: checks outside the project use them.
+
+use serde::Deserialize;
+use std::path::Path;
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Seed of every random draw: the same file gives the same sweeps, bit for bit.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    pub radar: Radar,
+    #[serde(default)]
+    pub ownship: Ownship,
+    #[serde(default, rename = "target")]
+    pub targets: Vec<Target>,
+    #[serde(default)]
+    pub land: Vec<Land>,
+    #[serde(default)]
+    pub sea: Sea,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Radar {
+    /// Carrier frequency f0, Hz.
+    pub frequency_hz: f64,
+    /// Sweeps per second.
+    pub prf_hz: f64,
+    pub rpm: f64,
+    /// Samples per sweep.
+    pub samples: u32,
+    /// Range of the last sample, metres.
+    pub range_m: f64,
+    /// Two-way −3 dB beamwidth, degrees.
+    #[serde(default = "default_beamwidth")]
+    pub beamwidth_deg: f64,
+    /// Mean receiver-noise amplitude on the 0–255 scale.
+    #[serde(default = "default_noise")]
+    pub noise: f64,
+    /// Probability per sample of a solitary impulse.
+    #[serde(default)]
+    pub speckle_rate: f64,
+    #[serde(default = "default_speckle_amplitude")]
+    pub speckle_amplitude: f64,
+}
+
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Ownship {
+    #[serde(default)]
+    pub heading_deg: f64,
+    #[serde(default)]
+    pub speed_kn: f64,
+    #[serde(default)]
+    pub course_deg: f64,
+    /// Steady turn, degrees per second (heading and course turn together).
+    #[serde(default)]
+    pub turn_rate_deg_s: f64,
+    /// Sudden heading changes (the seed's foul-weather case): the compass jumps, the track does not.
+    #[serde(default)]
+    pub heading_steps: Vec<HeadingStep>,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HeadingStep {
+    pub t_s: f64,
+    pub delta_deg: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// Initial range from own ship, metres.
+    pub range_m: f64,
+    /// Initial true bearing, degrees.
+    pub bearing_deg: f64,
+    #[serde(default)]
+    pub speed_kn: f64,
+    #[serde(default)]
+    pub course_deg: f64,
+    /// Peak echo amplitude, 0–255.
+    #[serde(default = "default_target_amplitude")]
+    pub amplitude: f64,
+    /// Radial extent, metres.
+    #[serde(default = "default_target_size")]
+    pub size_m: f64,
+}
+
+/// A land mass: a closed polygon in metres east and north of own ship's starting position.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Land {
+    pub points: Vec<[f64; 2]>,
+    /// Echo amplitude at the coastline, 0–255; it falls off inland.
+    #[serde(default = "default_land_amplitude")]
+    pub amplitude: f64,
+}
+
+/// Sea clutter: Rayleigh amplitude with `clutter` mean out to `clutter_range_m`, falling off
+/// as range^−1.5 beyond.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Sea {
+    #[serde(default)]
+    pub clutter: f64,
+    #[serde(default = "default_clutter_range")]
+    pub clutter_range_m: f64,
+}
+
+impl Default for Sea {
+    fn default() -> Self {
+        Sea {
+            clutter: 0.0,
+            clutter_range_m: default_clutter_range(),
+        }
+    }
+}
+
+fn default_seed() -> u64 {
+    1
+}
+fn default_beamwidth() -> f64 {
+    2.0
+}
+fn default_noise() -> f64 {
+    6.0
+}
+fn default_speckle_amplitude() -> f64 {
+    200.0
+}
+fn default_target_amplitude() -> f64 {
+    220.0
+}
+fn default_target_size() -> f64 {
+    20.0
+}
+fn default_land_amplitude() -> f64 {
+    200.0
+}
+fn default_clutter_range() -> f64 {
+    500.0
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Parses and checks scenario text; the error names the key.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let scenario: Scenario =
+            toml::from_str(text).map_err(|e| e.to_string().trim_end().to_string())?;
+        scenario.check()?;
+        Ok(scenario)
+    }
+
+    fn check(&self) -> Result<(), String> {
+        let r = &self.radar;
+        positive("radar.frequency_hz", r.frequency_hz)?;
+        positive("radar.prf_hz", r.prf_hz)?;
+        positive("radar.rpm", r.rpm)?;
+        positive("radar.range_m", r.range_m)?;
+        positive("radar.beamwidth_deg", r.beamwidth_deg)?;
+        non_negative("radar.noise", r.noise)?;
+        within("radar.speckle_rate", r.speckle_rate, 0.0, 1.0)?;
+        within("radar.speckle_amplitude", r.speckle_amplitude, 0.0, 255.0)?;
+        if r.samples == 0 || r.samples > 65536 {
+            return Err(format!(
+                "radar.samples: must be 1..=65536, got {}",
+                r.samples
+            ));
+        }
+        let o = &self.ownship;
+        finite("ownship.heading_deg", o.heading_deg)?;
+        non_negative("ownship.speed_kn", o.speed_kn)?;
+        finite("ownship.course_deg", o.course_deg)?;
+        finite("ownship.turn_rate_deg_s", o.turn_rate_deg_s)?;
+        for (i, s) in o.heading_steps.iter().enumerate() {
+            non_negative(&format!("ownship.heading_steps[{i}].t_s"), s.t_s)?;
+            finite(
+                &format!("ownship.heading_steps[{i}].delta_deg"),
+                s.delta_deg,
+            )?;
+        }
+        for (i, t) in self.targets.iter().enumerate() {
+            non_negative(&format!("target[{i}].range_m"), t.range_m)?;
+            finite(&format!("target[{i}].bearing_deg"), t.bearing_deg)?;
+            non_negative(&format!("target[{i}].speed_kn"), t.speed_kn)?;
+            finite(&format!("target[{i}].course_deg"), t.course_deg)?;
+            within(&format!("target[{i}].amplitude"), t.amplitude, 0.0, 255.0)?;
+            positive(&format!("target[{i}].size_m"), t.size_m)?;
+        }
+        for (i, l) in self.land.iter().enumerate() {
+            if l.points.len() < 3 {
+                return Err(format!(
+                    "land[{i}].points: a polygon needs at least 3 points, got {}",
+                    l.points.len()
+                ));
+            }
+            for (j, p) in l.points.iter().enumerate() {
+                finite(&format!("land[{i}].points[{j}]"), p[0])?;
+                finite(&format!("land[{i}].points[{j}]"), p[1])?;
+            }
+            within(&format!("land[{i}].amplitude"), l.amplitude, 0.0, 255.0)?;
+        }
+        non_negative("sea.clutter", self.sea.clutter)?;
+        positive("sea.clutter_range_m", self.sea.clutter_range_m)?;
+        Ok(())
+    }
+}
+
+fn finite(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{key}: must be a finite number, got {v}"))
+    }
+}
+fn non_negative(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{key}: must be zero or positive, got {v}"))
+    }
+}
+fn positive(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{key}: must be positive, got {v}"))
+    }
+}
+fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!("{key}: must be in {lo}..={hi}, got {v}"))
+    }
+}

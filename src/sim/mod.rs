@@ -1,0 +1,253 @@
+//! Scene-to-sweeps simulator: a deterministic radar looking at a scenario.
+//!
+//! Sweep k is at t = k / PRF, antenna azimuth rpm·6°·t from the bow. Each range cell's
+//! complex sample is the sum of every scatterer's echo e^{−j4πr/λ} (targets through the
+//! beam pattern across azimuth, land, sea clutter falling off with range) plus receiver
+//! noise; the amplitude sample is its magnitude. So the I/Q phase of a scatterer advances with
+//! its radial velocity relative to the antenna, and amplitude and I/Q come from one scene.
+//! Solitary impulses (speckle) are added last, to amplitude and I/Q alike.
+
+mod rng;
+
+use crate::scenario::Scenario;
+use crate::sweep::Sweep;
+use rng::Rng;
+use std::f64::consts::{PI, TAU};
+
+const KNOT: f64 = 1852.0 / 3600.0;
+const C: f64 = 299_792_458.0;
+/// Mean of a Rayleigh amplitude per unit component standard deviation: √(π/2).
+const RAYLEIGH_MEAN: f64 = 1.253_314_137_315_500_3;
+
+pub struct Simulator {
+    scenario: Scenario,
+    with_iq: bool,
+    next: u64,
+}
+
+/// Own ship's state at a time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OwnshipState {
+    /// Metres east and north of the start.
+    pub position: [f64; 2],
+    pub heading_deg: f64,
+}
+
+impl Simulator {
+    pub fn new(scenario: Scenario) -> Self {
+        Simulator {
+            scenario,
+            with_iq: false,
+            next: 0,
+        }
+    }
+
+    /// Also produce coherent I/Q samples.
+    pub fn with_iq(mut self, on: bool) -> Self {
+        self.with_iq = on;
+        self
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Sweeps in one antenna rotation (rounded up).
+    pub fn sweeps_per_rotation(&self) -> u64 {
+        (self.scenario.radar.prf_hz * 60.0 / self.scenario.radar.rpm).ceil() as u64
+    }
+
+    /// The next `n` sweeps.
+    pub fn take(&mut self, n: u64) -> Vec<Sweep> {
+        let out = (self.next..self.next + n).map(|k| self.sweep(k)).collect();
+        self.next += n;
+        out
+    }
+
+    pub fn ownship(&self, t: f64) -> OwnshipState {
+        let o = &self.scenario.ownship;
+        let v = o.speed_kn * KNOT;
+        let c0 = o.course_deg.to_radians();
+        let w = o.turn_rate_deg_s.to_radians();
+        let position = if w.abs() < 1e-12 {
+            [v * t * c0.sin(), v * t * c0.cos()]
+        } else {
+            [
+                v / w * (c0.cos() - (c0 + w * t).cos()),
+                v / w * ((c0 + w * t).sin() - c0.sin()),
+            ]
+        };
+        let steps: f64 = o
+            .heading_steps
+            .iter()
+            .filter(|s| s.t_s <= t)
+            .map(|s| s.delta_deg)
+            .sum();
+        let heading_deg = (o.heading_deg + o.turn_rate_deg_s * t + steps).rem_euclid(360.0);
+        OwnshipState {
+            position,
+            heading_deg,
+        }
+    }
+
+    /// Position of target `i` at time t, metres east and north of own ship's start.
+    pub fn target_position(&self, i: usize, t: f64) -> [f64; 2] {
+        let tg = &self.scenario.targets[i];
+        let b = tg.bearing_deg.to_radians();
+        let c = tg.course_deg.to_radians();
+        let v = tg.speed_kn * KNOT;
+        [
+            tg.range_m * b.sin() + v * t * c.sin(),
+            tg.range_m * b.cos() + v * t * c.cos(),
+        ]
+    }
+
+    /// Sweep number k, computed on its own (its noise is seeded by k).
+    pub fn sweep(&self, k: u64) -> Sweep {
+        let s = &self.scenario;
+        let r = &s.radar;
+        let n = r.samples as usize;
+        let t = k as f64 / r.prf_hz;
+        let antenna_deg = (r.rpm * 6.0 * t).rem_euclid(360.0);
+        let own = self.ownship(t);
+        let beam_deg = own.heading_deg + antenna_deg;
+        let cell = r.range_m / n as f64;
+        let wavelength = C / r.frequency_hz;
+        let mut rng = Rng::new(s.seed ^ k.wrapping_mul(0xD1B5_4A32_D192_ED03));
+        let mut z = vec![[0.0f64; 2]; n];
+
+        // Targets, through the two-way power pattern exp(−4 ln2 (Δ/bw)²): −3 dB at ±bw/2.
+        for i in 0..s.targets.len() {
+            let tg = &s.targets[i];
+            let p = self.target_position(i, t);
+            let (dx, dy) = (p[0] - own.position[0], p[1] - own.position[1]);
+            let range = (dx * dx + dy * dy).sqrt();
+            let off = wrap180(dx.atan2(dy).to_degrees() - beam_deg);
+            if off.abs() > 2.0 * r.beamwidth_deg {
+                continue;
+            }
+            let gain = (-2.0 * std::f64::consts::LN_2 * (off / r.beamwidth_deg).powi(2)).exp();
+            let amp = tg.amplitude * gain;
+            let phase = -4.0 * PI * range / wavelength;
+            let (lo, hi) = (range - tg.size_m / 2.0, range + tg.size_m / 2.0);
+            let first = (lo / cell).floor().max(0.0) as usize;
+            let last = ((hi / cell).ceil() as usize).min(n);
+            for cell_z in z.iter_mut().take(last).skip(first) {
+                cell_z[0] += amp * phase.cos();
+                cell_z[1] += amp * phase.sin();
+            }
+        }
+
+        // Land: the beam's entry into each polygon is the bright coastline; inland it dims and
+        // breaks up into hills and hollows (a fixed texture of the ground, the same every scan).
+        let dir = [beam_deg.to_radians().sin(), beam_deg.to_radians().cos()];
+        for land in &s.land {
+            for (enter, leave) in ray_polygon(own.position, dir, &land.points) {
+                let first = (enter / cell).floor().max(0.0) as usize;
+                let last = ((leave / cell).ceil() as usize).min(n);
+                for (j, cell_z) in z.iter_mut().enumerate().take(last).skip(first) {
+                    let range = (j as f64 + 0.5) * cell;
+                    let depth = (range - enter).max(0.0);
+                    let ground = [
+                        own.position[0] + dir[0] * range,
+                        own.position[1] + dir[1] * range,
+                    ];
+                    let relief = 0.65 * terrain(ground, 140.0, s.seed)
+                        + 0.35 * terrain(ground, 45.0, s.seed ^ 1);
+                    let amp = land.amplitude
+                        * (-depth / 120.0).exp().max(0.1 + 0.7 * relief.powi(2))
+                        * (0.85 + 0.3 * rng.uniform());
+                    let phase = TAU * rng.uniform();
+                    cell_z[0] += amp * phase.cos();
+                    cell_z[1] += amp * phase.sin();
+                }
+            }
+        }
+
+        // Sea clutter and receiver noise: complex Gaussian, so Rayleigh in amplitude.
+        let noise_sigma = r.noise / RAYLEIGH_MEAN;
+        for (j, cell_z) in z.iter_mut().enumerate() {
+            let range = (j as f64 + 0.5) * cell;
+            let clutter = s.sea.clutter
+                * (s.sea.clutter_range_m / range.max(s.sea.clutter_range_m)).powf(1.5);
+            let sigma = ((noise_sigma * noise_sigma) + (clutter / RAYLEIGH_MEAN).powi(2)).sqrt();
+            let w = rng.complex_normal(sigma);
+            cell_z[0] += w[0];
+            cell_z[1] += w[1];
+        }
+
+        // Solitary impulses.
+        if r.speckle_rate > 0.0 {
+            for cell_z in z.iter_mut() {
+                if rng.uniform() < r.speckle_rate {
+                    *cell_z = [r.speckle_amplitude, 0.0];
+                }
+            }
+        }
+
+        let amplitude = z
+            .iter()
+            .map(|c| (c[0].hypot(c[1])).round().min(255.0) as u8)
+            .collect();
+        let iq = self
+            .with_iq
+            .then(|| z.iter().map(|c| [c[0] as f32, c[1] as f32]).collect());
+        Sweep {
+            time_s: t,
+            azimuth_deg: antenna_deg as f32,
+            heading_deg: Some(own.heading_deg as f32),
+            range_m: r.range_m as f32,
+            amplitude,
+            iq,
+        }
+    }
+}
+
+/// Smooth value noise in [0, 1) over the ground (cells of `scale_m`), fixed by the seed.
+fn terrain(p: [f64; 2], scale_m: f64, seed: u64) -> f64 {
+    let (gx, gy) = (p[0] / scale_m, p[1] / scale_m);
+    let (ix, iy) = (gx.floor(), gy.floor());
+    let (fx, fy) = (gx - ix, gy - iy);
+    let corner = |dx: f64, dy: f64| {
+        let h = ((ix + dx) as i64 as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ ((iy + dy) as i64 as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+            ^ seed;
+        Rng::new(h).uniform()
+    };
+    let (sx, sy) = (fx * fx * (3.0 - 2.0 * fx), fy * fy * (3.0 - 2.0 * fy));
+    let top = corner(0.0, 0.0) + (corner(1.0, 0.0) - corner(0.0, 0.0)) * sx;
+    let bottom = corner(0.0, 1.0) + (corner(1.0, 1.0) - corner(0.0, 1.0)) * sx;
+    top + (bottom - top) * sy
+}
+
+/// Degrees wrapped into (−180, 180].
+fn wrap180(d: f64) -> f64 {
+    let w = d.rem_euclid(360.0);
+    if w > 180.0 { w - 360.0 } else { w }
+}
+
+/// Distances along the ray from `origin` in direction `dir` where it is inside the polygon, as
+/// (enter, leave) pairs; a ray starting inside gets an interval from 0.
+fn ray_polygon(origin: [f64; 2], dir: [f64; 2], points: &[[f64; 2]]) -> Vec<(f64, f64)> {
+    let mut hits = Vec::new();
+    for i in 0..points.len() {
+        let a = points[i];
+        let b = points[(i + 1) % points.len()];
+        let e = [b[0] - a[0], b[1] - a[1]];
+        let denom = dir[0] * e[1] - dir[1] * e[0];
+        if denom.abs() < 1e-12 {
+            continue;
+        }
+        let w = [a[0] - origin[0], a[1] - origin[1]];
+        let t = (w[0] * e[1] - w[1] * e[0]) / denom;
+        let u = (w[0] * dir[1] - w[1] * dir[0]) / denom;
+        if t > 0.0 && (0.0..1.0).contains(&u) {
+            hits.push(t);
+        }
+    }
+    hits.sort_by(f64::total_cmp);
+    if hits.len() % 2 == 1 {
+        hits.insert(0, 0.0);
+    }
+    hits.chunks(2).map(|p| (p[0], p[1])).collect()
+}

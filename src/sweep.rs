@@ -1,0 +1,28 @@
+//! The sweep (spoke) model: one antenna azimuth, N amplitude samples and optional coherent I/Q.
+//!
+//! Everything upstream (simulator, and later the ingest decoders) produces `Sweep`s; everything
+//! downstream (the planner and both backends) consumes them.
+
+/// One radar sweep as it arrives from the radar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// Time of the sweep in seconds (any epoch; must not go backwards within a stream).
+    pub time_s: f64,
+    /// Antenna azimuth in degrees, clockwise from the bow.
+    pub azimuth_deg: f32,
+    /// Own-ship heading in degrees true at this sweep, when a compass is connected.
+    pub heading_deg: Option<f32>,
+    /// Range of the end of the last sample in metres: sample n of N covers [n·L/N, (n+1)·L/N).
+    pub range_m: f32,
+    /// Amplitude samples, 0–255 (4-bit radars are scaled ×17 before they get here).
+    pub amplitude: Vec<u8>,
+    /// Optional coherent samples (I, Q), one per amplitude sample.
+    pub iq: Option<Vec<[f32; 2]>>,
+}
+
+impl Sweep {
+    /// The range of one sample cell in metres.
+    pub fn cell_m(&self) -> f32 {
+        self.range_m / self.amplitude.len().max(1) as f32
+    }
+}

@@ -1,0 +1,191 @@
+//! Each GPU stage on the adapter (lavapipe in CI) against the CPU reference, and the golden
+//! images (made by the CPU reference) against both.
+//!
+//! Tolerance: none. Angles are fixed point and interpolation is integer, and the only float
+//! operations (pixel radius × scale, ±0.5, ceil) are single correctly rounded IEEE operations
+//! on both sides, so the budget (±1 LSB on ≥ 99.9 % of pixels) is met by exact
+//! equality, which is what is asserted.
+
+mod common;
+
+use common::{check_gpu_against_snapshot, check_snapshot, gpu, repo};
+use radar_ppi::gpu::GpuContext;
+use radar_ppi::{Interpolation, Orientation, PaletteKind, Ppi, PpiConfig, Scenario, Simulator};
+
+/// Renders `rotations` of a scenario on a fresh display, the circle closed by one more sweep.
+fn render(mut ppi: Ppi, scenario: &Scenario, rotations: u64) -> Ppi {
+    let mut sim = Simulator::new(scenario.clone());
+    let n = rotations * sim.sweeps_per_rotation() + 1;
+    // Uneven batch sizes on purpose: batching must not change the picture.
+    let mut left = n;
+    let mut k = 0;
+    while left > 0 {
+        let take = left.min([97, 256, 13][k % 3]);
+        ppi.push(&sim.take(take));
+        left -= take;
+        k += 1;
+    }
+    ppi.flush();
+    ppi
+}
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(&repo(&format!("assets/scenarios/{name}.toml"))).unwrap()
+}
+
+fn config(s: &Scenario, size: u32) -> PpiConfig {
+    PpiConfig::new(size, s.radar.range_m as f32, s.radar.samples)
+}
+
+/// Renders on both backends and asserts every stage's output is identical.
+fn compare(ctx: &GpuContext, s: &Scenario, config: PpiConfig, rotations: u64) -> (Ppi, Ppi) {
+    let cpu = render(Ppi::new_cpu(config.clone()).unwrap(), s, rotations);
+    let gpu = render(Ppi::new_gpu(config, ctx).unwrap(), s, rotations);
+    assert_eq!(gpu.counters(), cpu.counters());
+    let (dg, dc) = (gpu.despeckled().unwrap(), cpu.despeckled().unwrap());
+    assert_eq!(dg.len(), dc.len());
+    let bad = dg.iter().zip(&dc).filter(|(a, b)| a != b).count();
+    assert_eq!(bad, 0, "despeckle: {bad} ring samples differ");
+    let (rg, rc) = (gpu.raster().unwrap(), cpu.raster().unwrap());
+    let bad = rg.iter().zip(&rc).filter(|(a, b)| a != b).count();
+    assert_eq!(
+        bad,
+        0,
+        "scan_convert: {bad} of {} raster words differ",
+        rc.len()
+    );
+    let (ig, ic) = (gpu.image().unwrap(), cpu.image().unwrap());
+    let bad = ig.pixels().zip(ic.pixels()).filter(|(a, b)| a != b).count();
+    assert_eq!(bad, 0, "colorize: {bad} pixels differ");
+    (cpu, gpu)
+}
+
+#[test]
+fn stages_agree_north_up_linear_day() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    let mut c = config(&s, 256);
+    c.palette = PaletteKind::Day;
+    compare(&ctx, &s, c, 1);
+}
+
+#[test]
+fn stages_agree_head_up_hold_and_average_night() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    for interp in [Interpolation::Hold, Interpolation::Average] {
+        let mut c = config(&s, 200);
+        c.orientation = Orientation::HeadUp;
+        c.interpolation = interp;
+        c.palette = PaletteKind::Night;
+        compare(&ctx, &s, c, 1);
+    }
+}
+
+#[test]
+fn stages_agree_along_azimuth_despeckle_and_heading_jumps() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("heading_jump");
+    let mut c = config(&s, 192);
+    c.despeckle.along_azimuth = true;
+    c.despeckle.n1 = 2;
+    c.despeckle.n2 = 3;
+    c.max_gap_deg = 10.0;
+    let (cpu, _) = compare(&ctx, &s, c, 2);
+    assert!(
+        cpu.counters().gaps_no_data >= 1 && cpu.counters().backward_swings >= 1,
+        "{}",
+        cpu.counters().summary()
+    );
+}
+
+#[test]
+fn stages_agree_when_the_display_range_is_shorter_and_longer_than_the_radar() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    for range in [1200.0, 4500.0] {
+        let mut c = config(&s, 160);
+        c.display_range_m = range;
+        compare(&ctx, &s, c, 1);
+    }
+}
+
+#[test]
+fn palette_switch_recolours_the_same_on_both() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    let (mut cpu, mut gpu) = compare(&ctx, &s, config(&s, 128), 1);
+    cpu.set_palette(PaletteKind::Night);
+    gpu.set_palette(PaletteKind::Night);
+    assert_eq!(gpu.image().unwrap(), cpu.image().unwrap());
+    let fresh = {
+        let mut c = config(&s, 128);
+        c.palette = PaletteKind::Night;
+        render(Ppi::new_cpu(c).unwrap(), &s, 1)
+    };
+    assert_eq!(
+        cpu.image().unwrap(),
+        fresh.image().unwrap(),
+        "recolouring equals rendering in that palette"
+    );
+}
+
+/// The golden images: CPU reference, and the GPU must produce the same bytes.
+fn golden(name: &str, s: &Scenario, config: PpiConfig, rotations: u64) {
+    let cpu = render(Ppi::new_cpu(config.clone()).unwrap(), s, rotations);
+    check_snapshot(name, &cpu.image().unwrap());
+    if let Some(ctx) = gpu() {
+        let gpu = render(Ppi::new_gpu(config, &ctx).unwrap(), s, rotations);
+        check_gpu_against_snapshot(name, &gpu.image().unwrap());
+    }
+}
+
+#[test]
+fn golden_north_up() {
+    let s = scenario("harbour");
+    let mut c = config(&s, 160);
+    c.palette = PaletteKind::Day;
+    golden("north_up", &s, c, 1);
+}
+
+#[test]
+fn golden_head_up() {
+    let s = scenario("harbour");
+    let mut c = config(&s, 160);
+    c.orientation = Orientation::HeadUp;
+    c.palette = PaletteKind::Day;
+    golden("head_up", &s, c, 1);
+}
+
+#[test]
+fn golden_heading_jump() {
+    let s = scenario("heading_jump");
+    golden("heading_jump", &s, config(&s, 160), 1);
+}
+
+#[test]
+fn golden_linear_vs_hold() {
+    // A slow radar (150 spokes a rotation, 2.4° apart, N = 4 divisions on this raster): linear
+    // shades between real sweeps, hold shows the conventional steps of seed 002's Table 1.
+    let mut s = scenario("harbour");
+    s.radar.prf_hz = 60.0;
+    let mut images = Vec::new();
+    for (name, interp) in [
+        ("linear", Interpolation::Linear),
+        ("hold", Interpolation::Hold),
+    ] {
+        let mut c = config(&s, 160);
+        c.interpolation = interp;
+        golden(name, &s, c.clone(), 1);
+        images.push(render(Ppi::new_cpu(c).unwrap(), &s, 1).image().unwrap());
+    }
+    let differing = images[0]
+        .pixels()
+        .zip(images[1].pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differing > 1000,
+        "linear and hold differ in only {differing} pixels"
+    );
+}

@@ -1,0 +1,130 @@
+//! The scenario file: the documented keys are read, and bad files are errors that name the key
+//! and the file. Also the simulator's determinism and geometry.
+
+mod common;
+
+use radar_ppi::{Scenario, Simulator};
+use std::path::Path;
+
+const MINIMAL: &str = "[radar]\nfrequency_hz = 9.41e9\nprf_hz = 1000.0\nrpm = 24.0\nsamples = 1024\nrange_m = 3000.0\n";
+
+#[test]
+fn every_shipped_scenario_loads() {
+    for entry in std::fs::read_dir(common::repo("assets/scenarios")).unwrap() {
+        let path = entry.unwrap().path();
+        Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn the_issue_example_parses_with_its_meanings() {
+    let text = r#"
+seed = 7
+[radar]
+frequency_hz = 9.41e9
+prf_hz = 1000.0
+rpm = 24.0
+samples = 1024
+range_m = 3000.0
+beamwidth_deg = 2.0
+noise = 6.0
+speckle_rate = 0.0
+speckle_amplitude = 200
+[ownship]
+heading_deg = 0.0
+speed_kn = 0.0
+course_deg = 0.0
+turn_rate_deg_s = 0.0
+heading_steps = [ { t_s = 1.0, delta_deg = 30.0 } ]
+[[target]]
+range_m = 1500.0
+bearing_deg = 45.0
+speed_kn = 0.0
+course_deg = 0.0
+amplitude = 220
+size_m = 20.0
+"#;
+    let s = Scenario::parse(text).unwrap();
+    assert_eq!(s.seed, 7);
+    assert_eq!(s.radar.samples, 1024);
+    assert_eq!(s.ownship.heading_steps[0].delta_deg, 30.0);
+    assert_eq!(s.targets[0].bearing_deg, 45.0);
+    let sim = Simulator::new(s);
+    assert_eq!(sim.sweeps_per_rotation(), 2500);
+    assert_eq!(sim.ownship(0.99).heading_deg, 0.0);
+    assert_eq!(sim.ownship(1.0).heading_deg, 30.0);
+}
+
+fn error_of(text: &str) -> String {
+    static N: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("radar-ppi-scenario-{}-{n}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let e = Scenario::load(Path::new(&path)).unwrap_err();
+    assert!(e.contains("bad.toml"), "error names the file: {e}");
+    e
+}
+
+#[test]
+fn unknown_key_is_an_error_naming_it() {
+    let e = error_of(&format!("{MINIMAL}bogus_key = 3\n"));
+    assert!(e.contains("bogus_key"), "{e}");
+}
+
+#[test]
+fn missing_required_key_is_an_error_naming_it() {
+    let e = error_of(&MINIMAL.replace("rpm = 24.0\n", ""));
+    assert!(e.contains("rpm"), "{e}");
+}
+
+#[test]
+fn negative_and_nan_values_are_errors_naming_the_key() {
+    let e = error_of(&MINIMAL.replace("rpm = 24.0", "rpm = -24.0"));
+    assert!(e.contains("radar.rpm"), "{e}");
+    let e = error_of(&MINIMAL.replace("range_m = 3000.0", "range_m = nan"));
+    assert!(e.contains("radar.range_m"), "{e}");
+    let e = error_of(&format!(
+        "{MINIMAL}[[target]]\nrange_m = 100.0\nbearing_deg = 10.0\nsize_m = -1.0\n"
+    ));
+    assert!(e.contains("target[0].size_m"), "{e}");
+    let e = error_of(&format!(
+        "{MINIMAL}[ownship]\nheading_steps = [ {{ t_s = nan, delta_deg = 1.0 }} ]\n"
+    ));
+    assert!(e.contains("ownship.heading_steps[0].t_s"), "{e}");
+}
+
+#[test]
+fn the_simulator_is_deterministic_and_seeded() {
+    let s = Scenario::parse(&format!(
+        "seed = 3\n{MINIMAL}\n[[target]]\nrange_m = 1000.0\nbearing_deg = 0.0\n"
+    ))
+    .unwrap();
+    let a = Simulator::new(s.clone()).take(50);
+    let b = Simulator::new(s.clone()).take(50);
+    assert_eq!(a, b);
+    let mut other = s;
+    other.seed = 4;
+    assert_ne!(a, Simulator::new(other).take(50));
+}
+
+#[test]
+fn iq_and_amplitude_come_from_one_scene() {
+    // A receding target's I/Q phase advances by 4π·v·T/λ per sweep; its amplitude is |I/Q|.
+    let s = Scenario::parse(&format!("{MINIMAL}noise = 0.0\n[[target]]\nrange_m = 1000.0\nbearing_deg = 0.0\nspeed_kn = 10.0\ncourse_deg = 0.0\n")).unwrap();
+    let sim = Simulator::new(s.clone()).with_iq(true);
+    let cell = (1000.0 / (3000.0 / 1024.0)) as usize;
+    let z0 = sim.sweep(0).iq.unwrap()[cell];
+    let z1 = sim.sweep(1).iq.unwrap()[cell];
+    let amp = sim.sweep(0).amplitude[cell];
+    assert!(((z0[0].hypot(z0[1])) - amp as f32).abs() <= 0.5);
+    let dphi = (z1[1] * z0[0] - z1[0] * z0[1]).atan2(z1[0] * z0[0] + z1[1] * z0[1]) as f64;
+    let v = 10.0 * 1852.0 / 3600.0;
+    let lambda = 299_792_458.0 / 9.41e9;
+    let want = -4.0 * std::f64::consts::PI * v * 1e-3 / lambda;
+    assert!(
+        (dphi - want).abs() < 1e-3,
+        "phase step {dphi}, expected {want}"
+    );
+}
