@@ -3,6 +3,8 @@
 
 const WORKGROUP: u32 = 256u;
 const NO_SLOT: u32 = 0xFFFFFFFFu;
+// A despeckled ring value beyond the sweep's last sample (real values are 0-255).
+const NO_SAMPLE: u32 = 0xFFFFFFFFu;
 const RASTER_VALID: u32 = 0x100u;
 const SECTOR_INTERPOLATE: u32 = 0u;
 const SECTOR_NO_DATA: u32 = 1u;
@@ -24,49 +26,58 @@ struct Params {
     threshold: u32,
     n1: u32,
     n2: u32,
+    rings: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct DespeckleJob {
     slot: u32,
     prev_slot: u32,
     next_slot: u32,
-    _pad: u32,
+    scale: f32,
+}
+
+struct TableEntry {
+    pixel: u32,
+    angle: u32,
+    radius: f32,
 }
 
 struct Sector {
     first: u32,
     count: u32,
-    offset: u32,
     kind: u32,
     beta: u32,
-    delta: u32,
+    span: u32,
+    shift: u32,
     divisions: u32,
+    weight: u32,
     slot_a: u32,
     slot_b: u32,
-    scale_a: f32,
-    scale_b: f32,
-    span: u32,
+}
+
+struct Chunk {
+    sector: u32,
+    start: u32,
 }
 
 struct Group {
-    first_sector: u32,
-    sector_count: u32,
-    thread_count: u32,
-    _pad: u32,
+    first_chunk: u32,
+    chunk_count: u32,
+    _pad0: u32,
+    _pad1: u32,
 }
 
-// Linear thread index of a 1-D pass that may spill into y (see Group::workgroups).
-fn thread_index(wid: vec3<u32>, nwg: vec3<u32>, lid: u32) -> u32 {
-    return (wid.y * nwg.x + wid.x) * WORKGROUP + lid;
+// Linear workgroup index of a pass that may spill into y (see layout::workgroups_for).
+fn workgroup_index(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
+    return wid.y * nwg.x + wid.x;
 }
 
 struct RedrawParams {
     spokes: u32,
     samples: u32,
     size: u32,
-    spoke_width: u32,
     scale: f32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
 }

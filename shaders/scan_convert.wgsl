@@ -5,49 +5,26 @@
 // into the display texture at once (one pass instead of two: on lavapipe a second pass over
 // the same pixels cost as much as the conversion itself).
 //#import common
-//#import sector_walk
+//#import chunk
 //#import paint
 
 @group(0) @binding(0) var<uniform> params: Params;
-@group(0) @binding(3) var<storage, read> table_pixel: array<u32>;
-@group(0) @binding(4) var<storage, read> table_angle: array<u32>;
-@group(0) @binding(5) var<storage, read> table_radius: array<f32>;
-@group(0) @binding(6) var<storage, read> despeckled: array<u32>;
-@group(0) @binding(7) var<storage, read_write> raster: array<u32>;
-
-// Marks "beyond the sweep's last sample" (real samples are 0-255).
-const NO_SAMPLE: u32 = 0xFFFFFFFFu;
-
-// The strongest despeckled sample under the pixel: its ring [radius − ½, radius + ½) px can
-// cover many sample cells at long display ranges, and a small echo must not fall between
-// pixels. NO_SAMPLE beyond the sweep's last sample.
-fn peak(slot: u32, radius: f32, scale: f32) -> u32 {
-    let first = u32(max(radius - 0.5, 0.0) * scale);
-    if first >= params.samples {
-        return NO_SAMPLE;
-    }
-    let end = min(max(u32(ceil((radius + 0.5) * scale)), first + 1u), params.samples);
-    var v = 0u;
-    for (var n = first; n < end; n++) {
-        v = max(v, despeckled[slot * params.samples + n]);
-    }
-    return v;
-}
+@group(0) @binding(5) var<storage, read> despeckled: array<u32>;
+@group(0) @binding(6) var<storage, read_write> raster: array<u32>;
 
 fn interpolate(s: Sector, angle: u32, radius: f32) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle - s.beta;
-    let last = (s.divisions - 1u) * s.delta;
+    // δ is a power of two: i = round(d / δ) by shifts.
+    let last = (s.divisions - 1u) << s.shift;
     var i = s.divisions;
     if 2u * d < last + s.span {
-        i = d / s.delta;
-        if (d - i * s.delta) * 2u >= s.delta {
-            i += 1u;
-        }
+        i = (d >> s.shift) + ((d >> (s.shift - 1u)) & 1u);
         i = min(i, s.divisions - 1u);
     }
-    var a = peak(s.slot_a, radius, s.scale_a);
-    var b = peak(s.slot_b, radius, s.scale_b);
+    let ring = u32(radius);
+    var a = despeckled[s.slot_a * params.rings + ring];
+    var b = despeckled[s.slot_b * params.rings + ring];
     if a == NO_SAMPLE && b == NO_SAMPLE {
         return 0u;
     }
@@ -73,7 +50,9 @@ fn interpolate(s: Sector, angle: u32, radius: f32) -> u32 {
             }
         }
         default: {
-            v = (b * (n - i) + a * i + n / 2u) / n;
+            // b + i·(a−b)/N in 16-bit fixed point, kept between a and b.
+            let t = i32(b) + (((i32(a) - i32(b)) * i32(i * s.weight) + 32768) >> 16u);
+            v = u32(clamp(t, i32(min(a, b)), i32(max(a, b))));
         }
     }
     return RASTER_VALID | v;
@@ -85,18 +64,21 @@ fn main(
     @builtin(num_workgroups) nwg: vec3<u32>,
     @builtin(local_invocation_index) lid: u32,
 ) {
-    let gid = thread_index(wid, nwg, lid);
-    if gid >= dispatch_group.thread_count {
+    if workgroup_index(wid, nwg) >= dispatch_group.chunk_count {
         return;
     }
-    let s = sectors[find_sector(gid)];
-    let k = s.first + (gid - s.offset);
-    let pix = table_pixel[k];
-    let x = pix & 0xFFFFu;
-    let y = pix >> 16u;
+    let c = chunk_of(wid, nwg);
+    let s = sectors[c.sector];
+    let local = c.start + lid;
+    if local >= s.count {
+        return;
+    }
+    let e = table[s.first + local];
+    let x = e.pixel & 0xFFFFu;
+    let y = e.pixel >> 16u;
     var word = 0u;
     if s.kind != SECTOR_NO_DATA {
-        word = interpolate(s, table_angle[k], table_radius[k]);
+        word = interpolate(s, e.angle, e.radius);
     }
     raster[y * params.size + x] = word;
     paint(x, y, word);

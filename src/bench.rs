@@ -1,15 +1,15 @@
 //! `radar-ppi bench`: the pipeline on the GPU and on the CPU reference, in one process, against
-//! a full-redraw baseline (every pixel recomputed from a polar store each display frame, the
-//! way radar_pi and mayara draw).
+//! a full-redraw baseline.
 //!
 //! Scene: assets/scenarios/bench.toml, 2048 spokes × 1024 samples at 24 rpm, 2048² raster.
 //! (a) sustained spokes/s fed as fast as possible (despeckle + scan conversion + colour, GPU
 //! work waited for); (b) process CPU-seconds per radar-second when paced at the real-time rate
 //! with a 20 fps display: every 50 ms of wall time the frame's sweeps are pushed (the display
 //! samples the texture on the GPU queue, so nothing blocks); (c) the same for the baseline,
-//! paced the same way, one full redraw per frame; (d) peak RSS after each backend. CPU time is
-//! the whole process's (getrusage), so lavapipe's worker threads count: on this machine "GPU"
-//! work is CPU work too.
+//! paced the same way: each frame stores the new spokes in a polar store and recomputes every
+//! pixel of the square raster, its range and bearing by sqrt and atan2, as the fragment shaders
+//! of radar_pi and mayara do; (d) peak RSS after each backend. CPU time is the whole process's
+//! (getrusage), so lavapipe's worker threads count: on this machine "GPU" work is CPU work too.
 
 use crate::config::{PaletteKind, PpiConfig};
 use crate::cpu::full_redraw::full_redraw;
@@ -18,7 +18,7 @@ use crate::gpu::full_redraw::FullRedraw;
 use crate::layout::RedrawParams;
 use crate::palette::palette;
 use crate::ppi::Ppi;
-use crate::raster::{PixelTable, RasterGeometry, TURN};
+use crate::raster::RasterGeometry;
 use crate::scenario::Scenario;
 use crate::sim::Simulator;
 use crate::sweep::Sweep;
@@ -146,35 +146,33 @@ fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64
         size: SIZE,
         display_range_m: 3000.0,
     };
-    let table = PixelTable::new(&geometry);
     let colours = palette(PaletteKind::Day);
     let redraw = RedrawParams {
         spokes,
         samples,
         size: SIZE,
-        spoke_width: (TURN / spokes as f64).ceil() as u32,
         scale: geometry.sample_scale(samples, sweeps[0].range_m),
-        _pad0: 0,
-        _pad1: 0,
-        _pad2: 0,
     };
+    // The spoke a sweep lands in: nearest below its display azimuth, as the polar store is
+    // indexed (north-up).
     let spoke_of = |s: &Sweep| {
-        ((s.azimuth_deg as f64 + s.heading_deg.unwrap_or(0.0) as f64).rem_euclid(360.0) / 360.0
-            * spokes as f64) as u32
-            % spokes
+        let turns =
+            (s.azimuth_deg as f64 + s.heading_deg.unwrap_or(0.0) as f64).rem_euclid(360.0) / 360.0;
+        (turns * spokes as f64) as u32 % spokes
     };
     match gpu {
         Some(ctx) => {
-            let redrawer = FullRedraw::new(ctx, redraw, &table, &colours);
-            paced(sweeps, rate, |frame| {
-                for s in frame {
-                    let row: Vec<u32> = s.amplitude.iter().map(|&v| v as u32).collect();
-                    redrawer.store_spoke(spoke_of(s), &row);
-                }
-                redrawer.frame();
+            let mut redrawer = FullRedraw::new(ctx, redraw, &colours);
+            let cost = paced(sweeps, rate, |frame| {
+                let rows: Vec<(u32, Vec<u32>)> = frame
+                    .iter()
+                    .map(|s| (spoke_of(s), s.amplitude.iter().map(|&v| v as u32).collect()))
+                    .collect();
+                redrawer.frame(&rows);
                 Ok(())
-            })
-            .and_then(|cost| redrawer.finish().map(|_| cost).map_err(|e| e.to_string()))
+            })?;
+            redrawer.finish().map_err(|e| e.to_string())?;
+            Ok(cost)
         }
         None => {
             let mut polar = vec![0u32; (spokes * samples) as usize];
@@ -189,7 +187,7 @@ fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64
                         *d = v as u32;
                     }
                 }
-                full_redraw(&redraw, &table, &polar, &colours, &mut image);
+                full_redraw(&redraw, &polar, &colours, &mut image);
                 Ok(())
             })
         }

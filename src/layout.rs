@@ -8,6 +8,8 @@ use bytemuck::{Pod, Zeroable};
 
 /// Sentinel ring slot: "no neighbouring sweep" for along-azimuth despeckle.
 pub const NO_SLOT: u32 = u32::MAX;
+/// A despeckled ring value beyond the sweep's last sample (real values are 0–255).
+pub const NO_SAMPLE: u32 = u32::MAX;
 /// Raster word flag: the pixel holds data (bits 0–7 are the amplitude). A word without it is no-data.
 pub const RASTER_VALID: u32 = 0x100;
 /// Sector kinds.
@@ -35,18 +37,36 @@ pub struct Params {
     pub threshold: u32,
     pub n1: u32,
     pub n2: u32,
+    /// Rings of the raster (size / 2): the despeckled ring holds this many values a sweep.
+    pub rings: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 /// One sweep to despeckle: where it and its azimuth neighbours sit in the ring.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct DespeckleJob {
     pub slot: u32,
     /// Previous sweep's slot, or `NO_SLOT` (only read in along-azimuth mode).
     pub prev_slot: u32,
     /// Next sweep's slot, or `NO_SLOT`.
     pub next_slot: u32,
-    pub _pad: u32,
+    /// Ring radius (pixels) → sample index for this sweep's range.
+    pub scale: f32,
+}
+
+/// One pixel of the angle-sorted table.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct TableEntry {
+    /// Packed pixel coordinates: x | y << 16.
+    pub pixel: u32,
+    /// Pixel-centre angle clockwise from up, fixed point (2³² = 360°).
+    pub angle: u32,
+    /// Pixel-centre distance from the centre, pixels.
+    pub radius: f32,
 }
 
 /// A run of the angle-sorted pixel table written from one pair of real sweeps.
@@ -59,45 +79,57 @@ pub struct DespeckleJob {
 pub struct Sector {
     pub first: u32,
     pub count: u32,
-    /// Threads of its dispatch group before this sector (prefix sum of `count`).
-    pub offset: u32,
     /// `SECTOR_INTERPOLATE` or `SECTOR_NO_DATA`.
     pub kind: u32,
     /// Display azimuth of the previous real sweep, fixed point (2³² = 360°).
     pub beta: u32,
-    /// Angular step δ between drawn sweeps, fixed point.
-    pub delta: u32,
-    /// N: the number of divisions between the two real sweeps (N − 1 interpolated sweeps).
-    pub divisions: u32,
-    pub slot_a: u32,
-    pub slot_b: u32,
-    /// Pixel radius → sample index for sweep a: n = floor(radius_px · scale_a).
-    pub scale_a: f32,
-    pub scale_b: f32,
     /// α − β, fixed point: the real sweep a is drawn at β + span, not at β + N·δ.
     pub span: u32,
+    /// log2 of the angular step δ between drawn sweeps (fixed point).
+    pub shift: u32,
+    /// N: the number of divisions between the two real sweeps (N − 1 interpolated sweeps).
+    pub divisions: u32,
+    /// round(2¹⁶ / N): interpolated sweep i weighs a by i·weight / 2¹⁶.
+    pub weight: u32,
+    pub slot_a: u32,
+    pub slot_b: u32,
 }
 
-/// One dispatch: sectors `first_sector .. first_sector + sector_count`, none overlapping another,
-/// so their pixels can be written in any order. Sectors of later groups overwrite earlier ones.
+/// One workgroup's share of a sector: its pixels `start .. start + WORKGROUP` (clipped to the
+/// sector). A chunk list instead of a per-thread search for the sector: on lavapipe the search
+/// cost a fifth of the pass.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct Chunk {
+    pub sector: u32,
+    pub start: u32,
+}
+
+/// One dispatch: chunks `first_chunk .. first_chunk + chunk_count`, one workgroup each, of
+/// sectors none of which overlaps another, so their pixels can be written in any order.
+/// Groups run in order: a later sweep overwrites an earlier one.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
 pub struct Group {
-    pub first_sector: u32,
-    pub sector_count: u32,
-    pub thread_count: u32,
-    pub _pad: u32,
+    pub first_chunk: u32,
+    pub chunk_count: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
 }
 
 impl Group {
     /// Workgroups to dispatch for this group, as (x, y).
     pub fn workgroups(&self) -> (u32, u32) {
-        let n = self.thread_count.div_ceil(WORKGROUP);
-        if n <= MAX_GROUPS_X {
-            (n, 1)
-        } else {
-            (MAX_GROUPS_X, n.div_ceil(MAX_GROUPS_X))
-        }
+        workgroups_for(self.chunk_count)
+    }
+}
+
+/// `n` workgroups as (x, y), spilling into y past the per-dimension limit.
+pub fn workgroups_for(n: u32) -> (u32, u32) {
+    if n <= MAX_GROUPS_X {
+        (n, 1)
+    } else {
+        (MAX_GROUPS_X, n.div_ceil(MAX_GROUPS_X))
     }
 }
 
@@ -108,11 +140,6 @@ pub struct RedrawParams {
     pub spokes: u32,
     pub samples: u32,
     pub size: u32,
-    /// Fixed-point angle per spoke (2³² / spokes).
-    pub spoke_width: u32,
     /// Pixel radius → sample index.
     pub scale: f32,
-    pub _pad0: u32,
-    pub _pad1: u32,
-    pub _pad2: u32,
 }

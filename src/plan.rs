@@ -18,7 +18,9 @@
 //! before any backend sees them.
 
 use crate::config::{Orientation, PpiConfig};
-use crate::layout::{DespeckleJob, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector};
+use crate::layout::{
+    Chunk, DespeckleJob, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector, WORKGROUP,
+};
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
 
@@ -73,12 +75,14 @@ pub struct Upload {
     pub words: Vec<u32>,
 }
 
-/// The work of one batch, in execution order: uploads, despeckle jobs, then the sector groups.
+/// The work of one batch, in execution order: uploads, despeckle jobs, then the groups, each
+/// a list of chunks (one workgroup each) over its sectors.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BatchPlan {
     pub uploads: Vec<Upload>,
     pub jobs: Vec<DespeckleJob>,
     pub sectors: Vec<Sector>,
+    pub chunks: Vec<Chunk>,
     pub groups: Vec<Group>,
 }
 
@@ -89,31 +93,35 @@ impl BatchPlan {
 
     /// Pixels written by the batch (counting rewrites).
     pub fn pixel_writes(&self) -> u64 {
-        self.groups.iter().map(|g| g.thread_count as u64).sum()
+        self.sectors.iter().map(|s| s.count as u64).sum()
     }
 
     fn push_sector(&mut self, sector: Sector) {
+        // Sectors of the current group: those its chunks point at, from its first chunk's on.
         let overlaps = self.groups.last().is_some_and(|g| {
-            let group = &self.sectors[g.first_sector as usize..];
-            group
+            let from = self.chunks[g.first_chunk as usize].sector as usize;
+            self.sectors[from..]
                 .iter()
                 .any(|s| s.first < sector.first + sector.count && sector.first < s.first + s.count)
         });
         if overlaps || self.groups.is_empty() {
             self.groups.push(Group {
-                first_sector: self.sectors.len() as u32,
-                sector_count: 0,
-                thread_count: 0,
-                _pad: 0,
+                first_chunk: self.chunks.len() as u32,
+                chunk_count: 0,
+                _pad0: 0,
+                _pad1: 0,
             });
         }
+        let index = self.sectors.len() as u32;
+        self.sectors.push(sector);
         let group = self.groups.last_mut().expect("a group was just ensured");
-        self.sectors.push(Sector {
-            offset: group.thread_count,
-            ..sector
-        });
-        group.sector_count += 1;
-        group.thread_count += sector.count;
+        for start in (0..sector.count).step_by(WORKGROUP as usize) {
+            self.chunks.push(Chunk {
+                sector: index,
+                start,
+            });
+            group.chunk_count += 1;
+        }
     }
 }
 
@@ -126,6 +134,7 @@ struct Placed {
     antenna_deg: f64,
     /// Heading used for the display azimuth (0 in head-up).
     heading_deg: f64,
+    /// Ring radius (px) → sample index for this sweep's range.
     scale: f32,
     /// Slot of the sweep accepted before this one, for along-azimuth despeckle.
     prev_slot: u32,
@@ -136,6 +145,7 @@ pub struct Planner {
     config: PpiConfig,
     geometry: RasterGeometry,
     delta: u32,
+    shift: u32,
     capacity: u32,
     next_slot: u32,
     last_time: Option<f64>,
@@ -158,6 +168,7 @@ impl Planner {
             config: config.clone(),
             geometry,
             delta: geometry.delta(),
+            shift: geometry.delta_shift(),
             capacity: Self::ring_capacity(config),
             next_slot: 0,
             last_time: None,
@@ -182,14 +193,29 @@ impl Planner {
         self.geometry
     }
 
-    /// Plans a batch of at most `max_batch` sweeps.
-    pub fn plan(&mut self, table: &PixelTable, sweeps: &[Sweep]) -> BatchPlan {
-        assert!(
-            sweeps.len() <= self.config.max_batch as usize,
-            "the caller splits batches"
-        );
+    /// Chunks a batch may reach before it is closed: one rotation's worth of pixels.
+    pub fn chunk_limit(table: &PixelTable) -> u32 {
+        (table.len() as u32).div_ceil(WORKGROUP) + 1
+    }
+
+    /// Chunk buffer size: the limit plus what one sweep can add on top (a whole-circle
+    /// no-data gap and its own sector, each split at the 0° seam).
+    pub fn chunk_capacity(table: &PixelTable) -> u32 {
+        2 * Self::chunk_limit(table) + 8
+    }
+
+    /// Plans a batch from the front of `sweeps` (at most `max_batch` of them, fewer when the
+    /// batch reaches the chunk limit, as after a heading jump). Returns the plan and how many
+    /// sweeps it consumed.
+    pub fn plan(&mut self, table: &PixelTable, sweeps: &[Sweep]) -> (BatchPlan, usize) {
+        let limit = Self::chunk_limit(table) as usize;
         let mut plan = BatchPlan::default();
-        for sweep in sweeps {
+        let mut consumed = 0;
+        for sweep in sweeps.iter().take(self.config.max_batch as usize) {
+            if plan.chunks.len() >= limit {
+                break;
+            }
+            consumed += 1;
             self.counters.received += 1;
             let Some(placed) = self.accept(sweep) else {
                 continue;
@@ -204,7 +230,7 @@ impl Planner {
                         slot: p.slot,
                         prev_slot: p.prev_slot,
                         next_slot: placed.slot,
-                        _pad: 0,
+                        scale: p.scale,
                     });
                     self.draw(table, &mut plan, p);
                 }
@@ -213,12 +239,12 @@ impl Planner {
                     slot: placed.slot,
                     prev_slot: NO_SLOT,
                     next_slot: NO_SLOT,
-                    _pad: 0,
+                    scale: placed.scale,
                 });
                 self.draw(table, &mut plan, placed);
             }
         }
-        plan
+        (plan, consumed)
     }
 
     /// Draws the sweep still waiting for a successor (along-azimuth mode); empty otherwise.
@@ -229,30 +255,29 @@ impl Planner {
                 slot: p.slot,
                 prev_slot: p.prev_slot,
                 next_slot: NO_SLOT,
-                _pad: 0,
+                scale: p.scale,
             });
             self.draw(table, &mut plan, p);
         }
         plan
     }
 
-    /// A plan that recolours every pixel (after a palette change): one sector over the table.
+    /// A plan that recolours every pixel (after a palette change): one sector over the table,
+    /// for colorize only (which reads just the raster).
     pub fn whole_table(table: &PixelTable) -> BatchPlan {
         let mut plan = BatchPlan::default();
         if !table.is_empty() {
             plan.push_sector(Sector {
                 first: 0,
                 count: table.len() as u32,
-                offset: 0,
                 kind: SECTOR_NO_DATA,
                 beta: 0,
-                delta: 1,
+                span: 0,
+                shift: 0,
                 divisions: 1,
+                weight: 65536,
                 slot_a: 0,
                 slot_b: 0,
-                scale_a: 0.0,
-                scale_b: 0.0,
-                span: 0,
             });
         }
         plan
@@ -308,7 +333,7 @@ impl Planner {
     }
 
     fn draw(&mut self, table: &PixelTable, plan: &mut BatchPlan, a: Placed) {
-        let delta = self.delta;
+        let (delta, shift) = (self.delta, self.shift);
         let own_sector = |plan: &mut BatchPlan| {
             let from = a.display.wrapping_sub(delta);
             for (first, end) in table.arc(from, a.display) {
@@ -318,7 +343,7 @@ impl Planner {
                     SECTOR_INTERPOLATE,
                     from,
                     delta,
-                    delta,
+                    shift,
                     1,
                     &a,
                     &a,
@@ -350,7 +375,7 @@ impl Planner {
                             SECTOR_NO_DATA,
                             b.display,
                             span,
-                            delta,
+                            shift,
                             1,
                             &a,
                             &b,
@@ -366,7 +391,7 @@ impl Planner {
                             SECTOR_INTERPOLATE,
                             b.display,
                             span,
-                            delta,
+                            shift,
                             divisions,
                             &a,
                             &b,
@@ -386,7 +411,7 @@ fn sector(
     kind: u32,
     beta: u32,
     span: u32,
-    delta: u32,
+    shift: u32,
     divisions: u32,
     a: &Placed,
     b: &Placed,
@@ -394,16 +419,14 @@ fn sector(
     Sector {
         first,
         count: end - first,
-        offset: 0,
         kind,
         beta,
-        delta,
+        span,
+        shift,
         divisions,
+        weight: (65536 + divisions / 2) / divisions,
         slot_a: a.slot,
         slot_b: b.slot,
-        scale_a: a.scale,
-        scale_b: b.scale,
-        span,
     }
 }
 

@@ -38,6 +38,10 @@ pub fn params(config: &PpiConfig) -> Params {
         threshold: config.despeckle.threshold as u32,
         n1: config.despeckle.n1,
         n2: config.despeckle.n2,
+        rings: config.size / 2,
+        _pad0: 0,
+        _pad1: 0,
+        _pad2: 0,
     }
 }
 
@@ -93,9 +97,11 @@ impl Ppi {
 
     /// Feeds sweeps in arrival order. Bad ones are counted (see `counters`) and skipped.
     pub fn push(&mut self, sweeps: &[Sweep]) {
-        for chunk in sweeps.chunks(self.config.max_batch as usize) {
-            let plan = self.planner.plan(&self.table, chunk);
+        let mut rest = sweeps;
+        while !rest.is_empty() {
+            let (plan, consumed) = self.planner.plan(&self.table, rest);
             self.run(&plan);
+            rest = &rest[consumed..];
         }
     }
 

@@ -9,6 +9,8 @@
 //! Angles are fixed point, 2³² units per turn, clockwise from up: CPU and GPU then agree on
 //! every quantisation step bit for bit.
 
+use crate::layout::TableEntry;
+
 /// Fixed-point units per turn.
 pub const TURN: f64 = 4_294_967_296.0;
 
@@ -41,9 +43,17 @@ impl RasterGeometry {
         self.display_range_m as f64 / self.radius_px()
     }
 
-    /// δ: the angle between drawn sweeps, one pixel of arc at the display edge, fixed point.
+    /// log2 of δ, the angle between drawn sweeps: the largest power of two (fixed point) not
+    /// above one pixel of arc at the display edge, so the shaders quantise by a shift.
+    pub fn delta_shift(&self) -> u32 {
+        (TURN / (std::f64::consts::TAU * self.radius_px()))
+            .log2()
+            .floor() as u32
+    }
+
+    /// δ in fixed point: 1 << `delta_shift()`.
     pub fn delta(&self) -> u32 {
-        (TURN / (std::f64::consts::TAU * self.radius_px())).floor() as u32
+        1 << self.delta_shift()
     }
 
     /// Pixel (column, row) of an echo at `range_m` and display angle `theta_deg`
@@ -71,21 +81,16 @@ impl RasterGeometry {
     }
 }
 
-/// Every pixel inside the range circle, sorted by angle.
+/// Every pixel inside the range circle, sorted by angle (ties by position).
 pub struct PixelTable {
-    /// Packed pixel coordinates: x | y << 16.
-    pub pixel: Vec<u32>,
-    /// Pixel-centre angle, fixed point, ascending.
-    pub angle: Vec<u32>,
-    /// Pixel-centre distance from the centre in pixels.
-    pub radius: Vec<f32>,
+    pub entries: Vec<TableEntry>,
 }
 
 impl PixelTable {
     pub fn new(geometry: &RasterGeometry) -> Self {
         let size = geometry.size;
         let c = geometry.radius_px();
-        let mut entries: Vec<(u32, u32, f32)> = Vec::with_capacity((size as usize).pow(2) * 4 / 5);
+        let mut entries = Vec::with_capacity((size as usize).pow(2) * 4 / 5);
         for y in 0..size {
             for x in 0..size {
                 let dx = x as f64 + 0.5 - c;
@@ -93,31 +98,31 @@ impl PixelTable {
                 let r = (dx * dx + dy * dy).sqrt();
                 if r < c {
                     let theta = dx.atan2(-dy).to_degrees();
-                    entries.push((deg_to_fixed(theta), x | (y << 16), r as f32));
+                    entries.push(TableEntry {
+                        pixel: x | (y << 16),
+                        angle: deg_to_fixed(theta),
+                        radius: r as f32,
+                    });
                 }
             }
         }
-        entries.sort_unstable_by_key(|e| (e.0, e.1));
-        PixelTable {
-            pixel: entries.iter().map(|e| e.1).collect(),
-            angle: entries.iter().map(|e| e.0).collect(),
-            radius: entries.iter().map(|e| e.2).collect(),
-        }
+        entries.sort_unstable_by_key(|e| (e.angle, e.pixel));
+        PixelTable { entries }
     }
 
     pub fn len(&self) -> usize {
-        self.pixel.len()
+        self.entries.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.pixel.is_empty()
+        self.entries.is_empty()
     }
 
     /// Table index range(s) of the pixels with angle in the half-open arc (from, to],
     /// walking clockwise. Two ranges when the arc crosses 0°; none when from == to.
     pub fn arc(&self, from: u32, to: u32) -> Vec<(u32, u32)> {
-        let lo = self.angle.partition_point(|&a| a <= from) as u32;
-        let hi = self.angle.partition_point(|&a| a <= to) as u32;
+        let lo = self.entries.partition_point(|e| e.angle <= from) as u32;
+        let hi = self.entries.partition_point(|e| e.angle <= to) as u32;
         let n = self.len() as u32;
         let ranges = if from < to {
             vec![(lo, hi)]

@@ -7,7 +7,7 @@ mod common;
 
 use common::{flat, small_config};
 use radar_ppi::cpu::despeckle::despeckle;
-use radar_ppi::layout::{DespeckleJob, NO_SLOT, RASTER_VALID};
+use radar_ppi::layout::{DespeckleJob, NO_SLOT, Params, RASTER_VALID};
 use radar_ppi::plan::pack_samples;
 use radar_ppi::raster::{RasterGeometry, deg_to_fixed, fixed_to_deg};
 use radar_ppi::{Orientation, Ppi, PpiConfig, Scenario, Simulator, Sweep};
@@ -17,7 +17,11 @@ fn despeckle_one(samples: &[u8], threshold: u32, n1: u32, n2: u32) -> Vec<u32> {
     config.despeckle.threshold = threshold as u8;
     config.despeckle.n1 = n1;
     config.despeckle.n2 = n2;
-    let params = radar_ppi::ppi::params(&config);
+    // One ring per sample (scale 1): the output is the despeckled sweep itself.
+    let params = Params {
+        rings: samples.len() as u32,
+        ..radar_ppi::ppi::params(&config)
+    };
     let mut out = vec![0; samples.len()];
     despeckle(
         &params,
@@ -25,7 +29,7 @@ fn despeckle_one(samples: &[u8], threshold: u32, n1: u32, n2: u32) -> Vec<u32> {
             slot: 0,
             prev_slot: NO_SLOT,
             next_slot: NO_SLOT,
-            _pad: 0,
+            scale: 1.0,
         }],
         &pack_samples(samples),
         &mut out,
@@ -103,7 +107,10 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
     let n = 16;
     let mut config = PpiConfig::new(64, 1000.0, n as u32);
     config.despeckle.along_azimuth = true;
-    let params = radar_ppi::ppi::params(&config);
+    let params = Params {
+        rings: n as u32,
+        ..radar_ppi::ppi::params(&config)
+    };
     let mut a = vec![0u8; n];
     let mut b = vec![0u8; n];
     a[5] = 200; // alone in range, but the next sweep has the same cell strong
@@ -118,7 +125,7 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
             slot: 0,
             prev_slot: NO_SLOT,
             next_slot: 1,
-            _pad: 0,
+            scale: 1.0,
         }],
         &raw,
         &mut out,
@@ -385,9 +392,14 @@ fn wrap_around_359_to_1_interpolates_across_north() {
     let raster = ppi.raster().unwrap();
     let g = ppi.geometry();
     let delta = fixed_to_deg(g.delta());
-    // N = ⌈2°/δ⌉ divisions; a pixel takes the nearest drawn sweep, so it may be off the exact
-    // linear ramp 40 → 200 by up to one step 160/N (plus rounding).
-    let step = 160.0 / (2.0 / delta).ceil();
+    // Seed 002: N = ⌈2°/δ⌉ divisions, drawn sweeps at β + iδ (i < N) holding 40 + 160·i/N,
+    // and the real sweep at α = β + 2° holding 200. A pixel shows the nearest drawn sweep;
+    // within 1 % of δ of a midpoint either neighbour is accepted.
+    let n = (2.0 / delta).ceil();
+    let drawn: Vec<(f64, f64)> = (0..n as usize)
+        .map(|i| (i as f64 * delta, 40.0 + 160.0 * i as f64 / n))
+        .chain([(2.0, 200.0)])
+        .collect();
     let mut seen = 0;
     for y in 0..512 {
         for x in 0..512 {
@@ -397,12 +409,15 @@ fn wrap_around_359_to_1_interpolates_across_north() {
             if r < 990.0 && d > 0.0 && d <= 2.0 {
                 seen += 1;
                 assert!(w & RASTER_VALID != 0, "({x}, {y}) at {theta:.3}° unwritten");
-                let ramp = 40.0 + 160.0 * d / 2.0;
                 let v = (w & 0xFF) as f64;
-                assert!(
-                    (v - ramp).abs() <= step + 0.5,
-                    "({x}, {y}) at {theta:.3}°: {v}, ramp {ramp:.1}"
-                );
+                let nearest = drawn
+                    .iter()
+                    .map(|(a, _)| (a - d).abs())
+                    .fold(f64::INFINITY, f64::min);
+                let ok = drawn.iter().any(|(a, want)| {
+                    (a - d).abs() <= nearest + 0.01 * delta && (v - want).abs() <= 1.0
+                });
+                assert!(ok, "({x}, {y}) at {theta:.3}°: {v}, drawn sweeps {drawn:?}");
             } else if r < 990.0 && d > 2.3 && d < 10.0 {
                 assert_eq!(
                     w & RASTER_VALID,

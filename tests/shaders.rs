@@ -2,7 +2,7 @@
 //! Rust struct shared with WGSL checked against naga's layout. No GPU needed.
 
 use radar_ppi::gpu::shaders::{STAGES, validate};
-use radar_ppi::layout::{DespeckleJob, Group, Params, RedrawParams, Sector};
+use radar_ppi::layout::{Chunk, DespeckleJob, Group, Params, RedrawParams, Sector, TableEntry};
 use std::mem::{offset_of, size_of};
 use wgpu::naga;
 
@@ -61,41 +61,33 @@ fn shared_structs_match_naga_layout() {
             despeckle_mode,
             threshold,
             n1,
-            n2
-        ]
-    );
-    check_layout!(
-        "despeckle",
-        DespeckleJob,
-        [slot, prev_slot, next_slot, _pad]
-    );
-    check_layout!(
-        "scan_convert",
-        Sector,
-        [
-            first, count, offset, kind, beta, delta, divisions, slot_a, slot_b, scale_a, scale_b,
-            span
-        ]
-    );
-    check_layout!(
-        "scan_convert",
-        Group,
-        [first_sector, sector_count, thread_count, _pad]
-    );
-    check_layout!(
-        "full_redraw",
-        RedrawParams,
-        [
-            spokes,
-            samples,
-            size,
-            spoke_width,
-            scale,
+            n2,
+            rings,
             _pad0,
             _pad1,
             _pad2
         ]
     );
+    check_layout!(
+        "despeckle",
+        DespeckleJob,
+        [slot, prev_slot, next_slot, scale]
+    );
+    check_layout!("scan_convert", TableEntry, [pixel, angle, radius]);
+    check_layout!(
+        "scan_convert",
+        Sector,
+        [
+            first, count, kind, beta, span, shift, divisions, weight, slot_a, slot_b
+        ]
+    );
+    check_layout!("scan_convert", Chunk, [sector, start]);
+    check_layout!(
+        "scan_convert",
+        Group,
+        [first_chunk, chunk_count, _pad0, _pad1]
+    );
+    check_layout!("full_redraw", RedrawParams, [spokes, samples, size, scale]);
 }
 
 #[test]

@@ -1,8 +1,7 @@
 //! CPU twin of shaders/colorize.wgsl (repaint after a palette change) and of
 //! shaders/paint.wgsl (a raster word through the palette into the image).
 
-use super::find_sector;
-use crate::layout::{Group, Params, RASTER_VALID, Sector};
+use crate::layout::{Chunk, Group, Params, RASTER_VALID, Sector, WORKGROUP};
 use crate::palette::NO_DATA;
 use crate::raster::PixelTable;
 use image::RgbaImage;
@@ -19,16 +18,24 @@ pub fn colorize(
     params: &Params,
     group: &Group,
     sectors: &[Sector],
+    chunks: &[Chunk],
     table: &PixelTable,
     raster: &[u32],
     palette: &[u32],
     image: &mut RgbaImage,
 ) {
-    for gid in 0..group.thread_count {
-        let s = &sectors[find_sector(group, sectors, gid)];
-        let pix = table.pixel[(s.first + (gid - s.offset)) as usize];
-        let x = pix & 0xFFFF;
-        let y = pix >> 16;
-        paint(palette, image, x, y, raster[(y * params.size + x) as usize]);
+    for workgroup in 0..group.chunk_count {
+        let c = chunks[(group.first_chunk + workgroup) as usize];
+        let s = &sectors[c.sector as usize];
+        for lid in 0..WORKGROUP {
+            let local = c.start + lid;
+            if local >= s.count {
+                break;
+            }
+            let pixel = table.entries[(s.first + local) as usize].pixel;
+            let x = pixel & 0xFFFF;
+            let y = pixel >> 16;
+            paint(palette, image, x, y, raster[(y * params.size + x) as usize]);
+        }
     }
 }

@@ -1,6 +1,7 @@
-//! CPU twin of shaders/despeckle.wgsl: solitary-data removal along range (and azimuth).
+//! CPU twin of shaders/despeckle.wgsl: solitary-data removal along range (and azimuth), then
+//! range resampling to the raster's rings.
 
-use crate::layout::{DespeckleJob, NO_SLOT, Params};
+use crate::layout::{DespeckleJob, NO_SAMPLE, NO_SLOT, Params};
 
 const DESPECKLE_OFF: u32 = 0;
 const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
@@ -10,52 +11,59 @@ fn raw_sample(params: &Params, raw: &[u32], slot: u32, n: u32) -> u32 {
     (word >> (8 * (n % 4))) & 0xFF
 }
 
-/// Runs every job: `despeckled[slot·samples + n]` for each sample n of each job's sweep.
+fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
+    let v = raw_sample(params, raw, job.slot, n);
+    if params.despeckle_mode == DESPECKLE_OFF || v < params.threshold {
+        return v;
+    }
+    for k in 1..=params.n1 {
+        if k <= n && raw_sample(params, raw, job.slot, n - k) >= params.threshold {
+            return v;
+        }
+    }
+    for k in 1..=params.n2 {
+        if n + k < params.samples && raw_sample(params, raw, job.slot, n + k) >= params.threshold {
+            return v;
+        }
+    }
+    if params.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
+        if job.prev_slot != NO_SLOT && raw_sample(params, raw, job.prev_slot, n) >= params.threshold
+        {
+            return v;
+        }
+        if job.next_slot != NO_SLOT && raw_sample(params, raw, job.next_slot, n) >= params.threshold
+        {
+            return v;
+        }
+    }
+    // Solitary: the smaller adjacent sample; past either end of the sweep there is nothing (0).
+    let mut left = 0;
+    let mut right = 0;
+    if n > 0 {
+        left = raw_sample(params, raw, job.slot, n - 1);
+    }
+    if n + 1 < params.samples {
+        right = raw_sample(params, raw, job.slot, n + 1);
+    }
+    left.min(right)
+}
+
+/// Runs every job: `despeckled[slot·rings + ρ]` for each ring ρ of each job's sweep.
 pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled: &mut [u32]) {
     for job in jobs {
-        for n in 0..params.samples {
-            let v = raw_sample(params, raw, job.slot, n);
-            let mut out = v;
-            if params.despeckle_mode != DESPECKLE_OFF && v >= params.threshold {
-                let mut solitary = true;
-                for k in 1..=params.n1 {
-                    if k <= n && raw_sample(params, raw, job.slot, n - k) >= params.threshold {
-                        solitary = false;
-                    }
-                }
-                for k in 1..=params.n2 {
-                    if n + k < params.samples
-                        && raw_sample(params, raw, job.slot, n + k) >= params.threshold
-                    {
-                        solitary = false;
-                    }
-                }
-                if params.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
-                    if job.prev_slot != NO_SLOT
-                        && raw_sample(params, raw, job.prev_slot, n) >= params.threshold
-                    {
-                        solitary = false;
-                    }
-                    if job.next_slot != NO_SLOT
-                        && raw_sample(params, raw, job.next_slot, n) >= params.threshold
-                    {
-                        solitary = false;
-                    }
-                }
-                if solitary {
-                    // The smaller adjacent sample; past either end of the sweep there is nothing (0).
-                    let mut left = 0;
-                    let mut right = 0;
-                    if n > 0 {
-                        left = raw_sample(params, raw, job.slot, n - 1);
-                    }
-                    if n + 1 < params.samples {
-                        right = raw_sample(params, raw, job.slot, n + 1);
-                    }
-                    out = left.min(right);
+        for ring in 0..params.rings {
+            let first = (ring as f32 * job.scale) as u32;
+            let mut out = NO_SAMPLE;
+            if first < params.samples {
+                let end = (((ring + 1) as f32 * job.scale).ceil() as u32)
+                    .max(first + 1)
+                    .min(params.samples);
+                out = 0;
+                for n in first..end {
+                    out = out.max(despeckle_sample(params, raw, job, n));
                 }
             }
-            despeckled[(job.slot * params.samples + n) as usize] = out;
+            despeckled[(job.slot * params.rings + ring) as usize] = out;
         }
     }
 }

@@ -8,25 +8,10 @@ pub mod despeckle;
 pub mod full_redraw;
 pub mod scan_convert;
 
-use crate::layout::{Group, Params, Sector};
+use crate::layout::Params;
 use crate::plan::BatchPlan;
 use crate::raster::PixelTable;
 use image::RgbaImage;
-
-/// The CPU twin of `find_sector` in shaders/sector_walk.wgsl.
-pub fn find_sector(group: &Group, sectors: &[Sector], gid: u32) -> usize {
-    let mut lo = group.first_sector;
-    let mut hi = group.first_sector + group.sector_count;
-    while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        if sectors[mid as usize].offset <= gid {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    lo as usize
-}
 
 /// The CPU backend's buffers: the same ones the GPU backend allocates.
 pub struct CpuBackend {
@@ -44,7 +29,7 @@ impl CpuBackend {
         CpuBackend {
             params,
             raw: vec![0; (ring_capacity * params.sweep_words) as usize],
-            despeckled: vec![0; (ring_capacity * params.samples) as usize],
+            despeckled: vec![0; (ring_capacity * params.rings) as usize],
             raster: vec![0; (size * size) as usize],
             palette,
             image: RgbaImage::new(size, size),
@@ -63,6 +48,7 @@ impl CpuBackend {
                 &self.params,
                 group,
                 &plan.sectors,
+                &plan.chunks,
                 table,
                 &self.despeckled,
                 &mut self.raster,
@@ -79,6 +65,7 @@ impl CpuBackend {
                 &self.params,
                 group,
                 &plan.sectors,
+                &plan.chunks,
                 table,
                 &self.raster,
                 &self.palette,

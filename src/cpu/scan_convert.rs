@@ -2,49 +2,28 @@
 //! each pixel painted as it is written.
 
 use super::colorize::paint;
-use super::find_sector;
-use crate::layout::{Group, Params, RASTER_VALID, SECTOR_NO_DATA, Sector};
+use crate::layout::{
+    Chunk, Group, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, WORKGROUP,
+};
 use crate::raster::PixelTable;
 use image::RgbaImage;
 
 const INTERP_HOLD: u32 = 1;
 const INTERP_AVERAGE: u32 = 2;
 
-/// Marks "beyond the sweep's last sample" (real samples are 0-255).
-const NO_SAMPLE: u32 = u32::MAX;
-
-/// The strongest despeckled sample under the pixel: its ring [radius − ½, radius + ½) px can
-/// cover many sample cells at long display ranges, and a small echo must not fall between
-/// pixels. NO_SAMPLE beyond the sweep's last sample.
-fn peak(params: &Params, despeckled: &[u32], slot: u32, radius: f32, scale: f32) -> u32 {
-    let first = ((radius - 0.5).max(0.0) * scale) as u32;
-    if first >= params.samples {
-        return NO_SAMPLE;
-    }
-    let end = (((radius + 0.5) * scale).ceil() as u32)
-        .max(first + 1)
-        .min(params.samples);
-    let mut v = 0;
-    for n in first..end {
-        v = v.max(despeckled[(slot * params.samples + n) as usize]);
-    }
-    v
-}
-
 fn interpolate(params: &Params, s: &Sector, angle: u32, radius: f32, despeckled: &[u32]) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle.wrapping_sub(s.beta);
-    let last = (s.divisions - 1) * s.delta;
+    // δ is a power of two: i = round(d / δ) by shifts.
+    let last = (s.divisions - 1) << s.shift;
     let mut i = s.divisions;
     if 2 * d < last + s.span {
-        i = d / s.delta;
-        if (d - i * s.delta) * 2 >= s.delta {
-            i += 1;
-        }
+        i = (d >> s.shift) + ((d >> (s.shift - 1)) & 1);
         i = i.min(s.divisions - 1);
     }
-    let mut a = peak(params, despeckled, s.slot_a, radius, s.scale_a);
-    let mut b = peak(params, despeckled, s.slot_b, radius, s.scale_b);
+    let ring = radius as u32;
+    let mut a = despeckled[(s.slot_a * params.rings + ring) as usize];
+    let mut b = despeckled[(s.slot_b * params.rings + ring) as usize];
     if a == NO_SAMPLE && b == NO_SAMPLE {
         return 0;
     }
@@ -72,7 +51,11 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, radius: f32, despeckled:
                 (a + b + 1) / 2
             }
         }
-        _ => (b * (n - i) + a * i + n / 2) / n,
+        _ => {
+            // b + i·(a−b)/N in 16-bit fixed point, kept between a and b.
+            let t = b as i32 + (((a as i32 - b as i32) * (i * s.weight) as i32 + 32768) >> 16);
+            t.clamp(a.min(b) as i32, a.max(b) as i32) as u32
+        }
     };
     RASTER_VALID | v
 }
@@ -82,23 +65,30 @@ pub fn scan_convert(
     params: &Params,
     group: &Group,
     sectors: &[Sector],
+    chunks: &[Chunk],
     table: &PixelTable,
     despeckled: &[u32],
     raster: &mut [u32],
     palette: &[u32],
     image: &mut RgbaImage,
 ) {
-    for gid in 0..group.thread_count {
-        let s = &sectors[find_sector(group, sectors, gid)];
-        let k = (s.first + (gid - s.offset)) as usize;
-        let pix = table.pixel[k];
-        let x = pix & 0xFFFF;
-        let y = pix >> 16;
-        let mut word = 0;
-        if s.kind != SECTOR_NO_DATA {
-            word = interpolate(params, s, table.angle[k], table.radius[k], despeckled);
+    for workgroup in 0..group.chunk_count {
+        let c = chunks[(group.first_chunk + workgroup) as usize];
+        let s = &sectors[c.sector as usize];
+        for lid in 0..WORKGROUP {
+            let local = c.start + lid;
+            if local >= s.count {
+                break;
+            }
+            let e = table.entries[(s.first + local) as usize];
+            let x = e.pixel & 0xFFFF;
+            let y = e.pixel >> 16;
+            let mut word = 0;
+            if s.kind != SECTOR_NO_DATA {
+                word = interpolate(params, s, e.angle, e.radius, despeckled);
+            }
+            raster[(y * params.size + x) as usize] = word;
+            paint(palette, image, x, y, word);
         }
-        raster[(y * params.size + x) as usize] = word;
-        paint(palette, image, x, y, word);
     }
 }

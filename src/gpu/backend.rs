@@ -12,8 +12,8 @@ use std::num::NonZeroU64;
 use super::context::{GpuContext, GpuError};
 use super::readback;
 use super::shaders::create_module;
-use crate::layout::{DespeckleJob, Group, Params, Sector, WORKGROUP};
-use crate::plan::BatchPlan;
+use crate::layout::{Chunk, DespeckleJob, Group, Params, Sector, WORKGROUP};
+use crate::plan::{BatchPlan, Planner};
 use crate::raster::PixelTable;
 use bytemuck::{bytes_of, cast_slice};
 use image::RgbaImage;
@@ -21,6 +21,16 @@ use wgpu::util::DeviceExt;
 
 /// Display texture format: gamma-encoded RGBA8, what egui's `register_native_texture` takes.
 pub const IMAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// The buffers a batch writes through the staging belt.
+enum Target {
+    Raw,
+    Jobs,
+    Sectors,
+    Chunks,
+    Groups,
+    Palette,
+}
 
 pub struct GpuBackend {
     device: wgpu::Device,
@@ -30,15 +40,18 @@ pub struct GpuBackend {
     size: u32,
     max_jobs: u32,
     max_sectors: u32,
+    max_chunks: u32,
     group_stride: u64,
     raw: wgpu::Buffer,
     jobs: wgpu::Buffer,
     sectors: wgpu::Buffer,
+    chunks: wgpu::Buffer,
     groups: wgpu::Buffer,
     despeckled: wgpu::Buffer,
     raster: wgpu::Buffer,
     palette: wgpu::Buffer,
     texture: wgpu::Texture,
+    belt: wgpu::util::StagingBelt,
     despeckle: (wgpu::ComputePipeline, wgpu::BindGroup),
     scan_convert: (wgpu::ComputePipeline, wgpu::BindGroup),
     colorize: (wgpu::ComputePipeline, wgpu::BindGroup),
@@ -161,6 +174,7 @@ impl GpuBackend {
         let max_jobs = max_batch + 1;
         // Each sweep yields at most two no-data runs and two drawn runs (at the 0° seam).
         let max_sectors = 4 * max_batch + 4;
+        let max_chunks = Planner::chunk_capacity(table);
         let group_stride = device.limits().min_uniform_buffer_offset_alignment.max(16) as u64;
 
         let params_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -177,7 +191,7 @@ impl GpuBackend {
         let despeckled = storage_buffer(
             device,
             "despeckled ring",
-            &zeros((ring_capacity * params.samples * 4) as usize),
+            &zeros((ring_capacity * params.rings * 4) as usize),
         );
         let jobs = storage_buffer(
             device,
@@ -195,9 +209,12 @@ impl GpuBackend {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let pixel = storage_buffer(device, "table pixel", cast_slice(&table.pixel));
-        let angle = storage_buffer(device, "table angle", cast_slice(&table.angle));
-        let radius = storage_buffer(device, "table radius", cast_slice(&table.radius));
+        let chunks = storage_buffer(
+            device,
+            "chunks",
+            &zeros(max_chunks as usize * size_of::<Chunk>()),
+        );
+        let table_buf = storage_buffer(device, "pixel table", cast_slice(&table.entries));
         let raster = storage_buffer(device, "raster", &zeros((size * size * 4) as usize));
         let palette_buf = storage_buffer(device, "palette", cast_slice(palette));
         let texture = image_texture(device, size);
@@ -236,8 +253,7 @@ impl GpuBackend {
                 layout_entry(3, storage(true)),
                 layout_entry(4, storage(true)),
                 layout_entry(5, storage(true)),
-                layout_entry(6, storage(true)),
-                layout_entry(7, storage(false)),
+                layout_entry(6, storage(false)),
                 layout_entry(8, storage(true)),
                 layout_entry(9, image_binding()),
             ],
@@ -245,9 +261,8 @@ impl GpuBackend {
                 params_buf.as_entire_binding(),
                 group_binding(),
                 sectors.as_entire_binding(),
-                pixel.as_entire_binding(),
-                angle.as_entire_binding(),
-                radius.as_entire_binding(),
+                chunks.as_entire_binding(),
+                table_buf.as_entire_binding(),
                 despeckled.as_entire_binding(),
                 raster.as_entire_binding(),
                 palette_buf.as_entire_binding(),
@@ -262,7 +277,8 @@ impl GpuBackend {
                 layout_entry(1, uniform(true)),
                 layout_entry(2, storage(true)),
                 layout_entry(3, storage(true)),
-                layout_entry(7, storage(true)),
+                layout_entry(4, storage(true)),
+                layout_entry(6, storage(true)),
                 layout_entry(8, storage(true)),
                 layout_entry(9, image_binding()),
             ],
@@ -270,7 +286,8 @@ impl GpuBackend {
                 params_buf.as_entire_binding(),
                 group_binding(),
                 sectors.as_entire_binding(),
-                pixel.as_entire_binding(),
+                chunks.as_entire_binding(),
+                table_buf.as_entire_binding(),
                 raster.as_entire_binding(),
                 palette_buf.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&view),
@@ -284,15 +301,18 @@ impl GpuBackend {
             size,
             max_jobs,
             max_sectors,
+            max_chunks,
             group_stride,
             raw,
             jobs,
             sectors,
+            chunks,
             groups,
             despeckled,
             raster,
             palette: palette_buf,
             texture,
+            belt: wgpu::util::StagingBelt::new(ctx.device.clone(), 1 << 20),
             despeckle,
             scan_convert,
             colorize,
@@ -303,11 +323,13 @@ impl GpuBackend {
     pub fn execute(&mut self, plan: &BatchPlan) {
         assert!(
             plan.jobs.len() as u32 <= self.max_jobs
-                && plan.sectors.len() as u32 <= self.max_sectors,
+                && plan.sectors.len() as u32 <= self.max_sectors
+                && plan.chunks.len() as u32 <= self.max_chunks,
             "planner bounds"
         );
+        let mut encoder = self.begin("batch");
         // Slots run consecutively round the ring, so a batch's sweeps are one or two runs: one
-        // write each (a write per sweep cost more CPU on lavapipe than the shaders did).
+        // copy each.
         let bytes = self.params.sweep_words as u64 * 4;
         let mut run: Vec<u32> = Vec::new();
         let mut run_start = 0;
@@ -321,30 +343,17 @@ impl GpuBackend {
                 .get(i + 1)
                 .is_some_and(|n| n.slot == upload.slot + 1);
             if !next_follows {
-                self.queue
-                    .write_buffer(&self.raw, run_start as u64 * bytes, cast_slice(&run));
+                self.stage(
+                    &mut encoder,
+                    Target::Raw,
+                    run_start as u64 * bytes,
+                    cast_slice(&run),
+                );
                 run.clear();
             }
         }
-        if !plan.jobs.is_empty() {
-            self.queue
-                .write_buffer(&self.jobs, 0, cast_slice(&plan.jobs));
-        }
-        if !plan.sectors.is_empty() {
-            self.queue
-                .write_buffer(&self.sectors, 0, cast_slice(&plan.sectors));
-            let mut staged = vec![0u8; self.group_stride as usize * plan.groups.len()];
-            for (i, g) in plan.groups.iter().enumerate() {
-                let at = i * self.group_stride as usize;
-                staged[at..at + size_of::<Group>()].copy_from_slice(bytes_of(g));
-            }
-            self.queue.write_buffer(&self.groups, 0, &staged);
-        }
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("batch"),
-            });
+        self.stage(&mut encoder, Target::Jobs, 0, cast_slice(&plan.jobs));
+        self.stage_sectors(&mut encoder, plan);
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("batch"),
@@ -354,7 +363,7 @@ impl GpuBackend {
                 pass.set_pipeline(&self.despeckle.0);
                 pass.set_bind_group(0, &self.despeckle.1, &[]);
                 pass.dispatch_workgroups(
-                    self.params.samples.div_ceil(WORKGROUP),
+                    self.params.rings.div_ceil(WORKGROUP),
                     plan.jobs.len() as u32,
                     1,
                 );
@@ -370,22 +379,14 @@ impl GpuBackend {
                 pass.dispatch_workgroups(x, y, 1);
             }
         }
-        self.queue.submit([encoder.finish()]);
+        self.submit(encoder);
     }
 
     /// Recolours with a plan from `Planner::whole_table` after a palette upload (colorize only).
     pub fn recolor(&mut self, palette: &[u32], plan: &BatchPlan) {
-        self.queue
-            .write_buffer(&self.palette, 0, cast_slice(palette));
-        self.queue
-            .write_buffer(&self.sectors, 0, cast_slice(&plan.sectors));
-        self.queue
-            .write_buffer(&self.groups, 0, bytes_of(&plan.groups[0]));
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("recolor"),
-            });
+        let mut encoder = self.begin("recolor");
+        self.stage(&mut encoder, Target::Palette, 0, cast_slice(palette));
+        self.stage_sectors(&mut encoder, plan);
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("recolor"),
@@ -396,7 +397,58 @@ impl GpuBackend {
             pass.set_bind_group(0, &self.colorize.1, &[0]);
             pass.dispatch_workgroups(x, y, 1);
         }
+        self.submit(encoder);
+    }
+
+    fn begin(&self, label: &str) -> wgpu::CommandEncoder {
+        // Lets the staging belt take back the chunks of batches the GPU has finished.
+        let _ = self.device.poll(wgpu::PollType::Poll);
+        self.device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) })
+    }
+
+    fn submit(&mut self, encoder: wgpu::CommandEncoder) {
+        self.belt.finish();
         self.queue.submit([encoder.finish()]);
+        self.belt.recall();
+    }
+
+    /// Copies `data` into a buffer through the staging belt, in the encoder's order. (Through
+    /// `queue.write_buffer` every write had a fresh staging buffer, whose page faults cost
+    /// lavapipe more CPU per batch than the shaders did.)
+    fn stage(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: Target,
+        offset: u64,
+        data: &[u8],
+    ) {
+        let Some(size) = wgpu::BufferSize::new(data.len() as u64) else {
+            return;
+        };
+        let buffer = match target {
+            Target::Raw => &self.raw,
+            Target::Jobs => &self.jobs,
+            Target::Sectors => &self.sectors,
+            Target::Chunks => &self.chunks,
+            Target::Groups => &self.groups,
+            Target::Palette => &self.palette,
+        };
+        self.belt
+            .write_buffer(encoder, buffer, offset, size)
+            .copy_from_slice(data);
+    }
+
+    /// The sector, chunk and group lists of a plan (each group at its dynamic-offset stride).
+    fn stage_sectors(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &BatchPlan) {
+        self.stage(encoder, Target::Sectors, 0, cast_slice(&plan.sectors));
+        self.stage(encoder, Target::Chunks, 0, cast_slice(&plan.chunks));
+        let mut staged = vec![0u8; self.group_stride as usize * plan.groups.len()];
+        for (i, g) in plan.groups.iter().enumerate() {
+            let at = i * self.group_stride as usize;
+            staged[at..at + size_of::<Group>()].copy_from_slice(bytes_of(g));
+        }
+        self.stage(encoder, Target::Groups, 0, &staged);
     }
 
     pub fn adapter_name(&self) -> &str {

@@ -23,10 +23,7 @@ pub const STAGES: &[(&str, &str)] = &[
 /// Files that stages import.
 pub const IMPORTS: &[(&str, &str)] = &[
     ("common", include_str!("../../shaders/common.wgsl")),
-    (
-        "sector_walk",
-        include_str!("../../shaders/sector_walk.wgsl"),
-    ),
+    ("chunk", include_str!("../../shaders/chunk.wgsl")),
     ("paint", include_str!("../../shaders/paint.wgsl")),
 ];
 
