@@ -3,7 +3,7 @@
 //!
 //! Scene: assets/scenarios/bench.toml, 2048 spokes × 1024 samples at 24 rpm, 2048² raster.
 //! (a) sustained spokes/s fed as fast as possible (despeckle + scan conversion + colour, GPU
-//! work waited for); (b) process CPU-seconds per radar-second when paced at the real-time rate
+//! work waited for), 8 rotations after a warm-up rotation, median of three displays; (b) process CPU-seconds per radar-second when paced at the real-time rate
 //! with a 20 fps display: every 50 ms of wall time the frame's sweeps are pushed (the display
 //! samples the texture on the GPU queue, so nothing blocks); (c) the same for the baseline,
 //! paced the same way: each frame stores the new spokes in a polar store and recomputes every
@@ -101,11 +101,26 @@ fn config(samples: u32) -> PpiConfig {
 }
 
 /// (a): spokes per second, fed as fast as possible.
-fn sustained(ppi: &mut Ppi, sweeps: &[Sweep]) -> Result<f64, String> {
-    let t = Instant::now();
-    ppi.push(sweeps);
-    ppi.finish().map_err(|e| e.to_string())?;
-    Ok(sweeps.len() as f64 / t.elapsed().as_secs_f64())
+/// Three fresh displays, each warmed up on the first rotation (first-touch page faults, driver
+/// caches) and then timed on the rest; the median.
+fn sustained(
+    make: impl Fn() -> Result<Ppi, String>,
+    sweeps: &[Sweep],
+    per_rotation: usize,
+) -> Result<f64, String> {
+    let mut rates = Vec::new();
+    for _ in 0..3 {
+        let mut ppi = make()?;
+        ppi.push(&sweeps[..per_rotation]);
+        ppi.finish().map_err(|e| e.to_string())?;
+        let timed = &sweeps[per_rotation..];
+        let t = Instant::now();
+        ppi.push(timed);
+        ppi.finish().map_err(|e| e.to_string())?;
+        rates.push(timed.len() as f64 / t.elapsed().as_secs_f64());
+    }
+    rates.sort_by(f64::total_cmp);
+    Ok(rates[1])
 }
 
 /// Calls `frame` once per display frame on a real-time 20 fps clock with that frame's sweeps;
@@ -196,15 +211,19 @@ fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64
 
 /// Runs the whole benchmark; `seconds` of radar data for (b) and (c).
 pub fn run(seconds: f64) -> Result<Report, String> {
-    let (stream, rate) = sweeps(8);
+    let (stream, rate) = sweeps(9);
+    let per_rotation = stream.len() / 9;
     let samples = stream[0].amplitude.len() as u32;
     let realtime_n = ((seconds * rate) as usize).clamp(1, stream.len());
     let mut rows = Vec::new();
 
     match GpuContext::new() {
         Ok(ctx) => {
-            let mut ppi = Ppi::new_gpu(config(samples), &ctx)?;
-            let a = sustained(&mut ppi, &stream)?;
+            let a = sustained(
+                || Ppi::new_gpu(config(samples), &ctx),
+                &stream,
+                per_rotation,
+            )?;
             let mut ppi = Ppi::new_gpu(config(samples), &ctx)?;
             let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
             drop(ppi);
@@ -220,8 +239,7 @@ pub fn run(seconds: f64) -> Result<Report, String> {
         Err(e) => eprintln!("bench: {e}; measuring the CPU reference only"),
     }
 
-    let mut ppi = Ppi::new_cpu(config(samples))?;
-    let a = sustained(&mut ppi, &stream[..stream.len() / 4])?;
+    let a = sustained(|| Ppi::new_cpu(config(samples)), &stream, per_rotation)?;
     let mut ppi = Ppi::new_cpu(config(samples))?;
     let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
     drop(ppi);

@@ -68,7 +68,9 @@ impl SweepCounters {
     }
 }
 
-/// A raw sweep to place in the ring: samples packed four to a u32, low byte first.
+/// Raw sweeps for consecutive ring slots from `slot` on: samples packed four to a u32, low
+/// byte first, `sweep_words` words a sweep. Slots run round the ring in order, so a batch has
+/// one run, or two where it wraps: one copy each.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Upload {
     pub slot: u32,
@@ -220,10 +222,19 @@ impl Planner {
             let Some(placed) = self.accept(sweep) else {
                 continue;
             };
-            plan.uploads.push(Upload {
-                slot: placed.slot,
-                words: pack_samples(&sweep.amplitude),
-            });
+            match plan.uploads.last_mut() {
+                Some(run) if placed.slot > 0 => pack_into(&mut run.words, &sweep.amplitude),
+                _ => {
+                    let mut words = Vec::with_capacity(
+                        self.config.max_batch as usize * sweep.amplitude.len().div_ceil(4),
+                    );
+                    pack_into(&mut words, &sweep.amplitude);
+                    plan.uploads.push(Upload {
+                        slot: placed.slot,
+                        words,
+                    });
+                }
+            }
             if self.config.despeckle.along_azimuth {
                 if let Some(p) = self.pending.replace(placed) {
                     plan.jobs.push(DespeckleJob {
@@ -438,12 +449,15 @@ fn wrap180(d: f64) -> f64 {
 
 /// Packs u8 samples four to a word, low byte first (the ring layout `raw_sample` reads).
 pub fn pack_samples(samples: &[u8]) -> Vec<u32> {
-    samples
-        .chunks(4)
-        .map(|c| {
-            c.iter()
-                .enumerate()
-                .fold(0u32, |w, (i, &v)| w | (v as u32) << (8 * i))
-        })
-        .collect()
+    let mut words = Vec::with_capacity(samples.len().div_ceil(4));
+    pack_into(&mut words, samples);
+    words
+}
+
+fn pack_into(words: &mut Vec<u32>, samples: &[u8]) {
+    words.extend(samples.chunks(4).map(|c| {
+        c.iter()
+            .enumerate()
+            .fold(0u32, |w, (i, &v)| w | (v as u32) << (8 * i))
+    }));
 }

@@ -84,6 +84,9 @@ impl RasterGeometry {
 /// Every pixel inside the range circle, sorted by angle (ties by position).
 pub struct PixelTable {
     pub entries: Vec<TableEntry>,
+    /// `bins[b]`: the first entry whose angle's top 16 bits are ≥ b (65 537 of them), so a
+    /// lookup searches one bin of ~R/10 entries instead of the whole table.
+    bins: Vec<u32>,
 }
 
 impl PixelTable {
@@ -107,7 +110,22 @@ impl PixelTable {
             }
         }
         entries.sort_unstable_by_key(|e| (e.angle, e.pixel));
-        PixelTable { entries }
+        let mut bins = Vec::with_capacity(65537);
+        let mut k = 0;
+        for b in 0..=65536u32 {
+            while k < entries.len() && (entries[k].angle >> 16) < b {
+                k += 1;
+            }
+            bins.push(k as u32);
+        }
+        PixelTable { entries, bins }
+    }
+
+    /// Index of the first entry with angle > `a`.
+    fn after(&self, a: u32) -> u32 {
+        let b = (a >> 16) as usize;
+        let (lo, hi) = (self.bins[b] as usize, self.bins[b + 1] as usize);
+        (lo + self.entries[lo..hi].partition_point(|e| e.angle <= a)) as u32
     }
 
     pub fn len(&self) -> usize {
@@ -121,8 +139,8 @@ impl PixelTable {
     /// Table index range(s) of the pixels with angle in the half-open arc (from, to],
     /// walking clockwise. Two ranges when the arc crosses 0°; none when from == to.
     pub fn arc(&self, from: u32, to: u32) -> Vec<(u32, u32)> {
-        let lo = self.entries.partition_point(|e| e.angle <= from) as u32;
-        let hi = self.entries.partition_point(|e| e.angle <= to) as u32;
+        let lo = self.after(from);
+        let hi = self.after(to);
         let n = self.len() as u32;
         let ranges = if from < to {
             vec![(lo, hi)]

@@ -328,29 +328,14 @@ impl GpuBackend {
             "planner bounds"
         );
         let mut encoder = self.begin("batch");
-        // Slots run consecutively round the ring, so a batch's sweeps are one or two runs: one
-        // copy each.
         let bytes = self.params.sweep_words as u64 * 4;
-        let mut run: Vec<u32> = Vec::new();
-        let mut run_start = 0;
-        for (i, upload) in plan.uploads.iter().enumerate() {
-            if run.is_empty() {
-                run_start = upload.slot;
-            }
-            run.extend_from_slice(&upload.words);
-            let next_follows = plan
-                .uploads
-                .get(i + 1)
-                .is_some_and(|n| n.slot == upload.slot + 1);
-            if !next_follows {
-                self.stage(
-                    &mut encoder,
-                    Target::Raw,
-                    run_start as u64 * bytes,
-                    cast_slice(&run),
-                );
-                run.clear();
-            }
+        for run in &plan.uploads {
+            self.stage(
+                &mut encoder,
+                Target::Raw,
+                run.slot as u64 * bytes,
+                cast_slice(&run.words),
+            );
         }
         self.stage(&mut encoder, Target::Jobs, 0, cast_slice(&plan.jobs));
         self.stage_sectors(&mut encoder, plan);
