@@ -6,7 +6,27 @@
 @group(0) @binding(3) var<storage, read> chunks: array<Chunk>;
 @group(0) @binding(4) var<storage, read> table: array<TableEntry>;
 
-// The chunk of this workgroup; only called for workgroups below the group's chunk count.
-fn chunk_of(wid: vec3<u32>, nwg: vec3<u32>) -> Chunk {
-    return chunks[dispatch_group.first_chunk + workgroup_index(wid, nwg)];
+// A thread's pixel: its sector and table entry; `valid` is false for threads past the last
+// chunk or past the end of their sector.
+struct Work {
+    valid: bool,
+    sector: Sector,
+    entry: TableEntry,
+}
+
+fn work_of(wid: vec3<u32>, nwg: vec3<u32>, lid: u32) -> Work {
+    var w: Work;
+    let index = workgroup_index(wid, nwg);
+    if index >= dispatch_group.chunk_count {
+        return w;
+    }
+    let c = chunks[dispatch_group.first_chunk + index];
+    w.sector = sectors[c.sector];
+    let local = c.start + lid;
+    if local >= w.sector.count {
+        return w;
+    }
+    w.entry = table[w.sector.first + local];
+    w.valid = true;
+    return w;
 }

@@ -13,17 +13,11 @@ fn main(
     @builtin(num_workgroups) nwg: vec3<u32>,
     @builtin(local_invocation_index) lid: u32,
 ) {
-    if workgroup_index(wid, nwg) >= dispatch_group.chunk_count {
+    let w = work_of(wid, nwg, lid);
+    if !w.valid {
         return;
     }
-    let c = chunk_of(wid, nwg);
-    let s = sectors[c.sector];
-    let local = c.start + lid;
-    if local >= s.count {
-        return;
-    }
-    let pixel = table[s.first + local].pixel;
-    let x = pixel & 0xFFFFu;
-    let y = pixel >> 16u;
+    let x = w.entry.pixel & 0xFFFFu;
+    let y = w.entry.pixel >> 16u;
     paint(x, y, raster[y * params.size + x]);
 }

@@ -64,16 +64,12 @@ fn main(
     @builtin(num_workgroups) nwg: vec3<u32>,
     @builtin(local_invocation_index) lid: u32,
 ) {
-    if workgroup_index(wid, nwg) >= dispatch_group.chunk_count {
+    let w = work_of(wid, nwg, lid);
+    if !w.valid {
         return;
     }
-    let c = chunk_of(wid, nwg);
-    let s = sectors[c.sector];
-    let local = c.start + lid;
-    if local >= s.count {
-        return;
-    }
-    let e = table[s.first + local];
+    let s = w.sector;
+    let e = w.entry;
     let x = e.pixel & 0xFFFFu;
     let y = e.pixel >> 16u;
     var word = 0u;

@@ -55,9 +55,7 @@ fn peak_rss_mib() -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("VmHWM:"))
-                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+            s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
         })
         .map_or(f64::NAN, |kib| kib / 1024.0)
 }
@@ -86,10 +84,7 @@ fn sweeps(rotations: u32) -> (Vec<Sweep>, f64) {
     let period = per as f64 / rate;
     let mut out = Vec::with_capacity(first.len() * rotations as usize);
     for r in 0..rotations {
-        out.extend(first.iter().map(|s| Sweep {
-            time_s: s.time_s + r as f64 * period,
-            ..s.clone()
-        }));
+        out.extend(first.iter().map(|s| Sweep { time_s: s.time_s + r as f64 * period, ..s.clone() }));
     }
     (out, rate)
 }
@@ -103,11 +98,7 @@ fn config(samples: u32) -> PpiConfig {
 /// (a): spokes per second, fed as fast as possible.
 /// Three fresh displays, each warmed up on the first rotation (first-touch page faults, driver
 /// caches) and then timed on the rest; the median.
-fn sustained(
-    make: impl Fn() -> Result<Ppi, String>,
-    sweeps: &[Sweep],
-    per_rotation: usize,
-) -> Result<f64, String> {
+fn sustained(make: impl Fn() -> Result<Ppi, String>, sweeps: &[Sweep], per_rotation: usize) -> Result<f64, String> {
     let mut rates = Vec::new();
     for _ in 0..3 {
         let mut ppi = make()?;
@@ -125,11 +116,7 @@ fn sustained(
 
 /// Calls `frame` once per display frame on a real-time 20 fps clock with that frame's sweeps;
 /// returns process CPU-seconds per radar-second.
-fn paced(
-    sweeps: &[Sweep],
-    rate: f64,
-    mut frame: impl FnMut(&[Sweep]) -> Result<(), String>,
-) -> Result<f64, String> {
+fn paced(sweeps: &[Sweep], rate: f64, mut frame: impl FnMut(&[Sweep]) -> Result<(), String>) -> Result<f64, String> {
     let per_frame = (rate / FPS).round() as usize;
     let start = Instant::now();
     let c = cpu_seconds();
@@ -157,32 +144,21 @@ fn real_time(ppi: &mut Ppi, sweeps: &[Sweep], rate: f64) -> Result<f64, String> 
 fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64, String> {
     let samples = sweeps[0].amplitude.len() as u32;
     let spokes = (rate * 60.0 / 24.0).round() as u32;
-    let geometry = RasterGeometry {
-        size: SIZE,
-        display_range_m: 3000.0,
-    };
+    let geometry = RasterGeometry { size: SIZE, display_range_m: 3000.0 };
     let colours = palette(PaletteKind::Day);
-    let redraw = RedrawParams {
-        spokes,
-        samples,
-        size: SIZE,
-        scale: geometry.sample_scale(samples, sweeps[0].range_m),
-    };
+    let redraw = RedrawParams { spokes, samples, size: SIZE, scale: geometry.sample_scale(samples, sweeps[0].range_m) };
     // The spoke a sweep lands in: nearest below its display azimuth, as the polar store is
     // indexed (north-up).
     let spoke_of = |s: &Sweep| {
-        let turns =
-            (s.azimuth_deg as f64 + s.heading_deg.unwrap_or(0.0) as f64).rem_euclid(360.0) / 360.0;
+        let turns = (s.azimuth_deg as f64 + s.heading_deg.unwrap_or(0.0) as f64).rem_euclid(360.0) / 360.0;
         (turns * spokes as f64) as u32 % spokes
     };
     match gpu {
         Some(ctx) => {
             let mut redrawer = FullRedraw::new(ctx, redraw, &colours);
             let cost = paced(sweeps, rate, |frame| {
-                let rows: Vec<(u32, Vec<u32>)> = frame
-                    .iter()
-                    .map(|s| (spoke_of(s), s.amplitude.iter().map(|&v| v as u32).collect()))
-                    .collect();
+                let rows: Vec<(u32, Vec<u32>)> =
+                    frame.iter().map(|s| (spoke_of(s), s.amplitude.iter().map(|&v| v as u32).collect())).collect();
                 redrawer.frame(&rows);
                 Ok(())
             })?;
@@ -195,10 +171,7 @@ fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64
             paced(sweeps, rate, |frame| {
                 for s in frame {
                     let at = (spoke_of(s) * samples) as usize;
-                    for (d, &v) in polar[at..at + samples as usize]
-                        .iter_mut()
-                        .zip(&s.amplitude)
-                    {
+                    for (d, &v) in polar[at..at + samples as usize].iter_mut().zip(&s.amplitude) {
                         *d = v as u32;
                     }
                 }
@@ -219,11 +192,7 @@ pub fn run(seconds: f64) -> Result<Report, String> {
 
     match GpuContext::new() {
         Ok(ctx) => {
-            let a = sustained(
-                || Ppi::new_gpu(config(samples), &ctx),
-                &stream,
-                per_rotation,
-            )?;
+            let a = sustained(|| Ppi::new_gpu(config(samples), &ctx), &stream, per_rotation)?;
             let mut ppi = Ppi::new_gpu(config(samples), &ctx)?;
             let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
             drop(ppi);
@@ -251,10 +220,7 @@ pub fn run(seconds: f64) -> Result<Report, String> {
         baseline_cpu_per_radar_s: c,
         peak_rss_mib: peak_rss_mib(),
     });
-    Ok(Report {
-        machine: machine(),
-        rows,
-    })
+    Ok(Report { machine: machine(), rows })
 }
 
 impl Report {

@@ -52,13 +52,7 @@ pub struct DespeckleConfig {
 
 impl Default for DespeckleConfig {
     fn default() -> Self {
-        DespeckleConfig {
-            enabled: true,
-            threshold: 32,
-            n1: 1,
-            n2: 1,
-            along_azimuth: false,
-        }
+        DespeckleConfig { enabled: true, threshold: 32, n1: 1, n2: 1, along_azimuth: false }
     }
 }
 
@@ -128,36 +122,19 @@ impl PpiConfig {
             return Err(format!("size must be 16..=4096 pixels, got {}", self.size));
         }
         if !(self.display_range_m.is_finite() && self.display_range_m > 0.0) {
-            return Err(format!(
-                "display range must be a positive number of metres, got {}",
-                self.display_range_m
-            ));
+            return Err(format!("display range must be a positive number of metres, got {}", self.display_range_m));
         }
         if !(1..=65536).contains(&self.samples) {
-            return Err(format!(
-                "samples per sweep must be 1..=65536, got {}",
-                self.samples
-            ));
+            return Err(format!("samples per sweep must be 1..=65536, got {}", self.samples));
         }
-        if self.despeckle.n1 > DespeckleConfig::MAX_WINDOW
-            || self.despeckle.n2 > DespeckleConfig::MAX_WINDOW
-        {
-            return Err(format!(
-                "despeckle n1 and n2 must be at most {}",
-                DespeckleConfig::MAX_WINDOW
-            ));
+        if self.despeckle.n1 > DespeckleConfig::MAX_WINDOW || self.despeckle.n2 > DespeckleConfig::MAX_WINDOW {
+            return Err(format!("despeckle n1 and n2 must be at most {}", DespeckleConfig::MAX_WINDOW));
         }
         if !(self.max_gap_deg.is_finite() && self.max_gap_deg > 0.0 && self.max_gap_deg < 180.0) {
-            return Err(format!(
-                "max gap must be in (0, 180) degrees, got {}",
-                self.max_gap_deg
-            ));
+            return Err(format!("max gap must be in (0, 180) degrees, got {}", self.max_gap_deg));
         }
         if !(1..=4096).contains(&self.max_batch) {
-            return Err(format!(
-                "max batch must be 1..=4096 sweeps, got {}",
-                self.max_batch
-            ));
+            return Err(format!("max batch must be 1..=4096 sweeps, got {}", self.max_batch));
         }
         Ok(())
     }

@@ -126,11 +126,7 @@ impl Group {
 
 /// `n` workgroups as (x, y), spilling into y past the per-dimension limit.
 pub fn workgroups_for(n: u32) -> (u32, u32) {
-    if n <= MAX_GROUPS_X {
-        (n, 1)
-    } else {
-        (MAX_GROUPS_X, n.div_ceil(MAX_GROUPS_X))
-    }
+    if n <= MAX_GROUPS_X { (n, 1) } else { (MAX_GROUPS_X, n.div_ceil(MAX_GROUPS_X)) }
 }
 
 /// Constants of the full-redraw baseline (benchmark only; shaders/full_redraw.wgsl).

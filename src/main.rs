@@ -72,22 +72,18 @@ fn render(args: &[String]) -> Result<(), Failure> {
         &["verbose"],
     )
     .map_err(usage)?;
-    let scenario =
-        Scenario::load(Path::new(o.required("scenario").map_err(usage)?)).map_err(Failure::Run)?;
+    let scenario = Scenario::load(Path::new(o.required("scenario").map_err(usage)?)).map_err(Failure::Run)?;
     let out = o.required("out").map_err(usage)?.to_string();
     let mut config = PpiConfig::new(
         o.get("size", 1024).map_err(usage)?,
-        o.get("range", scenario.radar.range_m as f32)
-            .map_err(usage)?,
+        o.get("range", scenario.radar.range_m as f32).map_err(usage)?,
         scenario.radar.samples,
     );
     config.orientation = o.get("orientation", Orientation::NorthUp).map_err(usage)?;
     config.palette = o.get("palette", config.palette).map_err(usage)?;
     config.interpolation = o.get("interp", config.interpolation).map_err(usage)?;
     config.despeckle.enabled = o.switch("despeckle", true).map_err(usage)?;
-    config.despeckle.threshold = o
-        .get("despeckle-threshold", config.despeckle.threshold)
-        .map_err(usage)?;
+    config.despeckle.threshold = o.get("despeckle-threshold", config.despeckle.threshold).map_err(usage)?;
     config.despeckle.n1 = o.get("n1", config.despeckle.n1).map_err(usage)?;
     config.despeckle.n2 = o.get("n2", config.despeckle.n2).map_err(usage)?;
     config.despeckle.along_azimuth = o.switch("despeckle-azimuth", false).map_err(usage)?;
@@ -126,9 +122,7 @@ fn render(args: &[String]) -> Result<(), Failure> {
     }
     ppi.flush();
     let image = ppi.image().map_err(|e| Failure::Run(e.to_string()))?;
-    image
-        .save(&out)
-        .map_err(|e| Failure::Run(format!("{out}: {e}")))?;
+    image.save(&out).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
     let path = std::fs::canonicalize(&out).unwrap_or_else(|_| out.clone().into());
     eprintln!("{}", ppi.counters().summary());
     println!(

@@ -16,8 +16,8 @@ pub fn pack(rgba: [u8; 4]) -> u32 {
 /// The palette table for `kind`.
 pub fn palette(kind: PaletteKind) -> Vec<u32> {
     let mut p = vec![0u32; PALETTE_LEN];
-    for v in 0..256 {
-        p[v] = pack(match kind {
+    for (v, colour) in p.iter_mut().take(256).enumerate() {
+        *colour = pack(match kind {
             PaletteKind::Gray => [v as u8, v as u8, v as u8, 255],
             PaletteKind::Day => ramp(v as f32 / 255.0, &DAY),
             PaletteKind::Night => ramp(v as f32 / 255.0, &NIGHT),
@@ -42,11 +42,6 @@ fn ramp(t: f32, stops: &[(f32, [u8; 3])]) -> [u8; 4] {
 }
 
 // Day: a dark blue screen, echoes through green and yellow to red (what radar_pi users know).
-const DAY: [(f32, [u8; 3]); 4] = [
-    (0.0, [0, 16, 48]),
-    (0.25, [0, 160, 64]),
-    (0.6, [255, 220, 0]),
-    (1.0, [255, 40, 0]),
-];
+const DAY: [(f32, [u8; 3]); 4] = [(0.0, [0, 16, 48]), (0.25, [0, 160, 64]), (0.6, [255, 220, 0]), (1.0, [255, 40, 0])];
 // Night: black to dim red and amber, nothing bright enough to spoil night vision.
 const NIGHT: [(f32, [u8; 3]); 3] = [(0.0, [0, 0, 0]), (0.5, [110, 20, 0]), (1.0, [200, 110, 0])];

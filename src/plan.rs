@@ -18,9 +18,7 @@
 //! before any backend sees them.
 
 use crate::config::{Orientation, PpiConfig};
-use crate::layout::{
-    Chunk, DespeckleJob, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector, WORKGROUP,
-};
+use crate::layout::{Chunk, DespeckleJob, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector, WORKGROUP};
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
 
@@ -107,21 +105,13 @@ impl BatchPlan {
                 .any(|s| s.first < sector.first + sector.count && sector.first < s.first + s.count)
         });
         if overlaps || self.groups.is_empty() {
-            self.groups.push(Group {
-                first_chunk: self.chunks.len() as u32,
-                chunk_count: 0,
-                _pad0: 0,
-                _pad1: 0,
-            });
+            self.groups.push(Group { first_chunk: self.chunks.len() as u32, chunk_count: 0, _pad0: 0, _pad1: 0 });
         }
         let index = self.sectors.len() as u32;
         self.sectors.push(sector);
         let group = self.groups.last_mut().expect("a group was just ensured");
         for start in (0..sector.count).step_by(WORKGROUP as usize) {
-            self.chunks.push(Chunk {
-                sector: index,
-                start,
-            });
+            self.chunks.push(Chunk { sector: index, start });
             group.chunk_count += 1;
         }
     }
@@ -162,10 +152,7 @@ pub struct Planner {
 
 impl Planner {
     pub fn new(config: &PpiConfig) -> Self {
-        let geometry = RasterGeometry {
-            size: config.size,
-            display_range_m: config.display_range_m,
-        };
+        let geometry = RasterGeometry { size: config.size, display_range_m: config.display_range_m };
         Planner {
             config: config.clone(),
             geometry,
@@ -225,14 +212,10 @@ impl Planner {
             match plan.uploads.last_mut() {
                 Some(run) if placed.slot > 0 => pack_into(&mut run.words, &sweep.amplitude),
                 _ => {
-                    let mut words = Vec::with_capacity(
-                        self.config.max_batch as usize * sweep.amplitude.len().div_ceil(4),
-                    );
+                    let mut words =
+                        Vec::with_capacity(self.config.max_batch as usize * sweep.amplitude.len().div_ceil(4));
                     pack_into(&mut words, &sweep.amplitude);
-                    plan.uploads.push(Upload {
-                        slot: placed.slot,
-                        words,
-                    });
+                    plan.uploads.push(Upload { slot: placed.slot, words });
                 }
             }
             if self.config.despeckle.along_azimuth {
@@ -262,12 +245,7 @@ impl Planner {
     pub fn flush(&mut self, table: &PixelTable) -> BatchPlan {
         let mut plan = BatchPlan::default();
         if let Some(p) = self.pending.take() {
-            plan.jobs.push(DespeckleJob {
-                slot: p.slot,
-                prev_slot: p.prev_slot,
-                next_slot: NO_SLOT,
-                scale: p.scale,
-            });
+            plan.jobs.push(DespeckleJob { slot: p.slot, prev_slot: p.prev_slot, next_slot: NO_SLOT, scale: p.scale });
             self.draw(table, &mut plan, p);
         }
         plan
@@ -334,9 +312,7 @@ impl Planner {
             display: deg_to_fixed(antenna_deg + heading_deg),
             antenna_deg,
             heading_deg,
-            scale: self
-                .geometry
-                .sample_scale(self.config.samples, sweep.range_m),
+            scale: self.geometry.sample_scale(self.config.samples, sweep.range_m),
             prev_slot: self.last_slot,
         };
         self.last_slot = slot;
@@ -348,24 +324,13 @@ impl Planner {
         let own_sector = |plan: &mut BatchPlan| {
             let from = a.display.wrapping_sub(delta);
             for (first, end) in table.arc(from, a.display) {
-                plan.push_sector(sector(
-                    first,
-                    end,
-                    SECTOR_INTERPOLATE,
-                    from,
-                    delta,
-                    shift,
-                    1,
-                    &a,
-                    &a,
-                ));
+                plan.push_sector(sector(first, end, SECTOR_INTERPOLATE, from, delta, shift, 1, &a, &a));
             }
         };
         match self.drawn {
             None => own_sector(plan),
             Some(b) => {
-                let forward =
-                    wrap180(a.antenna_deg - b.antenna_deg) + wrap180(a.heading_deg - b.heading_deg);
+                let forward = wrap180(a.antenna_deg - b.antenna_deg) + wrap180(a.heading_deg - b.heading_deg);
                 let span = a.display.wrapping_sub(b.display);
                 if forward <= 0.0 || span == 0 {
                     if forward < 0.0 {
@@ -380,17 +345,7 @@ impl Planner {
                         table.arc(b.display, a.display.wrapping_sub(delta))
                     };
                     for (first, end) in ranges {
-                        plan.push_sector(sector(
-                            first,
-                            end,
-                            SECTOR_NO_DATA,
-                            b.display,
-                            span,
-                            shift,
-                            1,
-                            &a,
-                            &b,
-                        ));
+                        plan.push_sector(sector(first, end, SECTOR_NO_DATA, b.display, span, shift, 1, &a, &b));
                     }
                     own_sector(plan);
                 } else {
@@ -455,9 +410,5 @@ pub fn pack_samples(samples: &[u8]) -> Vec<u32> {
 }
 
 fn pack_into(words: &mut Vec<u32>, samples: &[u8]) {
-    words.extend(samples.chunks(4).map(|c| {
-        c.iter()
-            .enumerate()
-            .fold(0u32, |w, (i, &v)| w | (v as u32) << (8 * i))
-    }));
+    words.extend(samples.chunks(4).map(|c| c.iter().enumerate().fold(0u32, |w, (i, &v)| w | (v as u32) << (8 * i))));
 }

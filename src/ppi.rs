@@ -70,21 +70,11 @@ impl Ppi {
             &table,
             &palette(config.palette),
         );
-        Ok(Self::with_backend(
-            config,
-            table,
-            Backend::Gpu(Box::new(backend)),
-        ))
+        Ok(Self::with_backend(config, table, Backend::Gpu(Box::new(backend))))
     }
 
     fn with_backend(config: PpiConfig, table: PixelTable, backend: Backend) -> Self {
-        Ppi {
-            planner: Planner::new(&config),
-            config,
-            table,
-            backend,
-            pixel_writes: 0,
-        }
+        Ppi { planner: Planner::new(&config), config, table, backend, pixel_writes: 0 }
     }
 
     pub fn config(&self) -> &PpiConfig {
@@ -195,8 +185,5 @@ impl Ppi {
 }
 
 fn geometry(config: &PpiConfig) -> RasterGeometry {
-    RasterGeometry {
-        size: config.size,
-        display_range_m: config.display_range_m,
-    }
+    RasterGeometry { size: config.size, display_range_m: config.display_range_m }
 }

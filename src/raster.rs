@@ -46,9 +46,7 @@ impl RasterGeometry {
     /// log2 of δ, the angle between drawn sweeps: the largest power of two (fixed point) not
     /// above one pixel of arc at the display edge, so the shaders quantise by a shift.
     pub fn delta_shift(&self) -> u32 {
-        (TURN / (std::f64::consts::TAU * self.radius_px()))
-            .log2()
-            .floor() as u32
+        (TURN / (std::f64::consts::TAU * self.radius_px())).log2().floor() as u32
     }
 
     /// δ in fixed point: 1 << `delta_shift()`.
@@ -101,11 +99,7 @@ impl PixelTable {
                 let r = (dx * dx + dy * dy).sqrt();
                 if r < c {
                     let theta = dx.atan2(-dy).to_degrees();
-                    entries.push(TableEntry {
-                        pixel: x | (y << 16),
-                        angle: deg_to_fixed(theta),
-                        radius: r as f32,
-                    });
+                    entries.push(TableEntry { pixel: x | (y << 16), angle: deg_to_fixed(theta), radius: r as f32 });
                 }
             }
         }

@@ -114,10 +114,7 @@ pub struct Sea {
 
 impl Default for Sea {
     fn default() -> Self {
-        Sea {
-            clutter: 0.0,
-            clutter_range_m: default_clutter_range(),
-        }
+        Sea { clutter: 0.0, clutter_range_m: default_clutter_range() }
     }
 }
 
@@ -155,8 +152,7 @@ impl Scenario {
 
     /// Parses and checks scenario text; the error names the key.
     pub fn parse(text: &str) -> Result<Self, String> {
-        let scenario: Scenario =
-            toml::from_str(text).map_err(|e| e.to_string().trim_end().to_string())?;
+        let scenario: Scenario = toml::from_str(text).map_err(|e| e.to_string().trim_end().to_string())?;
         scenario.check()?;
         Ok(scenario)
     }
@@ -172,10 +168,7 @@ impl Scenario {
         within("radar.speckle_rate", r.speckle_rate, 0.0, 1.0)?;
         within("radar.speckle_amplitude", r.speckle_amplitude, 0.0, 255.0)?;
         if r.samples == 0 || r.samples > 65536 {
-            return Err(format!(
-                "radar.samples: must be 1..=65536, got {}",
-                r.samples
-            ));
+            return Err(format!("radar.samples: must be 1..=65536, got {}", r.samples));
         }
         let o = &self.ownship;
         finite("ownship.heading_deg", o.heading_deg)?;
@@ -184,10 +177,7 @@ impl Scenario {
         finite("ownship.turn_rate_deg_s", o.turn_rate_deg_s)?;
         for (i, s) in o.heading_steps.iter().enumerate() {
             non_negative(&format!("ownship.heading_steps[{i}].t_s"), s.t_s)?;
-            finite(
-                &format!("ownship.heading_steps[{i}].delta_deg"),
-                s.delta_deg,
-            )?;
+            finite(&format!("ownship.heading_steps[{i}].delta_deg"), s.delta_deg)?;
         }
         for (i, t) in self.targets.iter().enumerate() {
             non_negative(&format!("target[{i}].range_m"), t.range_m)?;
@@ -199,10 +189,7 @@ impl Scenario {
         }
         for (i, l) in self.land.iter().enumerate() {
             if l.points.len() < 3 {
-                return Err(format!(
-                    "land[{i}].points: a polygon needs at least 3 points, got {}",
-                    l.points.len()
-                ));
+                return Err(format!("land[{i}].points: a polygon needs at least 3 points, got {}", l.points.len()));
             }
             for (j, p) in l.points.iter().enumerate() {
                 finite(&format!("land[{i}].points[{j}]"), p[0])?;
@@ -217,25 +204,13 @@ impl Scenario {
 }
 
 fn finite(key: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(format!("{key}: must be a finite number, got {v}"))
-    }
+    if v.is_finite() { Ok(()) } else { Err(format!("{key}: must be a finite number, got {v}")) }
 }
 fn non_negative(key: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{key}: must be zero or positive, got {v}"))
-    }
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(format!("{key}: must be zero or positive, got {v}")) }
 }
 fn positive(key: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{key}: must be positive, got {v}"))
-    }
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{key}: must be positive, got {v}")) }
 }
 fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
     if v.is_finite() && (lo..=hi).contains(&v) {

@@ -5,10 +5,7 @@ mod common;
 use std::process::Command;
 
 fn radar_ppi(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_radar-ppi")).args(args).output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -23,9 +20,7 @@ fn temp_png(name: &str) -> String {
 }
 
 fn harbour() -> String {
-    common::repo("assets/scenarios/harbour.toml")
-        .to_string_lossy()
-        .into_owned()
+    common::repo("assets/scenarios/harbour.toml").to_string_lossy().into_owned()
 }
 
 #[test]
@@ -38,50 +33,25 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
     ] {
         let (code, _, err) = radar_ppi(&args);
         assert_eq!(code, 2, "{args:?}");
-        assert_eq!(
-            err.lines().next().unwrap(),
-            format!("radar-ppi: {reason}"),
-            "{args:?}"
-        );
+        assert_eq!(err.lines().next().unwrap(), format!("radar-ppi: {reason}"), "{args:?}");
     }
     let s = harbour();
     for (flag, value, reason) in [
-        (
-            "--orientation",
-            "sideways",
-            "unknown orientation 'sideways'",
-        ),
+        ("--orientation", "sideways", "unknown orientation 'sideways'"),
         ("--size", "-5", "--size -5"),
         ("--despeckle", "maybe", "expected on|off"),
         ("--backend", "fpga", "expected gpu|cpu"),
         ("--size", "8", "size must be 16..=4096"),
     ] {
-        let (code, _, err) = radar_ppi(&[
-            "render",
-            "--scenario",
-            &s,
-            "--out",
-            &temp_png("x.png"),
-            flag,
-            value,
-        ]);
+        let (code, _, err) = radar_ppi(&["render", "--scenario", &s, "--out", &temp_png("x.png"), flag, value]);
         assert_eq!(code, 2, "{flag} {value}: {err}");
-        assert!(
-            err.lines().next().unwrap().contains(reason),
-            "{flag} {value}: {err}"
-        );
+        assert!(err.lines().next().unwrap().contains(reason), "{flag} {value}: {err}");
     }
 }
 
 #[test]
 fn a_missing_scenario_names_the_file() {
-    let (code, _, err) = radar_ppi(&[
-        "render",
-        "--scenario",
-        "no/such.toml",
-        "--out",
-        &temp_png("y.png"),
-    ]);
+    let (code, _, err) = radar_ppi(&["render", "--scenario", "no/such.toml", "--out", &temp_png("y.png")]);
     assert_eq!(code, 1);
     assert!(err.contains("no/such.toml"), "{err}");
 }
@@ -106,16 +76,8 @@ fn render_cpu_writes_the_png_and_says_where() {
     assert!(stdout.contains("cpu.png"), "{stdout}");
     let img = image::open(&out).unwrap().to_rgba8();
     assert_eq!(img.dimensions(), (128, 128));
-    assert_eq!(
-        img.get_pixel(0, 0).0[3],
-        0,
-        "outside the circle is transparent"
-    );
-    assert_eq!(
-        img.get_pixel(64, 64).0[3],
-        255,
-        "own ship's position is drawn"
-    );
+    assert_eq!(img.get_pixel(0, 0).0[3], 0, "outside the circle is transparent");
+    assert_eq!(img.get_pixel(64, 64).0[3], 255, "own ship's position is drawn");
 }
 
 #[test]
@@ -152,33 +114,19 @@ fn render_gpu_names_the_adapter_and_matches_cpu() {
         "head-up",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(
-        image::open(&gpu_png).unwrap().to_rgba8(),
-        image::open(&cpu_png).unwrap().to_rgba8()
-    );
+    assert_eq!(image::open(&gpu_png).unwrap().to_rgba8(), image::open(&cpu_png).unwrap().to_rgba8());
 }
 
 #[test]
 fn without_an_adapter_render_falls_back_to_the_cpu_and_says_so() {
     let out = temp_png("fallback.png");
     let output = Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
-        .args([
-            "render",
-            "--scenario",
-            &harbour(),
-            "--out",
-            &out,
-            "--size",
-            "64",
-        ])
+        .args(["render", "--scenario", &harbour(), "--out", &out, "--size", "64"])
         .env("WGPU_ADAPTER_NAME", "no adapter has this name")
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "{err}");
-    assert!(
-        err.contains("rendering with the CPU backend instead"),
-        "{err}"
-    );
+    assert!(err.contains("rendering with the CPU backend instead"), "{err}");
     assert!(std::path::Path::new(&out).exists());
 }

@@ -18,19 +18,11 @@ fn despeckle_one(samples: &[u8], threshold: u32, n1: u32, n2: u32) -> Vec<u32> {
     config.despeckle.n1 = n1;
     config.despeckle.n2 = n2;
     // One ring per sample (scale 1): the output is the despeckled sweep itself.
-    let params = Params {
-        rings: samples.len() as u32,
-        ..radar_ppi::ppi::params(&config)
-    };
+    let params = Params { rings: samples.len() as u32, ..radar_ppi::ppi::params(&config) };
     let mut out = vec![0; samples.len()];
     despeckle(
         &params,
-        &[DespeckleJob {
-            slot: 0,
-            prev_slot: NO_SLOT,
-            next_slot: NO_SLOT,
-            scale: 1.0,
-        }],
+        &[DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: NO_SLOT, scale: 1.0 }],
         &pack_samples(samples),
         &mut out,
     );
@@ -44,21 +36,9 @@ fn solitary_impulse_vanishes_two_sample_target_survives() {
     s[20] = 180; // a two-sample target
     s[21] = 190;
     let out = despeckle_one(&s, 32, 1, 1);
-    assert_eq!(
-        out[10], 5,
-        "the impulse becomes the smaller adjacent sample"
-    );
-    assert_eq!(
-        (out[20], out[21]),
-        (180, 190),
-        "a two-sample target is not solitary"
-    );
-    assert!(
-        out.iter()
-            .enumerate()
-            .all(|(i, &v)| i == 10 || v == s[i] as u32),
-        "nothing else changes"
-    );
+    assert_eq!(out[10], 5, "the impulse becomes the smaller adjacent sample");
+    assert_eq!((out[20], out[21]), (180, 190), "a two-sample target is not solitary");
+    assert!(out.iter().enumerate().all(|(i, &v)| i == 10 || v == s[i] as u32), "nothing else changes");
 }
 
 #[test]
@@ -70,16 +50,8 @@ fn replacement_is_the_smaller_neighbour_and_the_window_is_n1_n2() {
     assert_eq!(despeckle_one(&s, 32, 1, 1)[10], 3);
     // With n2 = 3 a strong sample three cells away makes it not solitary.
     s[13] = 100;
-    assert_eq!(
-        despeckle_one(&s, 32, 1, 2)[10],
-        3,
-        "cell 13 is outside n2 = 2"
-    );
-    assert_eq!(
-        despeckle_one(&s, 32, 1, 3)[10],
-        250,
-        "cell 13 is inside n2 = 3"
-    );
+    assert_eq!(despeckle_one(&s, 32, 1, 2)[10], 3, "cell 13 is outside n2 = 2");
+    assert_eq!(despeckle_one(&s, 32, 1, 3)[10], 250, "cell 13 is inside n2 = 3");
     // At or above the threshold counts as a neighbour; just below does not.
     let mut t = vec![0u8; 8];
     t[3] = 200;
@@ -95,11 +67,7 @@ fn impulse_at_the_end_of_a_sweep() {
     s[0] = 240;
     s[15] = 240;
     let out = despeckle_one(&s, 32, 1, 1);
-    assert_eq!(
-        (out[0], out[15]),
-        (0, 0),
-        "past the end there is nothing: the smaller neighbour is 0"
-    );
+    assert_eq!((out[0], out[15]), (0, 0), "past the end there is nothing: the smaller neighbour is 0");
 }
 
 #[test]
@@ -107,10 +75,7 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
     let n = 16;
     let mut config = PpiConfig::new(64, 1000.0, n as u32);
     config.despeckle.along_azimuth = true;
-    let params = Params {
-        rings: n as u32,
-        ..radar_ppi::ppi::params(&config)
-    };
+    let params = Params { rings: n as u32, ..radar_ppi::ppi::params(&config) };
     let mut a = vec![0u8; n];
     let mut b = vec![0u8; n];
     a[5] = 200; // alone in range, but the next sweep has the same cell strong
@@ -119,17 +84,7 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
     let mut raw = pack_samples(&a);
     raw.extend(pack_samples(&b));
     let mut out = vec![0; 2 * n];
-    despeckle(
-        &params,
-        &[DespeckleJob {
-            slot: 0,
-            prev_slot: NO_SLOT,
-            next_slot: 1,
-            scale: 1.0,
-        }],
-        &raw,
-        &mut out,
-    );
+    despeckle(&params, &[DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: 1, scale: 1.0 }], &raw, &mut out);
     assert_eq!(out[5], 200);
     assert_eq!(out[9], 0);
 }
@@ -143,12 +98,7 @@ fn value_at(raster: &[u32], g: &RasterGeometry, range_m: f64, theta_deg: f64) ->
 
 /// The distinct values of the pixels between 900 and 1000 m whose centre lies within
 /// ±`tol_deg` of `theta_deg`.
-fn values_near(
-    raster: &[u32],
-    g: &RasterGeometry,
-    theta_deg: f64,
-    tol_deg: f64,
-) -> Vec<Option<u32>> {
+fn values_near(raster: &[u32], g: &RasterGeometry, theta_deg: f64, tol_deg: f64) -> Vec<Option<u32>> {
     let mut out = Vec::new();
     for y in 0..g.size {
         for x in 0..g.size {
@@ -169,115 +119,71 @@ fn values_near(
 /// One full rotation of flat sweeps (every `step` degrees), closing the circle.
 fn rotation(t0: f64, step: f32, heading: f32, value: u8, samples: usize) -> Vec<Sweep> {
     let n = (360.0 / step).round() as usize;
-    (0..=n)
-        .map(|k| {
-            flat(
-                t0 + k as f64 * 0.001,
-                (k as f32 * step) % 360.0,
-                heading,
-                samples,
-                value,
-            )
-        })
-        .collect()
+    (0..=n).map(|k| flat(t0 + k as f64 * 0.001, (k as f32 * step) % 360.0, heading, samples, value)).collect()
 }
 
-/// Three real sweeps B, C, D at θn, θn + 2.9δ and θn + 4.8δ: N = 3 then N = 2 divisions.
-fn table_sweeps(g: &RasterGeometry) -> ([f64; 3], Vec<Sweep>) {
+/// Draws three real sweeps B = 30, C = 120, D = 60 at θn, θn + 2.9δ and θn + 4.8δ (N = 3 then
+/// N = 2 divisions) with `interpolation`, and checks the value each drawn sweep shows just
+/// before its azimuth, given as (multiple of δ after θn, or the real sweep C or D, value).
+fn check_drawn_sweeps(interpolation: radar_ppi::Interpolation, expect: &[(&str, u32)]) {
+    let g = RasterGeometry { size: 512, display_range_m: 1000.0 };
     let delta = fixed_to_deg(g.delta());
     let az = [40.0, 40.0 + 2.9 * delta, 40.0 + 4.8 * delta];
-    let values = [30u8, 120, 60];
-    (
-        az,
-        (0..3)
-            .map(|k| flat(k as f64 * 0.001, az[k] as f32, 0.0, 64, values[k]))
-            .collect(),
-    )
+    let sweeps: Vec<Sweep> =
+        [30u8, 120, 60].iter().enumerate().map(|(k, &v)| flat(k as f64 * 0.001, az[k] as f32, 0.0, 64, v)).collect();
+    let mut config = small_config(512, 64);
+    config.interpolation = interpolation;
+    let mut ppi = Ppi::new_cpu(config).unwrap();
+    ppi.push(&sweeps);
+    let raster = ppi.raster().unwrap();
+    for &(name, want) in expect {
+        let theta = match name {
+            "θn+1" => az[0] + delta,
+            "θn+2" => az[0] + 2.0 * delta,
+            "θn+3 (real C)" => az[1],
+            "θn+4" => az[1] + delta,
+            "θn+5 (real D)" => az[2],
+            _ => unreachable!(),
+        };
+        assert_eq!(
+            values_near(&raster, &g, theta - 0.1 * delta, 0.1 * delta),
+            vec![Some(want)],
+            "{interpolation:?}: {name} at {theta:.4}°"
+        );
+    }
 }
 
 #[test]
 fn table_2_worked_example() {
     // Seed 002, Table 2: real sweeps B', C', D' at θn, θn+3, θn+5 with interpolated sweeps
     // B'+(C'−B')/3, B'+2(C'−B')/3 at θn+1, θn+2 and C'+(D'−C')/2 at θn+4.
-    let g = RasterGeometry {
-        size: 512,
-        display_range_m: 1000.0,
-    };
-    let delta = fixed_to_deg(g.delta());
-    let (az, sweeps) = table_sweeps(&g);
-    let mut ppi = Ppi::new_cpu(small_config(512, 64)).unwrap();
-    ppi.push(&sweeps);
-    let raster = ppi.raster().unwrap();
     let (b, c, d) = (30, 120, 60);
-    let expect = [
-        ("θn+1", az[0] + delta, b + (c - b) / 3),
-        ("θn+2", az[0] + 2.0 * delta, b + 2 * (c - b) / 3),
-        ("θn+3 (real)", az[1], c),
-        ("θn+4", az[1] + delta, c - (c - d) / 2),
-        ("θn+5 (real)", az[2], d),
-    ];
-    for (name, theta, want) in expect {
-        assert_eq!(
-            values_near(&raster, &g, theta - 0.1 * delta, 0.1 * delta),
-            vec![Some(want)],
-            "{name} at {theta:.4}°"
-        );
-    }
+    check_drawn_sweeps(
+        radar_ppi::Interpolation::Linear,
+        &[
+            ("θn+1", b + (c - b) / 3),
+            ("θn+2", b + 2 * (c - b) / 3),
+            ("θn+3 (real C)", c),
+            ("θn+4", c - (c - d) / 2),
+            ("θn+5 (real D)", d),
+        ],
+    );
 }
 
 #[test]
 fn hold_repeats_the_previous_sweep_table_1() {
-    let mut config = small_config(512, 64);
-    config.interpolation = radar_ppi::Interpolation::Hold;
-    let g = RasterGeometry {
-        size: 512,
-        display_range_m: 1000.0,
-    };
-    let delta = fixed_to_deg(g.delta());
-    let (az, sweeps) = table_sweeps(&g);
-    let mut ppi = Ppi::new_cpu(config).unwrap();
-    ppi.push(&sweeps);
-    let raster = ppi.raster().unwrap();
-    for (theta, want) in [
-        (az[0] + delta, 30),
-        (az[0] + 2.0 * delta, 30),
-        (az[1], 120),
-        (az[1] + delta, 120),
-        (az[2], 60),
-    ] {
-        assert_eq!(
-            values_near(&raster, &g, theta - 0.1 * delta, 0.1 * delta),
-            vec![Some(want)],
-            "{theta:.4}°"
-        );
-    }
+    check_drawn_sweeps(
+        radar_ppi::Interpolation::Hold,
+        &[("θn+1", 30), ("θn+2", 30), ("θn+3 (real C)", 120), ("θn+4", 120), ("θn+5 (real D)", 60)],
+    );
 }
 
 #[test]
 fn average_takes_the_mean_between_real_sweeps() {
-    let mut config = small_config(512, 64);
-    config.interpolation = radar_ppi::Interpolation::Average;
-    let g = RasterGeometry {
-        size: 512,
-        display_range_m: 1000.0,
-    };
-    let delta = fixed_to_deg(g.delta());
-    let (az, sweeps) = table_sweeps(&g);
-    let mut ppi = Ppi::new_cpu(config).unwrap();
-    ppi.push(&sweeps);
-    let raster = ppi.raster().unwrap();
-    for (theta, want) in [
-        (az[0] + delta, 75),
-        (az[0] + 2.0 * delta, 75),
-        (az[1], 120),
-        (az[1] + delta, 90),
-    ] {
-        assert_eq!(
-            values_near(&raster, &g, theta - 0.1 * delta, 0.1 * delta),
-            vec![Some(want)],
-            "{theta:.4}°"
-        );
-    }
+    check_drawn_sweeps(
+        radar_ppi::Interpolation::Average,
+        &[("θn+1", 75), ("θn+2", 75), ("θn+3 (real C)", 120), ("θn+4", 90), ("θn+5 (real D)", 60)],
+    );
 }
 
 #[test]
@@ -365,18 +271,13 @@ fn one_rotation_writes_every_pixel_inside_the_circle_and_none_outside() {
     for y in 0..200 {
         for x in 0..200 {
             let (r, _) = g.pixel_polar(x, y);
-            let inside =
-                r < 1000.0 && (x as f64 + 0.5 - 100.0).hypot(y as f64 + 0.5 - 100.0) < 100.0;
+            let inside = r < 1000.0 && (x as f64 + 0.5 - 100.0).hypot(y as f64 + 0.5 - 100.0) < 100.0;
             let w = raster[(y * 200 + x) as usize];
             if inside {
                 assert_eq!(w, RASTER_VALID | 77, "pixel ({x}, {y}) unwritten");
                 assert_eq!(image.get_pixel(x, y).0, [77, 77, 77, 255]);
             } else {
-                assert_eq!(
-                    image.get_pixel(x, y).0[3],
-                    0,
-                    "pixel ({x}, {y}) outside the circle is transparent"
-                );
+                assert_eq!(image.get_pixel(x, y).0[3], 0, "pixel ({x}, {y}) outside the circle is transparent");
             }
         }
     }
@@ -385,10 +286,7 @@ fn one_rotation_writes_every_pixel_inside_the_circle_and_none_outside() {
 #[test]
 fn wrap_around_359_to_1_interpolates_across_north() {
     let mut ppi = Ppi::new_cpu(small_config(512, 64)).unwrap();
-    ppi.push(&[
-        flat(0.0, 359.0, 0.0, 64, 40),
-        flat(0.001, 1.0, 0.0, 64, 200),
-    ]);
+    ppi.push(&[flat(0.0, 359.0, 0.0, 64, 40), flat(0.001, 1.0, 0.0, 64, 200)]);
     let raster = ppi.raster().unwrap();
     let g = ppi.geometry();
     let delta = fixed_to_deg(g.delta());
@@ -396,10 +294,8 @@ fn wrap_around_359_to_1_interpolates_across_north() {
     // and the real sweep at α = β + 2° holding 200. A pixel shows the nearest drawn sweep;
     // within 1 % of δ of a midpoint either neighbour is accepted.
     let n = (2.0 / delta).ceil();
-    let drawn: Vec<(f64, f64)> = (0..n as usize)
-        .map(|i| (i as f64 * delta, 40.0 + 160.0 * i as f64 / n))
-        .chain([(2.0, 200.0)])
-        .collect();
+    let drawn: Vec<(f64, f64)> =
+        (0..n as usize).map(|i| (i as f64 * delta, 40.0 + 160.0 * i as f64 / n)).chain([(2.0, 200.0)]).collect();
     let mut seen = 0;
     for y in 0..512 {
         for x in 0..512 {
@@ -410,20 +306,12 @@ fn wrap_around_359_to_1_interpolates_across_north() {
                 seen += 1;
                 assert!(w & RASTER_VALID != 0, "({x}, {y}) at {theta:.3}° unwritten");
                 let v = (w & 0xFF) as f64;
-                let nearest = drawn
-                    .iter()
-                    .map(|(a, _)| (a - d).abs())
-                    .fold(f64::INFINITY, f64::min);
-                let ok = drawn.iter().any(|(a, want)| {
-                    (a - d).abs() <= nearest + 0.01 * delta && (v - want).abs() <= 1.0
-                });
+                let nearest = drawn.iter().map(|(a, _)| (a - d).abs()).fold(f64::INFINITY, f64::min);
+                let ok =
+                    drawn.iter().any(|(a, want)| (a - d).abs() <= nearest + 0.01 * delta && (v - want).abs() <= 1.0);
                 assert!(ok, "({x}, {y}) at {theta:.3}°: {v}, drawn sweeps {drawn:?}");
             } else if r < 990.0 && d > 2.3 && d < 10.0 {
-                assert_eq!(
-                    w & RASTER_VALID,
-                    0,
-                    "({x}, {y}) at {theta:.3}° beyond the current sweep"
-                );
+                assert_eq!(w & RASTER_VALID, 0, "({x}, {y}) at {theta:.3}° beyond the current sweep");
             }
         }
     }
@@ -454,17 +342,7 @@ fn stale_angles(ppi: &Ppi, want: u32, seam_deg: f64, tol_deg: f64) -> Vec<f64> {
 
 /// Flat north-up sweeps every 0.5° of antenna azimuth, value `v`, heading from `heading(k)`.
 fn north_up_stream(k0: usize, n: usize, v: u8, heading: impl Fn(usize) -> f32) -> Vec<Sweep> {
-    (k0..k0 + n)
-        .map(|k| {
-            flat(
-                k as f64 * 0.002,
-                (k as f32 * 0.5) % 360.0,
-                heading(k),
-                64,
-                v,
-            )
-        })
-        .collect()
+    (k0..k0 + n).map(|k| flat(k as f64 * 0.002, (k as f32 * 0.5) % 360.0, heading(k), 64, v)).collect()
 }
 
 fn north_up(size: u32) -> PpiConfig {
@@ -484,12 +362,7 @@ fn heading_step_within_the_gap_limit_leaves_nothing_stale_after_a_rotation() {
     ppi.push(&north_up_stream(720, 721, 100, heading));
     let seam = (720.0f64 * 0.5 + 20.0).rem_euclid(360.0);
     let bad = stale_angles(&ppi, 100, seam, 0.6);
-    assert!(
-        bad.is_empty(),
-        "{} stale pixels, e.g. at {:?}",
-        bad.len(),
-        &bad[..bad.len().min(5)]
-    );
+    assert!(bad.is_empty(), "{} stale pixels, e.g. at {:?}", bad.len(), &bad[..bad.len().min(5)]);
 }
 
 #[test]
@@ -503,21 +376,13 @@ fn heading_jump_wider_than_the_limit_is_no_data_never_stale() {
     let raster = ppi.raster().unwrap();
     let g = ppi.geometry();
     for theta in [95.0, 110.0, 135.0] {
-        assert_eq!(
-            value_at(&raster, &g, 500.0, theta),
-            None,
-            "θ = {theta} must be no-data, not last rotation's data"
-        );
+        assert_eq!(value_at(&raster, &g, 500.0, theta), None, "θ = {theta} must be no-data, not last rotation's data");
     }
     assert_eq!(value_at(&raster, &g, 500.0, 80.0), Some(200));
     ppi.push(&north_up_stream(901, 720, 100, heading));
     let seam = (900.0f64 * 0.5 + 50.0).rem_euclid(360.0);
     let bad = stale_angles(&ppi, 100, seam, 0.6);
-    assert!(
-        bad.is_empty(),
-        "{} stale or unwritten pixels after a rotation",
-        bad.len()
-    );
+    assert!(bad.is_empty(), "{} stale or unwritten pixels after a rotation", bad.len());
 }
 
 #[test]
@@ -533,22 +398,14 @@ fn backward_heading_swing_neither_smears_nor_leaves_holes() {
     let g = ppi.geometry();
     // No smear: the arc swung back over keeps what was drawn there, not an interpolation.
     for theta in [230.0, 240.0, 249.0] {
-        assert_eq!(
-            value_at(&raster, &g, 500.0, theta),
-            Some(200),
-            "θ = {theta}"
-        );
+        assert_eq!(value_at(&raster, &g, 500.0, theta), Some(200), "θ = {theta}");
     }
     assert_eq!(value_at(&raster, &g, 950.0, 225.0 - 0.01), Some(90));
     swing.clear();
     ppi.push(&north_up_stream(501, 720, 100, heading));
     let seam = (500.0f64 * 0.5 - 25.0).rem_euclid(360.0);
     let bad = stale_angles(&ppi, 100, seam, 0.6);
-    assert!(
-        bad.is_empty(),
-        "{} stale or unwritten pixels after a rotation",
-        bad.len()
-    );
+    assert!(bad.is_empty(), "{} stale or unwritten pixels after a rotation", bad.len());
 }
 
 #[test]
@@ -578,7 +435,7 @@ fn bad_sweeps_are_counted_and_skipped_and_good_ones_kept() {
 fn angles_round_trip_in_fixed_point() {
     for deg in [0.0, 0.1, 90.0, 180.0, 359.99, -0.1, 720.5] {
         let back = fixed_to_deg(deg_to_fixed(deg));
-        let want = (deg as f64).rem_euclid(360.0);
+        let want = deg.rem_euclid(360.0);
         assert!((back - want).abs() < 1e-6, "{deg} → {back}");
     }
 }

@@ -48,12 +48,7 @@ fn compare(ctx: &GpuContext, s: &Scenario, config: PpiConfig, rotations: u64) ->
     assert_eq!(bad, 0, "despeckle: {bad} ring samples differ");
     let (rg, rc) = (gpu.raster().unwrap(), cpu.raster().unwrap());
     let bad = rg.iter().zip(&rc).filter(|(a, b)| a != b).count();
-    assert_eq!(
-        bad,
-        0,
-        "scan_convert: {bad} of {} raster words differ",
-        rc.len()
-    );
+    assert_eq!(bad, 0, "scan_convert: {bad} of {} raster words differ", rc.len());
     let (ig, ic) = (gpu.image().unwrap(), cpu.image().unwrap());
     let bad = ig.pixels().zip(ic.pixels()).filter(|(a, b)| a != b).count();
     assert_eq!(bad, 0, "colorize: {bad} pixels differ");
@@ -92,11 +87,7 @@ fn stages_agree_along_azimuth_despeckle_and_heading_jumps() {
     c.despeckle.n2 = 3;
     c.max_gap_deg = 10.0;
     let (cpu, _) = compare(&ctx, &s, c, 2);
-    assert!(
-        cpu.counters().gaps_no_data >= 1 && cpu.counters().backward_swings >= 1,
-        "{}",
-        cpu.counters().summary()
-    );
+    assert!(cpu.counters().gaps_no_data >= 1 && cpu.counters().backward_swings >= 1, "{}", cpu.counters().summary());
 }
 
 #[test]
@@ -123,11 +114,7 @@ fn palette_switch_recolours_the_same_on_both() {
         c.palette = PaletteKind::Night;
         render(Ppi::new_cpu(c).unwrap(), &s, 1)
     };
-    assert_eq!(
-        cpu.image().unwrap(),
-        fresh.image().unwrap(),
-        "recolouring equals rendering in that palette"
-    );
+    assert_eq!(cpu.image().unwrap(), fresh.image().unwrap(), "recolouring equals rendering in that palette");
 }
 
 /// The golden images: CPU reference, and the GPU must produce the same bytes.
@@ -170,22 +157,12 @@ fn golden_linear_vs_hold() {
     let mut s = scenario("harbour");
     s.radar.prf_hz = 60.0;
     let mut images = Vec::new();
-    for (name, interp) in [
-        ("linear", Interpolation::Linear),
-        ("hold", Interpolation::Hold),
-    ] {
+    for (name, interp) in [("linear", Interpolation::Linear), ("hold", Interpolation::Hold)] {
         let mut c = config(&s, 160);
         c.interpolation = interp;
         golden(name, &s, c.clone(), 1);
         images.push(render(Ppi::new_cpu(c).unwrap(), &s, 1).image().unwrap());
     }
-    let differing = images[0]
-        .pixels()
-        .zip(images[1].pixels())
-        .filter(|(a, b)| a != b)
-        .count();
-    assert!(
-        differing > 1000,
-        "linear and hold differ in only {differing} pixels"
-    );
+    let differing = images[0].pixels().zip(images[1].pixels()).filter(|(a, b)| a != b).count();
+    assert!(differing > 1000, "linear and hold differ in only {differing} pixels");
 }

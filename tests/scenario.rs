@@ -85,22 +85,16 @@ fn negative_and_nan_values_are_errors_naming_the_key() {
     assert!(e.contains("radar.rpm"), "{e}");
     let e = error_of(&MINIMAL.replace("range_m = 3000.0", "range_m = nan"));
     assert!(e.contains("radar.range_m"), "{e}");
-    let e = error_of(&format!(
-        "{MINIMAL}[[target]]\nrange_m = 100.0\nbearing_deg = 10.0\nsize_m = -1.0\n"
-    ));
+    let e = error_of(&format!("{MINIMAL}[[target]]\nrange_m = 100.0\nbearing_deg = 10.0\nsize_m = -1.0\n"));
     assert!(e.contains("target[0].size_m"), "{e}");
-    let e = error_of(&format!(
-        "{MINIMAL}[ownship]\nheading_steps = [ {{ t_s = nan, delta_deg = 1.0 }} ]\n"
-    ));
+    let e = error_of(&format!("{MINIMAL}[ownship]\nheading_steps = [ {{ t_s = nan, delta_deg = 1.0 }} ]\n"));
     assert!(e.contains("ownship.heading_steps[0].t_s"), "{e}");
 }
 
 #[test]
 fn the_simulator_is_deterministic_and_seeded() {
-    let s = Scenario::parse(&format!(
-        "seed = 3\n{MINIMAL}\n[[target]]\nrange_m = 1000.0\nbearing_deg = 0.0\n"
-    ))
-    .unwrap();
+    let s =
+        Scenario::parse(&format!("seed = 3\n{MINIMAL}\n[[target]]\nrange_m = 1000.0\nbearing_deg = 0.0\n")).unwrap();
     let a = Simulator::new(s.clone()).take(50);
     let b = Simulator::new(s.clone()).take(50);
     assert_eq!(a, b);
@@ -112,7 +106,10 @@ fn the_simulator_is_deterministic_and_seeded() {
 #[test]
 fn iq_and_amplitude_come_from_one_scene() {
     // A receding target's I/Q phase advances by 4π·v·T/λ per sweep; its amplitude is |I/Q|.
-    let s = Scenario::parse(&format!("{MINIMAL}noise = 0.0\n[[target]]\nrange_m = 1000.0\nbearing_deg = 0.0\nspeed_kn = 10.0\ncourse_deg = 0.0\n")).unwrap();
+    let s = Scenario::parse(&format!(
+        "{MINIMAL}noise = 0.0\n[[target]]\nrange_m = 1000.0\nbearing_deg = 0.0\nspeed_kn = 10.0\ncourse_deg = 0.0\n"
+    ))
+    .unwrap();
     let sim = Simulator::new(s.clone()).with_iq(true);
     let cell = (1000.0 / (3000.0 / 1024.0)) as usize;
     let z0 = sim.sweep(0).iq.unwrap()[cell];
@@ -123,8 +120,5 @@ fn iq_and_amplitude_come_from_one_scene() {
     let v = 10.0 * 1852.0 / 3600.0;
     let lambda = 299_792_458.0 / 9.41e9;
     let want = -4.0 * std::f64::consts::PI * v * 1e-3 / lambda;
-    assert!(
-        (dphi - want).abs() < 1e-3,
-        "phase step {dphi}, expected {want}"
-    );
+    assert!((dphi - want).abs() < 1e-3, "phase step {dphi}, expected {want}");
 }

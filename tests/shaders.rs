@@ -8,15 +8,9 @@ use wgpu::naga;
 
 #[test]
 fn every_stage_validates() {
-    let failures: Vec<String> = STAGES
-        .iter()
-        .filter_map(|(name, _)| validate(name).err().map(|e| format!("{name}:\n{e}")))
-        .collect();
-    assert!(
-        failures.is_empty(),
-        "shader validation failed:\n{}",
-        failures.join("\n")
-    );
+    let failures: Vec<String> =
+        STAGES.iter().filter_map(|(name, _)| validate(name).err().map(|e| format!("{name}:\n{e}"))).collect();
+    assert!(failures.is_empty(), "shader validation failed:\n{}", failures.join("\n"));
     assert!(STAGES.len() >= 4);
 }
 
@@ -26,13 +20,7 @@ fn wgsl_struct(stage: &str, name: &str) -> (Vec<(String, u32)>, u32) {
     for (_, ty) in module.types.iter() {
         if ty.name.as_deref() == Some(name) {
             if let naga::TypeInner::Struct { members, span } = &ty.inner {
-                return (
-                    members
-                        .iter()
-                        .map(|m| (m.name.clone().unwrap(), m.offset))
-                        .collect(),
-                    *span,
-                );
+                return (members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect(), *span);
             }
         }
     }
@@ -53,40 +41,13 @@ fn shared_structs_match_naga_layout() {
     check_layout!(
         "despeckle",
         Params,
-        [
-            samples,
-            sweep_words,
-            size,
-            interp,
-            despeckle_mode,
-            threshold,
-            n1,
-            n2,
-            rings,
-            _pad0,
-            _pad1,
-            _pad2
-        ]
+        [samples, sweep_words, size, interp, despeckle_mode, threshold, n1, n2, rings, _pad0, _pad1, _pad2]
     );
-    check_layout!(
-        "despeckle",
-        DespeckleJob,
-        [slot, prev_slot, next_slot, scale]
-    );
+    check_layout!("despeckle", DespeckleJob, [slot, prev_slot, next_slot, scale]);
     check_layout!("scan_convert", TableEntry, [pixel, angle, radius]);
-    check_layout!(
-        "scan_convert",
-        Sector,
-        [
-            first, count, kind, beta, span, shift, divisions, weight, slot_a, slot_b
-        ]
-    );
+    check_layout!("scan_convert", Sector, [first, count, kind, beta, span, shift, divisions, weight, slot_a, slot_b]);
     check_layout!("scan_convert", Chunk, [sector, start]);
-    check_layout!(
-        "scan_convert",
-        Group,
-        [first_chunk, chunk_count, _pad0, _pad1]
-    );
+    check_layout!("scan_convert", Group, [first_chunk, chunk_count, _pad0, _pad1]);
     check_layout!("full_redraw", RedrawParams, [spokes, samples, size, scale]);
 }
 

@@ -1,7 +1,8 @@
 //! CPU twin of shaders/colorize.wgsl (repaint after a palette change) and of
 //! shaders/paint.wgsl (a raster word through the palette into the image).
 
-use crate::layout::{Chunk, Group, Params, RASTER_VALID, Sector, WORKGROUP};
+use super::chunk::for_each_work;
+use crate::layout::{Chunk, Group, Params, RASTER_VALID, Sector};
 use crate::palette::NO_DATA;
 use crate::raster::PixelTable;
 use image::RgbaImage;
@@ -14,6 +15,7 @@ pub fn paint(palette: &[u32], image: &mut RgbaImage, x: u32, y: u32, word: u32) 
     image.put_pixel(x, y, image::Rgba(colour.to_le_bytes()));
 }
 
+#[allow(clippy::too_many_arguments)] // the shader's bindings, in its order
 pub fn colorize(
     params: &Params,
     group: &Group,
@@ -24,18 +26,9 @@ pub fn colorize(
     palette: &[u32],
     image: &mut RgbaImage,
 ) {
-    for workgroup in 0..group.chunk_count {
-        let c = chunks[(group.first_chunk + workgroup) as usize];
-        let s = &sectors[c.sector as usize];
-        for lid in 0..WORKGROUP {
-            let local = c.start + lid;
-            if local >= s.count {
-                break;
-            }
-            let pixel = table.entries[(s.first + local) as usize].pixel;
-            let x = pixel & 0xFFFF;
-            let y = pixel >> 16;
-            paint(palette, image, x, y, raster[(y * params.size + x) as usize]);
-        }
-    }
+    for_each_work(group, sectors, chunks, table, |_, e| {
+        let x = e.pixel & 0xFFFF;
+        let y = e.pixel >> 16;
+        paint(palette, image, x, y, raster[(y * params.size + x) as usize]);
+    });
 }

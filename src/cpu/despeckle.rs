@@ -27,12 +27,10 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
         }
     }
     if params.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
-        if job.prev_slot != NO_SLOT && raw_sample(params, raw, job.prev_slot, n) >= params.threshold
-        {
+        if job.prev_slot != NO_SLOT && raw_sample(params, raw, job.prev_slot, n) >= params.threshold {
             return v;
         }
-        if job.next_slot != NO_SLOT && raw_sample(params, raw, job.next_slot, n) >= params.threshold
-        {
+        if job.next_slot != NO_SLOT && raw_sample(params, raw, job.next_slot, n) >= params.threshold {
             return v;
         }
     }
@@ -55,9 +53,7 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
             let first = (ring as f32 * job.scale) as u32;
             let mut out = NO_SAMPLE;
             if first < params.samples {
-                let end = (((ring + 1) as f32 * job.scale).ceil() as u32)
-                    .max(first + 1)
-                    .min(params.samples);
+                let end = (((ring + 1) as f32 * job.scale).ceil() as u32).max(first + 1).min(params.samples);
                 out = 0;
                 for n in first..end {
                     out = out.max(despeckle_sample(params, raw, job, n));

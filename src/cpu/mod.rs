@@ -3,6 +3,7 @@
 //!
 //! It is the source of the golden images and the `--backend cpu` renderer.
 
+pub mod chunk;
 pub mod colorize;
 pub mod despeckle;
 pub mod full_redraw;

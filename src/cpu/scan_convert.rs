@@ -1,16 +1,16 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
 //! each pixel painted as it is written.
 
+use super::chunk::for_each_work;
 use super::colorize::paint;
-use crate::layout::{
-    Chunk, Group, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, WORKGROUP,
-};
+use crate::layout::{Chunk, Group, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector};
 use crate::raster::PixelTable;
 use image::RgbaImage;
 
 const INTERP_HOLD: u32 = 1;
 const INTERP_AVERAGE: u32 = 2;
 
+#[allow(clippy::manual_div_ceil)] // written as the WGSL is
 fn interpolate(params: &Params, s: &Sector, angle: u32, radius: f32, despeckled: &[u32]) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle.wrapping_sub(s.beta);
@@ -72,23 +72,14 @@ pub fn scan_convert(
     palette: &[u32],
     image: &mut RgbaImage,
 ) {
-    for workgroup in 0..group.chunk_count {
-        let c = chunks[(group.first_chunk + workgroup) as usize];
-        let s = &sectors[c.sector as usize];
-        for lid in 0..WORKGROUP {
-            let local = c.start + lid;
-            if local >= s.count {
-                break;
-            }
-            let e = table.entries[(s.first + local) as usize];
-            let x = e.pixel & 0xFFFF;
-            let y = e.pixel >> 16;
-            let mut word = 0;
-            if s.kind != SECTOR_NO_DATA {
-                word = interpolate(params, s, e.angle, e.radius, despeckled);
-            }
-            raster[(y * params.size + x) as usize] = word;
-            paint(palette, image, x, y, word);
+    for_each_work(group, sectors, chunks, table, |s, e| {
+        let x = e.pixel & 0xFFFF;
+        let y = e.pixel >> 16;
+        let mut word = 0;
+        if s.kind != SECTOR_NO_DATA {
+            word = interpolate(params, s, e.angle, e.radius, despeckled);
         }
-    }
+        raster[(y * params.size + x) as usize] = word;
+        paint(palette, image, x, y, word);
+    });
 }

@@ -58,12 +58,7 @@ pub struct GpuBackend {
 }
 
 pub(crate) fn layout_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty,
-        count: None,
-    }
+    wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::COMPUTE, ty, count: None }
 }
 
 pub(crate) fn storage(read_only: bool) -> wgpu::BindingType {
@@ -97,10 +92,7 @@ pub(crate) fn pipeline(
     entries: &[wgpu::BindGroupLayoutEntry],
     resources: Vec<wgpu::BindingResource<'_>>,
 ) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
-    let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(stage),
-        entries,
-    });
+    let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(stage), entries });
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(stage),
         bind_group_layouts: &[Some(&bgl)],
@@ -118,10 +110,7 @@ pub(crate) fn pipeline(
     let bind_entries: Vec<wgpu::BindGroupEntry> = entries
         .iter()
         .zip(resources)
-        .map(|(e, resource)| wgpu::BindGroupEntry {
-            binding: e.binding,
-            resource,
-        })
+        .map(|(e, resource)| wgpu::BindGroupEntry { binding: e.binding, resource })
         .collect();
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(stage),
@@ -135,20 +124,14 @@ pub(crate) fn storage_buffer(device: &wgpu::Device, label: &str, contents: &[u8]
     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some(label),
         contents,
-        usage: wgpu::BufferUsages::STORAGE
-            | wgpu::BufferUsages::COPY_DST
-            | wgpu::BufferUsages::COPY_SRC,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC,
     })
 }
 
 pub(crate) fn image_texture(device: &wgpu::Device, size: u32) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some("ppi image"),
-        size: wgpu::Extent3d {
-            width: size,
-            height: size,
-            depth_or_array_layers: 1,
-        },
+        size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -183,37 +166,17 @@ impl GpuBackend {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let zeros = |n: usize| vec![0u8; n.max(4)];
-        let raw = storage_buffer(
-            device,
-            "raw ring",
-            &zeros((ring_capacity * params.sweep_words * 4) as usize),
-        );
-        let despeckled = storage_buffer(
-            device,
-            "despeckled ring",
-            &zeros((ring_capacity * params.rings * 4) as usize),
-        );
-        let jobs = storage_buffer(
-            device,
-            "jobs",
-            &zeros(max_jobs as usize * size_of::<DespeckleJob>()),
-        );
-        let sectors = storage_buffer(
-            device,
-            "sectors",
-            &zeros(max_sectors as usize * size_of::<Sector>()),
-        );
+        let raw = storage_buffer(device, "raw ring", &zeros((ring_capacity * params.sweep_words * 4) as usize));
+        let despeckled = storage_buffer(device, "despeckled ring", &zeros((ring_capacity * params.rings * 4) as usize));
+        let jobs = storage_buffer(device, "jobs", &zeros(max_jobs as usize * size_of::<DespeckleJob>()));
+        let sectors = storage_buffer(device, "sectors", &zeros(max_sectors as usize * size_of::<Sector>()));
         let groups = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("groups"),
             size: group_stride * max_sectors as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let chunks = storage_buffer(
-            device,
-            "chunks",
-            &zeros(max_chunks as usize * size_of::<Chunk>()),
-        );
+        let chunks = storage_buffer(device, "chunks", &zeros(max_chunks as usize * size_of::<Chunk>()));
         let table_buf = storage_buffer(device, "pixel table", cast_slice(&table.entries));
         let raster = storage_buffer(device, "raster", &zeros((size * size * 4) as usize));
         let palette_buf = storage_buffer(device, "palette", cast_slice(palette));
@@ -330,28 +293,17 @@ impl GpuBackend {
         let mut encoder = self.begin("batch");
         let bytes = self.params.sweep_words as u64 * 4;
         for run in &plan.uploads {
-            self.stage(
-                &mut encoder,
-                Target::Raw,
-                run.slot as u64 * bytes,
-                cast_slice(&run.words),
-            );
+            self.stage(&mut encoder, Target::Raw, run.slot as u64 * bytes, cast_slice(&run.words));
         }
         self.stage(&mut encoder, Target::Jobs, 0, cast_slice(&plan.jobs));
         self.stage_sectors(&mut encoder, plan);
         {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("batch"),
-                timestamp_writes: None,
-            });
+            let mut pass = encoder
+                .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("batch"), timestamp_writes: None });
             if !plan.jobs.is_empty() {
                 pass.set_pipeline(&self.despeckle.0);
                 pass.set_bind_group(0, &self.despeckle.1, &[]);
-                pass.dispatch_workgroups(
-                    self.params.rings.div_ceil(WORKGROUP),
-                    plan.jobs.len() as u32,
-                    1,
-                );
+                pass.dispatch_workgroups(self.params.rings.div_ceil(WORKGROUP), plan.jobs.len() as u32, 1);
             }
             for (i, g) in plan.groups.iter().enumerate() {
                 let offset = [(i as u64 * self.group_stride) as u32];
@@ -373,10 +325,8 @@ impl GpuBackend {
         self.stage(&mut encoder, Target::Palette, 0, cast_slice(palette));
         self.stage_sectors(&mut encoder, plan);
         {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("recolor"),
-                timestamp_writes: None,
-            });
+            let mut pass = encoder
+                .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("recolor"), timestamp_writes: None });
             let (x, y) = plan.groups[0].workgroups();
             pass.set_pipeline(&self.colorize.0);
             pass.set_bind_group(0, &self.colorize.1, &[0]);
@@ -388,8 +338,7 @@ impl GpuBackend {
     fn begin(&self, label: &str) -> wgpu::CommandEncoder {
         // Lets the staging belt take back the chunks of batches the GPU has finished.
         let _ = self.device.poll(wgpu::PollType::Poll);
-        self.device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) })
+        self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) })
     }
 
     fn submit(&mut self, encoder: wgpu::CommandEncoder) {
@@ -401,13 +350,7 @@ impl GpuBackend {
     /// Copies `data` into a buffer through the staging belt, in the encoder's order. (Through
     /// `queue.write_buffer` every write had a fresh staging buffer, whose page faults cost
     /// lavapipe more CPU per batch than the shaders did.)
-    fn stage(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        target: Target,
-        offset: u64,
-        data: &[u8],
-    ) {
+    fn stage(&mut self, encoder: &mut wgpu::CommandEncoder, target: Target, offset: u64, data: &[u8]) {
         let Some(size) = wgpu::BufferSize::new(data.len() as u64) else {
             return;
         };
@@ -419,9 +362,7 @@ impl GpuBackend {
             Target::Groups => &self.groups,
             Target::Palette => &self.palette,
         };
-        self.belt
-            .write_buffer(encoder, buffer, offset, size)
-            .copy_from_slice(data);
+        self.belt.write_buffer(encoder, buffer, offset, size).copy_from_slice(data);
     }
 
     /// The sector, chunk and group lists of a plan (each group at its dynamic-offset stride).
@@ -451,23 +392,13 @@ impl GpuBackend {
 
     /// Raster words, row-major (bit 8 = data, bits 0–7 amplitude).
     pub fn read_raster(&self) -> Result<Vec<u32>, GpuError> {
-        let bytes = readback::read_buffer(
-            &self.device,
-            &self.queue,
-            &self.raster,
-            (self.size * self.size * 4) as u64,
-        )?;
+        let bytes = readback::read_buffer(&self.device, &self.queue, &self.raster, (self.size * self.size * 4) as u64)?;
         Ok(cast_slice(&bytes).to_vec())
     }
 
     /// The despeckled ring, slot-major.
     pub fn read_despeckled(&self) -> Result<Vec<u32>, GpuError> {
-        let bytes = readback::read_buffer(
-            &self.device,
-            &self.queue,
-            &self.despeckled,
-            self.despeckled.size(),
-        )?;
+        let bytes = readback::read_buffer(&self.device, &self.queue, &self.despeckled, self.despeckled.size())?;
         Ok(cast_slice(&bytes).to_vec())
     }
 

@@ -48,18 +48,12 @@ impl GpuContext {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
         desc.backends = backends;
         let instance = wgpu::Instance::new(desc);
-        let wanted = std::env::var("WGPU_ADAPTER_NAME")
-            .ok()
-            .map(|s| s.to_lowercase());
+        let wanted = std::env::var("WGPU_ADAPTER_NAME").ok().map(|s| s.to_lowercase());
         let mut adapters: Vec<wgpu::Adapter> = instance
             .enumerate_adapters(backends)
             .await
             .into_iter()
-            .filter(|a| {
-                wanted
-                    .as_ref()
-                    .is_none_or(|w| a.get_info().name.to_lowercase().contains(w))
-            })
+            .filter(|a| wanted.as_ref().is_none_or(|w| a.get_info().name.to_lowercase().contains(w)))
             .collect();
         adapters.sort_by_key(|a| match a.get_info().device_type {
             wgpu::DeviceType::DiscreteGpu => 0,
@@ -71,9 +65,7 @@ impl GpuContext {
         let Some(adapter) = adapters.into_iter().next() else {
             return Err(GpuError::NoAdapter(format!(
                 "none found for backends {backends:?}{} (install mesa-vulkan-drivers for lavapipe)",
-                wanted
-                    .map(|w| format!(" matching WGPU_ADAPTER_NAME '{w}'"))
-                    .unwrap_or_default()
+                wanted.map(|w| format!(" matching WGPU_ADAPTER_NAME '{w}'")).unwrap_or_default()
             )));
         };
         let adapter_info = adapter.get_info();
@@ -88,43 +80,25 @@ impl GpuContext {
             })
             .await
             .map_err(|e| GpuError::Device(e.to_string()))?;
-        Ok(GpuContext {
-            device,
-            queue,
-            adapter_info,
-        })
+        Ok(GpuContext { device, queue, adapter_info })
     }
 
     /// Wraps a device someone else opened (eframe's, in the viewer).
-    pub fn from_device(
-        device: wgpu::Device,
-        queue: wgpu::Queue,
-        adapter_info: wgpu::AdapterInfo,
-    ) -> Self {
-        GpuContext {
-            device,
-            queue,
-            adapter_info,
-        }
+    pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, adapter_info: wgpu::AdapterInfo) -> Self {
+        GpuContext { device, queue, adapter_info }
     }
 
     /// One line naming the adapter, its backend and driver.
     pub fn describe(&self) -> String {
         let i = &self.adapter_info;
-        format!(
-            "{} ({:?}, {:?}, driver {} {})",
-            i.name, i.backend, i.device_type, i.driver, i.driver_info
-        )
+        format!("{} ({:?}, {:?}, driver {} {})", i.name, i.backend, i.device_type, i.driver, i.driver_info)
     }
 }
 
 /// Blocks until all work submitted to `device` is done, or fails after `GPU_TIMEOUT`.
 pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
     device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: Some(GPU_TIMEOUT),
-        })
+        .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(GPU_TIMEOUT) })
         .map(|_| ())
         .map_err(|e| GpuError::Timeout(e.to_string()))
 }

@@ -3,9 +3,7 @@
 //! Uploads go through a staging belt, one copy per run of consecutive spokes, as the
 //! pipeline's do, so the comparison is of drawing, not of upload paths.
 
-use super::backend::{
-    image_binding, image_texture, layout_entry, pipeline, storage, storage_buffer, uniform,
-};
+use super::backend::{image_binding, image_texture, layout_entry, pipeline, storage, storage_buffer, uniform};
 use super::context::{GpuContext, GpuError, wait};
 use crate::layout::RedrawParams;
 use bytemuck::{bytes_of, cast_slice};
@@ -29,11 +27,7 @@ impl FullRedraw {
             contents: bytes_of(&redraw),
             usage: wgpu::BufferUsages::UNIFORM,
         });
-        let polar = storage_buffer(
-            device,
-            "polar store",
-            &vec![0u8; (redraw.spokes * redraw.samples * 4) as usize],
-        );
+        let polar = storage_buffer(device, "polar store", &vec![0u8; (redraw.spokes * redraw.samples * 4) as usize]);
         let palette = storage_buffer(device, "palette", cast_slice(palette));
         let texture = image_texture(device, redraw.size);
         let view = texture.create_view(&Default::default());
@@ -68,11 +62,8 @@ impl FullRedraw {
     /// store, then redraws every pixel (submitted, not waited for).
     pub fn frame(&mut self, spokes: &[(u32, Vec<u32>)]) {
         let _ = self.device.poll(wgpu::PollType::Poll);
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("full redraw"),
-            });
+        let mut encoder =
+            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("full redraw") });
         let row = self.redraw.samples as u64 * 4;
         let mut run: Vec<u32> = Vec::new();
         let mut start = 0;
@@ -82,8 +73,7 @@ impl FullRedraw {
             }
             run.extend_from_slice(samples);
             if spokes.get(i + 1).is_none_or(|(next, _)| *next != spoke + 1) {
-                let size =
-                    wgpu::BufferSize::new(run.len() as u64 * 4).expect("a run holds a spoke");
+                let size = wgpu::BufferSize::new(run.len() as u64 * 4).expect("a run holds a spoke");
                 self.belt
                     .write_buffer(&mut encoder, &self.polar, start as u64 * row, size)
                     .copy_from_slice(cast_slice(&run));

@@ -16,9 +16,7 @@ pub fn read_buffer(
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("readback"),
-    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
     encoder.copy_buffer_to_buffer(src, 0, &staging, 0, size);
     queue.submit([encoder.finish()]);
     map_and_read(device, &staging)
@@ -32,17 +30,15 @@ pub fn read_texture(
     size: u32,
 ) -> Result<RgbaImage, GpuError> {
     let row = size * 4;
-    let padded =
-        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let staging = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("texture readback"),
         size: padded as u64 * size as u64,
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("texture readback"),
-    });
+    let mut encoder =
+        device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("texture readback") });
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -52,17 +48,9 @@ pub fn read_texture(
         },
         wgpu::TexelCopyBufferInfo {
             buffer: &staging,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(size),
-            },
+            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(size) },
         },
-        wgpu::Extent3d {
-            width: size,
-            height: size,
-            depth_or_array_layers: 1,
-        },
+        wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
     );
     queue.submit([encoder.finish()]);
     let bytes = map_and_read(device, &staging)?;
@@ -83,11 +71,8 @@ fn map_and_read(device: &wgpu::Device, staging: &wgpu::Buffer) -> Result<Vec<u8>
     rx.recv_timeout(GPU_TIMEOUT)
         .map_err(|_| GpuError::Timeout("buffer map never completed".into()))?
         .map_err(|e| GpuError::Device(format!("buffer map failed: {e}")))?;
-    let data = staging
-        .slice(..)
-        .get_mapped_range()
-        .map_err(|e| GpuError::Device(format!("mapped range: {e}")))?
-        .to_vec();
+    let data =
+        staging.slice(..).get_mapped_range().map_err(|e| GpuError::Device(format!("mapped range: {e}")))?.to_vec();
     staging.unmap();
     Ok(data)
 }

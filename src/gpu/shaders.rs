@@ -9,15 +9,9 @@ use wgpu::naga;
 /// The compute stages, by name (each has its CPU twin in src/cpu/NAME.rs).
 pub const STAGES: &[(&str, &str)] = &[
     ("despeckle", include_str!("../../shaders/despeckle.wgsl")),
-    (
-        "scan_convert",
-        include_str!("../../shaders/scan_convert.wgsl"),
-    ),
+    ("scan_convert", include_str!("../../shaders/scan_convert.wgsl")),
     ("colorize", include_str!("../../shaders/colorize.wgsl")),
-    (
-        "full_redraw",
-        include_str!("../../shaders/full_redraw.wgsl"),
-    ),
+    ("full_redraw", include_str!("../../shaders/full_redraw.wgsl")),
 ];
 
 /// Files that stages import.
@@ -29,10 +23,7 @@ pub const IMPORTS: &[(&str, &str)] = &[
 
 /// The full source of a stage, imports expanded.
 pub fn assemble(stage: &str) -> Result<String, String> {
-    let (_, source) = STAGES
-        .iter()
-        .find(|(n, _)| *n == stage)
-        .ok_or_else(|| format!("no shader stage '{stage}'"))?;
+    let (_, source) = STAGES.iter().find(|(n, _)| *n == stage).ok_or_else(|| format!("no shader stage '{stage}'"))?;
     let mut out = String::new();
     let mut seen: Vec<&str> = Vec::new();
     expand(source, &mut out, &mut seen)?;
@@ -43,10 +34,8 @@ fn expand<'a>(source: &'a str, out: &mut String, seen: &mut Vec<&'a str>) -> Res
     for line in source.lines() {
         if let Some(name) = line.trim().strip_prefix("//#import ") {
             let name = name.trim();
-            let (n, text) = IMPORTS
-                .iter()
-                .find(|(n, _)| *n == name)
-                .ok_or_else(|| format!("unknown import '{name}'"))?;
+            let (n, text) =
+                IMPORTS.iter().find(|(n, _)| *n == name).ok_or_else(|| format!("unknown import '{name}'"))?;
             if !seen.contains(n) {
                 seen.push(n);
                 expand(text, out, seen)?;
@@ -62,14 +51,10 @@ fn expand<'a>(source: &'a str, out: &mut String, seen: &mut Vec<&'a str>) -> Res
 /// Parses and validates a stage with naga; the error carries source spans.
 pub fn validate(stage: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
     let source = assemble(stage)?;
-    let module = naga::front::wgsl::parse_str(&source)
+    let module = naga::front::wgsl::parse_str(&source).map_err(|e| e.emit_to_string_with_path(&source, stage))?;
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
         .map_err(|e| e.emit_to_string_with_path(&source, stage))?;
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .map_err(|e| e.emit_to_string_with_path(&source, stage))?;
     Ok((module, info))
 }
 

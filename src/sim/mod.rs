@@ -35,11 +35,7 @@ pub struct OwnshipState {
 
 impl Simulator {
     pub fn new(scenario: Scenario) -> Self {
-        Simulator {
-            scenario,
-            with_iq: false,
-            next: 0,
-        }
+        Simulator { scenario, with_iq: false, next: 0 }
     }
 
     /// Also produce coherent I/Q samples.
@@ -72,22 +68,11 @@ impl Simulator {
         let position = if w.abs() < 1e-12 {
             [v * t * c0.sin(), v * t * c0.cos()]
         } else {
-            [
-                v / w * (c0.cos() - (c0 + w * t).cos()),
-                v / w * ((c0 + w * t).sin() - c0.sin()),
-            ]
+            [v / w * (c0.cos() - (c0 + w * t).cos()), v / w * ((c0 + w * t).sin() - c0.sin())]
         };
-        let steps: f64 = o
-            .heading_steps
-            .iter()
-            .filter(|s| s.t_s <= t)
-            .map(|s| s.delta_deg)
-            .sum();
+        let steps: f64 = o.heading_steps.iter().filter(|s| s.t_s <= t).map(|s| s.delta_deg).sum();
         let heading_deg = (o.heading_deg + o.turn_rate_deg_s * t + steps).rem_euclid(360.0);
-        OwnshipState {
-            position,
-            heading_deg,
-        }
+        OwnshipState { position, heading_deg }
     }
 
     /// Position of target `i` at time t, metres east and north of own ship's start.
@@ -96,10 +81,7 @@ impl Simulator {
         let b = tg.bearing_deg.to_radians();
         let c = tg.course_deg.to_radians();
         let v = tg.speed_kn * KNOT;
-        [
-            tg.range_m * b.sin() + v * t * c.sin(),
-            tg.range_m * b.cos() + v * t * c.cos(),
-        ]
+        [tg.range_m * b.sin() + v * t * c.sin(), tg.range_m * b.cos() + v * t * c.cos()]
     }
 
     /// Sweep number k, computed on its own (its noise is seeded by k).
@@ -148,12 +130,8 @@ impl Simulator {
                 for (j, cell_z) in z.iter_mut().enumerate().take(last).skip(first) {
                     let range = (j as f64 + 0.5) * cell;
                     let depth = (range - enter).max(0.0);
-                    let ground = [
-                        own.position[0] + dir[0] * range,
-                        own.position[1] + dir[1] * range,
-                    ];
-                    let relief = 0.65 * terrain(ground, 140.0, s.seed)
-                        + 0.35 * terrain(ground, 45.0, s.seed ^ 1);
+                    let ground = [own.position[0] + dir[0] * range, own.position[1] + dir[1] * range];
+                    let relief = 0.65 * terrain(ground, 140.0, s.seed) + 0.35 * terrain(ground, 45.0, s.seed ^ 1);
                     let amp = land.amplitude
                         * (-depth / 120.0).exp().max(0.1 + 0.7 * relief.powi(2))
                         * (0.85 + 0.3 * rng.uniform());
@@ -168,8 +146,7 @@ impl Simulator {
         let noise_sigma = r.noise / RAYLEIGH_MEAN;
         for (j, cell_z) in z.iter_mut().enumerate() {
             let range = (j as f64 + 0.5) * cell;
-            let clutter = s.sea.clutter
-                * (s.sea.clutter_range_m / range.max(s.sea.clutter_range_m)).powf(1.5);
+            let clutter = s.sea.clutter * (s.sea.clutter_range_m / range.max(s.sea.clutter_range_m)).powf(1.5);
             let sigma = ((noise_sigma * noise_sigma) + (clutter / RAYLEIGH_MEAN).powi(2)).sqrt();
             let w = rng.complex_normal(sigma);
             cell_z[0] += w[0];
@@ -185,13 +162,8 @@ impl Simulator {
             }
         }
 
-        let amplitude = z
-            .iter()
-            .map(|c| (c[0].hypot(c[1])).round().min(255.0) as u8)
-            .collect();
-        let iq = self
-            .with_iq
-            .then(|| z.iter().map(|c| [c[0] as f32, c[1] as f32]).collect());
+        let amplitude = z.iter().map(|c| (c[0].hypot(c[1])).round().min(255.0) as u8).collect();
+        let iq = self.with_iq.then(|| z.iter().map(|c| [c[0] as f32, c[1] as f32]).collect());
         Sweep {
             time_s: t,
             azimuth_deg: antenna_deg as f32,

@@ -53,11 +53,7 @@ pub fn small_config(size: u32, samples: u32) -> PpiConfig {
 /// exactly. With UPDATE_SNAPSHOTS=1 it (re)writes the snapshot instead: goldens come from the
 /// CPU reference only, so they can be re-blessed without a GPU.
 pub fn check_snapshot(name: &str, actual: &RgbaImage) {
-    compare_snapshot(
-        name,
-        actual,
-        std::env::var("UPDATE_SNAPSHOTS").as_deref() == Ok("1"),
-    );
+    compare_snapshot(name, actual, std::env::var("UPDATE_SNAPSHOTS").as_deref() == Ok("1"));
 }
 
 /// Compares a GPU image with the snapshot exactly; never writes it.
@@ -75,18 +71,9 @@ fn compare_snapshot(name: &str, actual: &RgbaImage, bless: bool) {
         return;
     }
     let expected = image::open(&path)
-        .unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (run with UPDATE_SNAPSHOTS=1 to create it)",
-                path.display()
-            )
-        })
+        .unwrap_or_else(|e| panic!("{}: {e} (run with UPDATE_SNAPSHOTS=1 to create it)", path.display()))
         .to_rgba8();
-    assert_eq!(
-        expected.dimensions(),
-        actual.dimensions(),
-        "{name}: size differs from the snapshot"
-    );
+    assert_eq!(expected.dimensions(), actual.dimensions(), "{name}: size differs from the snapshot");
     let mut diff = RgbaImage::new(actual.width(), actual.height());
     let mut differing = 0;
     for (x, y, p) in actual.enumerate_pixels() {
@@ -95,11 +82,7 @@ fn compare_snapshot(name: &str, actual: &RgbaImage, bless: bool) {
         diff.put_pixel(
             x,
             y,
-            if same {
-                image::Rgba([p[0] / 4, p[1] / 4, p[2] / 4, 255])
-            } else {
-                image::Rgba([255, 0, 0, 255])
-            },
+            if same { image::Rgba([p[0] / 4, p[1] / 4, p[2] / 4, 255]) } else { image::Rgba([255, 0, 0, 255]) },
         );
     }
     if differing > 0 {
@@ -107,10 +90,6 @@ fn compare_snapshot(name: &str, actual: &RgbaImage, bless: bool) {
         std::fs::create_dir_all(&dir).unwrap();
         actual.save(dir.join(format!("{name}.actual.png"))).unwrap();
         diff.save(dir.join(format!("{name}.diff.png"))).unwrap();
-        panic!(
-            "{name}: {differing} pixels differ from {}; actual and diff in {}",
-            path.display(),
-            dir.display()
-        );
+        panic!("{name}: {differing} pixels differ from {}; actual and diff in {}", path.display(), dir.display());
     }
 }
