@@ -13,13 +13,15 @@ const USAGE: &str = "usage:
                    [--interp linear|hold|average] [--despeckle on|off] [--despeckle-threshold 32]
                    [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG]
                    [--backend gpu|cpu] [--verbose]
-  radar-ppi bench [--json] [--seconds 2]";
+  radar-ppi bench [--json] [--seconds 2]
+  radar-ppi adapter    (prints the GPU adapter the other commands would use)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("render") => render(&args[1..]),
         Some("bench") => bench_command(&args[1..]),
+        Some("adapter") => adapter(),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -133,6 +135,12 @@ fn render(args: &[String]) -> Result<(), Failure> {
         rotations,
         ppi.backend_name()
     );
+    Ok(())
+}
+
+fn adapter() -> Result<(), Failure> {
+    let ctx = GpuContext::new().map_err(|e| Failure::Run(e.to_string()))?;
+    println!("{}", ctx.describe());
     Ok(())
 }
 
