@@ -81,3 +81,24 @@ struct RedrawParams {
     size: u32,
     scale: f32,
 }
+
+struct PulsePairParams {
+    samples: u32,
+    slots: u32,
+    dwells: u32,
+    _pad: u32,
+}
+
+struct Dwell {
+    slot: u32,
+    cell: u32,
+    count: u32,
+    lag: u32,
+}
+
+struct Autocorrelation {
+    r0: f32,
+    r_re: f32,
+    r_im: f32,
+    products: u32,
+}

@@ -139,3 +139,38 @@ pub struct RedrawParams {
     /// Pixel radius → sample index.
     pub scale: f32,
 }
+
+/// Constants of the pulse-pair pass (shaders/pulse_pair.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct PulsePairParams {
+    /// Complex samples per sweep in the I/Q ring.
+    pub samples: u32,
+    /// Sweeps the I/Q ring holds; sweep m of a dwell is slot (slot + m) mod this.
+    pub slots: u32,
+    pub dwells: u32,
+    pub _pad: u32,
+}
+
+/// One target's dwell: range cell `cell` over `count` consecutive sweeps from ring slot
+/// `slot` (the M sweeps that crossed it), autocorrelated at lag `lag` (Δm).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct Dwell {
+    pub slot: u32,
+    pub cell: u32,
+    pub count: u32,
+    pub lag: u32,
+}
+
+/// A dwell's autocorrelation: R(0) = mean |Z[m]|² over the M sweeps, and
+/// R(Δm) = mean conj(Z[m])·Z[m+Δm] over the L = M − Δm products (seed 000, equation 2).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct Autocorrelation {
+    pub r0: f32,
+    pub r_re: f32,
+    pub r_im: f32,
+    /// L, the products summed (0 when M < Δm + 1: no estimate).
+    pub products: u32,
+}

@@ -39,8 +39,11 @@
 
 pub mod config;
 pub mod cpu;
+pub mod doppler;
 pub mod gpu;
+pub mod ingest;
 pub mod layout;
+pub mod motion;
 pub mod palette;
 pub mod plan;
 pub mod ppi;

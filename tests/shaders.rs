@@ -2,7 +2,9 @@
 //! Rust struct shared with WGSL checked against naga's layout. No GPU needed.
 
 use radar_ppi::gpu::shaders::{STAGES, validate};
-use radar_ppi::layout::{Chunk, DespeckleJob, Group, Params, RedrawParams, Sector, TableEntry};
+use radar_ppi::layout::{
+    Autocorrelation, Chunk, DespeckleJob, Dwell, Group, Params, PulsePairParams, RedrawParams, Sector, TableEntry,
+};
 use std::mem::{offset_of, size_of};
 use wgpu::naga;
 
@@ -49,6 +51,9 @@ fn shared_structs_match_naga_layout() {
     check_layout!("scan_convert", Chunk, [sector, start]);
     check_layout!("scan_convert", Group, [first_chunk, chunk_count, _pad0, _pad1]);
     check_layout!("full_redraw", RedrawParams, [spokes, samples, size, scale]);
+    check_layout!("pulse_pair", PulsePairParams, [samples, slots, dwells, _pad]);
+    check_layout!("pulse_pair", Dwell, [slot, cell, count, lag]);
+    check_layout!("pulse_pair", Autocorrelation, [r0, r_re, r_im, products]);
 }
 
 #[test]

@@ -7,6 +7,7 @@ pub mod chunk;
 pub mod colorize;
 pub mod despeckle;
 pub mod full_redraw;
+pub mod pulse_pair;
 pub mod scan_convert;
 
 use crate::layout::Params;

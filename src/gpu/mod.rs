@@ -7,6 +7,7 @@
 pub mod backend;
 pub mod context;
 pub mod full_redraw;
+pub mod pulse_pair;
 pub mod readback;
 pub mod shaders;
 

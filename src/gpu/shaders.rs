@@ -12,6 +12,7 @@ pub const STAGES: &[(&str, &str)] = &[
     ("scan_convert", include_str!("../../shaders/scan_convert.wgsl")),
     ("colorize", include_str!("../../shaders/colorize.wgsl")),
     ("full_redraw", include_str!("../../shaders/full_redraw.wgsl")),
+    ("pulse_pair", include_str!("../../shaders/pulse_pair.wgsl")),
 ];
 
 /// Files that stages import.

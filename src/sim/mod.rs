@@ -7,7 +7,7 @@
 //! its radial velocity relative to the antenna, and amplitude and I/Q come from one scene.
 //! Solitary impulses (speckle) are added last, to amplitude and I/Q alike.
 
-mod rng;
+pub mod rng;
 
 use crate::scenario::Scenario;
 use crate::sweep::Sweep;

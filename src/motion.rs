@@ -1,0 +1,112 @@
+//! Ship motion: attitude samples, their interpolation to sweep times, and the antenna's
+//! position and velocity about the centre of gravity (seed 000, equations 3–10).
+//!
+//! Body axes: x forward, y starboard, z down. Roll φ positive = starboard down, pitch θ
+//! positive = bow up. The antenna's offset from the centre of gravity is A (a mast of height
+//! h is A = (0, 0, −h)); with roll and pitch it sits at R = Θ(θ)·Φ(φ)·A.
+
+use glam::{DMat3, DVec3};
+
+/// One inclination-sensor reading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attitude {
+    pub t_s: f64,
+    pub roll_deg: f64,
+    pub pitch_deg: f64,
+}
+
+/// Why a reading was refused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AttitudeReject {
+    /// NaN or infinite time, roll or pitch.
+    NotFinite,
+    /// Not later than the reading before it.
+    OutOfOrder,
+}
+
+/// Readings in time order, interpolated linearly to any time between the first and the last
+/// (seed 000, second embodiment: the sensor is slower than the sweeps and not in step).
+#[derive(Clone, Debug, Default)]
+pub struct AttitudeSeries {
+    samples: Vec<Attitude>,
+    /// Readings refused as not finite.
+    pub not_finite: u64,
+    /// Readings refused as out of order.
+    pub out_of_order: u64,
+}
+
+impl AttitudeSeries {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a reading; a bad one is counted and refused, the series is unchanged.
+    pub fn push(&mut self, a: Attitude) -> Result<(), AttitudeReject> {
+        if !(a.t_s.is_finite() && a.roll_deg.is_finite() && a.pitch_deg.is_finite()) {
+            self.not_finite += 1;
+            return Err(AttitudeReject::NotFinite);
+        }
+        if self.samples.last().is_some_and(|l| a.t_s <= l.t_s) {
+            self.out_of_order += 1;
+            return Err(AttitudeReject::OutOfOrder);
+        }
+        self.samples.push(a);
+        Ok(())
+    }
+
+    pub fn samples(&self) -> &[Attitude] {
+        &self.samples
+    }
+
+    /// The attitude at `t_s`, linearly interpolated; None outside the readings.
+    pub fn at(&self, t_s: f64) -> Option<Attitude> {
+        let s = &self.samples;
+        let k = s.partition_point(|a| a.t_s <= t_s);
+        if k == 0 || (k == s.len() && s.last()?.t_s < t_s) {
+            return None;
+        }
+        if k == s.len() {
+            return s.last().copied();
+        }
+        let (a, b) = (s[k - 1], s[k]);
+        let f = (t_s - a.t_s) / (b.t_s - a.t_s);
+        Some(Attitude {
+            t_s,
+            roll_deg: a.roll_deg + f * (b.roll_deg - a.roll_deg),
+            pitch_deg: a.pitch_deg + f * (b.pitch_deg - a.pitch_deg),
+        })
+    }
+}
+
+/// Φ(φ), seed equation 6: rotation about the x (forward) axis by the roll.
+pub fn roll_matrix(roll_rad: f64) -> DMat3 {
+    let (s, c) = roll_rad.sin_cos();
+    DMat3::from_cols(DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, c, s), DVec3::new(0.0, -s, c))
+}
+
+/// Θ(θ), seed equation 7: rotation about the y (starboard) axis by the pitch.
+pub fn pitch_matrix(pitch_rad: f64) -> DMat3 {
+    let (s, c) = pitch_rad.sin_cos();
+    DMat3::from_cols(DVec3::new(c, 0.0, -s), DVec3::new(0.0, 1.0, 0.0), DVec3::new(s, 0.0, c))
+}
+
+/// R = Θ(θ)·Φ(φ)·A, seed equation 5.
+pub fn antenna_position(attitude: &Attitude, lever_arm: DVec3) -> DVec3 {
+    pitch_matrix(attitude.pitch_deg.to_radians()) * roll_matrix(attitude.roll_deg.to_radians()) * lever_arm
+}
+
+/// The antenna's velocity about the centre of gravity at `t_s`: the central difference of its
+/// position over `dt_s` (the sweep spacing), from the interpolated attitude (seed equation 8,
+/// at sweep rate rather than sensor rate). None where the series does not cover t ± dt/2.
+pub fn antenna_velocity(series: &AttitudeSeries, lever_arm: DVec3, t_s: f64, dt_s: f64) -> Option<DVec3> {
+    let a = series.at(t_s - dt_s / 2.0)?;
+    let b = series.at(t_s + dt_s / 2.0)?;
+    Some((antenna_position(&b, lever_arm) - antenna_position(&a, lever_arm)) / dt_s)
+}
+
+/// The component of a body-frame velocity along the antenna azimuth α (degrees from the bow,
+/// clockwise): vx·cos α + vy·sin α, seed equation 10. Positive = towards the target.
+pub fn along_azimuth(v: DVec3, azimuth_deg: f64) -> f64 {
+    let (s, c) = azimuth_deg.to_radians().sin_cos();
+    v.x * c + v.y * s
+}
