@@ -2,6 +2,7 @@
 
 use radar_ppi::bench;
 use radar_ppi::cli::Options;
+use radar_ppi::doppler;
 use radar_ppi::gpu::GpuContext;
 use radar_ppi::{Orientation, Ppi, PpiConfig, Scenario, Simulator};
 use std::path::Path;
@@ -14,6 +15,8 @@ const USAGE: &str = "usage:
                    [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG]
                    [--backend gpu|cpu] [--verbose]
   radar-ppi bench [--json] [--seconds 2]
+  radar-ppi doppler --scenario FILE [--scans 5] [--lag 1] [--format csv|json]
+                    [--lever-arm X,Y,Z] [--backend gpu|cpu]
   radar-ppi adapter    (prints the GPU adapter the other commands would use)";
 
 fn main() -> ExitCode {
@@ -22,6 +25,7 @@ fn main() -> ExitCode {
         Some("render") => render(&args[1..]),
         Some("bench") => bench_command(&args[1..]),
         Some("adapter") => adapter(),
+        Some("doppler") => doppler(&args[1..]),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -135,6 +139,53 @@ fn render(args: &[String]) -> Result<(), Failure> {
         rotations,
         ppi.backend_name()
     );
+    Ok(())
+}
+
+fn doppler(args: &[String]) -> Result<(), Failure> {
+    let o =
+        Options::parse(args, &["scenario", "scans", "lag", "format", "lever-arm", "backend"], &[]).map_err(usage)?;
+    let scenario = Scenario::load(Path::new(o.required("scenario").map_err(usage)?)).map_err(Failure::Run)?;
+    let scans: u32 = o.get("scans", 5).map_err(usage)?;
+    let lag: u32 = o.get("lag", 1).map_err(usage)?;
+    if scans == 0 || lag == 0 {
+        return Err(usage("--scans and --lag must be at least 1".into()));
+    }
+    let lever_arm = match o.text("lever-arm") {
+        None => None,
+        Some("auto") => {
+            return Err(usage("--lever-arm auto: automatic calibration is not implemented yet; give X,Y,Z".into()));
+        }
+        Some(text) => {
+            let v: Vec<f64> = text
+                .split(',')
+                .map(|p| p.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| usage(format!("--lever-arm {text}: {e}")))?;
+            if v.len() != 3 || v.iter().any(|x| !x.is_finite()) {
+                return Err(usage(format!("--lever-arm {text}: expected X,Y,Z in metres")));
+            }
+            Some(glam::DVec3::new(v[0], v[1], v[2]))
+        }
+    };
+    let format = o.text("format").unwrap_or("csv");
+    if !matches!(format, "csv" | "json") {
+        return Err(usage(format!("--format {format}: expected csv|json")));
+    }
+    let ctx = match o.text("backend").unwrap_or("gpu") {
+        "cpu" => None,
+        "gpu" => match GpuContext::new() {
+            Ok(ctx) => Some(ctx),
+            Err(e) => {
+                eprintln!("radar-ppi: {e}; estimating on the CPU instead");
+                None
+            }
+        },
+        other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
+    };
+    let config = doppler::simulate::config_for(&scenario, lag, lever_arm);
+    let rows = doppler::simulate::run(&scenario, scans, config, ctx.as_ref()).map_err(Failure::Run)?;
+    print!("{}", if format == "csv" { doppler::output::csv(&rows) } else { doppler::output::json(&rows) });
     Ok(())
 }
 

@@ -24,11 +24,25 @@ pub enum AttitudeReject {
     OutOfOrder,
 }
 
-/// Readings in time order, interpolated linearly to any time between the first and the last
-/// (seed 000, second embodiment: the sensor is slower than the sweeps and not in step).
+/// How readings are interpolated to sweep times.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AttitudeInterpolation {
+    /// Straight lines between readings (seed 000, second embodiment). The antenna velocity it
+    /// implies is constant between readings: at 2 Hz and a 5.5 s roll on a 6 m mast it is off
+    /// by up to ±0.3 m/s near each reading.
+    Linear,
+    /// Cubic Hermite through the readings, tangents from the neighbouring readings
+    /// (Catmull–Rom); linear in the first and last interval. Its velocity follows the roll.
+    #[default]
+    Cubic,
+}
+
+/// Readings in time order, interpolated to any time between the first and the last (seed
+/// 000, second embodiment: the sensor is slower than the sweeps and not in step).
 #[derive(Clone, Debug, Default)]
 pub struct AttitudeSeries {
     samples: Vec<Attitude>,
+    pub interpolation: AttitudeInterpolation,
     /// Readings refused as not finite.
     pub not_finite: u64,
     /// Readings refused as out of order.
@@ -69,11 +83,28 @@ impl AttitudeSeries {
             return s.last().copied();
         }
         let (a, b) = (s[k - 1], s[k]);
-        let f = (t_s - a.t_s) / (b.t_s - a.t_s);
+        let h = b.t_s - a.t_s;
+        let f = (t_s - a.t_s) / h;
+        if self.interpolation == AttitudeInterpolation::Linear || k < 2 || k + 1 >= s.len() {
+            return Some(Attitude {
+                t_s,
+                roll_deg: a.roll_deg + f * (b.roll_deg - a.roll_deg),
+                pitch_deg: a.pitch_deg + f * (b.pitch_deg - a.pitch_deg),
+            });
+        }
+        let (p, n) = (s[k - 2], s[k + 1]);
+        // Hermite basis on [a, b]; tangents (per second) from the readings either side.
+        let (f2, f3) = (f * f, f * f * f);
+        let (h00, h10, h01, h11) = (2.0 * f3 - 3.0 * f2 + 1.0, f3 - 2.0 * f2 + f, -2.0 * f3 + 3.0 * f2, f3 - f2);
+        let cubic = |pv: f64, av: f64, bv: f64, nv: f64| {
+            let ma = (bv - pv) / (b.t_s - p.t_s);
+            let mb = (nv - av) / (n.t_s - a.t_s);
+            h00 * av + h10 * h * ma + h01 * bv + h11 * h * mb
+        };
         Some(Attitude {
             t_s,
-            roll_deg: a.roll_deg + f * (b.roll_deg - a.roll_deg),
-            pitch_deg: a.pitch_deg + f * (b.pitch_deg - a.pitch_deg),
+            roll_deg: cubic(p.roll_deg, a.roll_deg, b.roll_deg, n.roll_deg),
+            pitch_deg: cubic(p.pitch_deg, a.pitch_deg, b.pitch_deg, n.pitch_deg),
         })
     }
 }

@@ -46,9 +46,13 @@ pub struct Radar {
     pub speckle_rate: f64,
     #[serde(default = "default_speckle_amplitude")]
     pub speckle_amplitude: f64,
+    /// Per-pulse SNR of a target of amplitude 255 (others scale with amplitude²). Without it
+    /// target amplitudes are used as they are against `noise`.
+    #[serde(default)]
+    pub snr_db: Option<f64>,
 }
 
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Ownship {
     #[serde(default)]
@@ -63,6 +67,63 @@ pub struct Ownship {
     /// Sudden heading changes (the seed's foul-weather case): the compass jumps, the track does not.
     #[serde(default)]
     pub heading_steps: Vec<HeadingStep>,
+    /// Roll, a sum of sinusoids (positive = starboard down).
+    #[serde(default)]
+    pub roll: Vec<Oscillation>,
+    /// Pitch, a sum of sinusoids (positive = bow up).
+    #[serde(default)]
+    pub pitch: Vec<Oscillation>,
+    /// Inclination-sensor rate (not in step with the sweeps).
+    #[serde(default = "default_attitude_rate")]
+    pub attitude_rate_hz: f64,
+    /// The sensor reports the attitude of this long ago.
+    #[serde(default)]
+    pub attitude_delay_s: f64,
+    /// Standard deviation of the sensor's noise.
+    #[serde(default)]
+    pub attitude_noise_deg: f64,
+    /// Antenna offset from the centre of gravity, body axes (x forward, y starboard, z down).
+    #[serde(default = "default_antenna_offset")]
+    pub antenna_offset_m: [f64; 3],
+}
+
+impl Default for Ownship {
+    fn default() -> Self {
+        Ownship {
+            heading_deg: 0.0,
+            speed_kn: 0.0,
+            course_deg: 0.0,
+            turn_rate_deg_s: 0.0,
+            heading_steps: Vec::new(),
+            roll: Vec::new(),
+            pitch: Vec::new(),
+            attitude_rate_hz: default_attitude_rate(),
+            attitude_delay_s: 0.0,
+            attitude_noise_deg: 0.0,
+            antenna_offset_m: default_antenna_offset(),
+        }
+    }
+}
+
+/// One sinusoidal component of roll or pitch.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Oscillation {
+    pub amplitude_deg: f64,
+    pub period_s: f64,
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+impl Oscillation {
+    /// Angle (deg) and rate (deg/s) at time t of a sum of components.
+    pub fn sum(components: &[Oscillation], t: f64) -> (f64, f64) {
+        components.iter().fold((0.0, 0.0), |(a, r), c| {
+            let w = std::f64::consts::TAU / c.period_s;
+            let p = w * t + c.phase_deg.to_radians();
+            (a + c.amplitude_deg * p.sin(), r + c.amplitude_deg * w * p.cos())
+        })
+    }
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -142,6 +203,12 @@ fn default_land_amplitude() -> f64 {
 fn default_clutter_range() -> f64 {
     500.0
 }
+fn default_attitude_rate() -> f64 {
+    2.0
+}
+fn default_antenna_offset() -> [f64; 3] {
+    [0.0, 0.0, -6.0]
+}
 
 impl Scenario {
     /// Reads and checks a scenario file.
@@ -175,6 +242,22 @@ impl Scenario {
         non_negative("ownship.speed_kn", o.speed_kn)?;
         finite("ownship.course_deg", o.course_deg)?;
         finite("ownship.turn_rate_deg_s", o.turn_rate_deg_s)?;
+        for (key, list) in [("roll", &o.roll), ("pitch", &o.pitch)] {
+            for (i, c) in list.iter().enumerate() {
+                within(&format!("ownship.{key}[{i}].amplitude_deg"), c.amplitude_deg, 0.0, 45.0)?;
+                positive(&format!("ownship.{key}[{i}].period_s"), c.period_s)?;
+                finite(&format!("ownship.{key}[{i}].phase_deg"), c.phase_deg)?;
+            }
+        }
+        positive("ownship.attitude_rate_hz", o.attitude_rate_hz)?;
+        non_negative("ownship.attitude_delay_s", o.attitude_delay_s)?;
+        non_negative("ownship.attitude_noise_deg", o.attitude_noise_deg)?;
+        for (i, v) in o.antenna_offset_m.iter().enumerate() {
+            finite(&format!("ownship.antenna_offset_m[{i}]"), *v)?;
+        }
+        if let Some(snr) = r.snr_db {
+            finite("radar.snr_db", snr)?;
+        }
         for (i, s) in o.heading_steps.iter().enumerate() {
             non_negative(&format!("ownship.heading_steps[{i}].t_s"), s.t_s)?;
             finite(&format!("ownship.heading_steps[{i}].delta_deg"), s.delta_deg)?;

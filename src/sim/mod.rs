@@ -9,8 +9,10 @@
 
 pub mod rng;
 
-use crate::scenario::Scenario;
+use crate::motion::{Attitude, antenna_position};
+use crate::scenario::{Oscillation, Scenario};
 use crate::sweep::Sweep;
+use glam::DVec3;
 use rng::Rng;
 use std::f64::consts::{PI, TAU};
 
@@ -23,6 +25,18 @@ pub struct Simulator {
     scenario: Scenario,
     with_iq: bool,
     next: u64,
+}
+
+/// What a target really does at a time, seen from own ship's centre of gravity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetTruth {
+    pub range_m: f64,
+    /// True bearing, degrees.
+    pub bearing_deg: f64,
+    /// Ground radial velocity (the target's own motion along the line of sight), receding +.
+    pub v_ground_mps: f64,
+    /// Radial velocity relative to own ship's centre of gravity, receding +.
+    pub v_relative_mps: f64,
 }
 
 /// Own ship's state at a time.
@@ -75,6 +89,69 @@ impl Simulator {
         OwnshipState { position, heading_deg }
     }
 
+    /// Own ship's velocity over ground, m/s east and north.
+    pub fn ownship_velocity(&self, t: f64) -> [f64; 2] {
+        let o = &self.scenario.ownship;
+        let c = (o.course_deg + o.turn_rate_deg_s * t).to_radians();
+        [o.speed_kn * KNOT * c.sin(), o.speed_kn * KNOT * c.cos()]
+    }
+
+    /// The true attitude at time t.
+    pub fn attitude(&self, t: f64) -> Attitude {
+        let o = &self.scenario.ownship;
+        Attitude { t_s: t, roll_deg: Oscillation::sum(&o.roll, t).0, pitch_deg: Oscillation::sum(&o.pitch, t).0 }
+    }
+
+    /// The antenna's offset from the centre of gravity, body axes.
+    pub fn lever_arm(&self) -> DVec3 {
+        DVec3::from_array(self.scenario.ownship.antenna_offset_m)
+    }
+
+    /// The antenna's position at time t, metres east and north of own ship's start.
+    pub fn antenna_position(&self, t: f64) -> [f64; 2] {
+        let own = self.ownship(t);
+        let r = antenna_position(&self.attitude(t), self.lever_arm());
+        let (s, c) = own.heading_deg.to_radians().sin_cos();
+        [own.position[0] + r.x * s + r.y * c, own.position[1] + r.x * c - r.y * s]
+    }
+
+    /// The inclination sensor's readings up to `t_end`: at `attitude_rate_hz`, starting a
+    /// third of a period in (so not in step with the sweeps), each the attitude of
+    /// `attitude_delay_s` earlier plus Gaussian noise of `attitude_noise_deg`.
+    pub fn attitude_readings(&self, t_end: f64) -> Vec<Attitude> {
+        let o = &self.scenario.ownship;
+        let period = 1.0 / o.attitude_rate_hz;
+        let mut rng = Rng::new(self.scenario.seed ^ 0xA771_7DE5);
+        let mut out = Vec::new();
+        let mut t = period / 3.0;
+        while t <= t_end {
+            let truth = self.attitude(t - o.attitude_delay_s);
+            let n = rng.complex_normal(o.attitude_noise_deg);
+            out.push(Attitude { t_s: t, roll_deg: truth.roll_deg + n[0], pitch_deg: truth.pitch_deg + n[1] });
+            t += period;
+        }
+        out
+    }
+
+    /// What target `i` really does at time t.
+    pub fn truth(&self, i: usize, t: f64) -> TargetTruth {
+        let own = self.ownship(t);
+        let p = self.target_position(i, t);
+        let (dx, dy) = (p[0] - own.position[0], p[1] - own.position[1]);
+        let range = dx.hypot(dy);
+        let u = [dx / range, dy / range];
+        let tg = &self.scenario.targets[i];
+        let c = tg.course_deg.to_radians();
+        let vt = [tg.speed_kn * KNOT * c.sin(), tg.speed_kn * KNOT * c.cos()];
+        let vo = self.ownship_velocity(t);
+        TargetTruth {
+            range_m: range,
+            bearing_deg: dx.atan2(dy).to_degrees().rem_euclid(360.0),
+            v_ground_mps: u[0] * vt[0] + u[1] * vt[1],
+            v_relative_mps: u[0] * (vt[0] - vo[0]) + u[1] * (vt[1] - vo[1]),
+        }
+    }
+
     /// Position of target `i` at time t, metres east and north of own ship's start.
     pub fn target_position(&self, i: usize, t: f64) -> [f64; 2] {
         let tg = &self.scenario.targets[i];
@@ -98,18 +175,25 @@ impl Simulator {
         let mut rng = Rng::new(s.seed ^ k.wrapping_mul(0xD1B5_4A32_D192_ED03));
         let mut z = vec![[0.0f64; 2]; n];
 
-        // Targets, through the two-way power pattern exp(−4 ln2 (Δ/bw)²): −3 dB at ±bw/2.
+        // Targets, through the two-way power pattern exp(−4 ln2 (Δ/bw)²): −3 dB at ±bw/2, seen
+        // from the antenna, which rolls and pitches about the centre of gravity.
+        let antenna = self.antenna_position(t);
+        // With an SNR given, a target of amplitude 255 has that per-pulse SNR against the noise.
+        let snr_scale = match r.snr_db {
+            Some(db) if r.noise > 0.0 => (10f64.powf(db / 10.0) * 2.0).sqrt() * (r.noise / RAYLEIGH_MEAN) / 255.0,
+            _ => 1.0,
+        };
         for i in 0..s.targets.len() {
             let tg = &s.targets[i];
             let p = self.target_position(i, t);
-            let (dx, dy) = (p[0] - own.position[0], p[1] - own.position[1]);
+            let (dx, dy) = (p[0] - antenna[0], p[1] - antenna[1]);
             let range = (dx * dx + dy * dy).sqrt();
             let off = wrap180(dx.atan2(dy).to_degrees() - beam_deg);
             if off.abs() > 2.0 * r.beamwidth_deg {
                 continue;
             }
             let gain = (-2.0 * std::f64::consts::LN_2 * (off / r.beamwidth_deg).powi(2)).exp();
-            let amp = tg.amplitude * gain;
+            let amp = tg.amplitude * snr_scale * gain;
             let phase = -4.0 * PI * range / wavelength;
             let (lo, hi) = (range - tg.size_m / 2.0, range + tg.size_m / 2.0);
             let first = (lo / cell).floor().max(0.0) as usize;

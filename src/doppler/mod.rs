@@ -71,7 +71,7 @@ pub fn estimate(ac: &Autocorrelation, frequency_hz: f64, prt_s: f64, config: &Pu
     let v = -phase / std::f64::consts::PI * v_max;
     let invalid = if ac.products == 0 {
         Some("dwell shorter than lag + 1 sweeps")
-    } else if !(ac.r0 > 0.0) {
+    } else if ac.r0.is_nan() || ac.r0 <= 0.0 {
         Some("no signal")
     } else if sqi < sqi_needed(config, ac.products) {
         Some("low SQI (no coherent signal)")
@@ -80,3 +80,9 @@ pub fn estimate(ac: &Autocorrelation, frequency_hz: f64, prt_s: f64, config: &Pu
     };
     VelocityEstimate { v_mps: v, v_max_mps: v_max, sqi, invalid }
 }
+
+pub mod output;
+pub mod processor;
+pub mod simulate;
+pub mod targets;
+pub mod validity;

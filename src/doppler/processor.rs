@@ -1,0 +1,353 @@
+//! Per-target Doppler, scan by scan: sweeps with I/Q in, one row per target per scan out.
+//!
+//! For each completed rotation: despeckle the video along range, extract targets
+//! (`targets::extract`), associate them with last scan's (`targets::associate`),
+//! autocorrelate each target's dwell on the GPU or the CPU reference (`pulse_pair`), and
+//! turn that into velocities:
+//!
+//! * `v_raw` — the pulse-pair estimate, relative to the moving antenna;
+//! * `v_antenna` — the antenna's own velocity about the centre of gravity towards the target,
+//!   the mean over the dwell's sweeps of vx·cos α + vy·sin α, the velocity taken from the
+//!   attitude interpolated to each sweep (roll and pitch, plus the yaw term ψ̇·(−ry, rx) when
+//!   the heading turns);
+//! * `v_comp = v_raw + v_antenna` while compensation is applied (receding-positive: an
+//!   antenna moving towards the target shortens the range, making `v_raw` too low), else
+//!   `v_raw`;
+//! * `v_ground = v_comp + Vo·cos(αT − (θc − θh))`: own ship's velocity Vo over ground, on
+//!   course θc with heading θh, seen along the target's azimuth αT from the bow. (The seed
+//!   writes Voc = Vr − Vo·cos(αT − (θc − θh)) with approach positive; negating both
+//!   velocities gives this form.)
+
+use super::targets::{Track, associate, extract};
+use super::validity::{Compensation, CompensationState, ValidityConfig, assess};
+use super::{PulsePairConfig, VelocityEstimate, estimate};
+use crate::config::DespeckleConfig;
+use crate::cpu::despeckle::despeckle;
+use crate::cpu::pulse_pair::pulse_pair;
+use crate::gpu::GpuContext;
+use crate::gpu::pulse_pair::PulsePairGpu;
+use crate::layout::{Autocorrelation, DespeckleJob, Dwell, NO_SLOT, Params, PulsePairParams};
+use crate::motion::{Attitude, AttitudeSeries, along_azimuth, antenna_position, antenna_velocity};
+use crate::plan::pack_samples;
+use crate::sweep::Sweep;
+use glam::DVec3;
+use std::collections::HashMap;
+
+/// Everything the processor needs to know about the radar and the ship.
+#[derive(Clone, Debug)]
+pub struct DopplerConfig {
+    pub frequency_hz: f64,
+    pub prf_hz: f64,
+    pub pulse_pair: PulsePairConfig,
+    /// Video level at which a sample belongs to a target.
+    pub threshold: u8,
+    /// Smallest target, in samples above threshold.
+    pub min_samples: usize,
+    /// How far a target may move between scans and keep its id, metres.
+    pub gate_m: f64,
+    /// Antenna offset from the centre of gravity, body axes.
+    pub lever_arm: DVec3,
+    pub validity: ValidityConfig,
+    /// Solitary-data removal applied to the video before extraction (along range).
+    pub despeckle: DespeckleConfig,
+}
+
+/// One output row: a target in a scan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TargetRow {
+    pub scan: u32,
+    pub id: u32,
+    pub time_s: f64,
+    pub range_m: f64,
+    /// True bearing, degrees.
+    pub bearing_deg: f64,
+    /// Antenna azimuth from the bow, degrees.
+    pub azimuth_deg: f64,
+    pub v_raw_mps: f64,
+    pub v_antenna_mps: f64,
+    pub v_comp_mps: f64,
+    pub v_ground_mps: f64,
+    pub sqi: f64,
+    pub valid: bool,
+    pub compensation: Compensation,
+    /// Why the estimate is invalid or compensation not applied, if so.
+    pub reason: Option<String>,
+}
+
+/// Field names of a row, in order (an interface: keep them).
+pub const FIELDS: [&str; 13] = [
+    "scan",
+    "id",
+    "time_s",
+    "range_m",
+    "bearing_deg",
+    "azimuth_deg",
+    "v_raw_mps",
+    "v_antenna_mps",
+    "v_comp_mps",
+    "v_ground_mps",
+    "sqi",
+    "valid",
+    "compensation",
+];
+
+struct ScanSweep {
+    time_s: f64,
+    azimuth_deg: f64,
+    heading_deg: f64,
+    range_m: f64,
+    video: Vec<u8>,
+    iq: Vec<[f32; 2]>,
+}
+
+pub struct DopplerProcessor {
+    config: DopplerConfig,
+    gpu: Option<PulsePairGpu>,
+    samples: usize,
+    scan: Vec<ScanSweep>,
+    /// A completed rotation waiting for attitude readings to cover its last sweep.
+    pending: Option<Vec<ScanSweep>>,
+    scan_index: u32,
+    tracks: Vec<Track>,
+    next_id: u32,
+    attitude: AttitudeSeries,
+    state: CompensationState,
+    /// Last scan's (v_raw, v_antenna) by target id, for the many-target check.
+    last: HashMap<u32, (f64, f64)>,
+    ownship: (f64, f64),
+    /// Sweeps refused: no I/Q, wrong sample count, no heading.
+    pub refused: u64,
+}
+
+/// Longest dwell, in sweeps: the head of the scan is repeated this far past its end, so a
+/// target across the scan's start reads its sweeps in order.
+const MAX_DWELL: usize = 64;
+
+impl DopplerProcessor {
+    /// A processor for sweeps of `samples` samples, up to `max_scan` sweeps a rotation; on the
+    /// GPU when `ctx` is given.
+    pub fn new(config: DopplerConfig, samples: usize, max_scan: usize, ctx: Option<&GpuContext>) -> Self {
+        let gpu = ctx.map(|c| PulsePairGpu::new(c, samples as u32, (max_scan + MAX_DWELL) as u32, 4096));
+        DopplerProcessor {
+            config,
+            gpu,
+            samples,
+            scan: Vec::new(),
+            pending: None,
+            scan_index: 0,
+            tracks: Vec::new(),
+            next_id: 0,
+            attitude: AttitudeSeries::new(),
+            state: CompensationState::default(),
+            last: HashMap::new(),
+            ownship: (0.0, 0.0),
+            refused: 0,
+        }
+    }
+
+    /// An inclination reading; bad ones are counted in `attitude()` and refused.
+    pub fn push_attitude(&mut self, a: Attitude) {
+        let _ = self.attitude.push(a);
+    }
+
+    pub fn attitude(&self) -> &AttitudeSeries {
+        &self.attitude
+    }
+
+    /// Own ship's speed over ground (m/s) and course (degrees true).
+    pub fn set_ownship(&mut self, speed_mps: f64, course_deg: f64) {
+        self.ownship = (speed_mps, course_deg);
+    }
+
+    /// Feeds one sweep. A rotation is complete when the antenna passes the bow; its rows come
+    /// out once the attitude readings reach past its last sweep (the sensor is slower than
+    /// the sweeps), or at the latest when the next rotation completes.
+    pub fn push(&mut self, sweep: &Sweep) -> Result<Option<Vec<TargetRow>>, String> {
+        let Some(iq) = sweep.iq.as_ref().filter(|iq| iq.len() == self.samples && sweep.amplitude.len() == self.samples)
+        else {
+            self.refused += 1;
+            return Ok(None);
+        };
+        let wrapped = self.scan.last().is_some_and(|l| (sweep.azimuth_deg as f64) < l.azimuth_deg - 180.0);
+        let mut rows = None;
+        if wrapped {
+            if let Some(waiting) = self.pending.take() {
+                rows = Some(self.process_scan(waiting)?);
+            }
+            self.pending = Some(std::mem::take(&mut self.scan));
+        }
+        let covered = |p: &Vec<ScanSweep>, a: &AttitudeSeries| {
+            let end = p.last().map_or(0.0, |s| s.time_s) + 1.0 / self.config.prf_hz;
+            a.samples().last().is_some_and(|l| l.t_s >= end)
+        };
+        if rows.is_none() && self.pending.as_ref().is_some_and(|p| covered(p, &self.attitude)) {
+            let waiting = self.pending.take().expect("checked above");
+            rows = Some(self.process_scan(waiting)?);
+        }
+        self.scan.push(ScanSweep {
+            time_s: sweep.time_s,
+            azimuth_deg: sweep.azimuth_deg as f64,
+            heading_deg: sweep.heading_deg.unwrap_or(0.0) as f64,
+            range_m: sweep.range_m as f64,
+            video: self.despeckle(&sweep.amplitude),
+            iq: iq.clone(),
+        });
+        Ok(rows)
+    }
+
+    fn despeckle(&self, amplitude: &[u8]) -> Vec<u8> {
+        let n = amplitude.len() as u32;
+        let d = &self.config.despeckle;
+        let params = Params {
+            samples: n,
+            sweep_words: n.div_ceil(4),
+            size: 0,
+            interp: 0,
+            despeckle_mode: if d.enabled { 1 } else { 0 },
+            threshold: d.threshold as u32,
+            n1: d.n1,
+            n2: d.n2,
+            rings: n,
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
+        };
+        let mut out = vec![0u32; n as usize];
+        let job = DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: NO_SLOT, scale: 1.0 };
+        despeckle(&params, &[job], &pack_samples(amplitude), &mut out);
+        out.into_iter().map(|v| v as u8).collect()
+    }
+
+    fn process_scan(&mut self, scan: Vec<ScanSweep>) -> Result<Vec<TargetRow>, String> {
+        let k_n = scan.len();
+        let video: Vec<Vec<u8>> = scan.iter().map(|s| s.video.clone()).collect();
+        let mut detections = extract(&video, self.config.threshold, self.config.min_samples);
+        detections.truncate(4096);
+        let lag = self.config.pulse_pair.lag;
+        let dwells: Vec<Dwell> = detections
+            .iter()
+            .map(|d| Dwell {
+                slot: d.first_sweep as u32,
+                cell: d.cell as u32,
+                count: d.sweeps.min(MAX_DWELL) as u32,
+                lag,
+            })
+            .collect();
+        // The scan as an I/Q ring, its head repeated after its end.
+        let slots = k_n + MAX_DWELL.min(k_n);
+        let mut ring: Vec<[f32; 2]> = Vec::with_capacity(slots * self.samples);
+        for k in 0..slots {
+            ring.extend_from_slice(&scan[k % k_n].iq);
+        }
+        let autocorrelations = match &mut self.gpu {
+            Some(gpu) => {
+                gpu.write_sweeps(0, &ring);
+                gpu.run(&dwells).map_err(|e| e.to_string())?
+            }
+            None => {
+                let pp = PulsePairParams {
+                    samples: self.samples as u32,
+                    slots: slots as u32,
+                    dwells: dwells.len() as u32,
+                    _pad: 0,
+                };
+                let mut out = vec![Autocorrelation { r0: 0.0, r_re: 0.0, r_im: 0.0, products: 0 }; dwells.len()];
+                pulse_pair(&pp, &dwells, &ring, &mut out);
+                out
+            }
+        };
+        let prt = 1.0 / self.config.prf_hz;
+        let positions: Vec<(f64, f64)> = detections
+            .iter()
+            .map(|d| {
+                let s = &scan[d.centre_sweep];
+                let range = (d.cell as f64 + 0.5) * s.range_m / self.samples as f64;
+                (range, (s.azimuth_deg + s.heading_deg).rem_euclid(360.0))
+            })
+            .collect();
+        let tracks = associate(&self.tracks, &positions, self.config.gate_m, &mut self.next_id);
+
+        // Velocities, and the antenna's share over each dwell.
+        let mut rows = Vec::with_capacity(detections.len());
+        let verdict = assess(&self.attitude, scan[k_n - 1].time_s, &self.config.validity);
+        let mut spreads = (0.0, 0.0, 0usize);
+        let mut now = HashMap::new();
+        for ((d, ac), track) in detections.iter().zip(&autocorrelations).zip(&tracks) {
+            let e: VelocityEstimate = estimate(ac, self.config.frequency_hz, prt, &self.config.pulse_pair);
+            let v_antenna = self.antenna_share(&scan, d.first_sweep, d.sweeps.min(MAX_DWELL), prt);
+            let centre = &scan[d.centre_sweep];
+            if e.valid() {
+                if let (Some(v_ant), Some(&(raw0, ant0))) = (v_antenna, self.last.get(&track.id)) {
+                    spreads.0 += (e.v_mps - raw0).abs();
+                    spreads.1 += (e.v_mps + v_ant - (raw0 + ant0)).abs();
+                    spreads.2 += 1;
+                }
+                if let Some(v_ant) = v_antenna {
+                    now.insert(track.id, (e.v_mps, v_ant));
+                }
+            }
+            rows.push((e, v_antenna, track, centre.time_s, centre.azimuth_deg, centre.heading_deg));
+        }
+        let valid_attitude = verdict.is_ok() && rows.iter().all(|r| r.1.is_some() || !r.0.valid());
+        let state = self.state.update(valid_attitude, spreads.0, spreads.1, spreads.2, &self.config.validity);
+        self.last = now;
+        self.tracks = tracks.clone();
+        let (vo, course) = self.ownship;
+        let out = rows
+            .into_iter()
+            .map(|(e, v_antenna, track, time_s, azimuth_deg, heading_deg)| {
+                // A dwell the attitude does not cover cannot be compensated whatever the scan.
+                let state = if v_antenna.is_none() && state.applies() { Compensation::Suspended } else { state };
+                let v_ant = v_antenna.unwrap_or(0.0);
+                let v_comp = if state.applies() { e.v_mps + v_ant } else { e.v_mps };
+                let v_ground = v_comp + vo * (azimuth_deg - (course - heading_deg)).to_radians().cos();
+                let reason = e.invalid.map(str::to_string).or_else(|| match (&verdict, state) {
+                    (Err(why), _) => Some(why.clone()),
+                    (Ok(()), Compensation::Improper) => Some("compensation increased scan-to-scan change".into()),
+                    (Ok(()), Compensation::Suspended) => Some("attitude does not cover the dwell".into()),
+                    _ => None,
+                });
+                TargetRow {
+                    scan: self.scan_index,
+                    id: track.id,
+                    time_s,
+                    range_m: track.range_m,
+                    bearing_deg: track.bearing_deg,
+                    azimuth_deg,
+                    v_raw_mps: e.v_mps,
+                    v_antenna_mps: v_ant,
+                    v_comp_mps: v_comp,
+                    v_ground_mps: v_ground,
+                    sqi: e.sqi,
+                    valid: e.valid(),
+                    compensation: state,
+                    reason,
+                }
+            })
+            .collect();
+        self.scan_index += 1;
+        Ok(out)
+    }
+
+    /// Mean over the dwell's sweeps of the antenna's velocity towards the target; None where
+    /// the attitude does not cover the dwell.
+    fn antenna_share(&self, scan: &[ScanSweep], first: usize, count: usize, prt: f64) -> Option<f64> {
+        let k_n = scan.len();
+        let mut sum = 0.0;
+        for m in 0..count {
+            let k = (first + m) % k_n;
+            let s = &scan[k];
+            let mut v = antenna_velocity(&self.attitude, self.config.lever_arm, s.time_s, prt)?;
+            // Yaw: a turning heading swings an antenna that is off the centre of gravity.
+            let (prev, next) = (&scan[(k + k_n - 1) % k_n], &scan[(k + 1) % k_n]);
+            let dt = next.time_s - prev.time_s;
+            if dt > 0.0 {
+                let turn = ((next.heading_deg - prev.heading_deg + 540.0).rem_euclid(360.0) - 180.0).to_radians() / dt;
+                let r = antenna_position(&self.attitude.at(s.time_s)?, self.config.lever_arm);
+                v += DVec3::new(-turn * r.y, turn * r.x, 0.0);
+            }
+            sum += along_azimuth(v, s.azimuth_deg);
+        }
+        Some(sum / count.max(1) as f64)
+    }
+}

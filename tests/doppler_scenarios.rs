@@ -1,0 +1,140 @@
+//! The Doppler processor on simulated scenes, against the simulator's truth.
+
+mod common;
+
+use radar_ppi::Scenario;
+use radar_ppi::doppler::processor::TargetRow;
+use radar_ppi::doppler::simulate::{config_for, run};
+use radar_ppi::doppler::validity::Compensation;
+use radar_ppi::sim::Simulator;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(&common::repo(&format!("assets/scenarios/{name}.toml"))).unwrap()
+}
+
+/// Each valid row with the index of the true target it is (nearest within 60 m) and that
+/// target's truth at the row's time.
+fn matched(s: &Scenario, rows: &[TargetRow]) -> Vec<(TargetRow, usize, radar_ppi::sim::TargetTruth)> {
+    let sim = Simulator::new(s.clone());
+    rows.iter()
+        .filter(|r| r.valid)
+        .filter_map(|r| {
+            let xy = |range: f64, b: f64| (range * b.to_radians().sin(), range * b.to_radians().cos());
+            let (x, y) = xy(r.range_m, r.bearing_deg);
+            (0..s.targets.len())
+                .map(|i| (i, sim.truth(i, r.time_s)))
+                .map(|(i, t)| {
+                    let (tx, ty) = xy(t.range_m, t.bearing_deg);
+                    ((x - tx).hypot(y - ty), i, t)
+                })
+                .filter(|(d, _, _)| *d < 60.0)
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, i, t)| (r.clone(), i, t))
+        })
+        .collect()
+}
+
+#[test]
+fn compensation_removes_roll_and_pitch_and_ground_velocity_matches_truth() {
+    let s = scenario("rolling");
+    let rows = run(&s, 8, config_for(&s, 1, None), None).unwrap();
+    let m = matched(&s, &rows);
+    for (r, i, t) in &m {
+        eprintln!(
+            "scan {} target {i} id {}: raw {:+.3} ant {:+.3} comp {:+.3} (rel truth {:+.3}) ground {:+.3} (truth {:+.3}) {}",
+            r.scan,
+            r.id,
+            r.v_raw_mps,
+            r.v_antenna_mps,
+            r.v_comp_mps,
+            t.v_relative_mps,
+            r.v_ground_mps,
+            t.v_ground_mps,
+            r.compensation.name()
+        );
+    }
+    let applied: Vec<_> = m.iter().filter(|(r, _, _)| r.compensation == Compensation::Applied).collect();
+    assert!(applied.len() >= 12, "{} compensated rows", applied.len());
+    let rms = |f: &dyn Fn(&TargetRow, &radar_ppi::sim::TargetTruth) -> f64| {
+        (applied.iter().map(|(r, _, t)| f(r, t).powi(2)).sum::<f64>() / applied.len() as f64).sqrt()
+    };
+    let raw = rms(&|r, t| r.v_raw_mps - t.v_relative_mps);
+    let comp = rms(&|r, t| r.v_comp_mps - t.v_relative_mps);
+    let ground = rms(&|r, t| r.v_ground_mps - t.v_ground_mps);
+    eprintln!("rms error: raw {raw:.3}, compensated {comp:.3}, ground {ground:.3} m/s");
+    assert!(raw > 0.4, "the roll should show in the raw velocities ({raw:.3})");
+    assert!(comp < raw / 3.0 && comp < 0.25, "compensated rms {comp:.3} vs raw {raw:.3}");
+    assert!(ground < 0.25, "ground rms {ground:.3}");
+}
+
+#[test]
+fn gpu_rows_equal_cpu_rows() {
+    let Some(ctx) = common::gpu() else { return };
+    let s = scenario("rolling");
+    let cpu = run(&s, 3, config_for(&s, 1, None), None).unwrap();
+    let gpu = run(&s, 3, config_for(&s, 1, None), Some(&ctx)).unwrap();
+    assert_eq!(cpu.len(), gpu.len());
+    assert!(!cpu.is_empty());
+    for (c, g) in cpu.iter().zip(&gpu) {
+        assert_eq!((c.scan, c.id, c.valid, c.compensation), (g.scan, g.id, g.valid, g.compensation));
+        // Only the autocorrelation sums differ, by f32 rounding (fused multiply-adds).
+        assert!((c.v_raw_mps - g.v_raw_mps).abs() < 1e-4 && (c.sqi - g.sqi).abs() < 1e-4, "{c:?}\n{g:?}");
+    }
+}
+
+#[test]
+fn faster_attitude_gives_smaller_compensated_error() {
+    // The interpolated attitude's error shrinks with the sensor period: at 10 Hz, without
+    // sensor noise, the compensated velocities are close to the estimator's own noise. (With
+    // the scenario's 0.05° noise, differentiating 10 Hz readings costs ~0.09 m/s rms: see
+    // the closing note of the Doppler issue.)
+    let mut s = scenario("rolling");
+    s.ownship.attitude_rate_hz = 10.0;
+    s.ownship.attitude_noise_deg = 0.0;
+    let rows = run(&s, 8, config_for(&s, 1, None), None).unwrap();
+    let m = matched(&s, &rows);
+    let applied: Vec<_> = m.iter().filter(|(r, _, _)| r.compensation == Compensation::Applied).collect();
+    assert!(applied.len() >= 12);
+    let comp = (applied.iter().map(|(r, _, t)| (r.v_comp_mps - t.v_relative_mps).powi(2)).sum::<f64>()
+        / applied.len() as f64)
+        .sqrt();
+    eprintln!("10 Hz attitude: compensated rms {comp:.3} m/s");
+    assert!(comp < 0.05, "compensated rms {comp:.3} m/s at 10 Hz");
+}
+
+#[test]
+fn bad_attitude_suspends_then_cancels_compensation_visibly() {
+    let mut s = scenario("rolling");
+    // A sensor that stops after 4 s: stale from then on.
+    let rows = {
+        let sim = Simulator::new(s.clone()).with_iq(true);
+        let readings: Vec<_> = sim.attitude_readings(4.0);
+        let mut p = radar_ppi::doppler::processor::DopplerProcessor::new(config_for(&s, 1, None), 512, 2502, None);
+        let mut out = Vec::new();
+        let mut next = 0;
+        for k in 0..(2500 * 9 + 1) {
+            let sweep = sim.sweep(k);
+            while next < readings.len() && readings[next].t_s <= sweep.time_s {
+                p.push_attitude(readings[next]);
+                next += 1;
+            }
+            if let Some(r) = p.push(&sweep).unwrap() {
+                out.extend(r);
+            }
+        }
+        out
+    };
+    let states: Vec<(u32, Compensation)> = rows.iter().map(|r| (r.scan, r.compensation)).collect();
+    let late: Vec<_> = states.iter().filter(|(scan, _)| *scan >= 6).collect();
+    assert!(!late.is_empty());
+    assert!(late.iter().all(|(_, c)| *c == Compensation::Cancelled), "{states:?}");
+    assert!(states.iter().any(|(_, c)| *c == Compensation::Suspended), "{states:?}");
+    let stale = rows.iter().find(|r| r.scan >= 6).unwrap();
+    assert!(stale.reason.as_deref().unwrap_or("").contains("stale"), "{:?}", stale.reason);
+    assert_eq!(stale.v_comp_mps, stale.v_raw_mps, "nothing applied while cancelled");
+    // And a roll beyond the limit is refused as such.
+    s.ownship.roll[0].amplitude_deg = 35.0;
+    let rows = run(&s, 4, config_for(&s, 1, None), None).unwrap();
+    assert!(rows.iter().filter(|r| r.scan >= 2).all(|r| r.compensation != Compensation::Applied));
+    assert!(rows.iter().any(|r| r.reason.as_deref().unwrap_or("").contains("roll")), "{rows:?}");
+}
