@@ -32,9 +32,25 @@ pub enum AttitudeInterpolation {
     /// by up to ±0.3 m/s near each reading.
     Linear,
     /// Cubic Hermite through the readings, tangents from the neighbouring readings
-    /// (Catmull–Rom); linear in the first and last interval. Its velocity follows the roll.
-    #[default]
+    /// (Catmull–Rom); linear in the first and last interval. Its velocity follows the roll
+    /// better, but still ±0.15 m/s off at 2 Hz, and it differentiates the sensor's noise.
     Cubic,
+    /// Band-limited: a Lanczos-windowed sinc (6 lobes) with its cutoff at 1 Hz or the
+    /// readings' Nyquist frequency, whichever is lower. Ship roll and pitch (periods of 3 s
+    /// and more) lie well below it, so at 2 Hz the roll rate is reconstructed to ~1 %, and
+    /// at 10 Hz most of the sensor noise is filtered out. Needs readings 3/cutoff seconds
+    /// either side of the time asked for (3 s at 2 Hz and faster).
+    #[default]
+    LowPass,
+}
+
+/// Cutoff of the band-limited interpolation, Hz.
+const LOW_PASS_HZ: f64 = 1.0;
+/// Lobes of the Lanczos window.
+const LANCZOS_LOBES: f64 = 6.0;
+
+fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-9 { 1.0 } else { (std::f64::consts::PI * x).sin() / (std::f64::consts::PI * x) }
 }
 
 /// Readings in time order, interpolated to any time between the first and the last (seed
@@ -52,6 +68,10 @@ pub struct AttitudeSeries {
 impl AttitudeSeries {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    pub fn with_interpolation(interpolation: AttitudeInterpolation) -> Self {
+        AttitudeSeries { interpolation, ..Self::default() }
     }
 
     /// Adds a reading; a bad one is counted and refused, the series is unchanged.
@@ -72,8 +92,32 @@ impl AttitudeSeries {
         &self.samples
     }
 
-    /// The attitude at `t_s`, linearly interpolated; None outside the readings.
+    /// Cutoff (Hz) of the band-limited interpolation: 1 Hz or the readings' Nyquist frequency.
+    fn cutoff_hz(&self) -> f64 {
+        let s = &self.samples;
+        let n = s.len().min(16);
+        if n < 2 {
+            return LOW_PASS_HZ;
+        }
+        let spacing = (s[s.len() - 1].t_s - s[s.len() - n].t_s) / (n - 1) as f64;
+        LOW_PASS_HZ.min(0.5 / spacing)
+    }
+
+    /// How far past a time readings must reach before `at` can answer for it.
+    pub fn support_s(&self) -> f64 {
+        match self.interpolation {
+            AttitudeInterpolation::Linear => 0.0,
+            AttitudeInterpolation::Cubic => self.samples.windows(2).last().map_or(0.0, |w| w[1].t_s - w[0].t_s),
+            AttitudeInterpolation::LowPass => LANCZOS_LOBES / (2.0 * self.cutoff_hz()),
+        }
+    }
+
+    /// The attitude at `t_s`, interpolated as `interpolation` says; None outside the readings
+    /// (for the band-limited kind, None closer to either end than its support).
     pub fn at(&self, t_s: f64) -> Option<Attitude> {
+        if self.interpolation == AttitudeInterpolation::LowPass {
+            return self.low_pass(t_s);
+        }
         let s = &self.samples;
         let k = s.partition_point(|a| a.t_s <= t_s);
         if k == 0 || (k == s.len() && s.last()?.t_s < t_s) {
@@ -106,6 +150,27 @@ impl AttitudeSeries {
             roll_deg: cubic(p.roll_deg, a.roll_deg, b.roll_deg, n.roll_deg),
             pitch_deg: cubic(p.pitch_deg, a.pitch_deg, b.pitch_deg, n.pitch_deg),
         })
+    }
+}
+
+impl AttitudeSeries {
+    fn low_pass(&self, t_s: f64) -> Option<Attitude> {
+        let s = &self.samples;
+        let half_period = 0.5 / self.cutoff_hz();
+        let reach = LANCZOS_LOBES * half_period;
+        if s.is_empty() || t_s - reach < s[0].t_s || t_s + reach > s[s.len() - 1].t_s {
+            return None;
+        }
+        let (lo, hi) = (s.partition_point(|a| a.t_s < t_s - reach), s.partition_point(|a| a.t_s <= t_s + reach));
+        let (mut w_sum, mut roll, mut pitch) = (0.0, 0.0, 0.0);
+        for a in &s[lo..hi] {
+            let x = (t_s - a.t_s) / half_period;
+            let w = sinc(x) * sinc(x / LANCZOS_LOBES);
+            w_sum += w;
+            roll += w * a.roll_deg;
+            pitch += w * a.pitch_deg;
+        }
+        (w_sum.abs() > 1e-9).then(|| Attitude { t_s, roll_deg: roll / w_sum, pitch_deg: pitch / w_sum })
     }
 }
 

@@ -9,7 +9,9 @@ use radar_ppi::doppler::{PulsePairConfig, estimate, unambiguous_velocity};
 use radar_ppi::gpu::pulse_pair::PulsePairGpu;
 use radar_ppi::ingest::mat::read_matrix;
 use radar_ppi::layout::{Autocorrelation, Dwell, PulsePairParams};
-use radar_ppi::motion::{Attitude, AttitudeReject, AttitudeSeries, along_azimuth, antenna_position, antenna_velocity};
+use radar_ppi::motion::{
+    Attitude, AttitudeInterpolation, AttitudeReject, AttitudeSeries, along_azimuth, antenna_position, antenna_velocity,
+};
 use radar_ppi::sim::rng::Rng;
 use std::f64::consts::{PI, TAU};
 
@@ -209,7 +211,7 @@ fn pure_roll_moves_the_antenna_athwartships_at_h_phidot_cos_phi() {
     let (h, amp, period) = (6.0, 10f64.to_radians(), 5.5);
     let roll = |t: f64| amp * (TAU * t / period).sin();
     let roll_rate = |t: f64| amp * TAU / period * (TAU * t / period).cos();
-    let mut series = AttitudeSeries::new();
+    let mut series = AttitudeSeries::with_interpolation(AttitudeInterpolation::Linear);
     for k in 0..20000 {
         let t = k as f64 * 1e-3;
         series.push(Attitude { t_s: t, roll_deg: roll(t).to_degrees(), pitch_deg: 0.0 }).unwrap();
@@ -238,7 +240,7 @@ fn axes_and_signs_follow_the_body_frame() {
 
 #[test]
 fn attitude_is_interpolated_and_bad_readings_are_counted_not_kept() {
-    let mut s = AttitudeSeries::new();
+    let mut s = AttitudeSeries::with_interpolation(AttitudeInterpolation::Linear);
     s.push(Attitude { t_s: 1.0, roll_deg: 2.0, pitch_deg: -1.0 }).unwrap();
     s.push(Attitude { t_s: 1.5, roll_deg: 4.0, pitch_deg: 0.0 }).unwrap();
     assert_eq!(s.push(Attitude { t_s: 1.4, roll_deg: 0.0, pitch_deg: 0.0 }), Err(AttitudeReject::OutOfOrder));
@@ -248,4 +250,32 @@ fn attitude_is_interpolated_and_bad_readings_are_counted_not_kept() {
     assert!((a.roll_deg - 2.5).abs() < 1e-12 && (a.pitch_deg + 0.75).abs() < 1e-12);
     assert!(s.at(0.9).is_none() && s.at(1.6).is_none());
     assert_eq!(s.at(1.5).unwrap().roll_deg, 4.0);
+}
+
+#[test]
+fn band_limited_interpolation_recovers_the_roll_rate_from_a_2_hz_sensor() {
+    // 10° at 5.5 s on a 6 m mast: 1.2 m/s peak athwartships. Linear interpolation holds the
+    // velocity constant between readings (up to ±0.34 m/s off); the band-limited kind follows
+    // the roll to within 2 % of its peak.
+    let (h, amp, period) = (6.0, 10f64.to_radians(), 5.5);
+    let roll = |t: f64| amp * (TAU * t / period).sin();
+    let truth = |t: f64| h * amp * TAU / period * (TAU * t / period).cos() * roll(t).cos();
+    let lever = DVec3::new(0.0, 0.0, -h);
+    let mut worst = Vec::new();
+    for interpolation in [AttitudeInterpolation::Linear, AttitudeInterpolation::Cubic, AttitudeInterpolation::LowPass] {
+        let mut s = AttitudeSeries::with_interpolation(interpolation);
+        for k in 0..120 {
+            let t = 0.17 + k as f64 * 0.5;
+            s.push(Attitude { t_s: t, roll_deg: roll(t).to_degrees(), pitch_deg: 0.0 }).unwrap();
+        }
+        let err = (0..2000)
+            .map(|k| 10.0 + k as f64 * 0.02)
+            .map(|t| (antenna_velocity(&s, lever, t, 1e-3).unwrap().y - truth(t)).abs())
+            .fold(0.0, f64::max);
+        worst.push(err);
+    }
+    eprintln!("worst error linear {:.3}, cubic {:.3}, low-pass {:.3} m/s", worst[0], worst[1], worst[2]);
+    assert!(worst[0] > 0.25, "linear should show its steps: {}", worst[0]);
+    assert!(worst[2] < 0.024, "low-pass worst error {} m/s", worst[2]);
+    assert!(worst[2] < worst[1] && worst[1] < worst[0]);
 }

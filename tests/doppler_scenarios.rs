@@ -63,8 +63,9 @@ fn compensation_removes_roll_and_pitch_and_ground_velocity_matches_truth() {
     let ground = rms(&|r, t| r.v_ground_mps - t.v_ground_mps);
     eprintln!("rms error: raw {raw:.3}, compensated {comp:.3}, ground {ground:.3} m/s");
     assert!(raw > 0.4, "the roll should show in the raw velocities ({raw:.3})");
-    assert!(comp < raw / 3.0 && comp < 0.25, "compensated rms {comp:.3} vs raw {raw:.3}");
-    assert!(ground < 0.25, "ground rms {ground:.3}");
+    // The estimator's own noise here (SNR 20 dB at the peak, ~15-sweep dwells) is ~0.02 m/s.
+    assert!(comp < raw / 10.0 && comp < 0.06, "compensated rms {comp:.3} vs raw {raw:.3}");
+    assert!(ground < 0.06, "ground rms {ground:.3}");
 }
 
 #[test]
@@ -84,13 +85,10 @@ fn gpu_rows_equal_cpu_rows() {
 
 #[test]
 fn faster_attitude_gives_smaller_compensated_error() {
-    // The interpolated attitude's error shrinks with the sensor period: at 10 Hz, without
-    // sensor noise, the compensated velocities are close to the estimator's own noise. (With
-    // the scenario's 0.05° noise, differentiating 10 Hz readings costs ~0.09 m/s rms: see
-    // the closing note of the Doppler issue.)
+    // At 10 Hz, with the scenario's 0.05° sensor noise (which the band-limited interpolation
+    // mostly filters out), the compensated velocities are close to the estimator's own noise.
     let mut s = scenario("rolling");
     s.ownship.attitude_rate_hz = 10.0;
-    s.ownship.attitude_noise_deg = 0.0;
     let rows = run(&s, 8, config_for(&s, 1, None), None).unwrap();
     let m = matched(&s, &rows);
     let applied: Vec<_> = m.iter().filter(|(r, _, _)| r.compensation == Compensation::Applied).collect();

@@ -105,8 +105,8 @@ pub struct DopplerProcessor {
     gpu: Option<PulsePairGpu>,
     samples: usize,
     scan: Vec<ScanSweep>,
-    /// A completed rotation waiting for attitude readings to cover its last sweep.
-    pending: Option<Vec<ScanSweep>>,
+    /// Completed rotations waiting for attitude readings to cover their last sweep.
+    pending: std::collections::VecDeque<Vec<ScanSweep>>,
     scan_index: u32,
     tracks: Vec<Track>,
     next_id: u32,
@@ -118,6 +118,9 @@ pub struct DopplerProcessor {
     /// Sweeps refused: no I/Q, wrong sample count, no heading.
     pub refused: u64,
 }
+
+/// Completed rotations held back for their attitude before they are processed regardless.
+const MAX_WAITING: usize = 2;
 
 /// Longest dwell, in sweeps: the head of the scan is repeated this far past its end, so a
 /// target across the scan's start reads its sweeps in order.
@@ -133,7 +136,7 @@ impl DopplerProcessor {
             gpu,
             samples,
             scan: Vec::new(),
-            pending: None,
+            pending: Default::default(),
             scan_index: 0,
             tracks: Vec::new(),
             next_id: 0,
@@ -160,8 +163,9 @@ impl DopplerProcessor {
     }
 
     /// Feeds one sweep. A rotation is complete when the antenna passes the bow; its rows come
-    /// out once the attitude readings reach past its last sweep (the sensor is slower than
-    /// the sweeps), or at the latest when the next rotation completes.
+    /// out once the attitude readings reach far enough past its last sweep to interpolate
+    /// there (the sensor is slower than the sweeps), or at the latest when two more rotations
+    /// are complete.
     pub fn push(&mut self, sweep: &Sweep) -> Result<Option<Vec<TargetRow>>, String> {
         let Some(iq) = sweep.iq.as_ref().filter(|iq| iq.len() == self.samples && sweep.amplitude.len() == self.samples)
         else {
@@ -169,20 +173,20 @@ impl DopplerProcessor {
             return Ok(None);
         };
         let wrapped = self.scan.last().is_some_and(|l| (sweep.azimuth_deg as f64) < l.azimuth_deg - 180.0);
-        let mut rows = None;
         if wrapped {
-            if let Some(waiting) = self.pending.take() {
-                rows = Some(self.process_scan(waiting)?);
-            }
-            self.pending = Some(std::mem::take(&mut self.scan));
+            self.pending.push_back(std::mem::take(&mut self.scan));
         }
+        let prt = 1.0 / self.config.prf_hz;
         let covered = |p: &Vec<ScanSweep>, a: &AttitudeSeries| {
-            let end = p.last().map_or(0.0, |s| s.time_s) + 1.0 / self.config.prf_hz;
+            let end = p.last().map_or(0.0, |s| s.time_s) + prt + a.support_s();
             a.samples().last().is_some_and(|l| l.t_s >= end)
         };
-        if rows.is_none() && self.pending.as_ref().is_some_and(|p| covered(p, &self.attitude)) {
-            let waiting = self.pending.take().expect("checked above");
-            rows = Some(self.process_scan(waiting)?);
+        // Oldest first; a rotation waits for its attitude at most until two more are complete.
+        let mut rows: Option<Vec<TargetRow>> = None;
+        while self.pending.front().is_some_and(|p| covered(p, &self.attitude)) || self.pending.len() > MAX_WAITING {
+            let waiting = self.pending.pop_front().expect("checked above");
+            let scan_rows = self.process_scan(waiting)?;
+            rows.get_or_insert_with(Vec::new).extend(scan_rows);
         }
         self.scan.push(ScanSweep {
             time_s: sweep.time_s,
