@@ -16,7 +16,7 @@ const USAGE: &str = "usage:
                    [--backend gpu|cpu] [--verbose]
   radar-ppi bench [--json] [--seconds 2]
   radar-ppi doppler --scenario FILE [--scans 5] [--lag 1] [--format csv|json]
-                    [--lever-arm X,Y,Z] [--backend gpu|cpu]
+                    [--lever-arm auto|X,Y,Z] [--backend gpu|cpu]
   radar-ppi adapter    (prints the GPU adapter the other commands would use)";
 
 fn main() -> ExitCode {
@@ -151,11 +151,9 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
     if scans == 0 || lag == 0 {
         return Err(usage("--scans and --lag must be at least 1".into()));
     }
+    let auto = o.text("lever-arm") == Some("auto");
     let lever_arm = match o.text("lever-arm") {
-        None => None,
-        Some("auto") => {
-            return Err(usage("--lever-arm auto: automatic calibration is not implemented yet; give X,Y,Z".into()));
-        }
+        None | Some("auto") => None,
         Some(text) => {
             let v: Vec<f64> = text
                 .split(',')
@@ -184,7 +182,23 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
         other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
     };
     let config = doppler::simulate::config_for(&scenario, lag, lever_arm);
-    let rows = doppler::simulate::run(&scenario, scans, config, ctx.as_ref()).map_err(Failure::Run)?;
+    let nominal = config.lever_arm;
+    let mut rows = doppler::simulate::run(&scenario, scans, config, ctx.as_ref()).map_err(Failure::Run)?;
+    if auto {
+        // Steady targets: seen, valid and compensated, in at least half the scans.
+        let min_scans = (scans as usize / 2).max(2);
+        match doppler::lever_arm::calibrate(&rows, nominal, min_scans, &Default::default()) {
+            Some(c) => {
+                let a = c.lever_arm;
+                eprintln!(
+                    "lever arm: chosen ({:.2}, {:.2}, {:.2}) m, nominal ({:.2}, {:.2}, {:.2}); spread over {} targets {:.3} -> {:.3} m/s",
+                    a.x, a.y, a.z, nominal.x, nominal.y, nominal.z, c.targets, c.spread_nominal, c.spread_chosen
+                );
+                rows = rows.iter().map(|r| r.with_lever_arm(a)).collect();
+            }
+            None => eprintln!("lever arm: no target steady over {min_scans} scans; kept the nominal one"),
+        }
+    }
     print!("{}", if format == "csv" { doppler::output::csv(&rows) } else { doppler::output::json(&rows) });
     Ok(())
 }

@@ -136,3 +136,29 @@ fn bad_attitude_suspends_then_cancels_compensation_visibly() {
     assert!(rows.iter().filter(|r| r.scan >= 2).all(|r| r.compensation != Compensation::Applied));
     assert!(rows.iter().any(|r| r.reason.as_deref().unwrap_or("").contains("roll")), "{rows:?}");
 }
+
+#[test]
+fn lever_arm_auto_calibration_finds_the_mast_height() {
+    // True mast 6 m; the processor is told 3 m. After 20 scans the calibration must find the
+    // height within 0.5 m, and the compensated velocities must improve with it.
+    let s = scenario("rolling");
+    let wrong = glam::DVec3::new(0.0, 0.0, -3.0);
+    let rows = run(&s, 20, config_for(&s, 1, Some(wrong)), None).unwrap();
+    let c = radar_ppi::doppler::lever_arm::calibrate(&rows, wrong, 10, &Default::default()).unwrap();
+    eprintln!("{c:?}");
+    assert!((c.lever_arm.z + 6.0).abs() <= 0.5, "chose {:?}", c.lever_arm);
+    assert!(c.targets >= 2 && c.spread_chosen < c.spread_nominal);
+    let rms = |rows: &[TargetRow]| {
+        let m = matched(&s, rows);
+        let e: Vec<f64> = m
+            .iter()
+            .filter(|(r, _, _)| r.compensation == Compensation::Applied)
+            .map(|(r, _, t)| r.v_comp_mps - t.v_relative_mps)
+            .collect();
+        (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt()
+    };
+    let fixed: Vec<TargetRow> = rows.iter().map(|r| r.with_lever_arm(c.lever_arm)).collect();
+    let (before, after) = (rms(&rows), rms(&fixed));
+    eprintln!("compensated rms with 3 m {before:.3}, with the calibrated arm {after:.3}");
+    assert!(after < before / 3.0 && after < 0.06);
+}

@@ -67,11 +67,29 @@ pub struct TargetRow {
     pub v_antenna_mps: f64,
     pub v_comp_mps: f64,
     pub v_ground_mps: f64,
+    /// d v_antenna / dA, so the row can be recomputed for another lever arm.
+    pub antenna_gradient: [f64; 3],
+    /// Own ship's velocity along the line of sight, Vo·cos(αT − (θc − θh)).
+    pub ownship_mps: f64,
     pub sqi: f64,
     pub valid: bool,
     pub compensation: Compensation,
     /// Why the estimate is invalid or compensation not applied, if so.
     pub reason: Option<String>,
+}
+
+impl TargetRow {
+    /// The row as it would be with the antenna at `lever_arm`.
+    pub fn with_lever_arm(&self, lever_arm: DVec3) -> TargetRow {
+        let v_antenna = DVec3::from_array(self.antenna_gradient).dot(lever_arm);
+        let v_comp = if self.compensation.applies() { self.v_raw_mps + v_antenna } else { self.v_raw_mps };
+        TargetRow {
+            v_antenna_mps: v_antenna,
+            v_comp_mps: v_comp,
+            v_ground_mps: v_comp + self.ownship_mps,
+            ..self.clone()
+        }
+    }
 }
 
 /// Field names of a row, in order (an interface: keep them).
@@ -278,7 +296,8 @@ impl DopplerProcessor {
         let mut now = HashMap::new();
         for ((d, ac), track) in detections.iter().zip(&autocorrelations).zip(&tracks) {
             let e: VelocityEstimate = estimate(ac, self.config.frequency_hz, prt, &self.config.pulse_pair);
-            let v_antenna = self.antenna_share(&scan, d.first_sweep, d.sweeps.min(MAX_DWELL), prt);
+            let gradient = self.antenna_gradient(&scan, d.first_sweep, d.sweeps.min(MAX_DWELL), prt);
+            let v_antenna = gradient.map(|g| g.dot(self.config.lever_arm));
             let centre = &scan[d.centre_sweep];
             if e.valid() {
                 if let (Some(v_ant), Some(&(raw0, ant0))) = (v_antenna, self.last.get(&track.id)) {
@@ -290,7 +309,7 @@ impl DopplerProcessor {
                     now.insert(track.id, (e.v_mps, v_ant));
                 }
             }
-            rows.push((e, v_antenna, track, centre.time_s, centre.azimuth_deg, centre.heading_deg));
+            rows.push((e, v_antenna, gradient, track, centre.time_s, centre.azimuth_deg, centre.heading_deg));
         }
         let valid_attitude = verdict.is_ok() && rows.iter().all(|r| r.1.is_some() || !r.0.valid());
         let state = self.state.update(valid_attitude, spreads.0, spreads.1, spreads.2, &self.config.validity);
@@ -299,12 +318,13 @@ impl DopplerProcessor {
         let (vo, course) = self.ownship;
         let out = rows
             .into_iter()
-            .map(|(e, v_antenna, track, time_s, azimuth_deg, heading_deg)| {
+            .map(|(e, v_antenna, gradient, track, time_s, azimuth_deg, heading_deg)| {
                 // A dwell the attitude does not cover cannot be compensated whatever the scan.
                 let state = if v_antenna.is_none() && state.applies() { Compensation::Suspended } else { state };
                 let v_ant = v_antenna.unwrap_or(0.0);
                 let v_comp = if state.applies() { e.v_mps + v_ant } else { e.v_mps };
-                let v_ground = v_comp + vo * (azimuth_deg - (course - heading_deg)).to_radians().cos();
+                let ownship = vo * (azimuth_deg - (course - heading_deg)).to_radians().cos();
+                let v_ground = v_comp + ownship;
                 let reason = e.invalid.map(str::to_string).or_else(|| match (&verdict, state) {
                     (Err(why), _) => Some(why.clone()),
                     (Ok(()), Compensation::Improper) => Some("compensation increased scan-to-scan change".into()),
@@ -322,6 +342,8 @@ impl DopplerProcessor {
                     v_antenna_mps: v_ant,
                     v_comp_mps: v_comp,
                     v_ground_mps: v_ground,
+                    antenna_gradient: gradient.unwrap_or(DVec3::ZERO).to_array(),
+                    ownship_mps: ownship,
                     sqi: e.sqi,
                     valid: e.valid(),
                     compensation: state,
@@ -333,21 +355,32 @@ impl DopplerProcessor {
         Ok(out)
     }
 
-    /// Mean over the dwell's sweeps of the antenna's velocity towards the target; None where
-    /// the attitude does not cover the dwell.
-    fn antenna_share(&self, scan: &[ScanSweep], first: usize, count: usize, prt: f64) -> Option<f64> {
+    /// d v_antenna / dA for the dwell: the antenna's velocity towards the target is linear in
+    /// the lever arm A (R = Θ·Φ·A, and the yaw term is linear in R), so three unit lever arms
+    /// give it exactly. None where the attitude does not cover the dwell.
+    fn antenna_gradient(&self, scan: &[ScanSweep], first: usize, count: usize, prt: f64) -> Option<DVec3> {
+        Some(DVec3::new(
+            self.antenna_share(scan, first, count, prt, DVec3::X)?,
+            self.antenna_share(scan, first, count, prt, DVec3::Y)?,
+            self.antenna_share(scan, first, count, prt, DVec3::Z)?,
+        ))
+    }
+
+    /// Mean over the dwell's sweeps of the velocity towards the target of an antenna at
+    /// `lever_arm`; None where the attitude does not cover the dwell.
+    fn antenna_share(&self, scan: &[ScanSweep], first: usize, count: usize, prt: f64, lever_arm: DVec3) -> Option<f64> {
         let k_n = scan.len();
         let mut sum = 0.0;
         for m in 0..count {
             let k = (first + m) % k_n;
             let s = &scan[k];
-            let mut v = antenna_velocity(&self.attitude, self.config.lever_arm, s.time_s, prt)?;
+            let mut v = antenna_velocity(&self.attitude, lever_arm, s.time_s, prt)?;
             // Yaw: a turning heading swings an antenna that is off the centre of gravity.
             let (prev, next) = (&scan[(k + k_n - 1) % k_n], &scan[(k + 1) % k_n]);
             let dt = next.time_s - prev.time_s;
             if dt > 0.0 {
                 let turn = ((next.heading_deg - prev.heading_deg + 540.0).rem_euclid(360.0) - 180.0).to_radians() / dt;
-                let r = antenna_position(&self.attitude.at(s.time_s)?, self.config.lever_arm);
+                let r = antenna_position(&self.attitude.at(s.time_s)?, lever_arm);
                 v += DVec3::new(-turn * r.y, turn * r.x, 0.0);
             }
             sum += along_azimuth(v, s.azimuth_deg);
