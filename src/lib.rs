@@ -49,6 +49,7 @@ pub mod plan;
 pub mod ppi;
 pub mod raster;
 pub mod scenario;
+pub mod ship;
 pub mod sim;
 pub mod sweep;
 

@@ -17,6 +17,7 @@ const USAGE: &str = "usage:
   radar-ppi bench [--json] [--seconds 2]
   radar-ppi doppler --scenario FILE [--scans 5] [--lag 1] [--format csv|json]
                     [--lever-arm auto|X,Y,Z] [--backend gpu|cpu]
+  radar-ppi bench-doppler [--json]
   radar-ppi adapter    (prints the GPU adapter the other commands would use)";
 
 fn main() -> ExitCode {
@@ -26,6 +27,7 @@ fn main() -> ExitCode {
         Some("bench") => bench_command(&args[1..]),
         Some("adapter") => adapter(),
         Some("doppler") => doppler(&args[1..]),
+        Some("bench-doppler") => bench_doppler(&args[1..]),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -181,7 +183,11 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
         },
         other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
     };
-    let config = doppler::simulate::config_for(&scenario, lag, lever_arm);
+    let lever_arm = match lever_arm {
+        Some(a) => a,
+        None => doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?,
+    };
+    let config = doppler::simulate::config_for(&scenario, lag, Some(lever_arm));
     let nominal = config.lever_arm;
     let mut rows = doppler::simulate::run(&scenario, scans, config, ctx.as_ref()).map_err(Failure::Run)?;
     if auto {
@@ -200,6 +206,13 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
         }
     }
     print!("{}", if format == "csv" { doppler::output::csv(&rows) } else { doppler::output::json(&rows) });
+    Ok(())
+}
+
+fn bench_doppler(args: &[String]) -> Result<(), Failure> {
+    let o = Options::parse(args, &[], &["json"]).map_err(usage)?;
+    let report = doppler::bench::run_suite().map_err(Failure::Run)?;
+    println!("{}", if o.flag("json") { report.to_json() } else { report.to_table() });
     Ok(())
 }
 

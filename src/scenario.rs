@@ -85,6 +85,10 @@ pub struct Ownship {
     /// Antenna offset from the centre of gravity, body axes (x forward, y starboard, z down).
     #[serde(default = "default_antenna_offset")]
     pub antenna_offset_m: [f64; 3],
+    /// A ship model (OBJ) whose `antenna` and `cog`/`hull` objects give the lever arm the
+    /// Doppler processor uses (the simulator's antenna stays at `antenna_offset_m`, the truth).
+    #[serde(default)]
+    pub ship_model: Option<String>,
 }
 
 impl Default for Ownship {
@@ -101,6 +105,7 @@ impl Default for Ownship {
             attitude_delay_s: 0.0,
             attitude_noise_deg: 0.0,
             antenna_offset_m: default_antenna_offset(),
+            ship_model: None,
         }
     }
 }

@@ -81,6 +81,7 @@ pub fn estimate(ac: &Autocorrelation, frequency_hz: f64, prt_s: f64, config: &Pu
     VelocityEstimate { v_mps: v, v_max_mps: v_max, sqi, invalid }
 }
 
+pub mod bench;
 pub mod lever_arm;
 pub mod output;
 pub mod processor;

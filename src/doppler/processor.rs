@@ -72,6 +72,8 @@ pub struct TargetRow {
     /// Own ship's velocity along the line of sight, Vo·cos(αT − (θc − θh)).
     pub ownship_mps: f64,
     pub sqi: f64,
+    /// Sweeps in the dwell (M).
+    pub sweeps: u32,
     pub valid: bool,
     pub compensation: Compensation,
     /// Why the estimate is invalid or compensation not applied, if so.
@@ -138,7 +140,7 @@ pub struct DopplerProcessor {
 }
 
 /// Completed rotations held back for their attitude before they are processed regardless.
-const MAX_WAITING: usize = 2;
+const MAX_WAITING: usize = 4;
 
 /// Longest dwell, in sweeps: the head of the scan is repeated this far past its end, so a
 /// target across the scan's start reads its sweeps in order.
@@ -182,7 +184,7 @@ impl DopplerProcessor {
 
     /// Feeds one sweep. A rotation is complete when the antenna passes the bow; its rows come
     /// out once the attitude readings reach far enough past its last sweep to interpolate
-    /// there (the sensor is slower than the sweeps), or at the latest when two more rotations
+    /// there (the sensor is slower than the sweeps), or at the latest when four more rotations
     /// are complete.
     pub fn push(&mut self, sweep: &Sweep) -> Result<Option<Vec<TargetRow>>, String> {
         let Some(iq) = sweep.iq.as_ref().filter(|iq| iq.len() == self.samples && sweep.amplitude.len() == self.samples)
@@ -309,7 +311,16 @@ impl DopplerProcessor {
                     now.insert(track.id, (e.v_mps, v_ant));
                 }
             }
-            rows.push((e, v_antenna, gradient, track, centre.time_s, centre.azimuth_deg, centre.heading_deg));
+            rows.push((
+                e,
+                v_antenna,
+                gradient,
+                track,
+                centre.time_s,
+                centre.azimuth_deg,
+                centre.heading_deg,
+                d.sweeps.min(MAX_DWELL),
+            ));
         }
         let valid_attitude = verdict.is_ok() && rows.iter().all(|r| r.1.is_some() || !r.0.valid());
         let state = self.state.update(valid_attitude, spreads.0, spreads.1, spreads.2, &self.config.validity);
@@ -318,7 +329,7 @@ impl DopplerProcessor {
         let (vo, course) = self.ownship;
         let out = rows
             .into_iter()
-            .map(|(e, v_antenna, gradient, track, time_s, azimuth_deg, heading_deg)| {
+            .map(|(e, v_antenna, gradient, track, time_s, azimuth_deg, heading_deg, sweeps)| {
                 // A dwell the attitude does not cover cannot be compensated whatever the scan.
                 let state = if v_antenna.is_none() && state.applies() { Compensation::Suspended } else { state };
                 let v_ant = v_antenna.unwrap_or(0.0);
@@ -345,6 +356,7 @@ impl DopplerProcessor {
                     antenna_gradient: gradient.unwrap_or(DVec3::ZERO).to_array(),
                     ownship_mps: ownship,
                     sqi: e.sqi,
+                    sweeps: sweeps as u32,
                     valid: e.valid(),
                     compensation: state,
                     reason,

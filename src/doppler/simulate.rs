@@ -10,6 +10,15 @@ use crate::scenario::Scenario;
 use crate::sim::Simulator;
 use glam::DVec3;
 
+/// The lever arm the processor should use for a scenario: from its ship model if it names
+/// one (a relative path is taken from the current directory), else its antenna offset.
+pub fn scenario_lever_arm(scenario: &Scenario) -> Result<DVec3, String> {
+    match &scenario.ownship.ship_model {
+        Some(path) => crate::ship::lever_arm(std::path::Path::new(path)),
+        None => Ok(DVec3::from_array(scenario.ownship.antenna_offset_m)),
+    }
+}
+
 /// The processor settings for a scenario: its radar, its antenna offset unless `lever_arm`
 /// is given, lag Δm.
 pub fn config_for(scenario: &Scenario, lag: u32, lever_arm: Option<DVec3>) -> DopplerConfig {
@@ -36,11 +45,22 @@ pub fn run(
     config: DopplerConfig,
     ctx: Option<&GpuContext>,
 ) -> Result<Vec<TargetRow>, String> {
+    run_with(scenario, scans, config, ctx, None)
+}
+
+/// `run`, with the inclination sensor falling silent at `attitude_until` seconds if given.
+pub fn run_with(
+    scenario: &Scenario,
+    scans: u32,
+    config: DopplerConfig,
+    ctx: Option<&GpuContext>,
+    attitude_until: Option<f64>,
+) -> Result<Vec<TargetRow>, String> {
     let sim = Simulator::new(scenario.clone()).with_iq(true);
     let per_rotation = sim.sweeps_per_rotation();
     let total = per_rotation * scans as u64 + 1;
     let t_end = total as f64 / scenario.radar.prf_hz;
-    let readings = sim.attitude_readings(t_end);
+    let readings = sim.attitude_readings(attitude_until.unwrap_or(t_end).min(t_end));
     let mut processor = DopplerProcessor::new(config, scenario.radar.samples as usize, per_rotation as usize + 2, ctx);
     let o = &scenario.ownship;
     processor.set_ownship(o.speed_kn * 1852.0 / 3600.0, o.course_deg);
