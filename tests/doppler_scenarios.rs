@@ -120,6 +120,7 @@ fn bad_attitude_suspends_then_cancels_compensation_visibly() {
                 out.extend(r);
             }
         }
+        out.extend(p.finish().unwrap());
         out
     };
     let states: Vec<(u32, Compensation)> = rows.iter().map(|r| (r.scan, r.compensation)).collect();

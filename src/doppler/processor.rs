@@ -219,6 +219,16 @@ impl DopplerProcessor {
         Ok(rows)
     }
 
+    /// Processes the rotations still waiting for attitude (at the end of a stream); the
+    /// incomplete rotation in progress is dropped.
+    pub fn finish(&mut self) -> Result<Vec<TargetRow>, String> {
+        let mut rows = Vec::new();
+        while let Some(waiting) = self.pending.pop_front() {
+            rows.extend(self.process_scan(waiting)?);
+        }
+        Ok(rows)
+    }
+
     fn despeckle(&self, amplitude: &[u8]) -> Vec<u8> {
         let n = amplitude.len() as u32;
         let d = &self.config.despeckle;

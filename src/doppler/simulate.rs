@@ -78,5 +78,6 @@ pub fn run_with(
             rows.extend(scan_rows);
         }
     }
+    rows.extend(processor.finish()?);
     Ok(rows)
 }
