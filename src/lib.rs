@@ -44,6 +44,7 @@ pub mod gpu;
 pub mod ingest;
 pub mod layout;
 pub mod motion;
+pub mod overlay;
 pub mod palette;
 pub mod plan;
 pub mod ppi;

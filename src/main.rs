@@ -13,7 +13,7 @@ const USAGE: &str = "usage:
                    [--orientation north-up|head-up] [--palette gray|day|night] [--rotations 1]
                    [--interp linear|hold|average] [--despeckle on|off] [--despeckle-threshold 32]
                    [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG]
-                   [--backend gpu|cpu] [--verbose]
+                   [--backend gpu|cpu] [--doppler] [--verbose]
   radar-ppi bench [--json] [--seconds 2]
   radar-ppi doppler --scenario FILE [--scans 5] [--lag 1] [--format csv|json]
                     [--lever-arm auto|X,Y,Z] [--backend gpu|cpu]
@@ -77,7 +77,7 @@ fn render(args: &[String]) -> Result<(), Failure> {
             "max-gap",
             "backend",
         ],
-        &["verbose"],
+        &["verbose", "doppler"],
     )
     .map_err(usage)?;
     let scenario = Scenario::load(Path::new(o.required("scenario").map_err(usage)?)).map_err(Failure::Run)?;
@@ -129,7 +129,19 @@ fn render(args: &[String]) -> Result<(), Failure> {
         left -= n;
     }
     ppi.flush();
-    let image = ppi.image().map_err(|e| Failure::Run(e.to_string()))?;
+    let mut image = ppi.image().map_err(|e| Failure::Run(e.to_string()))?;
+    if o.flag("doppler") {
+        // The targets of the last completed scan, by compensated radial velocity.
+        let scenario = sim.scenario().clone();
+        let lever_arm = doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?;
+        let config = doppler::simulate::config_for(&scenario, 1, Some(lever_arm));
+        let rows = doppler::simulate::run(&scenario, rotations, config, None).map_err(Failure::Run)?;
+        let last = rows.iter().map(|r| r.scan).max();
+        let rows: Vec<_> = rows.into_iter().filter(|r| Some(r.scan) == last).collect();
+        let v_max = doppler::unambiguous_velocity(scenario.radar.frequency_hz, 1.0 / scenario.radar.prf_hz, 1);
+        radar_ppi::overlay::draw_doppler(&mut image, &ppi.geometry(), ppi.config().orientation, &rows, v_max);
+        eprintln!("doppler: {} targets in scan {}", rows.len(), last.map_or(0, |s| s));
+    }
     image.save(&out).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
     let path = std::fs::canonicalize(&out).unwrap_or_else(|_| out.clone().into());
     eprintln!("{}", ppi.counters().summary());

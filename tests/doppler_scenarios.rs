@@ -163,3 +163,31 @@ fn lever_arm_auto_calibration_finds_the_mast_height() {
     eprintln!("compensated rms with 3 m {before:.3}, with the calibrated arm {after:.3}");
     assert!(after < before / 3.0 && after < 0.06);
 }
+
+#[test]
+fn doppler_colours_are_warm_approaching_cool_receding_and_the_render_has_a_legend() {
+    use radar_ppi::overlay::velocity_colour;
+    let (appr, rest, recd) = (velocity_colour(-6.0, 8.0), velocity_colour(0.0, 8.0), velocity_colour(6.0, 8.0));
+    assert!(appr[0] > 200 && appr[2] < 100, "approaching is warm: {appr:?}");
+    assert!(recd[2] > 200 && recd[0] < 100, "receding is cool: {recd:?}");
+    assert!(rest.iter().all(|&c| c > 200), "at rest is neutral: {rest:?}");
+    let out = std::env::temp_dir().join(format!("radar-ppi-doppler-{}.png", std::process::id()));
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
+        .args([
+            "render",
+            "--scenario",
+            &common::repo("assets/scenarios/rolling.toml").to_string_lossy(),
+            "--out",
+            &out.to_string_lossy(),
+        ])
+        .args(["--size", "256", "--rotations", "3", "--doppler", "--backend", "cpu"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let img = image::open(&out).unwrap().to_rgba8();
+    // The legend bar along the bottom left: warm at its left end, cool at its right.
+    let (left, right) =
+        (img.get_pixel(5, 256 - 6 - 12 - 1 + 3).0, img.get_pixel(4 + 256 / 3 - 2, 256 - 6 - 12 - 1 + 3).0);
+    assert!(left[0] > 200 && left[2] < 100, "legend left {left:?}");
+    assert!(right[2] > 200 && right[0] < 100, "legend right {right:?}");
+}
