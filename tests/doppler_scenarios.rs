@@ -191,3 +191,29 @@ fn doppler_colours_are_warm_approaching_cool_receding_and_the_render_has_a_legen
     assert!(left[0] > 200 && left[2] < 100, "legend left {left:?}");
     assert!(right[2] > 200 && right[0] < 100, "legend right {right:?}");
 }
+
+#[test]
+fn operator_targets_are_measured_where_pointed() {
+    // The buoy at 1200 m on the starboard beam, and a patch of empty sea; own ship hove to (a
+    // pointed place does not follow a target, and under way the buoy would drift out of it).
+    let mut s = scenario("rolling");
+    s.ownship.speed_kn = 0.0;
+    let rows = radar_ppi::doppler::simulate::run_with(
+        &s,
+        8,
+        config_for(&s, 1, None),
+        None,
+        None,
+        &[(1200.0, 90.0), (700.0, 200.0)],
+    )
+    .unwrap();
+    let ids = radar_ppi::doppler::processor::OPERATOR_IDS;
+    let buoy: Vec<_> = rows.iter().filter(|r| r.id == ids && r.scan >= 3).collect();
+    let empty: Vec<_> = rows.iter().filter(|r| r.id == ids + 1).collect();
+    assert!(buoy.len() >= 4 && empty.len() >= 6, "{} buoy rows, {} empty rows", buoy.len(), empty.len());
+    for r in &buoy {
+        assert!(r.valid, "{r:?}");
+        assert!(r.v_ground_mps.abs() < 0.08, "buoy ground velocity {}: {r:?}", r.v_ground_mps);
+    }
+    assert!(empty.iter().all(|r| !r.valid && r.reason.as_deref() == Some("low SQI (no coherent signal)")), "{empty:?}");
+}

@@ -125,7 +125,7 @@ fn floor(s: &Scenario, row: &TargetRow, amplitude: f64) -> f64 {
 
 fn scene(name: &str, s: &Scenario, stop_attitude_at: Option<f64>) -> Result<SceneResult, String> {
     let lever = scenario_lever_arm(s)?;
-    let rows = run_with(s, SCANS, config_for(s, 1, Some(lever)), None, stop_attitude_at)?;
+    let rows = run_with(s, SCANS, config_for(s, 1, Some(lever)), None, stop_attitude_at, &[])?;
     let pairs = truth_pairs(s, &rows);
     let n = pairs.len().max(1) as f64;
     let rms =

@@ -18,7 +18,7 @@
 //!   writes Voc = Vr − Vo·cos(αT − (θc − θh)) with approach positive; negating both
 //!   velocities gives this form.)
 
-use super::targets::{Track, associate, extract};
+use super::targets::{Detection, Track, associate, extract};
 use super::validity::{Compensation, CompensationState, ValidityConfig, assess};
 use super::{PulsePairConfig, VelocityEstimate, estimate};
 use crate::config::DespeckleConfig;
@@ -50,6 +50,8 @@ pub struct DopplerConfig {
     pub validity: ValidityConfig,
     /// Solitary-data removal applied to the video before extraction (along range).
     pub despeckle: DespeckleConfig,
+    /// Two-way beamwidth: an operator-given target's dwell is the sweeps within half of it.
+    pub beamwidth_deg: f64,
 }
 
 /// One output row: a target in a scan.
@@ -137,7 +139,12 @@ pub struct DopplerProcessor {
     ownship: (f64, f64),
     /// Sweeps refused: no I/Q, wrong sample count, no heading.
     pub refused: u64,
+    /// Targets the operator placed: (id, range m, true bearing deg).
+    operator: Vec<(u32, f64, f64)>,
 }
+
+/// Ids of operator-given targets start here, clear of extracted ones.
+pub const OPERATOR_IDS: u32 = 1_000_000;
 
 /// Completed rotations held back for their attitude before they are processed regardless.
 const MAX_WAITING: usize = 4;
@@ -165,7 +172,16 @@ impl DopplerProcessor {
             last: HashMap::new(),
             ownship: (0.0, 0.0),
             refused: 0,
+            operator: Vec::new(),
         }
+    }
+
+    /// A target the operator points at (range, true bearing): measured every scan at that
+    /// place, whether or not it is extracted from the video. Returns its id.
+    pub fn add_operator_target(&mut self, range_m: f64, bearing_deg: f64) -> u32 {
+        let id = OPERATOR_IDS + self.operator.len() as u32;
+        self.operator.push((id, range_m, bearing_deg.rem_euclid(360.0)));
+        id
     }
 
     /// An inclination reading; bad ones are counted in `attitude()` and refused.
@@ -256,7 +272,34 @@ impl DopplerProcessor {
         let k_n = scan.len();
         let video: Vec<Vec<u8>> = scan.iter().map(|s| s.video.clone()).collect();
         let mut detections = extract(&video, self.config.threshold, self.config.min_samples);
-        detections.truncate(4096);
+        detections.truncate(4096 - self.operator.len().min(4096));
+        let extracted = detections.len();
+        // Operator targets: the cell at their range, the sweeps within half a beamwidth.
+        for &(_, range_m, bearing_deg) in &self.operator {
+            let off =
+                |s: &ScanSweep| ((s.azimuth_deg + s.heading_deg - bearing_deg + 540.0).rem_euclid(360.0) - 180.0).abs();
+            let Some(centre) = (0..k_n).min_by(|&a, &b| off(&scan[a]).total_cmp(&off(&scan[b]))) else { continue };
+            let cell = (range_m / (scan[centre].range_m / self.samples as f64)) as usize;
+            if cell >= self.samples {
+                continue;
+            }
+            let half = self.config.beamwidth_deg / 2.0;
+            let mut back = 0;
+            while back + 1 < k_n && off(&scan[(centre + k_n - back - 1) % k_n]) <= half {
+                back += 1;
+            }
+            let mut ahead = 0;
+            while back + ahead + 1 < k_n && off(&scan[(centre + ahead + 1) % k_n]) <= half {
+                ahead += 1;
+            }
+            detections.push(Detection {
+                cell,
+                first_sweep: (centre + k_n - back) % k_n,
+                sweeps: back + ahead + 1,
+                centre_sweep: centre,
+                peak: scan[centre].video[cell],
+            });
+        }
         let lag = self.config.pulse_pair.lag;
         let dwells: Vec<Dwell> = detections
             .iter()
@@ -291,7 +334,7 @@ impl DopplerProcessor {
             }
         };
         let prt = 1.0 / self.config.prf_hz;
-        let positions: Vec<(f64, f64)> = detections
+        let positions: Vec<(f64, f64)> = detections[..extracted]
             .iter()
             .map(|d| {
                 let s = &scan[d.centre_sweep];
@@ -299,7 +342,9 @@ impl DopplerProcessor {
                 (range, (s.azimuth_deg + s.heading_deg).rem_euclid(360.0))
             })
             .collect();
-        let tracks = associate(&self.tracks, &positions, self.config.gate_m, &mut self.next_id);
+        let mut tracks = associate(&self.tracks, &positions, self.config.gate_m, &mut self.next_id);
+        self.tracks = tracks.clone();
+        tracks.extend(self.operator.iter().map(|&(id, range_m, bearing_deg)| Track { id, range_m, bearing_deg }));
 
         // Velocities, and the antenna's share over each dwell.
         let mut rows = Vec::with_capacity(detections.len());
@@ -332,10 +377,10 @@ impl DopplerProcessor {
                 d.sweeps.min(MAX_DWELL),
             ));
         }
-        let valid_attitude = verdict.is_ok() && rows.iter().all(|r| r.1.is_some() || !r.0.valid());
+        // A dwell the attitude does not reach is that row's problem (suspended below), not the scan's.
+        let valid_attitude = verdict.is_ok();
         let state = self.state.update(valid_attitude, spreads.0, spreads.1, spreads.2, &self.config.validity);
         self.last = now;
-        self.tracks = tracks.clone();
         let (vo, course) = self.ownship;
         let out = rows
             .into_iter()

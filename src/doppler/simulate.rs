@@ -34,6 +34,7 @@ pub fn config_for(scenario: &Scenario, lag: u32, lever_arm: Option<DVec3>) -> Do
         lever_arm: lever_arm.unwrap_or(DVec3::from_array(scenario.ownship.antenna_offset_m)),
         validity: ValidityConfig::default(),
         despeckle: DespeckleConfig::default(),
+        beamwidth_deg: scenario.radar.beamwidth_deg,
     }
 }
 
@@ -45,25 +46,32 @@ pub fn run(
     config: DopplerConfig,
     ctx: Option<&GpuContext>,
 ) -> Result<Vec<TargetRow>, String> {
-    run_with(scenario, scans, config, ctx, None)
+    run_with(scenario, scans, config, ctx, None, &[])
 }
 
-/// `run`, with the inclination sensor falling silent at `attitude_until` seconds if given.
+/// `run`, with the inclination sensor falling silent at `attitude_until` seconds if given,
+/// and targets the operator points at, (range m, true bearing deg).
 pub fn run_with(
     scenario: &Scenario,
     scans: u32,
     config: DopplerConfig,
     ctx: Option<&GpuContext>,
     attitude_until: Option<f64>,
+    operator_targets: &[(f64, f64)],
 ) -> Result<Vec<TargetRow>, String> {
     let sim = Simulator::new(scenario.clone()).with_iq(true);
     let per_rotation = sim.sweeps_per_rotation();
     let total = per_rotation * scans as u64 + 1;
     let t_end = total as f64 / scenario.radar.prf_hz;
-    let readings = sim.attitude_readings(attitude_until.unwrap_or(t_end).min(t_end));
+    // The inclination sensor runs on a little after the last sweep simulated, so the last
+    // rotations can be interpolated like the others.
+    let readings = sim.attitude_readings(attitude_until.unwrap_or(t_end + 10.0));
     let mut processor = DopplerProcessor::new(config, scenario.radar.samples as usize, per_rotation as usize + 2, ctx);
     let o = &scenario.ownship;
     processor.set_ownship(o.speed_kn * 1852.0 / 3600.0, o.course_deg);
+    for &(range_m, bearing_deg) in operator_targets {
+        processor.add_operator_target(range_m, bearing_deg);
+    }
     let mut next_reading = 0;
     let mut rows = Vec::new();
     for k in 0..total {
@@ -77,6 +85,9 @@ pub fn run_with(
         if let Some(scan_rows) = processor.push(&sweep)? {
             rows.extend(scan_rows);
         }
+    }
+    for &reading in &readings[next_reading..] {
+        processor.push_attitude(reading);
     }
     rows.extend(processor.finish()?);
     Ok(rows)
