@@ -217,3 +217,23 @@ fn operator_targets_are_measured_where_pointed() {
     }
     assert!(empty.iter().all(|r| !r.valid && r.reason.as_deref() == Some("low SQI (no coherent signal)")), "{empty:?}");
 }
+
+#[test]
+fn yaw_of_an_antenna_forward_of_the_centre_of_gravity_is_compensated() {
+    // Turning at 3°/s with the antenna 8 m forward: a buoy abeam sees the antenna swing at
+    // 8 m × 0.052 rad/s = 0.42 m/s towards or away from it. No roll or pitch.
+    let mut s = scenario("rolling");
+    s.ownship.roll.clear();
+    s.ownship.pitch.clear();
+    s.ownship.speed_kn = 0.0;
+    s.ownship.turn_rate_deg_s = 3.0;
+    s.ownship.antenna_offset_m = [8.0, 0.0, -6.0];
+    s.targets.truncate(1);
+    let rows = run(&s, 8, config_for(&s, 1, None), None).unwrap();
+    let m: Vec<_> = matched(&s, &rows).into_iter().filter(|(r, _, _)| r.scan >= 2).collect();
+    assert!(m.len() >= 4, "{} rows", m.len());
+    for (r, _, t) in &m {
+        assert!(r.v_antenna_mps.abs() > 0.2, "the yaw term should show: {r:?}");
+        assert!((r.v_comp_mps - t.v_relative_mps).abs() < 0.05, "comp {} truth {}", r.v_comp_mps, t.v_relative_mps);
+    }
+}
