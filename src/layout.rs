@@ -163,8 +163,8 @@ pub struct Dwell {
     pub lag: u32,
 }
 
-/// A dwell's autocorrelation: R(0) = mean |Z[m]|² over the M sweeps, and
-/// R(Δm) = mean conj(Z[m])·Z[m+Δm] over the L = M − Δm products (seed 000, equation 2).
+/// A dwell's autocorrelation: R(0) = mean |Z\[m\]|² over the M sweeps, and
+/// R(Δm) = mean conj(Z\[m\])·Z\[m+Δm\] over the L = M − Δm products (seed 000, equation 2).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct Autocorrelation {

@@ -30,12 +30,23 @@
 //! interpolation is integer, the GPU and the CPU reference agree bit for bit, so golden
 //! images come from the CPU and hold for the GPU.
 //!
+//! # Doppler
+//!
+//! [`doppler::processor::DopplerProcessor`] takes sweeps with I/Q and attitude readings, and
+//! per rotation extracts targets from the despeckled video, autocorrelates each target's dwell
+//! (`shaders/pulse_pair.wgsl` ↔ [`cpu::pulse_pair`]), and turns that into raw, antenna,
+//! compensated and ground radial velocities with a validity verdict ([`doppler::validity`]).
+//! The antenna's velocity comes from the attitude interpolated to each sweep ([`motion`]) and
+//! the lever arm (scenario, config, ship model in [`ship`], or [`doppler::lever_arm`]
+//! calibration). docs/DOPPLER.md derives the signs.
+//!
 //! # Conventions
 //!
 //! Azimuth clockwise in degrees; antenna azimuth from the bow, true bearing from north. Range
 //! in metres; sample n of N covers [n·L/N, (n+1)·L/N). Amplitudes are u8. Raster: own ship at
 //! (size/2, size/2), the display range on the inscribed circle, an echo at range r and display
-//! angle θ at x = xc + r·sin θ, y = yc − r·cos θ (pixels, y down).
+//! angle θ at x = xc + r·sin θ, y = yc − r·cos θ (pixels, y down). Radial velocity in m/s,
+//! positive = receding. Body axes x forward, y starboard, z down.
 
 pub mod config;
 pub mod cpu;

@@ -2,7 +2,7 @@
 //! sign: positive = receding.
 //!
 //! A scatterer at range r returns phase −4πr/λ, so a receding one (r growing by v·T each
-//! sweep) turns R(Δm) = mean conj(Z[m])·Z[m+Δm] by −4π·v·T·Δm/λ. Hence
+//! sweep) turns R(Δm) = mean conj(Z\[m\])·Z\[m+Δm\] by −4π·v·T·Δm/λ. Hence
 //! v = −λ/(4π·T·Δm) · arg R(Δm), λ = c/f0 — the seed's c/(4π f0 T)·(1/Δm)·arg Σ… with the
 //! sign turned, since it counts approach as positive. Velocities fold at ±λ/(4·T·Δm).
 //!
