@@ -9,7 +9,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage:
-  radar-ppi render --scenario FILE --out FILE.png [--size 1024] [--range METRES]
+  radar-ppi render (--scenario FILE | --input CAPTURE.pcap[.gz]) --out FILE.png [--size 1024] [--range METRES]
                    [--orientation north-up|head-up] [--palette gray|day|night] [--rotations 1]
                    [--interp linear|hold|average] [--despeckle on|off] [--despeckle-threshold 32]
                    [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG]
@@ -48,6 +48,11 @@ fn main() -> ExitCode {
     }
 }
 
+enum Source {
+    Scenario(Box<Scenario>),
+    Capture(radar_ppi::ingest::navico::Capture),
+}
+
 enum Failure {
     Usage(String),
     Run(String),
@@ -62,6 +67,7 @@ fn render(args: &[String]) -> Result<(), Failure> {
         args,
         &[
             "scenario",
+            "input",
             "out",
             "size",
             "range",
@@ -80,13 +86,31 @@ fn render(args: &[String]) -> Result<(), Failure> {
         &["verbose", "doppler"],
     )
     .map_err(usage)?;
-    let scenario = Scenario::load(Path::new(o.required("scenario").map_err(usage)?)).map_err(Failure::Run)?;
+    // The source: a scenario to simulate, or a recording (its kind told by its content).
+    let source = match (o.text("scenario"), o.text("input")) {
+        (Some(s), None) => Source::Scenario(Box::new(Scenario::load(Path::new(s)).map_err(Failure::Run)?)),
+        (None, Some(i)) => {
+            let head = std::fs::read(i).map_err(|e| Failure::Run(format!("{i}: {e}")))?;
+            if !radar_ppi::ingest::pcap::looks_like_pcap(&head) {
+                return Err(Failure::Run(format!(
+                    "{i}: not a recognised input (expected a pcap capture, plain or gzip)"
+                )));
+            }
+            Source::Capture(radar_ppi::ingest::navico::read_capture(Path::new(i)).map_err(Failure::Run)?)
+        }
+        (Some(_), Some(_)) => return Err(usage("give --scenario or --input, not both".into())),
+        (None, None) => return Err(usage("--scenario or --input is required".into())),
+    };
+    let (samples, radar_range) = match &source {
+        Source::Scenario(s) => (s.radar.samples, s.radar.range_m as f32),
+        Source::Capture(c) => {
+            let first = c.spokes.first().ok_or_else(|| Failure::Run("the capture holds no Navico spokes".into()))?;
+            (first.sweep.amplitude.len() as u32, first.sweep.range_m)
+        }
+    };
     let out = o.required("out").map_err(usage)?.to_string();
-    let mut config = PpiConfig::new(
-        o.get("size", 1024).map_err(usage)?,
-        o.get("range", scenario.radar.range_m as f32).map_err(usage)?,
-        scenario.radar.samples,
-    );
+    let mut config =
+        PpiConfig::new(o.get("size", 1024).map_err(usage)?, o.get("range", radar_range).map_err(usage)?, samples);
     config.orientation = o.get("orientation", Orientation::NorthUp).map_err(usage)?;
     config.palette = o.get("palette", config.palette).map_err(usage)?;
     config.interpolation = o.get("interp", config.interpolation).map_err(usage)?;
@@ -120,19 +144,43 @@ fn render(args: &[String]) -> Result<(), Failure> {
         },
         other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
     };
-    let mut sim = Simulator::new(scenario);
-    // One sweep past the last rotation closes the circle back to where the first sweep began.
-    let mut left = rotations as u64 * sim.sweeps_per_rotation() + 1;
-    while left > 0 {
-        let n = left.min(256);
-        ppi.push(&sim.take(n));
-        left -= n;
+    match &source {
+        Source::Scenario(scenario) => {
+            let mut sim = Simulator::new((**scenario).clone());
+            // One sweep past the last rotation closes the circle back to where the first began.
+            let mut left = rotations as u64 * sim.sweeps_per_rotation() + 1;
+            while left > 0 {
+                let n = left.min(256);
+                ppi.push(&sim.take(n));
+                left -= n;
+            }
+        }
+        Source::Capture(capture) => {
+            // The first `rotations` rotations of the capture (all of it if it is shorter).
+            let mut passes = 0;
+            let mut end = capture.spokes.len();
+            for k in 1..capture.spokes.len() {
+                if capture.spokes[k].sweep.azimuth_deg + 180.0 < capture.spokes[k - 1].sweep.azimuth_deg {
+                    passes += 1;
+                    if passes > rotations {
+                        end = k + 1;
+                        break;
+                    }
+                }
+            }
+            let sweeps: Vec<_> = capture.spokes[..end].iter().map(|s| s.sweep.clone()).collect();
+            ppi.push(&sweeps);
+            eprintln!("{}", capture.summary());
+        }
     }
     ppi.flush();
     let mut image = ppi.image().map_err(|e| Failure::Run(e.to_string()))?;
     if o.flag("doppler") {
         // The targets of the last completed scan, by compensated radial velocity.
-        let scenario = sim.scenario().clone();
+        let Source::Scenario(scenario) = &source else {
+            return Err(usage("--doppler needs a --scenario (captures carry no I/Q)".into()));
+        };
+        let scenario = (**scenario).clone();
         let lever_arm = doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?;
         let config = doppler::simulate::config_for(&scenario, 1, Some(lever_arm));
         let rows = doppler::simulate::run(&scenario, rotations, config, None).map_err(Failure::Run)?;

@@ -28,7 +28,7 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
     for (args, reason) in [
         (vec!["render", "--bogus", "1"], "unknown option --bogus"),
         (vec!["render", "--scenario"], "--scenario needs a value"),
-        (vec!["render", "--out", "x.png"], "--scenario is required"),
+        (vec!["render", "--out", "x.png"], "--scenario or --input is required"),
         (vec!["frobnicate"], "unknown command 'frobnicate'"),
     ] {
         let (code, _, err) = radar_ppi(&args);
@@ -129,4 +129,30 @@ fn without_an_adapter_render_falls_back_to_the_cpu_and_says_so() {
     assert!(output.status.success(), "{err}");
     assert!(err.contains("rendering with the CPU backend instead"), "{err}");
     assert!(std::path::Path::new(&out).exists());
+}
+
+#[test]
+fn render_input_draws_a_real_capture_and_refuses_what_it_does_not_know() {
+    let capture = common::repo("../shared/data/navico/halo_and_0183.pcap");
+    assert!(capture.exists(), "the Navico capture is needed at {}", capture.display());
+    let out = temp_png("halo.png");
+    let (code, _, err) = radar_ppi(&[
+        "render",
+        "--input",
+        &capture.to_string_lossy(),
+        "--out",
+        &out,
+        "--size",
+        "128",
+        "--backend",
+        "cpu",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("6528 spokes"), "{err}");
+    let img = image::open(&out).unwrap().to_rgba8();
+    let drawn = img.pixels().filter(|p| p.0[3] == 255).count();
+    assert!(drawn > 128 * 128 * 3 / 4 - 500, "{drawn} pixels drawn");
+    let (code, _, err) = radar_ppi(&["render", "--input", &harbour(), "--out", &out]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not a recognised input"), "{err}");
 }
