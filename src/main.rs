@@ -18,6 +18,7 @@ const USAGE: &str = "usage:
   radar-ppi doppler --scenario FILE [--scans 5] [--lag 1] [--format csv|json]
                     [--lever-arm auto|X,Y,Z] [--backend gpu|cpu]
   radar-ppi bench-doppler [--json]
+  radar-ppi bench-ingest [--input CAPTURE] [--json]
   radar-ppi adapter    (prints the GPU adapter the other commands would use)";
 
 fn main() -> ExitCode {
@@ -28,6 +29,7 @@ fn main() -> ExitCode {
         Some("adapter") => adapter(),
         Some("doppler") => doppler(&args[1..]),
         Some("bench-doppler") => bench_doppler(&args[1..]),
+        Some("bench-ingest") => bench_ingest(&args[1..]),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -272,6 +274,14 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
 fn bench_doppler(args: &[String]) -> Result<(), Failure> {
     let o = Options::parse(args, &[], &["json"]).map_err(usage)?;
     let report = doppler::bench::run_suite().map_err(Failure::Run)?;
+    println!("{}", if o.flag("json") { report.to_json() } else { report.to_table() });
+    Ok(())
+}
+
+fn bench_ingest(args: &[String]) -> Result<(), Failure> {
+    let o = Options::parse(args, &["input"], &["json"]).map_err(usage)?;
+    let input = o.text("input").unwrap_or("../shared/data/navico/halo_and_0183.pcap");
+    let report = radar_ppi::ingest::bench::run(Path::new(input), 7).map_err(Failure::Run)?;
     println!("{}", if o.flag("json") { report.to_json() } else { report.to_table() });
     Ok(())
 }

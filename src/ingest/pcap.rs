@@ -53,17 +53,20 @@ pub fn looks_like_pcap(bytes: &[u8]) -> bool {
         ) || bytes[..2] == [0x1f, 0x8b])
 }
 
+/// A capture's bytes, gunzipped if it is compressed.
+pub fn load(path: &Path) -> Result<Vec<u8>, String> {
+    let raw = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if !raw.starts_with(&[0x1f, 0x8b]) {
+        return Ok(raw);
+    }
+    let mut out = Vec::new();
+    GzDecoder::new(&raw[..]).read_to_end(&mut out).map_err(|e| format!("{}: gzip: {e}", path.display()))?;
+    Ok(out)
+}
+
 /// Reads a whole capture (gunzipping it if needed) into its UDP datagrams.
 pub fn read(path: &Path) -> Result<(Vec<Datagram>, PcapStats), String> {
-    let raw = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let bytes = if raw.starts_with(&[0x1f, 0x8b]) {
-        let mut out = Vec::new();
-        GzDecoder::new(&raw[..]).read_to_end(&mut out).map_err(|e| format!("{}: gzip: {e}", path.display()))?;
-        out
-    } else {
-        raw
-    };
-    parse(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+    parse(&load(path)?).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Parses capture bytes into UDP datagrams.
