@@ -1,17 +1,183 @@
-//! NMEA 0183 heading from text (a UDP payload or a log line), parsed with the `nmea` crate,
-//! which verifies each sentence's checksum. So far the true heading (HDT); the rest of the
-//! sentences a ship sends (VTG, RMC, attitude) are for the ingest issue.
+//! NMEA 0183 from ship sensors: heading, own-ship velocity, rate of turn and attitude.
+//!
+//! HDT, VTG and RMC go through the `nmea` crate; THS, HDG, ROT and the attitude sentences
+//! (`$PFEC,GPatt` Furuno, `$PSXN,23` Kongsberg Seatex, `$--HRM` IEC 61162-1 heel/roll) through
+//! the small parsers below. Every sentence's checksum is verified; a sentence failing it, or
+//! malformed, is refused and counted, never half-read.
+//!
+//! Vendors disagree on attitude signs. This project's: roll positive = starboard down, pitch
+//! positive = bow up. Per source, the factor each reading is multiplied by:
+//!
+//! | sentence | roll field, its sign | pitch field, its sign | factors (roll, pitch) |
+//! |---|---|---|---|
+//! | `$PFEC,GPatt,yaw,pitch,roll` | + = starboard down | + = bow up | (+1, +1) |
+//! | `$PSXN,23,roll,pitch,heading,heave` | + = port up (= starboard down) | + = bow up | (+1, +1) |
+//! | `$--HRM,heel,…` | heel, − = to port (so + = starboard down) | none | (+1, —) |
+//!
+//! `AttitudeSigns` overrides the table for a sensor installed or configured otherwise.
 
-/// True headings (degrees) in a block of NMEA text, one per valid `$..HDT` sentence.
-/// Returns them and the number of sentences refused (bad checksum or syntax).
-pub fn true_headings(text: &str) -> (Vec<f64>, u32) {
-    let mut headings = Vec::new();
-    let mut refused = 0;
-    for line in text.lines().map(str::trim).filter(|l| l.starts_with('$') && l.get(3..6) == Some("HDT")) {
-        match nmea::parse_str(line) {
-            Ok(nmea::ParseResult::HDT(h)) => headings.extend(h.heading.map(f64::from)),
-            _ => refused += 1,
+/// One reading from a sentence.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reading {
+    /// Heading in degrees; `true_north` false for magnetic.
+    Heading { degrees: f64, true_north: bool },
+    /// Speed (knots) and course (degrees true) over ground.
+    Velocity { speed_kn: f64, course_deg: f64 },
+    /// Rate of turn, degrees per minute, positive = to starboard.
+    RateOfTurn { deg_per_min: f64 },
+    /// Roll and pitch in this project's signs; pitch None where the sentence has none.
+    Attitude { roll_deg: f64, pitch_deg: Option<f64> },
+}
+
+/// Why a sentence was refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Refused {
+    Checksum,
+    Malformed(String),
+    /// A sentence this reader does not use (counted, not an error).
+    Unused,
+}
+
+/// Sign factors for one attitude source (see the module table).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeSigns {
+    pub roll: f64,
+    pub pitch: f64,
+}
+
+impl Default for AttitudeSigns {
+    fn default() -> Self {
+        AttitudeSigns { roll: 1.0, pitch: 1.0 }
+    }
+}
+
+/// Verifies `$...*HH` and returns the text between `$` and `*`.
+fn checked(line: &str) -> Result<&str, Refused> {
+    let line = line.trim();
+    let body = line.strip_prefix('$').ok_or_else(|| Refused::Malformed("no leading $".into()))?;
+    let (data, sum) = body.rsplit_once('*').ok_or(Refused::Checksum)?;
+    let want = u8::from_str_radix(sum.get(..2).ok_or(Refused::Checksum)?, 16).map_err(|_| Refused::Checksum)?;
+    if data.bytes().fold(0u8, |a, b| a ^ b) != want {
+        return Err(Refused::Checksum);
+    }
+    Ok(data)
+}
+
+fn number(fields: &[&str], k: usize, what: &str) -> Result<f64, Refused> {
+    fields
+        .get(k)
+        .filter(|f| !f.is_empty())
+        .ok_or_else(|| Refused::Malformed(format!("{what} missing")))?
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| Refused::Malformed(format!("{what} not a number")))
+}
+
+/// Parses one sentence. `signs` gives the attitude factors for the sentence's source.
+pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused> {
+    let data = checked(line)?;
+    let fields: Vec<&str> = data.split(',').collect();
+    let kind = fields[0];
+    let formatter = kind.get(2..).unwrap_or("");
+    match (kind, formatter) {
+        (_, "HDT" | "VTG" | "RMC") => {
+            let parsed = nmea::parse_str(line.trim()).map_err(|e| Refused::Malformed(format!("{e:?}")))?;
+            match parsed {
+                nmea::ParseResult::HDT(h) => Ok(Reading::Heading {
+                    degrees: h.heading.ok_or(Refused::Malformed("HDT heading empty".into()))? as f64,
+                    true_north: true,
+                }),
+                nmea::ParseResult::VTG(v) => Ok(Reading::Velocity {
+                    speed_kn: v.speed_over_ground.ok_or(Refused::Malformed("VTG speed empty".into()))? as f64,
+                    course_deg: v.true_course.ok_or(Refused::Malformed("VTG course empty".into()))? as f64,
+                }),
+                nmea::ParseResult::RMC(r) => Ok(Reading::Velocity {
+                    speed_kn: r.speed_over_ground.ok_or(Refused::Malformed("RMC speed empty".into()))? as f64,
+                    course_deg: r.true_course.ok_or(Refused::Malformed("RMC course empty".into()))? as f64,
+                }),
+                _ => Err(Refused::Unused),
+            }
+        }
+        (_, "THS") => {
+            // Mode V = not valid.
+            if fields.get(2) == Some(&"V") {
+                return Err(Refused::Malformed("THS marked not valid".into()));
+            }
+            Ok(Reading::Heading { degrees: number(&fields, 1, "THS heading")?, true_north: true })
+        }
+        (_, "HDG") => {
+            // Magnetic sensor heading + deviation + variation (E positive) = true heading.
+            let heading = number(&fields, 1, "HDG heading")?;
+            let signed = |k: usize| -> f64 {
+                let v = number(&fields, k, "").unwrap_or(0.0);
+                if fields.get(k + 1) == Some(&"W") { -v } else { v }
+            };
+            let deviation = signed(2);
+            let variation = fields.get(4).filter(|f| !f.is_empty()).map(|_| signed(4));
+            match variation {
+                Some(var) => {
+                    Ok(Reading::Heading { degrees: (heading + deviation + var).rem_euclid(360.0), true_north: true })
+                }
+                None => Ok(Reading::Heading { degrees: (heading + deviation).rem_euclid(360.0), true_north: false }),
+            }
+        }
+        (_, "ROT") => {
+            if fields.get(2) != Some(&"A") {
+                return Err(Refused::Malformed("ROT not marked valid".into()));
+            }
+            Ok(Reading::RateOfTurn { deg_per_min: number(&fields, 1, "ROT rate")? })
+        }
+        (_, "HRM") => Ok(Reading::Attitude { roll_deg: signs.roll * number(&fields, 1, "HRM heel")?, pitch_deg: None }),
+        ("PFEC", _) if fields.get(1) == Some(&"GPatt") => Ok(Reading::Attitude {
+            roll_deg: signs.roll * number(&fields, 4, "GPatt roll")?,
+            pitch_deg: Some(signs.pitch * number(&fields, 3, "GPatt pitch")?),
+        }),
+        ("PSXN", _) if fields.get(1) == Some(&"23") => Ok(Reading::Attitude {
+            roll_deg: signs.roll * number(&fields, 2, "PSXN roll")?,
+            pitch_deg: Some(signs.pitch * number(&fields, 3, "PSXN pitch")?),
+        }),
+        _ => Err(Refused::Unused),
+    }
+}
+
+/// Counts over a stream of sentences.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NmeaStats {
+    pub read: u64,
+    pub bad_checksum: u64,
+    pub malformed: u64,
+    pub unused: u64,
+}
+
+/// Every reading in a block of NMEA text (lines starting with '$'), and what was refused.
+pub fn readings(text: &str, signs: &AttitudeSigns) -> (Vec<Reading>, NmeaStats) {
+    let mut out = Vec::new();
+    let mut stats = NmeaStats::default();
+    for line in text.lines().map(str::trim).filter(|l| l.starts_with('$')) {
+        match parse_line(line, signs) {
+            Ok(r) => {
+                stats.read += 1;
+                out.push(r);
+            }
+            Err(Refused::Checksum) => stats.bad_checksum += 1,
+            Err(Refused::Malformed(_)) => stats.malformed += 1,
+            Err(Refused::Unused) => stats.unused += 1,
         }
     }
-    (headings, refused)
+    (out, stats)
+}
+
+/// True headings (degrees) in a block of NMEA text, and the number of sentences refused for
+/// a bad checksum or form.
+pub fn true_headings(text: &str) -> (Vec<f64>, u32) {
+    let (r, stats) = readings(text, &AttitudeSigns::default());
+    let headings = r
+        .into_iter()
+        .filter_map(|r| match r {
+            Reading::Heading { degrees, true_north: true } => Some(degrees),
+            _ => None,
+        })
+        .collect();
+    (headings, (stats.bad_checksum + stats.malformed) as u32)
 }
