@@ -91,11 +91,6 @@ impl BatchPlan {
         self.uploads.is_empty() && self.jobs.is_empty() && self.sectors.is_empty()
     }
 
-    /// Pixels written by the batch (counting rewrites).
-    pub fn pixel_writes(&self) -> u64 {
-        self.sectors.iter().map(|s| s.count as u64).sum()
-    }
-
     fn push_sector(&mut self, sector: Sector) {
         // Sectors of the current group: those its chunks point at, from its first chunk's on.
         let overlaps = self.groups.last().is_some_and(|g| {
@@ -176,10 +171,6 @@ impl Planner {
 
     pub fn counters(&self) -> SweepCounters {
         self.counters
-    }
-
-    pub fn geometry(&self) -> RasterGeometry {
-        self.geometry
     }
 
     /// Chunks a batch may reach before it is closed: one rotation's worth of pixels.

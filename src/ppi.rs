@@ -24,7 +24,6 @@ pub struct Ppi {
     table: PixelTable,
     planner: Planner,
     backend: Backend,
-    pixel_writes: u64,
 }
 
 /// The shader constants for a configuration.
@@ -74,7 +73,7 @@ impl Ppi {
     }
 
     fn with_backend(config: PpiConfig, table: PixelTable, backend: Backend) -> Self {
-        Ppi { planner: Planner::new(&config), config, table, backend, pixel_writes: 0 }
+        Ppi { planner: Planner::new(&config), config, table, backend }
     }
 
     pub fn config(&self) -> &PpiConfig {
@@ -105,7 +104,6 @@ impl Ppi {
         if plan.is_empty() {
             return;
         }
-        self.pixel_writes += plan.pixel_writes();
         match &mut self.backend {
             Backend::Cpu(b) => b.execute(&self.table, plan),
             Backend::Gpu(b) => b.execute(plan),
@@ -128,11 +126,6 @@ impl Ppi {
 
     pub fn counters(&self) -> SweepCounters {
         self.planner.counters()
-    }
-
-    /// Pixels written so far, rewrites included (work done, for benchmarks).
-    pub fn pixel_writes(&self) -> u64 {
-        self.pixel_writes
     }
 
     /// The displayed image (waits for the GPU).

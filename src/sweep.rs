@@ -19,10 +19,3 @@ pub struct Sweep {
     /// Optional coherent samples (I, Q), one per amplitude sample.
     pub iq: Option<Vec<[f32; 2]>>,
 }
-
-impl Sweep {
-    /// The range of one sample cell in metres.
-    pub fn cell_m(&self) -> f32 {
-        self.range_m / self.amplitude.len().max(1) as f32
-    }
-}
