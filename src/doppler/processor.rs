@@ -270,7 +270,7 @@ impl DopplerProcessor {
 
     fn process_scan(&mut self, scan: Vec<ScanSweep>) -> Result<Vec<TargetRow>, String> {
         let k_n = scan.len();
-        let video: Vec<Vec<u8>> = scan.iter().map(|s| s.video.clone()).collect();
+        let video: Vec<&[u8]> = scan.iter().map(|s| s.video.as_slice()).collect();
         let mut detections = extract(&video, self.config.threshold, self.config.min_samples);
         detections.truncate(4096 - self.operator.len().min(4096));
         let extracted = detections.len();

@@ -19,7 +19,7 @@ pub struct Detection {
 /// Connected components (4-neighbour) of samples ≥ `threshold` in `video[sweep][cell]`, the
 /// sweeps of one rotation in order (the last is adjacent to the first). Components smaller
 /// than `min_samples` are dropped as clutter specks.
-pub fn extract(video: &[Vec<u8>], threshold: u8, min_samples: usize) -> Vec<Detection> {
+pub fn extract(video: &[&[u8]], threshold: u8, min_samples: usize) -> Vec<Detection> {
     let k_n = video.len();
     if k_n == 0 {
         return Vec::new();
