@@ -3,14 +3,18 @@
 # Sourced by scripts/demo.sh and scripts/test.sh; safe to run again (installs only what is missing).
 set -euo pipefail
 
+# Vulkan on the CPU (Mesa lavapipe); tshark, the independent ASTERIX decoder the CAT240 tests
+# check ours against.
 need=()
-for pkg in mesa-vulkan-drivers libvulkan1; do
+for pkg in mesa-vulkan-drivers libvulkan1 tshark; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then
-    echo "setup: installing ${need[*]} (Vulkan on the CPU: Mesa lavapipe)" >&2
+    echo "setup: installing ${need[*]}" >&2
     sudo=""
     [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    # tshark's package asks whether non-root users may capture; the answer is no.
+    echo "wireshark-common wireshark-common/install-setuid boolean false" | $sudo debconf-set-selections
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
 fi

@@ -5,7 +5,10 @@
 //! # How it works
 //!
 //! 1. **Sweeps** ([`sweep::Sweep`]) arrive from the simulator ([`sim`], driven by a
-//!    [`scenario::Scenario`] file) or, later, from real radars.
+//!    [`scenario::Scenario`] file) or from real radars ([`ingest`]: Navico spokes and ASTERIX
+//!    CAT240 from captures or live UDP, radar-ppi recordings), in one time-ordered stream of
+//!    events ([`ingest::event::Event`]) with the ship's heading, velocity and attitude from
+//!    NMEA 0183. A sweep without its own heading takes the compass's for north-up.
 //! 2. **Planning** ([`plan::Planner`], on the CPU, shared by both backends). Each accepted sweep
 //!    gets a slot in a ring buffer, a despeckle job, and the *sectors* it rewrites: the pixels
 //!    whose own angle lies between the previous real sweep's display azimuth β and this one's α
@@ -38,7 +41,8 @@
 //! compensated and ground radial velocities with a validity verdict ([`doppler::validity`]).
 //! The antenna's velocity comes from the attitude interpolated to each sweep ([`motion`]) and
 //! the lever arm (scenario, config, ship model in [`ship`], or [`doppler::lever_arm`]
-//! calibration). docs/DOPPLER.md derives the signs.
+//! calibration). docs/DOPPLER.md derives the signs. [`doppler::replay`] runs the processor
+//! over any event stream, so a recording gives the rows its scene would.
 //!
 //! # Conventions
 //!

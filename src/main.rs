@@ -4,19 +4,29 @@ use radar_ppi::bench;
 use radar_ppi::cli::Options;
 use radar_ppi::doppler;
 use radar_ppi::gpu::GpuContext;
+use radar_ppi::ingest::event::{Event, sweeps_with_heading};
+use radar_ppi::ingest::input::{self, Input, InputKind};
+use radar_ppi::ingest::nmea::AttitudeSigns;
+use radar_ppi::ingest::{convert, recording, udp};
 use radar_ppi::{Orientation, Ppi, PpiConfig, Scenario, Simulator};
 use std::path::Path;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage:
-  radar-ppi render (--scenario FILE | --input CAPTURE.pcap[.gz]) --out FILE.png [--size 1024] [--range METRES]
+  radar-ppi render (--scenario FILE | --input FILE | --udp GROUP:PORT[,…]) --out FILE.png [--size 1024] [--range METRES]
                    [--orientation north-up|head-up] [--palette gray|day|night] [--rotations 1]
                    [--interp linear|hold|average] [--despeckle on|off] [--despeckle-threshold 32]
                    [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG]
                    [--backend gpu|cpu] [--doppler] [--verbose]
+  radar-ppi record --out FILE.rppi (--scenario FILE [--rotations 1] [--iq] | --input FILE | --udp GROUP:PORT[,…])
+  radar-ppi convert --input FILE --out FILE.(rppi|pcap|ast) [--compress]
   radar-ppi bench [--json] [--seconds 2]
-  radar-ppi doppler --scenario FILE [--scans 5] [--lag 1] [--format csv|json]
-                    [--lever-arm auto|X,Y,Z] [--backend gpu|cpu]
+  radar-ppi doppler (--scenario FILE | --input RECORDING) [--scans 5] [--lag 1] [--format csv|json]
+                    [--lever-arm auto|X,Y,Z] [--backend gpu|cpu] [--threshold LEVEL]
+  inputs: --input takes a pcap capture (plain or gzip) of Navico spokes, ASTERIX CAT240 and NMEA,
+          a radar-ppi recording, a CAT240 file or an NMEA log (told by content); --nmea LOG adds an
+          NMEA log's heading, velocity and attitude; --udp listens live (--interface 127.0.0.1,
+          --seconds 10); --attitude-signs R,P flips a sensor's roll/pitch signs
   radar-ppi bench-doppler [--json]
   radar-ppi bench-ingest [--input CAPTURE] [--json]
   radar-ppi adapter    (prints the GPU adapter the other commands would use)";
@@ -30,6 +40,8 @@ fn main() -> ExitCode {
         Some("doppler") => doppler(&args[1..]),
         Some("bench-doppler") => bench_doppler(&args[1..]),
         Some("bench-ingest") => bench_ingest(&args[1..]),
+        Some("record") => record(&args[1..]),
+        Some("convert") => convert(&args[1..]),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -52,7 +64,68 @@ fn main() -> ExitCode {
 
 enum Source {
     Scenario(Box<Scenario>),
-    Capture(radar_ppi::ingest::navico::Capture),
+    Input(Box<Input>),
+}
+
+/// Options every command that reads real input takes.
+const INPUT_OPTIONS: [&str; 6] = ["input", "udp", "interface", "seconds", "nmea", "attitude-signs"];
+
+/// The input named by `--input` or `--udp` (None when neither is given), with `--nmea`'s log
+/// merged in.
+fn open_input(o: &Options) -> Result<Option<Input>, Failure> {
+    let signs = match o.text("attitude-signs") {
+        None => AttitudeSigns::default(),
+        Some(t) => {
+            let v: Vec<f64> = t
+                .split(',')
+                .map(|p| p.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| usage(format!("--attitude-signs {t}: {e}")))?;
+            match v[..] {
+                [roll, pitch] if [roll, pitch].iter().all(|x| x.abs() == 1.0) => AttitudeSigns { roll, pitch },
+                _ => return Err(usage(format!("--attitude-signs {t}: expected R,P each 1 or -1"))),
+            }
+        }
+    };
+    let mut input = match (o.text("input"), o.text("udp")) {
+        (Some(i), None) => input::open(Path::new(i), &signs).map_err(Failure::Run)?,
+        (None, Some(u)) => {
+            let endpoints = udp::parse_endpoints(u).map_err(usage)?;
+            let interface: std::net::Ipv4Addr = o.get("interface", std::net::Ipv4Addr::LOCALHOST).map_err(usage)?;
+            let seconds: f64 = o.get("seconds", 10.0).map_err(usage)?;
+            if !(seconds.is_finite() && seconds > 0.0) {
+                return Err(usage("--seconds must be positive".into()));
+            }
+            eprintln!("listening on {u} (interface {interface}) for {seconds} s");
+            input::listen(&endpoints, interface, std::time::Duration::from_secs_f64(seconds), &signs)
+                .map_err(Failure::Run)?
+        }
+        (Some(_), Some(_)) => return Err(usage("give --input or --udp, not both".into())),
+        (None, None) => return Ok(None),
+    };
+    if let Some(log) = o.text("nmea") {
+        let extra = input::open(Path::new(log), &signs).map_err(Failure::Run)?;
+        if extra.kind != InputKind::NmeaLog {
+            return Err(usage(format!("--nmea {log}: a {}, not an NMEA log", extra.kind.name())));
+        }
+        input.merge(extra);
+    }
+    Ok(Some(input))
+}
+
+/// The first `rotations` rotations of `sweeps` (all of them if there are fewer): up to the
+/// sweep that closes the last rotation back where the first began.
+fn first_rotations(sweeps: &[radar_ppi::Sweep], rotations: u32) -> &[radar_ppi::Sweep] {
+    let mut passes = 0;
+    for k in 1..sweeps.len() {
+        if sweeps[k].azimuth_deg + 180.0 < sweeps[k - 1].azimuth_deg {
+            passes += 1;
+            if passes > rotations {
+                return &sweeps[..=k];
+            }
+        }
+    }
+    sweeps
 }
 
 enum Failure {
@@ -65,49 +138,47 @@ fn usage(m: String) -> Failure {
 }
 
 fn render(args: &[String]) -> Result<(), Failure> {
-    let o = Options::parse(
-        args,
-        &[
-            "scenario",
-            "input",
-            "out",
-            "size",
-            "range",
-            "orientation",
-            "palette",
-            "rotations",
-            "interp",
-            "despeckle",
-            "despeckle-threshold",
-            "n1",
-            "n2",
-            "despeckle-azimuth",
-            "max-gap",
-            "backend",
-        ],
-        &["verbose", "doppler"],
-    )
-    .map_err(usage)?;
-    // The source: a scenario to simulate, or a recording (its kind told by its content).
-    let source = match (o.text("scenario"), o.text("input")) {
-        (Some(s), None) => Source::Scenario(Box::new(Scenario::load(Path::new(s)).map_err(Failure::Run)?)),
-        (None, Some(i)) => {
-            let head = std::fs::read(i).map_err(|e| Failure::Run(format!("{i}: {e}")))?;
-            if !radar_ppi::ingest::pcap::looks_like_pcap(&head) {
-                return Err(Failure::Run(format!(
-                    "{i}: not a recognised input (expected a pcap capture, plain or gzip)"
-                )));
-            }
-            Source::Capture(radar_ppi::ingest::navico::read_capture(Path::new(i)).map_err(Failure::Run)?)
+    let valued: Vec<&str> = [
+        "scenario",
+        "out",
+        "size",
+        "range",
+        "orientation",
+        "palette",
+        "rotations",
+        "interp",
+        "despeckle",
+        "despeckle-threshold",
+        "n1",
+        "n2",
+        "despeckle-azimuth",
+        "max-gap",
+        "backend",
+    ]
+    .into_iter()
+    .chain(INPUT_OPTIONS)
+    .collect();
+    let o = Options::parse(args, &valued, &["verbose", "doppler"]).map_err(usage)?;
+    let source = source(&o)?;
+    let rotations: u32 = o.get("rotations", 1).map_err(usage)?;
+    if rotations == 0 {
+        return Err(usage("--rotations must be at least 1".into()));
+    }
+    // A real input's sweeps, each with a heading (its own, or the compass's before it).
+    let input_sweeps = match &source {
+        Source::Input(input) => {
+            let all = sweeps_with_heading(&input.events);
+            first_rotations(&all, rotations).to_vec()
         }
-        (Some(_), Some(_)) => return Err(usage("give --scenario or --input, not both".into())),
-        (None, None) => return Err(usage("--scenario or --input is required".into())),
+        Source::Scenario(_) => Vec::new(),
     };
     let (samples, radar_range) = match &source {
         Source::Scenario(s) => (s.radar.samples, s.radar.range_m as f32),
-        Source::Capture(c) => {
-            let first = c.spokes.first().ok_or_else(|| Failure::Run("the capture holds no Navico spokes".into()))?;
-            (first.sweep.amplitude.len() as u32, first.sweep.range_m)
+        Source::Input(input) => {
+            let first = input_sweeps
+                .first()
+                .ok_or_else(|| Failure::Run(format!("the {} holds no sweeps", input.kind.name())))?;
+            (first.amplitude.len() as u32, first.range_m)
         }
     };
     let out = o.required("out").map_err(usage)?.to_string();
@@ -123,10 +194,6 @@ fn render(args: &[String]) -> Result<(), Failure> {
     config.despeckle.along_azimuth = o.switch("despeckle-azimuth", false).map_err(usage)?;
     config.max_gap_deg = o.get("max-gap", config.max_gap_deg).map_err(usage)?;
     config.validate().map_err(usage)?;
-    let rotations: u32 = o.get("rotations", 1).map_err(usage)?;
-    if rotations == 0 {
-        return Err(usage("--rotations must be at least 1".into()));
-    }
     let backend = o.text("backend").unwrap_or("gpu");
     let verbose = o.flag("verbose");
 
@@ -157,31 +224,30 @@ fn render(args: &[String]) -> Result<(), Failure> {
                 left -= n;
             }
         }
-        Source::Capture(capture) => {
-            // The first `rotations` rotations of the capture (all of it if it is shorter).
-            let mut passes = 0;
-            let mut end = capture.spokes.len();
-            for k in 1..capture.spokes.len() {
-                if capture.spokes[k].sweep.azimuth_deg + 180.0 < capture.spokes[k - 1].sweep.azimuth_deg {
-                    passes += 1;
-                    if passes > rotations {
-                        end = k + 1;
-                        break;
-                    }
-                }
-            }
-            let sweeps: Vec<_> = capture.spokes[..end].iter().map(|s| s.sweep.clone()).collect();
-            ppi.push(&sweeps);
-            eprintln!("{}", capture.summary());
+        Source::Input(input) => {
+            ppi.push(&input_sweeps);
+            eprintln!("{}", input.stats.summary());
         }
     }
     ppi.flush();
     let mut image = ppi.image().map_err(|e| Failure::Run(e.to_string()))?;
     if o.flag("doppler") {
+        if let Source::Input(input) = &source {
+            // The radar's own Doppler layer of the last rotation drawn, or our estimate from I/Q.
+            let last = last_turn(&input_sweeps);
+            let drawn =
+                radar_ppi::overlay::draw_doppler_marks(&mut image, &ppi.geometry(), ppi.config().orientation, last);
+            if drawn == 0 {
+                return Err(Failure::Run(format!(
+                    "--doppler: the {} has no Doppler-marked samples (HALO VelocityTrack) to draw",
+                    input.kind.name()
+                )));
+            }
+            eprintln!("doppler: {drawn} radar-marked samples drawn");
+        }
+    }
+    if let (true, Source::Scenario(scenario)) = (o.flag("doppler"), &source) {
         // The targets of the last completed scan, by compensated radial velocity.
-        let Source::Scenario(scenario) = &source else {
-            return Err(usage("--doppler needs a --scenario (captures carry no I/Q)".into()));
-        };
         let scenario = (**scenario).clone();
         let lever_arm = doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?;
         let config = doppler::simulate::config_for(&scenario, 1, Some(lever_arm));
@@ -194,7 +260,14 @@ fn render(args: &[String]) -> Result<(), Failure> {
     }
     image.save(&out).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
     let path = std::fs::canonicalize(&out).unwrap_or_else(|_| out.clone().into());
-    eprintln!("{}", ppi.counters().summary());
+    let counters = ppi.counters();
+    eprintln!("{}", counters.summary());
+    if counters.no_heading > 0 && ppi.config().orientation == Orientation::NorthUp {
+        eprintln!(
+            "radar-ppi: {} sweeps had no heading for north-up: give a compass with --nmea LOG, or use --orientation head-up",
+            counters.no_heading
+        );
+    }
     println!(
         "wrote {} ({}×{} px, {} rotation(s), {})",
         path.display(),
@@ -206,10 +279,80 @@ fn render(args: &[String]) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The sweeps of the last full turn of the antenna in `sweeps` (all of them if less).
+fn last_turn(sweeps: &[radar_ppi::Sweep]) -> &[radar_ppi::Sweep] {
+    let mut turned = 0.0;
+    for k in (1..sweeps.len()).rev() {
+        turned += (sweeps[k].azimuth_deg - sweeps[k - 1].azimuth_deg).rem_euclid(360.0);
+        if turned >= 360.0 {
+            return &sweeps[k..];
+        }
+    }
+    sweeps
+}
+
+/// `--scenario FILE`, or a real input.
+fn source(o: &Options) -> Result<Source, Failure> {
+    match (o.text("scenario"), open_input(o)?) {
+        (Some(s), None) => Ok(Source::Scenario(Box::new(Scenario::load(Path::new(s)).map_err(Failure::Run)?))),
+        (None, Some(input)) => Ok(Source::Input(Box::new(input))),
+        (Some(_), Some(_)) => Err(usage("give --scenario or an input (--input, --udp), not both".into())),
+        (None, None) => Err(usage("--scenario, --input or --udp is required".into())),
+    }
+}
+
+fn record(args: &[String]) -> Result<(), Failure> {
+    let valued: Vec<&str> = ["out", "scenario", "rotations"].into_iter().chain(INPUT_OPTIONS).collect();
+    let o = Options::parse(args, &valued, &["iq"]).map_err(usage)?;
+    let out = o.required("out").map_err(usage)?;
+    let file = std::fs::File::create(out).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
+    let mut writer =
+        recording::Writer::new(std::io::BufWriter::new(file)).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
+    let mut write = |e: &Event| writer.write(e).map_err(|e| Failure::Run(format!("{out}: {e}")));
+    match source(&o)? {
+        Source::Scenario(scenario) => {
+            let rotations: u32 = o.get("rotations", 1).map_err(usage)?;
+            let sim = Simulator::new(*scenario).with_iq(o.flag("iq"));
+            let sweeps = rotations as u64 * sim.sweeps_per_rotation() + 1;
+            // The sensors run a little past the last sweep, as on a ship, so every sweep can be
+            // interpolated to.
+            let t_end = sweeps as f64 / sim.scenario().radar.prf_hz + 10.0;
+            for e in sim.events(sweeps, t_end) {
+                write(&e)?;
+            }
+        }
+        Source::Input(input) => {
+            for e in &input.events {
+                write(e)?;
+            }
+            eprintln!("{}", input.stats.summary());
+        }
+    }
+    let records = writer.records;
+    writer.finish().map_err(|e| Failure::Run(format!("{out}: {e}")))?;
+    println!("wrote {out} ({records} records)");
+    Ok(())
+}
+
+fn convert(args: &[String]) -> Result<(), Failure> {
+    let valued: Vec<&str> = ["out"].into_iter().chain(INPUT_OPTIONS).collect();
+    let o = Options::parse(args, &valued, &["compress"]).map_err(usage)?;
+    let out = o.required("out").map_err(usage)?;
+    let format = convert::Format::from_path(Path::new(out)).map_err(usage)?;
+    let input = open_input(&o)?.ok_or_else(|| usage("--input (or --udp) is required".into()))?;
+    eprintln!("{}", input.stats.summary());
+    let report = convert::write(&input.events, format, Path::new(out), o.flag("compress")).map_err(Failure::Run)?;
+    println!("wrote {out}: {report}");
+    Ok(())
+}
+
 fn doppler(args: &[String]) -> Result<(), Failure> {
-    let o =
-        Options::parse(args, &["scenario", "scans", "lag", "format", "lever-arm", "backend"], &[]).map_err(usage)?;
-    let scenario = Scenario::load(Path::new(o.required("scenario").map_err(usage)?)).map_err(Failure::Run)?;
+    let valued: Vec<&str> = ["scenario", "scans", "lag", "format", "lever-arm", "backend", "threshold"]
+        .into_iter()
+        .chain(INPUT_OPTIONS)
+        .collect();
+    let o = Options::parse(args, &valued, &[]).map_err(usage)?;
+    let source = source(&o)?;
     let scans: u32 = o.get("scans", 5).map_err(usage)?;
     let lag: u32 = o.get("lag", 1).map_err(usage)?;
     if scans == 0 || lag == 0 {
@@ -245,16 +388,38 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
         },
         other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
     };
-    let lever_arm = match lever_arm {
-        Some(a) => a,
-        None => doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?,
+    let (mut rows, nominal) = match source {
+        Source::Scenario(scenario) => {
+            let lever_arm = match lever_arm {
+                Some(a) => a,
+                None => doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?,
+            };
+            let mut config = doppler::simulate::config_for(&scenario, lag, Some(lever_arm));
+            config.threshold = o.get("threshold", config.threshold).map_err(usage)?;
+            (doppler::simulate::run(&scenario, scans, config, ctx.as_ref()).map_err(Failure::Run)?, lever_arm)
+        }
+        Source::Input(input) => {
+            let replay = doppler::replay::from_input(
+                &input,
+                lag,
+                lever_arm,
+                o.text("threshold").map(str::parse).transpose().map_err(|e| usage(format!("--threshold: {e}")))?,
+                ctx.as_ref(),
+            )
+            .map_err(Failure::Run)?;
+            eprintln!(
+                "{}; {} sweeps without I/Q refused, {} attitude readings refused",
+                input.stats.summary(),
+                replay.refused,
+                replay.attitude_refused
+            );
+            (replay.rows, replay.lever_arm)
+        }
     };
-    let config = doppler::simulate::config_for(&scenario, lag, Some(lever_arm));
-    let nominal = config.lever_arm;
-    let mut rows = doppler::simulate::run(&scenario, scans, config, ctx.as_ref()).map_err(Failure::Run)?;
     if auto {
         // Steady targets: seen, valid and compensated, in at least half the scans.
-        let min_scans = (scans as usize / 2).max(2);
+        let scans_seen = rows.iter().map(|r| r.scan as usize + 1).max().unwrap_or(0);
+        let min_scans = (scans_seen / 2).max(2);
         match doppler::lever_arm::calibrate(&rows, nominal, min_scans, &Default::default()) {
             Some(c) => {
                 let a = c.lever_arm;

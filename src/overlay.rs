@@ -1,11 +1,14 @@
-//! The Doppler overlay of `render --doppler`: each target of the last scan marked in the
+//! The Doppler overlays of `render --doppler`: each target of the last scan marked in the
 //! colour of its compensated radial velocity — approaching warm (yellow to red), receding cool
-//! (cyan to blue), full colour at the unambiguous velocity — and a legend bar with its scale.
-//! Drawn on the CPU over the finished raster (a few targets; the PPI itself stays on the GPU).
+//! (cyan to blue), full colour at the unambiguous velocity — with a legend bar and its scale;
+//! or, for a radar that measures Doppler itself (HALO VelocityTrack), its marked samples in
+//! the same two hues. Drawn on the CPU over the finished raster (a few targets, a sparse
+//! layer; the PPI itself stays on the GPU).
 
 use crate::config::Orientation;
 use crate::doppler::processor::TargetRow;
 use crate::raster::RasterGeometry;
+use crate::sweep::{Motion, Sweep};
 use image::{Rgba, RgbaImage};
 
 /// The colour of a radial velocity (receding positive) on a scale of ±`v_max`: white at rest,
@@ -107,4 +110,40 @@ pub fn draw_doppler(
     text(image, x0 + w / 2 - 2 * scale, label_y, scale, "0", [255, 255, 255]);
     let label = format!("+{knots:.0} kn");
     text(image, x0 + w - 4 * scale * label.len() as i64, label_y, scale, &label, [255, 255, 255]);
+}
+
+/// Colour of a sample the radar marked approaching (warm) or receding (cool), as the
+/// velocity overlay's ends.
+pub fn mark_colour(motion: Motion) -> [u8; 3] {
+    match motion {
+        Motion::Approaching => [255, 200, 0],
+        Motion::Receding => [0, 200, 255],
+    }
+}
+
+/// Draws the radar's own Doppler layer (HALO VelocityTrack marks) of `sweeps` over the
+/// image; returns the number of marked samples drawn.
+pub fn draw_doppler_marks(
+    image: &mut RgbaImage,
+    geometry: &RasterGeometry,
+    orientation: Orientation,
+    sweeps: &[Sweep],
+) -> usize {
+    let mut drawn = 0;
+    for s in sweeps.iter().filter(|s| !s.doppler.is_empty()) {
+        let theta = match orientation {
+            Orientation::NorthUp => s.azimuth_deg as f64 + s.heading_deg.unwrap_or(0.0) as f64,
+            Orientation::HeadUp => s.azimuth_deg as f64,
+        };
+        let cell = s.range_m as f64 / s.amplitude.len().max(1) as f64;
+        for m in &s.doppler {
+            let (x, y) = geometry.echo_position((m.sample as f64 + 0.5) * cell, theta);
+            let c = geometry.radius_px();
+            if (x - c).hypot(y - c) < c {
+                fill(image, x as i64, y as i64, 1, 1, mark_colour(m.motion));
+                drawn += 1;
+            }
+        }
+    }
+    drawn
 }

@@ -18,4 +18,21 @@ pub struct Sweep {
     pub amplitude: Vec<u8>,
     /// Optional coherent samples (I, Q), one per amplitude sample.
     pub iq: Option<Vec<[f32; 2]>>,
+    /// Samples the radar itself marked as moving (HALO VelocityTrack), in sample order; a
+    /// layer of its own, drawn over the video by `overlay::draw_doppler_marks`.
+    pub doppler: Vec<DopplerMark>,
+}
+
+/// Which way the radar found a sample moving.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    Approaching,
+    Receding,
+}
+
+/// One sample the radar marked as moving.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DopplerMark {
+    pub sample: u16,
+    pub motion: Motion,
 }

@@ -28,7 +28,7 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
     for (args, reason) in [
         (vec!["render", "--bogus", "1"], "unknown option --bogus"),
         (vec!["render", "--scenario"], "--scenario needs a value"),
-        (vec!["render", "--out", "x.png"], "--scenario or --input is required"),
+        (vec!["render", "--out", "x.png"], "--scenario, --input or --udp is required"),
         (vec!["frobnicate"], "unknown command 'frobnicate'"),
     ] {
         let (code, _, err) = radar_ppi(&args);
@@ -155,4 +155,84 @@ fn render_input_draws_a_real_capture_and_refuses_what_it_does_not_know() {
     let (code, _, err) = radar_ppi(&["render", "--input", &harbour(), "--out", &out]);
     assert_eq!(code, 1);
     assert!(err.contains("not a recognised input"), "{err}");
+}
+
+fn navico(name: &str) -> String {
+    let p = common::repo(&format!("../shared/data/navico/{name}"));
+    assert!(p.exists(), "the Navico capture is needed at {}", p.display());
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn a_capture_converted_to_cat240_with_nmea_heading_draws_the_same_north_up_ppi() {
+    let halo = navico("halo_and_0183.pcap");
+    let cat = temp_png("halo-cat240.pcap");
+    let (code, out, err) = radar_ppi(&["convert", "--input", &halo, "--out", &cat, "--compress"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("6528 sweeps"), "{out}");
+    let render = |input: &str, png: &str, extra: &[&str]| {
+        let mut args = vec!["render", "--input", input, "--out", png, "--size", "256", "--backend", "cpu"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = radar_ppi(&args);
+        assert_eq!(code, 0, "{err}");
+        (image::open(png).unwrap().to_rgba8(), err)
+    };
+    let (original, _) = render(&halo, &temp_png("halo-navico.png"), &[]);
+    // CAT240 has no heading: north-up comes from the $HEHDT sentences beside the video.
+    let (converted, err) = render(&cat, &temp_png("halo-cat.png"), &[]);
+    assert!(err.contains("asterix: 6529 ASTERIX blocks") && err.contains("no heading 0"), "{err}");
+    let same = original.pixels().zip(converted.pixels()).filter(|(a, b)| a == b).count();
+    assert!(same as f64 > 0.99 * (256 * 256) as f64, "{same} of {} pixels the same", 256 * 256);
+    // Video alone (a CAT240 file) is drawn head-up; north-up without a compass says why not.
+    let ast = temp_png("halo.ast");
+    assert_eq!(radar_ppi(&["convert", "--input", &cat, "--out", &ast]).0, 0);
+    let (head_up, _) = render(&ast, &temp_png("halo-ast.png"), &["--orientation", "head-up"]);
+    assert!(head_up.pixels().filter(|p| p.0[3] == 255).count() > 256 * 256 / 2);
+    let (_, err) = render(&ast, &temp_png("halo-ast-n.png"), &[]);
+    assert!(err.contains("no heading 3795"), "{err}");
+    assert!(err.contains("--orientation head-up"), "{err}");
+}
+
+#[test]
+fn record_then_doppler_input_gives_the_rows_of_the_scenario() {
+    let rolling = common::repo("assets/scenarios/rolling.toml").to_string_lossy().into_owned();
+    let rec = temp_png("rolling.rppi");
+    let (code, out, err) = radar_ppi(&["record", "--scenario", &rolling, "--rotations", "2", "--iq", "--out", &rec]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("records"), "{out}");
+    let common = ["--format", "csv", "--backend", "cpu", "--threshold", "24", "--lever-arm", "0,0,-6"];
+    let mut a = vec!["doppler", "--input", &rec];
+    a.extend_from_slice(&common);
+    let (code, replayed, err) = radar_ppi(&a);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("recording: "), "{err}");
+    let mut b = vec!["doppler", "--scenario", &rolling, "--scans", "2"];
+    b.extend_from_slice(&common);
+    let (code, live, err) = radar_ppi(&b);
+    assert_eq!(code, 0, "{err}");
+    assert!(live.lines().count() > 3, "{live}");
+    assert_eq!(replayed, live);
+    // A capture has no I/Q: a clear refusal, not an empty table.
+    let (code, _, err) = radar_ppi(&["doppler", "--input", &navico("halo_and_0183.pcap")]);
+    assert_eq!(code, 1);
+    assert!(err.contains("frequency") || err.contains("I/Q"), "{err}");
+}
+
+#[test]
+fn velocitytrack_doppler_marks_are_drawn_as_their_own_layer() {
+    let vt = navico("halo-velocitytrack-away.pcap.gz");
+    let png = temp_png("vt.png");
+    let (code, _, err) =
+        radar_ppi(&["render", "--input", &vt, "--out", &png, "--size", "512", "--backend", "cpu", "--doppler"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("radar-marked samples drawn"), "{err}");
+    let img = image::open(&png).unwrap().to_rgba8();
+    let receding = img.pixels().filter(|p| p.0[..3] == [0, 200, 255]).count();
+    let approaching = img.pixels().filter(|p| p.0[..3] == [255, 200, 0]).count();
+    assert!(receding > 50 && receding > 3 * approaching, "receding {receding}, approaching {approaching}");
+    // The plain render has none of the layer's colours.
+    let plain = temp_png("vt-plain.png");
+    assert_eq!(radar_ppi(&["render", "--input", &vt, "--out", &plain, "--size", "512", "--backend", "cpu"]).0, 0);
+    let img = image::open(&plain).unwrap().to_rgba8();
+    assert_eq!(img.pixels().filter(|p| p.0[..3] == [0, 200, 255]).count(), 0);
 }

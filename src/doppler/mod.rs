@@ -85,6 +85,7 @@ pub mod bench;
 pub mod lever_arm;
 pub mod output;
 pub mod processor;
+pub mod replay;
 pub mod simulate;
 pub mod targets;
 pub mod validity;

@@ -54,6 +54,32 @@ pub struct DopplerConfig {
     pub beamwidth_deg: f64,
 }
 
+impl DopplerConfig {
+    /// Settings for a radar (frequency Hz, PRF Hz, two-way beamwidth degrees), with the lag,
+    /// video threshold and lever arm given and the rest at their defaults.
+    pub fn new(radar: (f64, f64, f64), lag: u32, threshold: u8, lever_arm: DVec3) -> Self {
+        DopplerConfig {
+            frequency_hz: radar.0,
+            prf_hz: radar.1,
+            pulse_pair: PulsePairConfig { lag, ..Default::default() },
+            threshold,
+            min_samples: 6,
+            gate_m: 150.0,
+            lever_arm,
+            validity: ValidityConfig::default(),
+            despeckle: DespeckleConfig::default(),
+            beamwidth_deg: radar.2,
+        }
+    }
+
+    /// The video threshold for receiver noise of mean amplitude `noise`: well clear of it
+    /// (Rayleigh: 4× the mean is passed by one sample in ~10⁵), so `min_samples` such samples
+    /// joined are not taken for a target.
+    pub fn threshold_for_noise(noise: f64) -> u8 {
+        (4.0 * noise).clamp(8.0, 200.0) as u8
+    }
+}
+
 /// One output row: a target in a scan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TargetRow {

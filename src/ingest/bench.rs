@@ -1,8 +1,11 @@
-//! `radar-ppi bench-ingest`: how many times faster than real time a HALO capture decodes
-//! (pcap records, IPv4 reassembly, UDP, Navico spoke frames to sweeps, NMEA text), in
-//! memory (a gzip capture is unpacked first, untimed), single-threaded.
+//! `radar-ppi bench-ingest`: how many times faster than real time a capture decodes to
+//! events (pcap records, IPv4 reassembly, UDP, then Navico spoke frames or ASTERIX CAT240 to
+//! sweeps, NMEA to readings — the `Decoder` live UDP uses too), in memory (a gzip capture is
+//! unpacked first, untimed), single-threaded.
 
-use super::navico::{decode_frame, is_spoke_frame};
+use super::decoder::Decoder;
+use super::event::Event;
+use super::nmea::AttitudeSigns;
 use super::pcap;
 use std::path::Path;
 use std::time::Instant;
@@ -53,18 +56,13 @@ pub fn run(path: &Path, runs: usize) -> Result<IngestReport, String> {
     for _ in 0..runs.max(1) {
         let t = Instant::now();
         let (datagrams, _) = pcap::parse(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut n = 0;
-        let mut nmea = 0;
+        let mut decoder = Decoder::new(AttitudeSigns::default());
+        let mut events = Vec::new();
         for d in &datagrams {
-            if is_spoke_frame(&d.payload) {
-                n += decode_frame(&d.payload, d.time_s).0.len();
-            } else if d.payload.first() == Some(&b'$') {
-                nmea += d.payload.len();
-            }
+            decoder.datagram(d.time_s, &d.payload, &mut events);
         }
         times.push(t.elapsed().as_secs_f64());
-        std::hint::black_box(nmea);
-        spokes = n;
+        spokes = events.iter().filter(|e| matches!(e, Event::Sweep(_))).count();
         span = datagrams.last().map_or(0.0, |l| l.time_s) - datagrams.first().map_or(0.0, |f| f.time_s);
     }
     times.sort_by(f64::total_cmp);

@@ -1,8 +1,18 @@
-//! Readers of recorded and live data: libpcap captures (`pcap`), Navico spoke frames
-//! (`navico`), NMEA 0183 heading (`nmea`), MATLAB 5 MAT files for the IPIX record (`mat`).
+//! Real inputs. Readers: libpcap captures (`pcap`), Navico spoke frames (`navico`), ASTERIX
+//! CAT240 radar video (`asterix`), NMEA 0183 heading, velocity and attitude (`nmea`), radar-ppi
+//! recordings (`recording`), live UDP (`udp`), MATLAB 5 MAT files for the IPIX record (`mat`).
+//! Each becomes the same time-ordered `event::Event` stream: `decoder` turns datagrams into
+//! events, `input` opens any file by its content.
 
+pub mod asterix;
 pub mod bench;
+pub mod convert;
+pub mod decoder;
+pub mod event;
+pub mod input;
 pub mod mat;
 pub mod navico;
 pub mod nmea;
 pub mod pcap;
+pub mod recording;
+pub mod udp;

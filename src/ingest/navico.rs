@@ -8,7 +8,7 @@
 //! last sample: `large == 0x80 ? small / 4 : large · small / 512` metres.
 //! HALO VelocityTrack marks Doppler samples with codes 0x0E (receding) and 0x0F (approaching).
 
-use crate::sweep::Sweep;
+use crate::sweep::{DopplerMark, Motion, Sweep};
 
 const FRAME_HEADER: usize = 8;
 const SPOKE_HEADER: usize = 24;
@@ -57,14 +57,23 @@ pub fn decode_frame(payload: &[u8], time_s: f64) -> (Vec<Spoke>, u32) {
         let range_m = if large == 0x80 { small as f32 / 4.0 } else { large as f32 * small as f32 / 512.0 };
         let heading_ok = heading & !0x4FFF == 0;
         let mut doppler = DopplerCodes::default();
+        let mut marks = Vec::new();
         let mut amplitude = Vec::with_capacity(SAMPLES);
         for &b in &s[SPOKE_HEADER..] {
             for nibble in [b & 0x0F, b >> 4] {
-                match nibble {
-                    0x0E => doppler.receding += 1,
-                    0x0F => doppler.approaching += 1,
-                    _ => {}
+                let motion = match nibble {
+                    0x0E => Some(Motion::Receding),
+                    0x0F => Some(Motion::Approaching),
+                    _ => None,
+                };
+                if let Some(motion) = motion {
+                    match motion {
+                        Motion::Receding => doppler.receding += 1,
+                        Motion::Approaching => doppler.approaching += 1,
+                    }
+                    marks.push(DopplerMark { sample: amplitude.len() as u16, motion });
                 }
+                // A coded sample is a strong echo as well: it stays in the video at its level.
                 amplitude.push(nibble * 17);
             }
         }
@@ -76,6 +85,7 @@ pub fn decode_frame(payload: &[u8], time_s: f64) -> (Vec<Spoke>, u32) {
                 range_m,
                 amplitude,
                 iq: None,
+                doppler: marks,
             },
             heading_true: heading_ok.then_some(heading & 0x4000 != 0),
             doppler,

@@ -16,6 +16,9 @@
 //!
 //! `AttitudeSigns` overrides the table for a sensor installed or configured otherwise.
 
+use super::event::Event;
+use crate::motion::Attitude;
+
 /// One reading from a sentence.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Reading {
@@ -148,6 +151,25 @@ pub struct NmeaStats {
     pub bad_checksum: u64,
     pub malformed: u64,
     pub unused: u64,
+    /// Log lines with no time of their own and no RMC before them.
+    pub untimed: u64,
+}
+
+impl NmeaStats {
+    fn refuse(&mut self, why: &Refused) {
+        match why {
+            Refused::Checksum => self.bad_checksum += 1,
+            Refused::Malformed(_) => self.malformed += 1,
+            Refused::Unused => self.unused += 1,
+        }
+    }
+
+    pub fn summary(&self) -> String {
+        format!(
+            "{} NMEA sentences read; skipped: {} bad checksum, {} malformed, {} untimed ({} of kinds not used)",
+            self.read, self.bad_checksum, self.malformed, self.untimed, self.unused
+        )
+    }
 }
 
 /// Every reading in a block of NMEA text (lines starting with '$'), and what was refused.
@@ -160,9 +182,7 @@ pub fn readings(text: &str, signs: &AttitudeSigns) -> (Vec<Reading>, NmeaStats) 
                 stats.read += 1;
                 out.push(r);
             }
-            Err(Refused::Checksum) => stats.bad_checksum += 1,
-            Err(Refused::Malformed(_)) => stats.malformed += 1,
-            Err(Refused::Unused) => stats.unused += 1,
+            Err(refused) => stats.refuse(&refused),
         }
     }
     (out, stats)
@@ -180,4 +200,106 @@ pub fn true_headings(text: &str) -> (Vec<f64>, u32) {
         })
         .collect();
     (headings, (stats.bad_checksum + stats.malformed) as u32)
+}
+
+/// What a reading received at `t_s` says to the pipeline: a true heading, own ship's velocity
+/// (m/s), or attitude (a sentence without pitch, HRM, gives pitch 0). Magnetic headings and
+/// rates of turn are not used for drawing or compensation.
+pub fn event(reading: Reading, t_s: f64) -> Option<Event> {
+    match reading {
+        Reading::Heading { degrees, true_north: true } => Some(Event::Heading { t_s, degrees }),
+        Reading::Velocity { speed_kn, course_deg } => {
+            Some(Event::Velocity { t_s, speed_mps: speed_kn * 1852.0 / 3600.0, course_deg })
+        }
+        Reading::Attitude { roll_deg, pitch_deg } => {
+            Some(Event::Attitude(Attitude { t_s, roll_deg, pitch_deg: pitch_deg.unwrap_or(0.0) }))
+        }
+        Reading::Heading { true_north: false, .. } | Reading::RateOfTurn { .. } => None,
+    }
+}
+
+/// The events of NMEA text received at `t_s` (one UDP datagram may hold several sentences).
+pub fn datagram_events(text: &str, t_s: f64, signs: &AttitudeSigns, stats: &mut NmeaStats, out: &mut Vec<Event>) {
+    for line in text.lines().map(str::trim).filter(|l| l.starts_with('$')) {
+        match parse_line(line, signs) {
+            Ok(r) => {
+                stats.read += 1;
+                out.extend(event(r, t_s));
+            }
+            Err(refused) => stats.refuse(&refused),
+        }
+    }
+}
+
+/// The events of an NMEA log file. A line may begin with its receive time in Unix seconds
+/// (`1707312345.250 $HEHDT,…`); a line without one takes the UTC date and time of the last
+/// RMC before it. Sentences before any time is known are counted in `untimed` and skipped.
+pub fn log_events(text: &str, signs: &AttitudeSigns) -> (Vec<Event>, NmeaStats) {
+    let mut out = Vec::new();
+    let mut stats = NmeaStats::default();
+    let mut clock: Option<f64> = None;
+    for line in text.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        let (stamp, sentence) = match line.split_once(char::is_whitespace) {
+            Some((t, rest)) if !t.starts_with('$') => (t.parse::<f64>().ok().filter(|t| t.is_finite()), rest.trim()),
+            _ => (None, line),
+        };
+        if !sentence.starts_with('$') {
+            stats.malformed += 1;
+            continue;
+        }
+        if stamp.is_none() && checked(sentence).is_ok() {
+            if let Some(t) = rmc_time(sentence) {
+                clock = Some(t);
+            }
+        }
+        let Some(t_s) = stamp.or(clock) else {
+            stats.untimed += 1;
+            continue;
+        };
+        datagram_events(sentence, t_s, signs, &mut stats, &mut out);
+    }
+    (out, stats)
+}
+
+/// Unix seconds of an RMC sentence's UTC time (field 1, hhmmss.ss) and date (field 9, ddmmyy).
+fn rmc_time(sentence: &str) -> Option<f64> {
+    let fields: Vec<&str> = sentence.split(['*', ',']).collect();
+    if fields.first()?.get(3..)? != "RMC" {
+        return None;
+    }
+    let (time, date) = (fields.get(1)?, fields.get(9)?);
+    let num = |s: &str, a: usize, b: usize| s.get(a..b)?.parse::<i64>().ok();
+    let (h, m) = (num(time, 0, 2)?, num(time, 2, 4)?);
+    let s: f64 = time.get(4..)?.parse().ok()?;
+    let (day, month, year) = (num(date, 0, 2)?, num(date, 2, 4)?, 2000 + num(date, 4, 6)?);
+    if !(1..=12).contains(&month) || !(1..=31).contains(&day) || h > 23 || m > 59 || !(0.0..61.0).contains(&s) {
+        return None;
+    }
+    // Days from 1970-01-01 to the civil date (proleptic Gregorian).
+    let (y, mo) = if month <= 2 { (year - 1, month + 9) } else { (year, month - 3) };
+    let era = y.div_euclid(400);
+    let yoe = y - era * 400;
+    let doy = (153 * mo + 2) / 5 + day - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    let days = era * 146_097 + doe - 719_468;
+    Some(days as f64 * 86_400.0 + (h * 3600 + m * 60) as f64 + s)
+}
+
+/// A sentence with its checksum and line end: `body` is the text between `$` and `*`.
+pub fn sentence(body: &str) -> String {
+    let sum = body.bytes().fold(0u8, |a, b| a ^ b);
+    format!("${body}*{sum:02X}\r\n")
+}
+
+/// The sentences that carry an event (HDT, VTG, Furuno attitude), for writing captures.
+pub fn event_sentence(e: &Event) -> Option<String> {
+    match e {
+        Event::Heading { degrees, .. } => Some(sentence(&format!("HEHDT,{degrees:.2},T"))),
+        Event::Velocity { speed_mps, course_deg, .. } => {
+            let kn = speed_mps * 3600.0 / 1852.0;
+            Some(sentence(&format!("GPVTG,{course_deg:.2},T,,M,{kn:.3},N,{:.3},K,A", kn * 1.852)))
+        }
+        Event::Attitude(a) => Some(sentence(&format!("PFEC,GPatt,,{:.3},{:.3}", a.pitch_deg, a.roll_deg))),
+        Event::Sweep(_) | Event::Radar(_) => None,
+    }
 }

@@ -9,6 +9,7 @@
 
 pub mod rng;
 
+use crate::ingest::event::{Event, RadarInfo, merge};
 use crate::motion::{Attitude, antenna_position};
 use crate::scenario::{Oscillation, Scenario};
 use crate::sweep::Sweep;
@@ -113,6 +114,35 @@ impl Simulator {
         let r = antenna_position(&self.attitude(t), self.lever_arm());
         let (s, c) = own.heading_deg.to_radians().sin_cos();
         [own.position[0] + r.x * s + r.y * c, own.position[1] + r.x * c - r.y * s]
+    }
+
+    /// Own ship's log: speed and course over ground once a second up to `t_end`.
+    pub fn velocity_readings(&self, t_end: f64) -> Vec<Event> {
+        let mut out = Vec::new();
+        let mut t = 0.0;
+        while t <= t_end {
+            let [e, n] = self.ownship_velocity(t);
+            out.push(Event::Velocity {
+                t_s: t,
+                speed_mps: e.hypot(n),
+                course_deg: e.atan2(n).to_degrees().rem_euclid(360.0),
+            });
+            t += 1.0;
+        }
+        out
+    }
+
+    /// Everything the ship's sensors and the radar send for the first `sweeps` sweeps, in
+    /// time order: the log and the inclination sensor run on to `sensors_until` (a reading
+    /// at a sweep's time comes before the sweep, as if it had just arrived).
+    /// Sweeps are computed as the stream is read, so a long run holds one at a time.
+    pub fn events(&self, sweeps: u64, sensors_until: f64) -> impl Iterator<Item = Event> + '_ {
+        let attitude = self.attitude_readings(sensors_until).into_iter().map(Event::Attitude);
+        let sensors = merge(self.velocity_readings(sensors_until), attitude);
+        let r = &self.scenario.radar;
+        let radar =
+            RadarInfo { t_s: 0.0, frequency_hz: r.frequency_hz, prf_hz: r.prf_hz, beamwidth_deg: r.beamwidth_deg };
+        std::iter::once(Event::Radar(radar)).chain(merge(sensors, (0..sweeps).map(|k| Event::Sweep(self.sweep(k)))))
     }
 
     /// The inclination sensor's readings up to `t_end`: at `attitude_rate_hz`, starting a
@@ -255,6 +285,7 @@ impl Simulator {
             range_m: r.range_m as f32,
             amplitude,
             iq,
+            doppler: Vec::new(),
         }
     }
 }

@@ -38,6 +38,7 @@ pub fn flat(time_s: f64, azimuth_deg: f32, heading_deg: f32, samples: usize, val
         range_m: 1000.0,
         amplitude: vec![value; samples],
         iq: None,
+        doppler: Vec::new(),
     }
 }
 

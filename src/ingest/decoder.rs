@@ -1,0 +1,97 @@
+//! Datagrams to events, the same for a capture and for live UDP: each payload is told by
+//! its shape — a Navico spoke frame, ASTERIX CAT240 blocks, or NMEA text — and decoded;
+//! anything else is counted. `IngestStats` gathers what every parser skipped into one line.
+
+use super::asterix::{self, AsterixStats, Message};
+use super::event::Event;
+use super::navico;
+use super::nmea::{self, AttitudeSigns, NmeaStats};
+use super::pcap::PcapStats;
+use super::recording::RecordingStats;
+
+/// What one input's parsers read and skipped.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct IngestStats {
+    pub pcap: Option<PcapStats>,
+    pub recording: Option<RecordingStats>,
+    pub navico_spokes: u64,
+    /// Navico spokes with a bad header, or frames of the wrong length.
+    pub navico_bad: u64,
+    pub asterix: AsterixStats,
+    pub nmea: NmeaStats,
+    /// Datagrams of no kind this reader knows.
+    pub unknown_datagrams: u64,
+}
+
+impl IngestStats {
+    /// Everything read and skipped, on one line.
+    pub fn summary(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(p) = &self.pcap {
+            parts.push(format!("pcap: {}", p.summary()));
+        }
+        if let Some(r) = &self.recording {
+            parts.push(format!("recording: {}", r.summary()));
+        }
+        if self.navico_spokes + self.navico_bad > 0 {
+            parts.push(format!("navico: {} spokes, {} bad skipped", self.navico_spokes, self.navico_bad));
+        }
+        if self.asterix.blocks + self.asterix.malformed > 0 {
+            parts.push(format!("asterix: {}", self.asterix.summary()));
+        }
+        if self.nmea.read + self.nmea.bad_checksum + self.nmea.malformed + self.nmea.unused + self.nmea.untimed > 0 {
+            parts.push(format!("nmea: {}", self.nmea.summary()));
+        }
+        if self.unknown_datagrams > 0 {
+            parts.push(format!("{} datagrams of no known kind skipped", self.unknown_datagrams));
+        }
+        if parts.is_empty() { "input: nothing read".into() } else { format!("input: {}", parts.join("; ")) }
+    }
+
+    /// Input items refused as bad (not counting unused NMEA kinds or unknown datagrams).
+    pub fn bad(&self) -> u64 {
+        let pcap = self.pcap.map_or(0, |p| p.truncated + p.malformed + p.incomplete);
+        let rec = self.recording.map_or(0, |r| r.malformed + r.truncated);
+        pcap + rec + self.navico_bad + self.asterix.malformed + self.nmea.bad_checksum + self.nmea.malformed
+    }
+}
+
+/// Turns datagrams into events.
+pub struct Decoder {
+    pub stats: IngestStats,
+    asterix: asterix::Decoder,
+    signs: AttitudeSigns,
+    messages: Vec<Message>,
+}
+
+impl Decoder {
+    pub fn new(signs: AttitudeSigns) -> Self {
+        Decoder { stats: IngestStats::default(), asterix: asterix::Decoder::new(), signs, messages: Vec::new() }
+    }
+
+    /// One datagram received at `time_s`.
+    pub fn datagram(&mut self, time_s: f64, payload: &[u8], out: &mut Vec<Event>) {
+        if navico::is_spoke_frame(payload) {
+            let (spokes, bad) = navico::decode_frame(payload, time_s);
+            self.stats.navico_spokes += spokes.len() as u64;
+            self.stats.navico_bad += bad as u64;
+            out.extend(spokes.into_iter().map(|s| Event::Sweep(s.sweep)));
+        } else if asterix::looks_like_cat240(payload) {
+            self.messages.clear();
+            self.asterix.decode(payload, &mut self.messages);
+            for m in &self.messages {
+                if let Message::Video(v) = m {
+                    match asterix::sweep_from_video(v, time_s) {
+                        Some(s) => out.push(Event::Sweep(s)),
+                        None => self.asterix.stats.malformed += 1,
+                    }
+                }
+            }
+            self.stats.asterix = self.asterix.stats;
+        } else if matches!(payload.first(), Some(b'$' | b'!')) {
+            nmea::datagram_events(&String::from_utf8_lossy(payload), time_s, &self.signs, &mut self.stats.nmea, out);
+        } else {
+            self.stats.unknown_datagrams += 1;
+        }
+    }
+}

@@ -1,0 +1,54 @@
+//! Live input over UDP, on loopback only: a rotation of a real HALO capture sent to its
+//! multicast group, with NMEA broadcast beside it, arrives and decodes as the capture does.
+
+use radar_ppi::ingest::decoder::Decoder;
+use radar_ppi::ingest::event::{Event, sweeps_with_heading};
+use radar_ppi::ingest::nmea::{AttitudeSigns, sentence};
+use radar_ppi::ingest::udp::{Listener, multicast_sender, parse_endpoints};
+use radar_ppi::ingest::{navico, pcap};
+use std::net::Ipv4Addr;
+use std::time::Duration;
+
+#[test]
+fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
+    assert!(path.exists(), "the Navico capture is needed at {}", path.display());
+    let (datagrams, _) = pcap::read(&path).unwrap();
+    let frames: Vec<&[u8]> =
+        datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(64).collect();
+    // Ports of our own, so a radar on the test machine's network cannot interfere.
+    let port = 47_000 + (std::process::id() % 1000) as u16;
+    let endpoints = parse_endpoints(&format!("239.254.51.7:{port},239.254.51.8:{}", port + 1)).unwrap();
+    let listener = Listener::open(&endpoints, Ipv4Addr::LOCALHOST).unwrap();
+    let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
+    let hdt = sentence("HEHDT,123.40,T");
+    for (k, f) in frames.iter().enumerate() {
+        sender.send_to(f, endpoints[0]).unwrap();
+        if k % 8 == 0 {
+            sender.send_to(hdt.as_bytes(), endpoints[1]).unwrap();
+            // Paced like a radar, so the loopback queue never overflows.
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+    sender.send_to(b"not a kind anyone sends", endpoints[1]).unwrap();
+    let mut decoder = Decoder::new(AttitudeSigns::default());
+    let mut events = Vec::new();
+    let mut received = 0;
+    while let Some(d) = listener.next(Duration::from_millis(500)) {
+        decoder.datagram(d.time_s, &d.payload, &mut events);
+        received += 1;
+    }
+    assert_eq!(received, frames.len() + frames.len().div_ceil(8) + 1, "every datagram arrived");
+    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0).0.len()).sum();
+    assert_eq!(decoder.stats.navico_spokes as usize, expected);
+    assert_eq!(decoder.stats.unknown_datagrams, 1);
+    let headings = events
+        .iter()
+        .filter(|e| matches!(e, Event::Heading { degrees, .. } if (*degrees - 123.4).abs() < 1e-4))
+        .count();
+    assert_eq!(headings, frames.len().div_ceil(8));
+    // Spokes keep their own heading (296°), not the compass's.
+    let sweeps = sweeps_with_heading(&events);
+    assert!(sweeps.iter().all(|s| (s.heading_deg.unwrap() - 296.0).abs() < 0.1));
+    assert!(sweeps.windows(2).all(|w| w[1].time_s >= w[0].time_s), "receive times in order");
+}

@@ -1,0 +1,132 @@
+//! The recording format: what goes in comes out, read in any chunking; damage is counted and
+//! passed over, never a panic, and the records before it are kept.
+
+use radar_ppi::Sweep;
+use radar_ppi::ingest::event::{Event, RadarInfo};
+use radar_ppi::ingest::recording::{Reader, Writer};
+use radar_ppi::motion::Attitude;
+use radar_ppi::sim::rng::Rng;
+use radar_ppi::sweep::{DopplerMark, Motion};
+use std::io::Read;
+
+fn events() -> Vec<Event> {
+    let mut rng = Rng::new(3);
+    let mut out = vec![Event::Radar(RadarInfo { t_s: 0.0, frequency_hz: 9.41e9, prf_hz: 1500.0, beamwidth_deg: 1.8 })];
+    for k in 0..40 {
+        let t = k as f64 * 0.01;
+        let n = 64 + k;
+        out.push(Event::Sweep(Sweep {
+            time_s: t,
+            azimuth_deg: k as f32 * 0.7,
+            heading_deg: (k % 3 != 0).then_some(12.5),
+            range_m: 1500.0,
+            amplitude: (0..n).map(|_| (rng.next_u64() & 0xFF) as u8).collect(),
+            iq: (k % 2 == 0).then(|| (0..n).map(|_| [rng.uniform() as f32, -rng.uniform() as f32]).collect()),
+            doppler: if k % 5 == 0 {
+                vec![
+                    DopplerMark { sample: 3, motion: Motion::Receding },
+                    DopplerMark { sample: 9, motion: Motion::Approaching },
+                ]
+            } else {
+                Vec::new()
+            },
+        }));
+        if k % 4 == 0 {
+            out.push(Event::Attitude(Attitude { t_s: t, roll_deg: 3.5, pitch_deg: -1.25 }));
+            out.push(Event::Heading { t_s: t, degrees: 271.0 });
+            out.push(Event::Velocity { t_s: t, speed_mps: 5.0, course_deg: 80.0 });
+        }
+    }
+    out
+}
+
+fn write(events: &[Event]) -> Vec<u8> {
+    let mut w = Writer::new(Vec::new()).unwrap();
+    for e in events {
+        w.write(e).unwrap();
+    }
+    w.finish().unwrap()
+}
+
+/// A reader that hands out `n` bytes at a time, as a pipe or socket might.
+struct Trickle<'a>(&'a [u8], usize);
+
+impl Read for Trickle<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.1.min(buf.len()).min(self.0.len());
+        buf[..n].copy_from_slice(&self.0[..n]);
+        self.0 = &self.0[n..];
+        Ok(n)
+    }
+}
+
+#[test]
+fn everything_written_is_read_back_in_any_chunking() {
+    let events = events();
+    let bytes = write(&events);
+    for chunk in [1, 7, 4096] {
+        let mut r = Reader::new(Trickle(&bytes, chunk)).unwrap();
+        let back: Vec<Event> = r.by_ref().map(Result::unwrap).collect();
+        assert_eq!(back, events, "read {chunk} bytes at a time");
+        assert_eq!((r.stats.records, r.stats.malformed, r.stats.truncated), (events.len() as u64, 0, 0));
+    }
+}
+
+#[test]
+fn a_cut_recording_keeps_every_whole_record_before_the_cut() {
+    let events = events();
+    let bytes = write(&events);
+    for cut in (12..bytes.len()).step_by(97) {
+        let mut r = Reader::new(&bytes[..cut]).unwrap();
+        let back: Vec<Event> = r.by_ref().map(Result::unwrap).collect();
+        assert_eq!(back[..], events[..back.len()]);
+        assert!(r.stats.truncated <= 1);
+    }
+}
+
+#[test]
+fn unknown_kinds_are_skipped_and_newer_versions_refused() {
+    let events = events();
+    let mut bytes = write(&events[..3]);
+    bytes.extend([99, 4, 0, 0, 0, 1, 2, 3, 4]); // a record of a kind from a later minor version
+    bytes.extend(&write(&events[3..5])[12..]);
+    let mut r = Reader::new(&bytes[..]).unwrap();
+    let back: Vec<Event> = r.by_ref().map(Result::unwrap).collect();
+    assert_eq!(back[..], events[..5]);
+    assert_eq!(r.stats.unknown, 1);
+
+    let mut newer = write(&events[..1]);
+    newer[8] = 2;
+    let err = Reader::new(&newer[..]).err().unwrap();
+    assert!(err.contains("version 2"), "{err}");
+    assert!(Reader::new(&b"RIFF0000WAVEfmt "[..]).is_err());
+}
+
+#[test]
+fn bad_values_are_counted_and_random_bytes_never_panic() {
+    // NaN attitude, a mark beyond the sweep, a sweep shorter than its count: each skipped.
+    let nan = write(&[Event::Attitude(Attitude { t_s: 1.0, roll_deg: f64::NAN, pitch_deg: 0.0 })]);
+    let mut r = Reader::new(&nan[..]).unwrap();
+    assert_eq!(r.by_ref().count(), 0);
+    assert_eq!(r.stats.malformed, 1);
+    let mut rng = Rng::new(11);
+    let good = write(&events());
+    for k in 0..2000 {
+        let mut b = good.clone();
+        for _ in 0..1 + k % 5 {
+            let i = 12 + (rng.uniform() * (b.len() - 12) as f64) as usize;
+            b[i] ^= 1 << (rng.next_u64() % 8);
+        }
+        if let Ok(r) = Reader::new(&b[..]) {
+            for e in r {
+                assert!(e.is_ok());
+            }
+        }
+        let len = (rng.uniform() * 300.0) as usize;
+        let mut junk: Vec<u8> = good[..12].to_vec();
+        junk.extend((0..len).map(|_| (rng.next_u64() & 0xFF) as u8));
+        for e in Reader::new(&junk[..]).unwrap() {
+            assert!(e.is_ok());
+        }
+    }
+}

@@ -1,0 +1,110 @@
+//! The Doppler processor on recorded input: a recording of a simulated scene gives the same
+//! rows as the scene itself, and attitude arriving as NMEA (an inclination sensor's log)
+//! feeds the compensation as the recorded readings do.
+
+mod common;
+
+use radar_ppi::Scenario;
+use radar_ppi::doppler::replay::from_input;
+use radar_ppi::doppler::simulate::{config_for, run};
+use radar_ppi::doppler::validity::Compensation;
+use radar_ppi::ingest::event::Event;
+use radar_ppi::ingest::input::{self, InputKind};
+use radar_ppi::ingest::nmea::{AttitudeSigns, sentence};
+use radar_ppi::ingest::recording::Writer;
+use radar_ppi::sim::Simulator;
+use std::path::PathBuf;
+
+const SCANS: u32 = 3;
+
+/// A temporary file of its own for each call (the tests run in parallel).
+fn temp(name: &str) -> PathBuf {
+    static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    std::env::temp_dir().join(format!("radar-ppi-{}-{k}-{name}", std::process::id()))
+}
+
+/// The scene recorded as `record --scenario … --iq` does it.
+fn recorded(s: &Scenario) -> input::Input {
+    let sim = Simulator::new(s.clone()).with_iq(true);
+    let sweeps = sim.sweeps_per_rotation() * SCANS as u64 + 1;
+    let t_end = sweeps as f64 / s.radar.prf_hz + 10.0;
+    let path = temp("scene.rppi");
+    let mut w = Writer::new(std::io::BufWriter::new(std::fs::File::create(&path).unwrap())).unwrap();
+    for e in sim.events(sweeps, t_end) {
+        w.write(&e).unwrap();
+    }
+    w.finish().unwrap();
+    let input = input::open(&path, &AttitudeSigns::default()).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(input.kind, InputKind::Recording);
+    input
+}
+
+#[test]
+fn a_recorded_scene_gives_the_rows_of_the_scene() {
+    let s = Scenario::load(&common::repo("assets/scenarios/rolling.toml")).unwrap();
+    let config = config_for(&s, 1, None);
+    let live = run(&s, SCANS, config.clone(), None).unwrap();
+    let input = recorded(&s);
+    let replayed = from_input(&input, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap();
+    assert!(live.len() >= 6, "{} rows", live.len());
+    assert_eq!(replayed.rows, live);
+    assert_eq!(replayed.refused, 0);
+}
+
+#[test]
+fn attitude_from_an_nmea_log_feeds_the_compensation() {
+    let s = Scenario::load(&common::repo("assets/scenarios/rolling.toml")).unwrap();
+    let config = config_for(&s, 1, None);
+    let full = recorded(&s);
+    let reference = from_input(&full, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
+
+    // The same recording without its attitude: nothing to compensate with.
+    let mut bare = recorded(&s);
+    let attitude: Vec<Event> = bare.events.iter().filter(|e| matches!(e, Event::Attitude(_))).cloned().collect();
+    bare.events.retain(|e| !matches!(e, Event::Attitude(_)));
+    let without = from_input(&bare, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
+    assert!(without.iter().all(|r| r.compensation != Compensation::Applied && r.v_comp_mps == r.v_raw_mps));
+
+    // The attitude as a Furuno sensor's sentences, each line stamped with its receive time.
+    let log: String = attitude
+        .iter()
+        .map(|e| {
+            let Event::Attitude(a) = e else { unreachable!() };
+            format!("{:.4} {}", a.t_s, sentence(&format!("PFEC,GPatt,,{:.3},{:.3}", a.pitch_deg, a.roll_deg)))
+        })
+        .collect();
+    let path = temp("attitude.nmea");
+    std::fs::write(&path, log).unwrap();
+    let nmea = input::open(&path, &AttitudeSigns::default()).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(nmea.kind, InputKind::NmeaLog);
+    assert_eq!(nmea.stats.nmea.read as usize, attitude.len());
+    bare.merge(nmea);
+    let with_nmea = from_input(&bare, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
+    assert_eq!(with_nmea.len(), reference.len());
+    let applied = |rows: &[radar_ppi::doppler::processor::TargetRow]| {
+        rows.iter().filter(|r| r.compensation == Compensation::Applied).count()
+    };
+    // The first scan is judged before the rocking period is known; the later ones compensated.
+    assert!(applied(&with_nmea) >= 3, "{} of {} rows compensated", applied(&with_nmea), with_nmea.len());
+    assert_eq!(applied(&with_nmea), applied(&reference));
+    for (a, b) in with_nmea.iter().zip(&reference) {
+        // Sentences round attitude to 0.001°: the antenna velocity moves by well under 1 mm/s.
+        assert_eq!((a.id, a.compensation), (b.id, b.compensation));
+        assert!((a.v_comp_mps - b.v_comp_mps).abs() < 0.002, "{} vs {}", a.v_comp_mps, b.v_comp_mps);
+    }
+    // A sensor mounted the other way round, undone by its sign factors.
+    let flipped = AttitudeSigns { roll: -1.0, pitch: -1.0 };
+    let r = radar_ppi::ingest::nmea::parse_line(&sentence("PFEC,GPatt,,-1.500,2.000"), &flipped).unwrap();
+    assert_eq!(r, radar_ppi::ingest::nmea::Reading::Attitude { roll_deg: -2.0, pitch_deg: Some(1.5) });
+}
+
+#[test]
+fn input_without_iq_or_radar_settings_is_refused_with_a_reason() {
+    let capture = common::repo("../shared/data/navico/halo_and_0183.pcap");
+    let input = input::open(&capture, &AttitudeSigns::default()).unwrap();
+    let err = from_input(&input, 1, None, None, None).err().unwrap();
+    assert!(err.contains("frequency") || err.contains("I/Q"), "{err}");
+}
