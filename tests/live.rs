@@ -52,3 +52,36 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
     assert!(sweeps.iter().all(|s| (s.heading_deg.unwrap() - 296.0).abs() < 0.1));
     assert!(sweeps.windows(2).all(|w| w[1].time_s >= w[0].time_s), "receive times in order");
 }
+
+#[test]
+fn record_udp_keeps_what_arrives_in_a_recording() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
+    let (datagrams, _) = pcap::read(&path).unwrap();
+    let frames: Vec<&[u8]> =
+        datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(32).collect();
+    let port = 48_000 + (std::process::id() % 1000) as u16;
+    let group = format!("239.254.51.9:{port}");
+    let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.rppi", std::process::id()));
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
+        .args(["record", "--udp", &group, "--interface", "127.0.0.1", "--seconds", "3", "--out"])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Time to start and join the group, then a radar's worth of frames.
+    std::thread::sleep(Duration::from_millis(1000));
+    let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
+    for f in &frames {
+        sender.send_to(f, group.parse::<std::net::SocketAddrV4>().unwrap()).unwrap();
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert!(status.success(), "{err}");
+    let input = radar_ppi::ingest::input::open(&out, &AttitudeSigns::default()).unwrap();
+    let _ = std::fs::remove_file(&out);
+    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0).0.len()).sum();
+    assert_eq!(input.sweeps().count(), expected, "{err}");
+    assert!(err.contains(&format!("navico: {expected} spokes")), "{err}");
+}
