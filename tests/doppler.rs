@@ -279,3 +279,21 @@ fn band_limited_interpolation_recovers_the_roll_rate_from_a_2_hz_sensor() {
     assert!(worst[2] < 0.024, "low-pass worst error {} m/s", worst[2]);
     assert!(worst[2] < worst[1] && worst[1] < worst[0]);
 }
+
+#[test]
+fn damaged_mat_files_are_errors_not_panics() {
+    // A property test on the MAT v5 reader: the IPIX record cut anywhere and with bytes flipped.
+    let path = common::repo("../shared/data/ipix/ipix_19980205_185421.mat");
+    let real = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut rng = radar_ppi::sim::rng::Rng::new(5);
+    for k in 0..300 {
+        let cut = (rng.uniform() * real.len() as f64) as usize;
+        assert!(radar_ppi::ingest::mat::parse(&real[..cut.min(4096 + k * 13)], "sig").is_err());
+        let mut m = real[..real.len().min(20_000)].to_vec();
+        for _ in 0..1 + k % 8 {
+            let i = (rng.uniform() * m.len() as f64) as usize;
+            m[i] ^= 1 << (rng.next_u64() % 8);
+        }
+        let _ = radar_ppi::ingest::mat::parse(&m, "sig");
+    }
+}
