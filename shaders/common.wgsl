@@ -14,8 +14,12 @@ const INTERP_AVERAGE: u32 = 2u;
 const DESPECKLE_OFF: u32 = 0u;
 const DESPECKLE_RANGE: u32 = 1u;
 const DESPECKLE_RANGE_AZIMUTH: u32 = 2u;
-// Index of the no-data colour in the palette buffer, after the 256 amplitude colours.
+// Index of the no-data colour in the palette buffer, after the 256 amplitude colours; the
+// 256 trail colours follow it.
 const PALETTE_NO_DATA: u32 = 256u;
+const PALETTE_TRAILS: u32 = 257u;
+// A raster word: amplitude in bits 0-7, RASTER_VALID, the trail level in bits 16-23.
+const TRAIL_SHIFT: u32 = 16u;
 
 struct Params {
     samples: u32,
@@ -27,7 +31,8 @@ struct Params {
     n1: u32,
     n2: u32,
     rings: u32,
-    _pad0: u32,
+    // Trail persistence: the share (of 256) of a pixel's last level kept after a rotation; 0 = off.
+    trails: u32,
     _pad1: u32,
     _pad2: u32,
 }

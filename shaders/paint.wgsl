@@ -2,14 +2,20 @@
 // Imported by scan_convert (which paints each pixel as it writes it) and colorize (which
 // repaints after a palette change); bindings 8 and 9 of group 0.
 
-// 256 amplitude colours then the no-data colour, RGBA8 packed low byte first (sRGB-encoded).
+// 256 amplitude colours, the no-data colour, 256 trail colours; RGBA8 packed low byte first
+// (sRGB-encoded). A trail stronger than the pixel's echo shows in the trail colours.
 @group(0) @binding(8) var<storage, read> palette: array<u32>;
 @group(0) @binding(9) var out_image: texture_storage_2d<rgba8unorm, write>;
 
 fn paint(x: u32, y: u32, word: u32) {
     var colour = palette[PALETTE_NO_DATA];
     if (word & RASTER_VALID) != 0u {
-        colour = palette[word & 0xFFu];
+        let trail = (word >> TRAIL_SHIFT) & 0xFFu;
+        if trail > (word & 0xFFu) {
+            colour = palette[PALETTE_TRAILS + trail];
+        } else {
+            colour = palette[word & 0xFFu];
+        }
     }
     textureStore(out_image, vec2<i32>(i32(x), i32(y)), unpack4x8unorm(colour));
 }

@@ -2,7 +2,7 @@
 // pixel's own angle, quantised to the δ grid from β, picks the drawn sweep i of N, and its
 // data is b + i·(a−b)/N (linear), b (hold) or (a+b)/2 (average), in integers so the CPU twin
 // (src/cpu/scan_convert.rs) agrees bit for bit. The word is kept in the raster and painted
-// into the display texture at once (one pass instead of two: on lavapipe a second pass over
+// into the display texture at once, with its trail if trails are on (one pass instead of two: on lavapipe a second pass over
 // the same pixels cost as much as the conversion itself).
 //#import common
 //#import chunk
@@ -58,6 +58,24 @@ fn interpolate(s: Sector, angle: u32, radius: f32) -> u32 {
     return RASTER_VALID | v;
 }
 
+// Trails: where the new word is weaker than what this pixel showed a rotation ago (its level
+// or its trail), it keeps that, faded by the persistence, as its trail.
+fn with_trail(word: u32, old: u32) -> u32 {
+    if params.trails == 0u || (word & RASTER_VALID) == 0u {
+        return word;
+    }
+    var old_level = 0u;
+    if (old & RASTER_VALID) != 0u {
+        old_level = old & 0xFFu;
+    }
+    let old_trail = (old >> TRAIL_SHIFT) & 0xFFu;
+    let faded = (max(old_level, old_trail) * params.trails) >> 8u;
+    if faded > (word & 0xFFu) {
+        return word | (faded << TRAIL_SHIFT);
+    }
+    return word;
+}
+
 @compute @workgroup_size(256)
 fn main(
     @builtin(workgroup_id) wid: vec3<u32>,
@@ -76,6 +94,8 @@ fn main(
     if s.kind != SECTOR_NO_DATA {
         word = interpolate(s, e.angle, e.radius);
     }
-    raster[y * params.size + x] = word;
+    let at = y * params.size + x;
+    word = with_trail(word, raster[at]);
+    raster[at] = word;
     paint(x, y, word);
 }

@@ -98,6 +98,9 @@ pub struct PpiConfig {
     pub palette: PaletteKind,
     /// Most sweeps processed in one batch (sizes the GPU ring buffer).
     pub max_batch: u32,
+    /// Trails (afterglow): the share of a pixel's level its trail keeps after each rotation,
+    /// in [0, 1); 0 = no trails. A moving target leaves a fading wake in the trail colours.
+    pub trail_persistence: f32,
 }
 
 impl PpiConfig {
@@ -113,7 +116,13 @@ impl PpiConfig {
             max_gap_deg: 30.0,
             palette: PaletteKind::Gray,
             max_batch: 256,
+            trail_persistence: 0.0,
         }
+    }
+
+    /// `trail_persistence` as the shaders' share of 256.
+    pub fn trails_code(&self) -> u32 {
+        (self.trail_persistence.clamp(0.0, 1.0) * 256.0).round().min(255.0) as u32
     }
 
     /// Checks the values a backend relies on; the message names the setting.
@@ -132,6 +141,9 @@ impl PpiConfig {
         }
         if !(self.max_gap_deg.is_finite() && self.max_gap_deg > 0.0 && self.max_gap_deg < 180.0) {
             return Err(format!("max gap must be in (0, 180) degrees, got {}", self.max_gap_deg));
+        }
+        if !(self.trail_persistence >= 0.0 && self.trail_persistence < 1.0) {
+            return Err(format!("trail persistence must be in [0, 1), got {}", self.trail_persistence));
         }
         if !(1..=4096).contains(&self.max_batch) {
             return Err(format!("max batch must be 1..=4096 sweeps, got {}", self.max_batch));

@@ -12,6 +12,8 @@ pub const NO_SLOT: u32 = u32::MAX;
 pub const NO_SAMPLE: u32 = u32::MAX;
 /// Raster word flag: the pixel holds data (bits 0–7 are the amplitude). A word without it is no-data.
 pub const RASTER_VALID: u32 = 0x100;
+/// Where a raster word keeps its trail level (bits 16–23).
+pub const TRAIL_SHIFT: u32 = 16;
 /// Sector kinds.
 pub const SECTOR_INTERPOLATE: u32 = 0;
 pub const SECTOR_NO_DATA: u32 = 1;
@@ -39,7 +41,9 @@ pub struct Params {
     pub n2: u32,
     /// Rings of the raster (size / 2): the despeckled ring holds this many values a sweep.
     pub rings: u32,
-    pub _pad0: u32,
+    /// Trail persistence: the share (of 256) of a pixel's last level its trail keeps after a
+    /// rotation; 0 = no trails.
+    pub trails: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }

@@ -16,7 +16,7 @@ const USAGE: &str = "usage:
   radar-ppi render (--scenario FILE | --input FILE | --udp GROUP:PORT[,…]) --out FILE.png [--size 1024] [--range METRES]
                    [--orientation north-up|head-up] [--palette gray|day|night] [--rotations 1]
                    [--interp linear|hold|average] [--despeckle on|off] [--despeckle-threshold 32]
-                   [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG]
+                   [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG] [--trails 0..1]
                    [--backend gpu|cpu] [--doppler] [--verbose]
   radar-ppi record --out FILE.rppi (--scenario FILE [--rotations 1] [--iq] | --input FILE | --udp GROUP:PORT[,…])
   radar-ppi convert --input FILE --out FILE.(rppi|pcap|ast) [--compress]
@@ -154,6 +154,7 @@ fn render(args: &[String]) -> Result<(), Failure> {
         "despeckle-azimuth",
         "max-gap",
         "backend",
+        "trails",
     ]
     .into_iter()
     .chain(INPUT_OPTIONS)
@@ -193,6 +194,7 @@ fn render(args: &[String]) -> Result<(), Failure> {
     config.despeckle.n2 = o.get("n2", config.despeckle.n2).map_err(usage)?;
     config.despeckle.along_azimuth = o.switch("despeckle-azimuth", false).map_err(usage)?;
     config.max_gap_deg = o.get("max-gap", config.max_gap_deg).map_err(usage)?;
+    config.trail_persistence = o.get("trails", 0.0).map_err(usage)?;
     config.validate().map_err(usage)?;
     let backend = o.text("backend").unwrap_or("gpu");
     let verbose = o.flag("verbose");

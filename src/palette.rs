@@ -1,13 +1,16 @@
-//! Palettes: amplitude (0–255) to sRGB-encoded RGBA8, plus the no-data colour.
+//! Palettes: amplitude (0–255) to sRGB-encoded RGBA8, the no-data colour, and 256 trail
+//! colours (a trail's level, 0–255, from the screen's background to the palette's trail hue).
 //!
 //! Packed low byte first (r | g<<8 | b<<16 | a<<24), the layout WGSL's `unpack4x8unorm` reads.
 
 use crate::config::PaletteKind;
 
-/// Entries in a palette buffer: 256 amplitude colours, then no-data.
-pub const PALETTE_LEN: usize = 257;
+/// Entries in a palette buffer: 256 amplitude colours, no-data, 256 trail colours.
+pub const PALETTE_LEN: usize = 513;
 /// Index of the no-data colour.
 pub const NO_DATA: usize = 256;
+/// Index of the first trail colour.
+pub const TRAILS: usize = 257;
 
 pub fn pack(rgba: [u8; 4]) -> u32 {
     u32::from_le_bytes(rgba)
@@ -25,6 +28,18 @@ pub fn palette(kind: PaletteKind) -> Vec<u32> {
     }
     // No-data is transparent in every palette: the caller's background shows through.
     p[NO_DATA] = pack([0, 0, 0, 0]);
+    // Trails in a hue of their own, never as bright as an echo: blue on the gray and day
+    // screens, dim purple at night.
+    let (background, hue) = match kind {
+        PaletteKind::Gray => ([0, 0, 0], [70, 130, 230]),
+        PaletteKind::Day => (DAY[0].1, [90, 170, 255]),
+        PaletteKind::Night => (NIGHT[0].1, [110, 40, 110]),
+    };
+    for t in 0..256 {
+        let f = t as f32 / 255.0;
+        let mix = |k: usize| (background[k] as f32 + (hue[k] as f32 - background[k] as f32) * f).round() as u8;
+        p[TRAILS + t] = pack([mix(0), mix(1), mix(2), 255]);
+    }
     p
 }
 

@@ -38,7 +38,7 @@ pub fn params(config: &PpiConfig) -> Params {
         n1: config.despeckle.n1,
         n2: config.despeckle.n2,
         rings: config.size / 2,
-        _pad0: 0,
+        trails: config.trails_code(),
         _pad1: 0,
         _pad2: 0,
     }
@@ -122,6 +122,22 @@ impl Ppi {
             }
             Backend::Gpu(b) => b.recolor(&colours, &plan),
         }
+    }
+
+    /// Turns trails on (persistence in (0, 1): the share of a level kept each rotation) or
+    /// off (0). Takes effect from the next sweep drawn; trails already drawn stay until their
+    /// pixels are rewritten.
+    pub fn set_trails(&mut self, persistence: f32) -> Result<(), String> {
+        let mut config = self.config.clone();
+        config.trail_persistence = persistence;
+        config.validate()?;
+        self.config = config;
+        let p = params(&self.config);
+        match &mut self.backend {
+            Backend::Cpu(b) => b.set_params(p),
+            Backend::Gpu(b) => b.set_params(p),
+        }
+        Ok(())
     }
 
     pub fn counters(&self) -> SweepCounters {

@@ -439,3 +439,50 @@ fn angles_round_trip_in_fixed_point() {
         assert!((back - want).abs() < 1e-6, "{deg} → {back}");
     }
 }
+
+/// A rotation of sweeps, all `background` but for a patch of `level` at 500–560 m on the
+/// sweeps within 5° of `azimuth`.
+fn rotation_with_patch(t0: f64, azimuth: f32, range_m: f64, level: u8) -> Vec<Sweep> {
+    let mut sweeps = rotation(t0, 1.0, 0.0, 10, 100);
+    for s in &mut sweeps {
+        if ((s.azimuth_deg - azimuth + 540.0) % 360.0 - 180.0).abs() <= 5.0 {
+            let cell = s.range_m as f64 / s.amplitude.len() as f64;
+            for k in (range_m / cell) as usize..((range_m + 60.0) / cell) as usize {
+                s.amplitude[k] = level;
+            }
+        }
+    }
+    sweeps
+}
+
+#[test]
+fn a_moving_echo_leaves_a_fading_trail_and_a_still_one_none() {
+    let mut config = small_config(200, 100);
+    config.trail_persistence = 0.75;
+    let mut ppi = Ppi::new_cpu(config).unwrap();
+    let g = ppi.geometry();
+    let word = |ppi: &Ppi, range: f64| {
+        let (x, y) = g.echo_position(range, 90.0);
+        ppi.raster().unwrap()[(y as u32 * g.size + x as u32) as usize]
+    };
+    // Rotation 1: an echo of 200 at 500 m on 90°; rotation 2: it has moved out to 700 m.
+    ppi.push(&rotation_with_patch(0.0, 90.0, 500.0, 200));
+    ppi.push(&rotation_with_patch(1.0, 90.0, 700.0, 200));
+    let old = word(&ppi, 530.0);
+    assert_eq!((old & 0xFF, old >> 16), (10, 200 * 192 / 256), "the old place keeps 3/4 of the echo as trail");
+    assert_eq!(word(&ppi, 730.0) >> 16, 0, "the echo itself has no trail");
+    // Rotation 3: the trail fades again; the echo that stayed put at 700 m leaves none.
+    ppi.push(&rotation_with_patch(2.0, 90.0, 700.0, 200));
+    assert_eq!(word(&ppi, 530.0) >> 16, (200 * 192 / 256) * 192 / 256);
+    assert_eq!(word(&ppi, 730.0) >> 16, 0);
+    // The trail shows in the trail colours; with trails off the old place is background.
+    let (x, y) = g.echo_position(530.0, 90.0);
+    let palette = radar_ppi::palette::palette(radar_ppi::PaletteKind::Gray);
+    let trail = (200 * 192 / 256) * 192 / 256;
+    let shown = ppi.image().unwrap().get_pixel(x as u32, y as u32).0;
+    assert_eq!(shown, palette[radar_ppi::palette::TRAILS + trail].to_le_bytes());
+    ppi.set_trails(0.0).unwrap();
+    ppi.push(&rotation_with_patch(3.0, 90.0, 700.0, 200));
+    assert_eq!(word(&ppi, 530.0), RASTER_VALID | 10);
+    assert!(ppi.set_trails(1.0).is_err(), "a trail that never fades is refused");
+}

@@ -166,3 +166,15 @@ fn golden_linear_vs_hold() {
     let differing = images[0].pixels().zip(images[1].pixels()).filter(|(a, b)| a != b).count();
     assert!(differing > 1000, "linear and hold differ in only {differing} pixels");
 }
+
+#[test]
+fn stages_agree_with_trails_on_a_moving_scene() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    let mut c = config(&s, 192);
+    c.trail_persistence = 0.8;
+    c.palette = PaletteKind::Day;
+    let (cpu, _) = compare(&ctx, &s, c, 3);
+    let trails = cpu.raster().unwrap().iter().filter(|w| *w >> 16 != 0).count();
+    assert!(trails > 20, "the harbour's moving vessels leave trails ({trails} pixels)");
+}

@@ -43,7 +43,7 @@ fn shared_structs_match_naga_layout() {
     check_layout!(
         "despeckle",
         Params,
-        [samples, sweep_words, size, interp, despeckle_mode, threshold, n1, n2, rings, _pad0, _pad1, _pad2]
+        [samples, sweep_words, size, interp, despeckle_mode, threshold, n1, n2, rings, trails, _pad1, _pad2]
     );
     check_layout!("despeckle", DespeckleJob, [slot, prev_slot, next_slot, scale]);
     check_layout!("scan_convert", TableEntry, [pixel, angle, radius]);

@@ -2,15 +2,20 @@
 //! shaders/paint.wgsl (a raster word through the palette into the image).
 
 use super::chunk::for_each_work;
-use crate::layout::{Chunk, Group, Params, RASTER_VALID, Sector};
-use crate::palette::NO_DATA;
+use crate::layout::{Chunk, Group, Params, RASTER_VALID, Sector, TRAIL_SHIFT};
+use crate::palette::{NO_DATA, TRAILS};
 use crate::raster::PixelTable;
 use image::RgbaImage;
 
 pub fn paint(palette: &[u32], image: &mut RgbaImage, x: u32, y: u32, word: u32) {
     let mut colour = palette[NO_DATA];
     if word & RASTER_VALID != 0 {
-        colour = palette[(word & 0xFF) as usize];
+        let trail = (word >> TRAIL_SHIFT) & 0xFF;
+        if trail > word & 0xFF {
+            colour = palette[TRAILS + trail as usize];
+        } else {
+            colour = palette[(word & 0xFF) as usize];
+        }
     }
     image.put_pixel(x, y, image::Rgba(colour.to_le_bytes()));
 }

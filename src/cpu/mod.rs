@@ -76,6 +76,10 @@ impl CpuBackend {
         }
     }
 
+    pub fn set_params(&mut self, params: Params) {
+        self.params = params;
+    }
+
     pub fn set_palette(&mut self, palette: Vec<u32>) {
         self.palette = palette;
     }

@@ -1,9 +1,9 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
-//! each pixel painted as it is written.
+//! each pixel painted as it is written (with its trail when trails are on).
 
 use super::chunk::for_each_work;
 use super::colorize::paint;
-use crate::layout::{Chunk, Group, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector};
+use crate::layout::{Chunk, Group, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TRAIL_SHIFT};
 use crate::raster::PixelTable;
 use image::RgbaImage;
 
@@ -60,6 +60,24 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, radius: f32, despeckled:
     RASTER_VALID | v
 }
 
+// Trails: where the new word is weaker than what this pixel showed a rotation ago (its level
+// or its trail), it keeps that, faded by the persistence, as its trail.
+fn with_trail(params: &Params, word: u32, old: u32) -> u32 {
+    if params.trails == 0 || word & RASTER_VALID == 0 {
+        return word;
+    }
+    let mut old_level = 0;
+    if old & RASTER_VALID != 0 {
+        old_level = old & 0xFF;
+    }
+    let old_trail = (old >> TRAIL_SHIFT) & 0xFF;
+    let faded = (old_level.max(old_trail) * params.trails) >> 8;
+    if faded > word & 0xFF {
+        return word | (faded << TRAIL_SHIFT);
+    }
+    word
+}
+
 #[allow(clippy::too_many_arguments)] // the shader's bindings, in its order
 pub fn scan_convert(
     params: &Params,
@@ -79,7 +97,9 @@ pub fn scan_convert(
         if s.kind != SECTOR_NO_DATA {
             word = interpolate(params, s, e.angle, e.radius, despeckled);
         }
-        raster[(y * params.size + x) as usize] = word;
+        let at = (y * params.size + x) as usize;
+        word = with_trail(params, word, raster[at]);
+        raster[at] = word;
         paint(palette, image, x, y, word);
     });
 }

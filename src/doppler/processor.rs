@@ -284,7 +284,7 @@ impl DopplerProcessor {
             n1: d.n1,
             n2: d.n2,
             rings: n,
-            _pad0: 0,
+            trails: 0,
             _pad1: 0,
             _pad2: 0,
         };

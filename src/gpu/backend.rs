@@ -37,6 +37,7 @@ pub struct GpuBackend {
     queue: wgpu::Queue,
     adapter: String,
     params: Params,
+    params_buf: wgpu::Buffer,
     size: u32,
     max_jobs: u32,
     max_sectors: u32,
@@ -261,6 +262,7 @@ impl GpuBackend {
             queue: ctx.queue.clone(),
             adapter: ctx.adapter_info.name.clone(),
             params,
+            params_buf,
             size,
             max_jobs,
             max_sectors,
@@ -317,6 +319,12 @@ impl GpuBackend {
             }
         }
         self.submit(encoder);
+    }
+
+    /// New shader constants (trails switched); the next batch runs with them.
+    pub fn set_params(&mut self, params: Params) {
+        self.params = params;
+        self.queue.write_buffer(&self.params_buf, 0, bytes_of(&params));
     }
 
     /// Recolours with a plan from `Planner::whole_table` after a palette upload (colorize only).
