@@ -77,6 +77,8 @@ pub enum PaletteKind {
     Gray,
     /// Bright echoes on a dark blue screen.
     Day,
+    /// Amber and green echoes on a dark slate screen, for twilight.
+    Dusk,
     /// Dim red-amber echoes on black, to keep night vision.
     Night,
 }
@@ -101,6 +103,8 @@ pub struct PpiConfig {
     /// Trails (afterglow): the share of a pixel's level its trail keeps after each rotation,
     /// in [0, 1); 0 = no trails. A moving target leaves a fading wake in the trail colours.
     pub trail_persistence: f32,
+    /// Gain: echoes below this level are shown as background (the raster keeps them).
+    pub gain_threshold: u8,
 }
 
 impl PpiConfig {
@@ -117,6 +121,7 @@ impl PpiConfig {
             palette: PaletteKind::Gray,
             max_batch: 256,
             trail_persistence: 0.0,
+            gain_threshold: 0,
         }
     }
 
@@ -174,4 +179,4 @@ macro_rules! parse_enum {
 
 parse_enum!(Orientation, "orientation", { "north-up" => Orientation::NorthUp, "head-up" => Orientation::HeadUp });
 parse_enum!(Interpolation, "interpolation", { "linear" => Interpolation::Linear, "hold" => Interpolation::Hold, "average" => Interpolation::Average });
-parse_enum!(PaletteKind, "palette", { "gray" => PaletteKind::Gray, "day" => PaletteKind::Day, "night" => PaletteKind::Night });
+parse_enum!(PaletteKind, "palette", { "gray" => PaletteKind::Gray, "day" => PaletteKind::Day, "dusk" => PaletteKind::Dusk, "night" => PaletteKind::Night });

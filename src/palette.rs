@@ -16,6 +16,18 @@ pub fn pack(rgba: [u8; 4]) -> u32 {
     u32::from_le_bytes(rgba)
 }
 
+/// The palette table for `kind`, with echoes below `gain_threshold` shown as the screen's
+/// background (the operator's gain: weak returns and noise drop out of sight, the raster
+/// keeps them).
+pub fn palette_with_gain(kind: PaletteKind, gain_threshold: u8) -> Vec<u32> {
+    let mut p = palette(kind);
+    let background = p[0];
+    for colour in p.iter_mut().take(gain_threshold as usize) {
+        *colour = background;
+    }
+    p
+}
+
 /// The palette table for `kind`.
 pub fn palette(kind: PaletteKind) -> Vec<u32> {
     let mut p = vec![0u32; PALETTE_LEN];
@@ -23,6 +35,7 @@ pub fn palette(kind: PaletteKind) -> Vec<u32> {
         *colour = pack(match kind {
             PaletteKind::Gray => [v as u8, v as u8, v as u8, 255],
             PaletteKind::Day => ramp(v as f32 / 255.0, &DAY),
+            PaletteKind::Dusk => ramp(v as f32 / 255.0, &DUSK),
             PaletteKind::Night => ramp(v as f32 / 255.0, &NIGHT),
         });
     }
@@ -33,6 +46,7 @@ pub fn palette(kind: PaletteKind) -> Vec<u32> {
     let (background, hue) = match kind {
         PaletteKind::Gray => ([0, 0, 0], [70, 130, 230]),
         PaletteKind::Day => (DAY[0].1, [90, 170, 255]),
+        PaletteKind::Dusk => (DUSK[0].1, [70, 110, 180]),
         PaletteKind::Night => (NIGHT[0].1, [110, 40, 110]),
     };
     for t in 0..256 {
@@ -58,5 +72,7 @@ fn ramp(t: f32, stops: &[(f32, [u8; 3])]) -> [u8; 4] {
 
 // Day: a dark blue screen, echoes through green and yellow to red (what radar_pi users know).
 const DAY: [(f32, [u8; 3]); 4] = [(0.0, [0, 16, 48]), (0.25, [0, 160, 64]), (0.6, [255, 220, 0]), (1.0, [255, 40, 0])];
+// Dusk: a dark slate screen, echoes green to amber, dimmer than day.
+const DUSK: [(f32, [u8; 3]); 4] = [(0.0, [12, 18, 26]), (0.3, [30, 120, 60]), (0.7, [200, 170, 40]), (1.0, [230, 90, 20])];
 // Night: black to dim red and amber, nothing bright enough to spoil night vision.
 const NIGHT: [(f32, [u8; 3]); 3] = [(0.0, [0, 0, 0]), (0.5, [110, 20, 0]), (1.0, [200, 110, 0])];

@@ -7,7 +7,7 @@ use crate::config::{PaletteKind, PpiConfig};
 use crate::cpu::CpuBackend;
 use crate::gpu::{GpuBackend, GpuContext, GpuError};
 use crate::layout::Params;
-use crate::palette::palette;
+use crate::palette::palette_with_gain;
 use crate::plan::{BatchPlan, Planner, SweepCounters};
 use crate::raster::{PixelTable, RasterGeometry};
 use crate::sweep::Sweep;
@@ -52,7 +52,7 @@ impl Ppi {
         let backend = Backend::Cpu(Box::new(CpuBackend::new(
             params(&config),
             Planner::ring_capacity(&config),
-            palette(config.palette),
+            palette_with_gain(config.palette, config.gain_threshold),
         )));
         Ok(Self::with_backend(config, table, backend))
     }
@@ -67,7 +67,7 @@ impl Ppi {
             Planner::ring_capacity(&config),
             config.max_batch,
             &table,
-            &palette(config.palette),
+            &palette_with_gain(config.palette, config.gain_threshold),
         );
         Ok(Self::with_backend(config, table, Backend::Gpu(Box::new(backend))))
     }
@@ -113,7 +113,17 @@ impl Ppi {
     /// Switches palette and recolours every pixel from the raster (no sweep is needed again).
     pub fn set_palette(&mut self, kind: PaletteKind) {
         self.config.palette = kind;
-        let colours = palette(kind);
+        self.recolor();
+    }
+
+    /// Sets the gain threshold (echoes below it shown as background) and recolours.
+    pub fn set_gain(&mut self, threshold: u8) {
+        self.config.gain_threshold = threshold;
+        self.recolor();
+    }
+
+    fn recolor(&mut self) {
+        let colours = palette_with_gain(self.config.palette, self.config.gain_threshold);
         let plan = Planner::whole_table(&self.table);
         match &mut self.backend {
             Backend::Cpu(b) => {

@@ -1,5 +1,6 @@
 //! Ship models (OBJ, read with tobj): where the radar antenna sits relative to the centre of
-//! gravity, as the lever arm A of the motion compensation (seed 000, fourth embodiment).
+//! gravity, as the lever arm A of the motion compensation (seed 000, fourth embodiment), and
+//! the hull's outline seen from above, for the display's own-ship symbol.
 //!
 //! Models are in body axes — x forward, y starboard, z down, metres. The antenna mount is the
 //! centroid of the object (or group) named `antenna`; the centre of gravity is the centroid
@@ -10,12 +11,38 @@
 use glam::DVec3;
 use std::path::Path;
 
+/// What the pipeline uses of a ship model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShipModel {
+    /// Antenna centroid − centre of gravity, body axes.
+    pub lever_arm: DVec3,
+    /// The hull seen from above: its convex outline, (forward, starboard) metres from the
+    /// antenna (the display's centre), in order round the hull.
+    pub outline: Vec<[f64; 2]>,
+}
+
+const LOAD: tobj::LoadOptions = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
+
 /// The lever arm of a ship model: antenna centroid − centre of gravity.
 pub fn lever_arm(path: &Path) -> Result<DVec3, String> {
-    let name = path.display();
-    let (models, _) =
-        tobj::load_obj(path, &tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() })
-            .map_err(|e| format!("{name}: {e}"))?;
+    Ok(load(path)?.lever_arm)
+}
+
+/// Reads a ship model file.
+pub fn load(path: &Path) -> Result<ShipModel, String> {
+    let name = path.display().to_string();
+    let (models, _) = tobj::load_obj(path, &LOAD).map_err(|e| format!("{name}: {e}"))?;
+    model(&models, &name)
+}
+
+/// A ship model from OBJ text (materials are not read).
+pub fn parse(text: &str, name: &str) -> Result<ShipModel, String> {
+    let (models, _) = tobj::load_obj_buf(&mut text.as_bytes(), &LOAD, |_| Err(tobj::LoadError::OpenFileFailed))
+        .map_err(|e| format!("{name}: {e}"))?;
+    model(&models, name)
+}
+
+fn model(models: &[tobj::Model], name: &str) -> Result<ShipModel, String> {
     let find = |wanted: &str| models.iter().find(|m| m.name == wanted);
     let antenna = find("antenna").ok_or_else(|| format!("{name}: no object or group named 'antenna'"))?;
     let cog = match find("cog") {
@@ -26,7 +53,39 @@ pub fn lever_arm(path: &Path) -> Result<DVec3, String> {
             volume_centroid(&hull.mesh).ok_or_else(|| format!("{name}: the hull is not a closed mesh (no volume)"))?
         }
     };
-    Ok(centroid(&antenna.mesh) - cog)
+    let mount = centroid(&antenna.mesh);
+    let hull = find("hull").ok_or_else(|| format!("{name}: no object named 'hull' for the outline"))?;
+    let n = hull.mesh.positions.len() / 3;
+    let points: Vec<[f64; 2]> = (0..n as u32)
+        .map(|i| {
+            let v = vertex(&hull.mesh, i) - mount;
+            [v.x, v.y]
+        })
+        .collect();
+    Ok(ShipModel { lever_arm: mount - cog, outline: convex_hull(points) })
+}
+
+/// The convex hull of points in the plane (monotone chain), in order round it.
+fn convex_hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let points: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        for &q in points {
+            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    hull
 }
 
 fn vertex(mesh: &tobj::Mesh, i: u32) -> DVec3 {

@@ -486,3 +486,20 @@ fn a_moving_echo_leaves_a_fading_trail_and_a_still_one_none() {
     assert_eq!(word(&ppi, 530.0), RASTER_VALID | 10);
     assert!(ppi.set_trails(1.0).is_err(), "a trail that never fades is refused");
 }
+
+#[test]
+fn gain_hides_weak_echoes_and_keeps_strong_ones_without_redrawing() {
+    let mut ppi = Ppi::new_cpu(small_config(128, 100)).unwrap();
+    ppi.push(&rotation_with_patch(0.0, 90.0, 500.0, 200));
+    let g = ppi.geometry();
+    let pixel = |ppi: &Ppi, range: f64| {
+        let (x, y) = g.echo_position(range, 90.0);
+        ppi.image().unwrap().get_pixel(x as u32, y as u32).0
+    };
+    assert_eq!(pixel(&ppi, 300.0), [10, 10, 10, 255], "background noise of 10 shows at gain 0");
+    ppi.set_gain(50);
+    assert_eq!(pixel(&ppi, 300.0), [0, 0, 0, 255], "below the gain: the screen's background");
+    assert_eq!(pixel(&ppi, 530.0), [200, 200, 200, 255], "the echo stays");
+    ppi.set_gain(0);
+    assert_eq!(pixel(&ppi, 300.0), [10, 10, 10, 255], "the raster kept the weak echo");
+}

@@ -109,6 +109,11 @@ fn palette_switch_recolours_the_same_on_both() {
     cpu.set_palette(PaletteKind::Night);
     gpu.set_palette(PaletteKind::Night);
     assert_eq!(gpu.image().unwrap(), cpu.image().unwrap());
+    cpu.set_gain(40);
+    gpu.set_gain(40);
+    assert_eq!(gpu.image().unwrap(), cpu.image().unwrap(), "gain recolours the same on both");
+    cpu.set_gain(0);
+    gpu.set_gain(0);
     let fresh = {
         let mut c = config(&s, 128);
         c.palette = PaletteKind::Night;

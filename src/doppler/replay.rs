@@ -95,16 +95,15 @@ pub fn noise_level<'a>(sweeps: impl IntoIterator<Item = &'a crate::Sweep>) -> f6
     0.0
 }
 
-/// The processor over a recorded input: the radar's settings from its radar record, the
-/// video threshold 4× the noise estimated from the data unless `threshold` is given, the
-/// lever arm given or `DEFAULT_LEVER_ARM`.
-pub fn from_input(
+/// The processor's settings for a recorded input, with its sample count and longest rotation:
+/// the radar's settings from its radar record, the video threshold 4× the noise estimated
+/// from the data unless `threshold` is given, the lever arm given or `DEFAULT_LEVER_ARM`.
+pub fn config_for_input(
     input: &Input,
     lag: u32,
     lever_arm: Option<DVec3>,
     threshold: Option<u8>,
-    ctx: Option<&GpuContext>,
-) -> Result<Replay, String> {
+) -> Result<(DopplerConfig, usize, usize), String> {
     let radar: RadarInfo = input
         .events
         .iter()
@@ -112,13 +111,11 @@ pub fn from_input(
             Event::Radar(r) => Some(*r),
             _ => None,
         })
-        .ok_or_else(|| {
-            format!("the {} does not say the radar's frequency and PRF (no radar record)", input.kind.name())
-        })?;
+        .ok_or_else(|| format!("the {} does not say the radar's frequency and PRF (no radar record)", input.kind.name()))?;
     let with_iq: Vec<&crate::Sweep> = input.sweeps().filter(|s| s.iq.is_some()).collect();
-    let first = with_iq.first().ok_or_else(|| {
-        format!("the {} has no sweeps with I/Q: per-target Doppler needs coherent samples", input.kind.name())
-    })?;
+    let first = with_iq
+        .first()
+        .ok_or_else(|| format!("the {} has no sweeps with I/Q: per-target Doppler needs coherent samples", input.kind.name()))?;
     let samples = first.amplitude.len();
     let threshold =
         threshold.unwrap_or(DopplerConfig::threshold_for_noise(noise_level(with_iq.iter().take(4096).copied())));
@@ -128,6 +125,17 @@ pub fn from_input(
         threshold,
         lever_arm.unwrap_or(DEFAULT_LEVER_ARM),
     );
-    let max_scan = longest_rotation(input.sweeps());
+    Ok((config, samples, longest_rotation(input.sweeps())))
+}
+
+/// The processor over a recorded input (see `config_for_input`).
+pub fn from_input(
+    input: &Input,
+    lag: u32,
+    lever_arm: Option<DVec3>,
+    threshold: Option<u8>,
+    ctx: Option<&GpuContext>,
+) -> Result<Replay, String> {
+    let (config, samples, max_scan) = config_for_input(input, lag, lever_arm, threshold)?;
     replay(input.events.iter().cloned(), config, samples, max_scan, ctx, &[])
 }
