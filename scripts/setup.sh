@@ -4,9 +4,10 @@
 set -euo pipefail
 
 # Vulkan on the CPU (Mesa lavapipe); tshark, the independent ASTERIX decoder the CAT240 tests
-# check ours against.
+# check ours against; Xvfb (with xauth for xvfb-run) for the viewer's window test; the X11
+# client libraries the viewer's window opens through.
 need=()
-for pkg in mesa-vulkan-drivers libvulkan1 tshark; do
+for pkg in mesa-vulkan-drivers libvulkan1 tshark xvfb xauth libx11-6 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
-cargo build --release --locked
+cargo build --release --locked --workspace
 # Which adapter the GPU tests will get (their own output is captured when they pass).
 ./target/release/radar-ppi adapter || echo "no GPU adapter: GPU tests will skip (or fail under RADAR_PPI_REQUIRE_GPU=1)"
-cargo test --release --locked "$@"
+cargo test --release --locked --workspace "$@"

@@ -29,7 +29,8 @@ const USAGE: &str = "usage:
           --seconds 10); --attitude-signs R,P flips a sensor's roll/pitch signs
   radar-ppi bench-doppler [--json]
   radar-ppi bench-ingest [--input CAPTURE] [--json]
-  radar-ppi adapter    (prints the GPU adapter the other commands would use)";
+  radar-ppi adapter    (prints the GPU adapter the other commands would use)
+  radar-ppi view [--scenario FILE | --input FILE] …   (the operator's window: radar-ppi view --help)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -42,6 +43,7 @@ fn main() -> ExitCode {
         Some("bench-ingest") => bench_ingest(&args[1..]),
         Some("record") => record(&args[1..]),
         Some("convert") => convert(&args[1..]),
+        Some("view") => return view(&args[1..]),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -434,7 +436,9 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
             None => eprintln!("lever arm: no target steady over {min_scans} scans; kept the nominal one"),
         }
     }
-    print!("{}", if format == "csv" { doppler::output::csv(&rows) } else { doppler::output::json(&rows) });
+    let table = if format == "csv" { doppler::output::csv(&rows) } else { doppler::output::json(&rows) };
+    // A reader that stops early (`| head`) is not an error worth a message.
+    let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), table.as_bytes());
     Ok(())
 }
 
@@ -451,6 +455,24 @@ fn bench_ingest(args: &[String]) -> Result<(), Failure> {
     let report = radar_ppi::ingest::bench::run(Path::new(input), 7).map_err(Failure::Run)?;
     println!("{}", if o.flag("json") { report.to_json() } else { report.to_table() });
     Ok(())
+}
+
+/// `radar-ppi view`: the viewer is its own binary (so this one, and the library, carry no
+/// GUI), found beside this one or on the PATH; its exit status is ours.
+fn view(args: &[String]) -> ExitCode {
+    let name = "radar-ppi-view";
+    let beside = std::env::current_exe().ok().and_then(|e| e.parent().map(|d| d.join(name))).filter(|p| p.exists());
+    let program = beside.unwrap_or_else(|| name.into());
+    match std::process::Command::new(&program).args(args).status() {
+        Ok(status) => ExitCode::from(status.code().unwrap_or(1).clamp(0, 255) as u8),
+        Err(e) => {
+            eprintln!(
+                "radar-ppi: cannot run the viewer ({}: {e}); build it with `cargo build --release -p radar-ppi-viewer`",
+                program.display()
+            );
+            ExitCode::from(1)
+        }
+    }
 }
 
 fn adapter() -> Result<(), Failure> {

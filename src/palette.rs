@@ -73,6 +73,7 @@ fn ramp(t: f32, stops: &[(f32, [u8; 3])]) -> [u8; 4] {
 // Day: a dark blue screen, echoes through green and yellow to red (what radar_pi users know).
 const DAY: [(f32, [u8; 3]); 4] = [(0.0, [0, 16, 48]), (0.25, [0, 160, 64]), (0.6, [255, 220, 0]), (1.0, [255, 40, 0])];
 // Dusk: a dark slate screen, echoes green to amber, dimmer than day.
-const DUSK: [(f32, [u8; 3]); 4] = [(0.0, [12, 18, 26]), (0.3, [30, 120, 60]), (0.7, [200, 170, 40]), (1.0, [230, 90, 20])];
+const DUSK: [(f32, [u8; 3]); 4] =
+    [(0.0, [12, 18, 26]), (0.3, [30, 120, 60]), (0.7, [200, 170, 40]), (1.0, [230, 90, 20])];
 // Night: black to dim red and amber, nothing bright enough to spoil night vision.
 const NIGHT: [(f32, [u8; 3]); 3] = [(0.0, [0, 0, 0]), (0.5, [110, 20, 0]), (1.0, [200, 110, 0])];

@@ -21,7 +21,8 @@ pub struct ShipModel {
     pub outline: Vec<[f64; 2]>,
 }
 
-const LOAD: tobj::LoadOptions = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
+const LOAD: tobj::LoadOptions =
+    tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
 
 /// The lever arm of a ship model: antenna centroid − centre of gravity.
 pub fn lever_arm(path: &Path) -> Result<DVec3, String> {
@@ -76,7 +77,8 @@ fn convex_hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * p.len());
     for pass in 0..2 {
         let start = hull.len();
-        let points: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        let points: Box<dyn Iterator<Item = &[f64; 2]>> =
+            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
         for &q in points {
             while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
                 hull.pop();

@@ -111,11 +111,13 @@ pub fn config_for_input(
             Event::Radar(r) => Some(*r),
             _ => None,
         })
-        .ok_or_else(|| format!("the {} does not say the radar's frequency and PRF (no radar record)", input.kind.name()))?;
+        .ok_or_else(|| {
+            format!("the {} does not say the radar's frequency and PRF (no radar record)", input.kind.name())
+        })?;
     let with_iq: Vec<&crate::Sweep> = input.sweeps().filter(|s| s.iq.is_some()).collect();
-    let first = with_iq
-        .first()
-        .ok_or_else(|| format!("the {} has no sweeps with I/Q: per-target Doppler needs coherent samples", input.kind.name()))?;
+    let first = with_iq.first().ok_or_else(|| {
+        format!("the {} has no sweeps with I/Q: per-target Doppler needs coherent samples", input.kind.name())
+    })?;
     let samples = first.amplitude.len();
     let threshold =
         threshold.unwrap_or(DopplerConfig::threshold_for_noise(noise_level(with_iq.iter().take(4096).copied())));

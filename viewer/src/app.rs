@@ -1,0 +1,670 @@
+//! The viewer's state and its frame: data from the feed into the PPI (drawn by the compute
+//! pipeline into a texture on eframe's own wgpu device, shown by egui without a CPU copy),
+//! the operator's settings, the targets, the ship's motion, and the status figures.
+
+use crate::feed::{Batch, Feed, LiveFeed, Speed};
+use crate::scales::{self, Units};
+use eframe::egui;
+use eframe::egui_wgpu::RenderState;
+use radar_ppi::doppler::processor::{OPERATOR_IDS, TargetRow};
+use radar_ppi::doppler::validity::Compensation;
+use radar_ppi::gpu::GpuContext;
+use radar_ppi::ingest::event::Event;
+use radar_ppi::motion::{Attitude, AttitudeSeries};
+use radar_ppi::ship::ShipModel;
+use radar_ppi::{Interpolation, Orientation, PaletteKind, Ppi, PpiConfig, Sweep};
+use std::collections::{BTreeMap, VecDeque};
+use std::time::Instant;
+
+/// Which way is up on the screen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    NorthUp,
+    HeadUp,
+    /// Up is the course over ground when it was chosen (re-chosen when the course has turned
+    /// more than `COURSE_UP_RESET_DEG` from it), so the picture does not swing with yaw.
+    CourseUp,
+}
+
+impl View {
+    pub fn name(self) -> &'static str {
+        match self {
+            View::NorthUp => "north-up",
+            View::HeadUp => "head-up",
+            View::CourseUp => "course-up",
+        }
+    }
+
+    pub fn next(self) -> View {
+        match self {
+            View::NorthUp => View::HeadUp,
+            View::HeadUp => View::CourseUp,
+            View::CourseUp => View::NorthUp,
+        }
+    }
+}
+
+/// How far the course may turn from course-up's reference before the reference is reset.
+pub const COURSE_UP_RESET_DEG: f64 = 10.0;
+
+/// An electronic bearing line (true bearing, degrees) or variable range marker (metres).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Marker {
+    pub on: bool,
+    pub value: f64,
+}
+
+/// The settings a PPI is built from: units, scale, view, despeckle on, its level, n1, n2,
+/// interpolation.
+type PipelineKey = (Units, usize, View, bool, u8, u32, u32, Interpolation);
+
+/// What the operator has set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub units: Units,
+    pub scale: usize,
+    pub view: View,
+    pub palette: PaletteKind,
+    /// Echoes below this level are not shown.
+    pub gain: u8,
+    pub despeckle: bool,
+    pub despeckle_threshold: u8,
+    pub n1: u32,
+    pub n2: u32,
+    pub interpolation: Interpolation,
+    /// Trail time constant, seconds (0 = no trails).
+    pub trails_s: f32,
+    pub doppler_overlay: bool,
+    pub ebl: [Marker; 2],
+    pub vrm: [Marker; 2],
+    pub help: bool,
+}
+
+impl Settings {
+    pub fn new(radar_range_m: f64) -> Self {
+        let units = Units::Nautical;
+        let scale = scales::initial_index(units, radar_range_m);
+        let range = scales::scale(units, scale).range_m;
+        Settings {
+            units,
+            scale,
+            view: View::NorthUp,
+            palette: PaletteKind::Day,
+            gain: 0,
+            despeckle: true,
+            despeckle_threshold: 32,
+            n1: 1,
+            n2: 1,
+            interpolation: Interpolation::Linear,
+            trails_s: 0.0,
+            doppler_overlay: true,
+            ebl: [Marker { on: false, value: 45.0 }, Marker { on: false, value: 315.0 }],
+            vrm: [Marker { on: false, value: range / 2.0 }, Marker { on: false, value: range / 4.0 }],
+            help: false,
+        }
+    }
+
+    pub fn range_m(&self) -> f64 {
+        scales::scale(self.units, self.scale).range_m
+    }
+
+    /// What forces the PPI to be built again (the rest is applied to the running one).
+    fn pipeline_key(&self) -> PipelineKey {
+        (
+            self.units,
+            self.scale,
+            self.view,
+            self.despeckle,
+            self.despeckle_threshold,
+            self.n1,
+            self.n2,
+            self.interpolation,
+        )
+    }
+}
+
+/// Own ship as the sensors last said.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Ownship {
+    pub heading_deg: Option<f64>,
+    pub course_deg: Option<f64>,
+    pub speed_mps: Option<f64>,
+}
+
+/// The source, and how it is clocked.
+pub enum Clock {
+    /// On its own thread, paced by the wall clock.
+    Live(LiveFeed),
+    /// Advanced by `dt_s` of source time every frame (tests, screenshots): deterministic.
+    Frames { feed: Box<Feed>, dt_s: f64, paused: bool },
+}
+
+/// The figures of the status bar.
+#[derive(Clone, Debug, Default)]
+pub struct Stats {
+    /// Sweeps drawn per second, over the last 2 s.
+    pub spokes_per_s: f64,
+    /// Frame time, ms, smoothed.
+    pub frame_ms: f64,
+    /// How far behind the wall clock's schedule the display is, seconds.
+    pub lag_s: f64,
+    pub sweeps: u64,
+    recent: VecDeque<(f64, usize)>,
+    last_frame: Option<Instant>,
+}
+
+/// The display: a Ppi on the GPU and its texture as egui sees it.
+struct Display {
+    ppi: Ppi,
+    /// Kept alive for egui's bind group.
+    _view: wgpu::TextureView,
+    texture: egui::TextureId,
+}
+
+pub struct ViewerApp {
+    gpu: GpuContext,
+    render_state: RenderState,
+    display: Option<Display>,
+    built_with: Option<(PipelineKey, u32)>,
+    pub settings: Settings,
+    pub clock: Clock,
+    samples: u32,
+    pub radar_range_m: f64,
+    /// The last rotation and a bit, to draw a new PPI at once when it must be rebuilt.
+    history: VecDeque<Sweep>,
+    history_len: usize,
+    /// The course-up reference, degrees true.
+    pub course_ref_deg: Option<f64>,
+    /// Latest row of each target.
+    pub targets: BTreeMap<u32, TargetRow>,
+    pub selected: Option<u32>,
+    /// Also list estimates judged invalid.
+    pub show_invalid: bool,
+    pub doppler_note: Option<String>,
+    pub lever_arm: glam::DVec3,
+    pub ingest_summary: String,
+    pub ingest_bad: u64,
+    pub attitude: VecDeque<Attitude>,
+    pub series: AttitudeSeries,
+    pub ownship: Ownship,
+    pub ship: Option<ShipModel>,
+    pub stats: Stats,
+    pub adapter: String,
+    /// Source time of the last sweep drawn.
+    pub shown_s: f64,
+    /// Range (m) and true bearing (°) under the pointer.
+    pub cursor: Option<(f64, f64)>,
+    /// The radar's own Doppler marks of the last rotation, as an overlay texture.
+    pub marks: Option<egui::TextureHandle>,
+    marks_rotation: Vec<Sweep>,
+    pub finished: bool,
+    pub error: Option<String>,
+    /// egui's context, from the first frame on (for managed textures).
+    pub ctx: Option<egui::Context>,
+    started: Instant,
+    /// Where the PPI was drawn last frame.
+    pub last_scope: Option<crate::scope::Scope>,
+}
+
+/// Seconds of attitude kept for the motion panel.
+pub const MOTION_WINDOW_S: f64 = 30.0;
+
+impl ViewerApp {
+    /// A viewer on eframe's (or the test harness's) wgpu device, reading `clock`'s source.
+    pub fn new(
+        render_state: &RenderState,
+        clock: Clock,
+        info: FeedInfo,
+        ship: Option<ShipModel>,
+    ) -> Result<Self, String> {
+        let gpu = GpuContext::from_device(
+            render_state.device.clone(),
+            render_state.queue.clone(),
+            render_state.adapter.get_info(),
+        );
+        let adapter = gpu.describe();
+        Ok(ViewerApp {
+            gpu,
+            render_state: render_state.clone(),
+            display: None,
+            built_with: None,
+            settings: Settings::new(info.radar_range_m),
+            clock,
+            samples: info.samples,
+            radar_range_m: info.radar_range_m,
+            history: VecDeque::new(),
+            history_len: info.sweeps_per_rotation + info.sweeps_per_rotation / 8 + 2,
+            course_ref_deg: None,
+            targets: BTreeMap::new(),
+            selected: None,
+            show_invalid: false,
+            doppler_note: info.doppler_note,
+            lever_arm: info.lever_arm,
+            ingest_summary: info.ingest_summary,
+            ingest_bad: info.ingest_bad,
+            attitude: VecDeque::new(),
+            series: AttitudeSeries::new(),
+            ownship: Ownship::default(),
+            ship,
+            stats: Stats::default(),
+            adapter,
+            shown_s: 0.0,
+            cursor: None,
+            marks: None,
+            marks_rotation: Vec::new(),
+            finished: false,
+            error: None,
+            ctx: None,
+            started: Instant::now(),
+            last_scope: None,
+        })
+    }
+
+    /// The egui texture of the PPI, and the raster size it has.
+    pub fn ppi_texture(&self) -> Option<(egui::TextureId, u32)> {
+        self.display.as_ref().map(|d| (d.texture, d.ppi.config().size))
+    }
+
+    pub fn ppi(&self) -> Option<&Ppi> {
+        self.display.as_ref().map(|d| &d.ppi)
+    }
+
+    /// Sweeps refused by the display (wrong sample count, bad values, no heading, time back).
+    pub fn dropped_sweeps(&self) -> u64 {
+        self.display.as_ref().map_or(0, |d| d.ppi.counters().skipped())
+    }
+
+    /// True bearing of the screen's up.
+    pub fn up_deg(&self) -> f64 {
+        match self.settings.view {
+            View::NorthUp => 0.0,
+            View::HeadUp => self.ownship.heading_deg.unwrap_or(0.0),
+            View::CourseUp => self.course_ref_deg.unwrap_or(0.0),
+        }
+    }
+
+    /// True when paced by the wall clock (not by frames).
+    pub fn live(&self) -> bool {
+        matches!(self.clock, Clock::Live(_))
+    }
+
+    pub fn paused(&self) -> bool {
+        match &self.clock {
+            Clock::Live(l) => l.control.lock().map(|c| c.paused).unwrap_or(false),
+            Clock::Frames { paused, .. } => *paused,
+        }
+    }
+
+    pub fn speed(&self) -> Option<Speed> {
+        match &self.clock {
+            Clock::Live(l) => l.control.lock().ok().map(|c| c.speed),
+            Clock::Frames { .. } => None,
+        }
+    }
+
+    pub fn set_paused(&mut self, paused: bool) {
+        match &mut self.clock {
+            Clock::Live(l) => l.with_control(|c| c.paused = paused),
+            Clock::Frames { paused: p, .. } => *p = paused,
+        }
+    }
+
+    pub fn set_speed(&mut self, speed: Speed) {
+        if let Clock::Live(l) = &self.clock {
+            l.with_control(|c| c.speed = speed);
+        }
+    }
+
+    /// One more rotation, then paused.
+    pub fn step(&mut self) {
+        match &mut self.clock {
+            Clock::Live(l) => l.with_control(|c| {
+                c.paused = true;
+                c.steps += 1;
+            }),
+            Clock::Frames { feed, paused, .. } => {
+                *paused = true;
+                let mut batch = Batch::default();
+                match feed.advance_rotation(&mut batch) {
+                    Ok(()) => self.take(batch),
+                    Err(e) => self.error = Some(e),
+                }
+            }
+        }
+    }
+
+    /// Starts measuring a target at (range m, true bearing °); it appears in the table and
+    /// is selected from the next scan on.
+    pub fn acquire(&mut self, range_m: f64, bearing_deg: f64) {
+        if let Some(note) = &self.doppler_note {
+            // Nothing can measure it: the mark is kept with its position only.
+            let id = OPERATOR_IDS + self.targets.keys().filter(|&&k| k >= OPERATOR_IDS).count() as u32;
+            self.targets.insert(id, position_only(id, range_m, bearing_deg, note));
+            self.selected = Some(id);
+            return;
+        }
+        match &mut self.clock {
+            Clock::Live(l) => l.with_control(|c| c.acquire.push((range_m, bearing_deg))),
+            Clock::Frames { feed, .. } => {
+                if let Some(id) = feed.add_operator_target(range_m, bearing_deg) {
+                    self.selected = Some(id);
+                }
+            }
+        }
+    }
+
+    /// Range scale one longer (+1) or shorter (−1).
+    pub fn change_range(&mut self, step: i32) {
+        let k = self.settings.scale as i32 + step;
+        self.settings.scale = k.clamp(0, scales::SCALES as i32 - 1) as usize;
+    }
+
+    /// Everything that arrived since the last frame, drawn.
+    pub fn update_data(&mut self) {
+        let batch = match &mut self.clock {
+            Clock::Live(l) => {
+                let b = l.drain();
+                if let Ok(p) = l.progress.lock() {
+                    self.finished = p.finished;
+                    if let Some(e) = &p.error {
+                        self.error = Some(e.clone());
+                    }
+                    self.stats.lag_s = (p.scheduled_s - self.shown_s).max(0.0);
+                }
+                b
+            }
+            Clock::Frames { feed, dt_s, paused } => {
+                let mut b = Batch::default();
+                if !*paused {
+                    let t = feed.time_s + *dt_s;
+                    if let Err(e) = feed.advance_to(t, &mut b) {
+                        self.error = Some(e);
+                    }
+                }
+                self.finished = feed.finished();
+                b
+            }
+        };
+        self.take(batch);
+    }
+
+    /// Data read before the first frame (the first rotation), drawn when the PPI is built.
+    pub fn preload(&mut self, batch: Batch) {
+        self.take(batch);
+    }
+
+    fn take(&mut self, batch: Batch) {
+        let mut sweeps = Vec::new();
+        for e in batch.events {
+            match e {
+                Event::Sweep(s) => {
+                    if let Some(h) = s.heading_deg {
+                        self.ownship.heading_deg = Some(h as f64);
+                    }
+                    self.shown_s = s.time_s;
+                    sweeps.push(s);
+                }
+                Event::Heading { degrees, .. } => self.ownship.heading_deg = Some(degrees),
+                Event::Velocity { speed_mps, course_deg, .. } => {
+                    self.ownship.speed_mps = Some(speed_mps);
+                    self.ownship.course_deg = Some(course_deg);
+                }
+                Event::Attitude(a) => {
+                    if self.series.push(a).is_ok() {
+                        self.attitude.push_back(a);
+                        while self.attitude.front().is_some_and(|f| a.t_s - f.t_s > MOTION_WINDOW_S) {
+                            self.attitude.pop_front();
+                        }
+                    }
+                }
+                Event::Radar(_) => {}
+            }
+        }
+        let latest = batch.rows.iter().map(|r| r.scan).max();
+        for r in batch.rows {
+            self.targets.insert(r.id, r);
+        }
+        if let Some(scan) = latest {
+            // Targets not seen for two scans are gone (the selected one is kept).
+            let selected = self.selected;
+            self.targets.retain(|id, r| r.scan.saturating_add(2) >= scan || Some(*id) == selected);
+        }
+        self.update_course_ref();
+        self.draw(sweeps);
+    }
+
+    fn update_course_ref(&mut self) {
+        let course = self.ownship.course_deg.filter(|_| self.ownship.speed_mps.unwrap_or(0.0) > 0.5);
+        let current = course.or(self.ownship.heading_deg);
+        match (self.settings.view, self.course_ref_deg, current) {
+            (View::CourseUp, None, Some(c)) => self.course_ref_deg = Some(c),
+            (View::CourseUp, Some(r), Some(c)) if ((c - r + 540.0) % 360.0 - 180.0).abs() > COURSE_UP_RESET_DEG => {
+                self.course_ref_deg = Some(c);
+                self.built_with = None; // the picture turns: draw it again from the history
+            }
+            (View::NorthUp | View::HeadUp, Some(_), _) => self.course_ref_deg = None,
+            _ => {}
+        }
+    }
+
+    /// A sweep as the display draws it: course-up draws north-up with the heading made
+    /// relative to the course reference.
+    fn display_sweep(&self, s: &Sweep) -> Sweep {
+        let mut s = s.clone();
+        if let (View::CourseUp, Some(r), Some(h)) = (self.settings.view, self.course_ref_deg, s.heading_deg) {
+            s.heading_deg = Some(scales::wrap360(h as f64 - r) as f32);
+        }
+        s
+    }
+
+    /// Seconds on the clock the display runs by: the wall clock when live, source time when
+    /// clocked by frames (so what a test sees does not depend on the machine's speed).
+    fn clock_s(&self) -> f64 {
+        match &self.clock {
+            Clock::Live(_) => self.started.elapsed().as_secs_f64(),
+            Clock::Frames { feed, .. } => feed.time_s,
+        }
+    }
+
+    fn draw(&mut self, sweeps: Vec<Sweep>) {
+        let now = self.clock_s();
+        self.stats.sweeps += sweeps.len() as u64;
+        self.stats.recent.push_back((now, sweeps.len()));
+        while self.stats.recent.front().is_some_and(|(t, _)| now - *t > 2.0) {
+            self.stats.recent.pop_front();
+        }
+        let n: usize = self.stats.recent.iter().map(|(_, n)| n).sum();
+        let span = self.stats.recent.front().map_or(0.0, |(t, _)| now - *t);
+        self.stats.spokes_per_s = if span > 0.2 { n as f64 / span } else { 0.0 };
+        let shown: Vec<Sweep> = sweeps.iter().map(|s| self.display_sweep(s)).collect();
+        for s in sweeps {
+            let bow = self.history.back().is_some_and(|l| s.azimuth_deg + 180.0 < l.azimuth_deg);
+            if bow {
+                self.rotation_complete();
+            }
+            if !s.doppler.is_empty() || !self.marks_rotation.is_empty() {
+                self.marks_rotation.push(s.clone());
+            }
+            self.history.push_back(s);
+            if self.history.len() > self.history_len {
+                self.history.pop_front();
+            }
+        }
+        if let Some(d) = &mut self.display
+            && !shown.is_empty()
+        {
+            d.ppi.push(&shown);
+        }
+    }
+
+    /// At each pass of the bow: the radar's own Doppler marks of the rotation become the
+    /// overlay texture.
+    fn rotation_complete(&mut self) {
+        let rotation = std::mem::take(&mut self.marks_rotation);
+        let Some(d) = &self.display else { return };
+        if rotation.iter().all(|s| s.doppler.is_empty()) {
+            self.marks = None;
+            return;
+        }
+        let size = d.ppi.config().size;
+        let mut image = image::RgbaImage::new(size, size);
+        let shown: Vec<Sweep> = rotation.iter().map(|s| self.display_sweep(s)).collect();
+        let orientation = d.ppi.config().orientation;
+        radar_ppi::overlay::draw_doppler_marks(&mut image, &d.ppi.geometry(), orientation, &shown);
+        let colour = egui::ColorImage::from_rgba_unmultiplied([size as usize, size as usize], image.as_raw());
+        self.marks = self.render_ctx_texture(colour);
+    }
+
+    fn render_ctx_texture(&self, image: egui::ColorImage) -> Option<egui::TextureHandle> {
+        match &self.marks {
+            Some(h) => {
+                let mut h = h.clone();
+                h.set(image, egui::TextureOptions::NEAREST);
+                Some(h)
+            }
+            None => Some(self.ctx.as_ref()?.load_texture("doppler marks", image, egui::TextureOptions::NEAREST)),
+        }
+    }
+
+    /// Builds the PPI again when what it is built from changed (size included), drawing the
+    /// last rotation into it at once; applies the live settings to it.
+    pub fn ensure_display(&mut self, size: u32) -> Result<(), String> {
+        let size = size.clamp(128, 2048) / 32 * 32;
+        let key = (self.settings.pipeline_key(), size);
+        if self.built_with.as_ref() != Some(&key) {
+            let mut config = PpiConfig::new(size, self.settings.range_m() as f32, self.samples);
+            config.orientation = match self.settings.view {
+                View::HeadUp => Orientation::HeadUp,
+                View::NorthUp | View::CourseUp => Orientation::NorthUp,
+            };
+            config.palette = self.settings.palette;
+            config.gain_threshold = self.settings.gain;
+            config.interpolation = self.settings.interpolation;
+            config.despeckle.enabled = self.settings.despeckle;
+            config.despeckle.threshold = self.settings.despeckle_threshold;
+            config.despeckle.n1 = self.settings.n1;
+            config.despeckle.n2 = self.settings.n2;
+            config.trail_persistence = self.trail_persistence();
+            let mut ppi = Ppi::new_gpu(config, &self.gpu)?;
+            let history: Vec<Sweep> = self.history.iter().map(|s| self.display_sweep(s)).collect();
+            ppi.push(&history);
+            let texture = ppi.texture().ok_or("the PPI has no texture")?;
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let rs = &self.render_state;
+            let id = match &self.display {
+                Some(old) => {
+                    rs.renderer.write().update_egui_texture_from_wgpu_texture(
+                        &rs.device,
+                        &view,
+                        wgpu::FilterMode::Linear,
+                        old.texture,
+                    );
+                    old.texture
+                }
+                None => rs.renderer.write().register_native_texture(&rs.device, &view, wgpu::FilterMode::Linear),
+            };
+            self.display = Some(Display { ppi, _view: view, texture: id });
+            self.built_with = Some(key);
+        }
+        let trails = self.trail_persistence();
+        let (palette, gain) = (self.settings.palette, self.settings.gain);
+        let d = self.display.as_mut().expect("built above");
+        let c = d.ppi.config().clone();
+        if c.palette != palette {
+            d.ppi.set_palette(palette);
+        }
+        if c.gain_threshold != gain {
+            d.ppi.set_gain(gain);
+        }
+        if (c.trail_persistence - trails).abs() > 1e-6 {
+            d.ppi.set_trails(trails)?;
+        }
+        Ok(())
+    }
+
+    /// The share of its level a trail keeps each rotation for the trail time constant set.
+    fn trail_persistence(&self) -> f32 {
+        if self.settings.trails_s <= 0.0 {
+            return 0.0;
+        }
+        let rotation_s = self.rotation_s();
+        ((-rotation_s / self.settings.trails_s as f64).exp() as f32).min(0.99)
+    }
+
+    /// Seconds a rotation takes, from the history (2.5 s until it is known).
+    pub fn rotation_s(&self) -> f64 {
+        match (self.history.front(), self.history.back()) {
+            (Some(a), Some(b)) if self.history.len() >= self.history_len / 2 => {
+                let turned: f64 = self
+                    .history
+                    .iter()
+                    .zip(self.history.iter().skip(1))
+                    .map(|(p, q)| scales::wrap360((q.azimuth_deg - p.azimuth_deg) as f64))
+                    .sum();
+                if turned > 30.0 { (b.time_s - a.time_s) * 360.0 / turned } else { 2.5 }
+            }
+            _ => 2.5,
+        }
+    }
+
+    /// Frame bookkeeping for the status bar (wall-clock frame time when live only).
+    pub fn frame_tick(&mut self) {
+        if !matches!(self.clock, Clock::Live(_)) {
+            return;
+        }
+        let now = Instant::now();
+        if let Some(last) = self.stats.last_frame {
+            let ms = now.duration_since(last).as_secs_f64() * 1000.0;
+            self.stats.frame_ms = if self.stats.frame_ms == 0.0 { ms } else { 0.9 * self.stats.frame_ms + 0.1 * ms };
+        }
+        self.stats.last_frame = Some(now);
+    }
+}
+
+/// A target row for a place marked where there is no Doppler: range and bearing, no velocity.
+fn position_only(id: u32, range_m: f64, bearing_deg: f64, why: &str) -> TargetRow {
+    TargetRow {
+        scan: u32::MAX,
+        id,
+        time_s: 0.0,
+        range_m,
+        bearing_deg,
+        azimuth_deg: f64::NAN,
+        v_raw_mps: f64::NAN,
+        v_antenna_mps: f64::NAN,
+        v_comp_mps: f64::NAN,
+        v_ground_mps: f64::NAN,
+        antenna_gradient: [0.0; 3],
+        ownship_mps: f64::NAN,
+        sqi: f64::NAN,
+        sweeps: 0,
+        valid: false,
+        compensation: Compensation::Suspended,
+        reason: Some(why.to_string()),
+    }
+}
+
+/// What the app needs to know about its feed before the first frame.
+pub struct FeedInfo {
+    pub samples: u32,
+    pub radar_range_m: f64,
+    pub sweeps_per_rotation: usize,
+    pub doppler_note: Option<String>,
+    pub lever_arm: glam::DVec3,
+    pub ingest_summary: String,
+    pub ingest_bad: u64,
+}
+
+impl FeedInfo {
+    pub fn of(feed: &Feed) -> Result<Self, String> {
+        Ok(FeedInfo {
+            samples: feed.samples().ok_or("the input holds no sweeps")? as u32,
+            radar_range_m: feed.radar_range_m().unwrap_or(3000.0) as f64,
+            sweeps_per_rotation: feed.sweeps_per_rotation(),
+            doppler_note: feed.doppler_note.clone(),
+            lever_arm: feed.lever_arm,
+            ingest_summary: feed.ingest.summary(),
+            ingest_bad: feed.ingest.bad(),
+        })
+    }
+}

@@ -1,0 +1,267 @@
+//! The panels round the PPI: the source and display bar on top, the operator's controls on
+//! the left, targets and ship motion on the right, the status bar, and the help overlay.
+
+use crate::app::{MOTION_WINDOW_S, View, ViewerApp};
+use crate::feed::Speed;
+use crate::scales::{self, Units};
+use eframe::egui::{self, RichText};
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+use radar_ppi::motion::{along_azimuth, antenna_velocity};
+use radar_ppi::{Interpolation, PaletteKind};
+
+/// The keys, for the help overlay (and the README).
+pub const KEYS: [(&str, &str); 6] = [
+    ("+ / −", "longer / shorter range scale"),
+    ("o", "orientation: north-up, head-up, course-up"),
+    ("space", "pause / run"),
+    ("n", "step one rotation (pauses)"),
+    ("h", "this help"),
+    ("click", "select a target, or acquire one where none is"),
+];
+
+pub fn top_bar(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    ui.horizontal_wrapped(|ui| {
+        let paused = app.paused();
+        if ui.button(if paused { "Run" } else { "Pause" }).clicked() {
+            app.set_paused(!paused);
+        }
+        if ui.button("Step").on_hover_text("one rotation, then paused").clicked() {
+            app.step();
+        }
+        if let Some(speed) = app.speed() {
+            for s in [Speed::RealTime, Speed::Times4, Speed::Max] {
+                if ui.selectable_label(speed == s, s.name()).clicked() {
+                    app.set_speed(s);
+                }
+            }
+        }
+        ui.separator();
+        if ui.button("−").on_hover_text("shorter range").clicked() {
+            app.change_range(-1);
+        }
+        ui.label(RichText::new(scales::range_text(app.settings.units, app.settings.range_m())).strong());
+        if ui.button("+").on_hover_text("longer range").clicked() {
+            app.change_range(1);
+        }
+        let metric = app.settings.units == Units::Metric;
+        if ui.selectable_label(metric, "km").on_hover_text("metric range scales").clicked() {
+            let range = app.settings.range_m();
+            app.settings.units = if metric { Units::Nautical } else { Units::Metric };
+            app.settings.scale = (0..scales::SCALES)
+                .min_by_key(|&k| (scales::scale(app.settings.units, k).range_m - range).abs() as i64)
+                .unwrap_or(0);
+        }
+        ui.separator();
+        egui::ComboBox::from_label("Orientation").selected_text(app.settings.view.name()).show_ui(ui, |ui| {
+            for v in [View::NorthUp, View::HeadUp, View::CourseUp] {
+                ui.selectable_value(&mut app.settings.view, v, v.name());
+            }
+        });
+        egui::ComboBox::from_label("Palette").selected_text(palette_name(app.settings.palette)).show_ui(ui, |ui| {
+            for p in [PaletteKind::Day, PaletteKind::Dusk, PaletteKind::Night] {
+                ui.selectable_value(&mut app.settings.palette, p, palette_name(p));
+            }
+        });
+        ui.separator();
+        ui.toggle_value(&mut app.settings.help, "Help (h)");
+    });
+}
+
+fn palette_name(p: PaletteKind) -> &'static str {
+    match p {
+        PaletteKind::Gray => "gray",
+        PaletteKind::Day => "day",
+        PaletteKind::Dusk => "dusk",
+        PaletteKind::Night => "night",
+    }
+}
+
+pub fn controls(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    let s = &mut app.settings;
+    ui.heading("Picture");
+    ui.add(egui::Slider::new(&mut s.gain, 0..=128).text("Gain threshold"));
+    ui.checkbox(&mut s.despeckle, "Remove solitary data");
+    ui.add_enabled_ui(s.despeckle, |ui| {
+        ui.add(egui::Slider::new(&mut s.despeckle_threshold, 1..=255).text("Level"));
+        ui.add(egui::Slider::new(&mut s.n1, 1..=4).text("n1 (inward)"));
+        ui.add(egui::Slider::new(&mut s.n2, 1..=4).text("n2 (outward)"));
+    });
+    ui.label("Between sweeps:");
+    ui.horizontal(|ui| {
+        for (i, name) in
+            [(Interpolation::Linear, "linear"), (Interpolation::Hold, "hold"), (Interpolation::Average, "average")]
+        {
+            ui.radio_value(&mut s.interpolation, i, name);
+        }
+    });
+    ui.add(egui::Slider::new(&mut s.trails_s, 0.0..=30.0).text("Trails (s)").suffix(" s"));
+    ui.checkbox(&mut s.doppler_overlay, "Doppler overlay");
+    ui.separator();
+    ui.heading("Markers");
+    let range = s.range_m();
+    for k in 0..2 {
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut s.ebl[k].on, format!("EBL{}", k + 1));
+            ui.add_enabled(s.ebl[k].on, egui::Slider::new(&mut s.ebl[k].value, 0.0..=359.9).text("°T"));
+        });
+    }
+    for k in 0..2 {
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut s.vrm[k].on, format!("VRM{}", k + 1));
+            s.vrm[k].value = s.vrm[k].value.min(range);
+            ui.add_enabled(s.vrm[k].on, egui::Slider::new(&mut s.vrm[k].value, 0.0..=range).text("m"));
+        });
+    }
+}
+
+pub fn targets(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    ui.heading("Targets");
+    if let Some(note) = &app.doppler_note {
+        ui.label(RichText::new(format!("Doppler n/a: {note}")).small());
+    }
+    let na = app.doppler_note.is_some();
+    ui.checkbox(&mut app.show_invalid, "Show invalid estimates (land, low SQI)");
+    egui::ScrollArea::vertical().id_salt("targets").max_height(220.0).show(ui, |ui| {
+        egui::Grid::new("target table").striped(true).num_columns(8).spacing([8.0, 2.0]).show(ui, |ui| {
+            for h in ["id", "range", "brg °", "raw kn", "comp kn", "gnd kn", "SQI", "comp."] {
+                ui.label(RichText::new(h).strong());
+            }
+            ui.end_row();
+            let mut clicked = None;
+            let shown = app.targets.values().filter(|t| {
+                t.valid
+                    || app.show_invalid
+                    || app.selected == Some(t.id)
+                    || t.id >= radar_ppi::doppler::processor::OPERATOR_IDS
+            });
+            for t in shown {
+                let selected = app.selected == Some(t.id);
+                if ui.selectable_label(selected, scales::target_name(t.id)).clicked() {
+                    clicked = Some(t.id);
+                }
+                ui.label(scales::range_text(app.settings.units, t.range_m));
+                ui.label(format!("{:05.1}", t.bearing_deg));
+                let v = |x: f64| if na || !t.valid { "n/a".to_string() } else { scales::knots(x) };
+                ui.label(v(t.v_raw_mps));
+                ui.label(v(t.v_comp_mps));
+                ui.label(v(t.v_ground_mps));
+                ui.label(if t.sqi.is_nan() { "n/a".to_string() } else { format!("{:.2}", t.sqi) });
+                ui.label(t.compensation.name()).on_hover_text(t.reason.clone().unwrap_or_default());
+                ui.end_row();
+            }
+            if let Some(id) = clicked {
+                app.selected = Some(id);
+            }
+        });
+    });
+    if app.targets.is_empty() {
+        ui.label(if na {
+            "No Doppler for this input: click the PPI to mark a position."
+        } else {
+            "Click an echo to acquire it."
+        });
+    }
+}
+
+pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
+    ui.heading("Ship motion");
+    let now = app.attitude.back().map_or(0.0, |a| a.t_s);
+    let from = now - MOTION_WINDOW_S;
+    let raw_roll: Vec<[f64; 2]> = app.attitude.iter().map(|a| [a.t_s - now, a.roll_deg]).collect();
+    let raw_pitch: Vec<[f64; 2]> = app.attitude.iter().map(|a| [a.t_s - now, a.pitch_deg]).collect();
+    // The interpolated curve the compensation uses, at 10 Hz.
+    let steps = (MOTION_WINDOW_S * 10.0) as usize;
+    let curve: Vec<(f64, radar_ppi::motion::Attitude)> = (0..=steps)
+        .filter_map(|i| {
+            let t = from + i as f64 / 10.0;
+            app.series.at(t).map(|a| (t - now, a))
+        })
+        .collect();
+    Plot::new("attitude").height(130.0).legend(Legend::default()).allow_drag(false).allow_zoom(false).show(ui, |p| {
+        p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()));
+        p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()));
+        p.points(Points::new("roll readings", raw_roll).radius(2.0));
+        p.points(Points::new("pitch readings", raw_pitch).radius(2.0));
+    });
+    // The antenna's velocity about the centre of gravity (body axes), and towards the
+    // selected target.
+    let velocity: Vec<(f64, glam::DVec3)> = (0..=steps)
+        .filter_map(|i| {
+            let t = from + i as f64 / 10.0;
+            antenna_velocity(&app.series, app.lever_arm, t, 0.05).map(|v| (t - now, v))
+        })
+        .collect();
+    let target_azimuth = app.selected.and_then(|id| app.targets.get(&id)).map(|t| t.azimuth_deg);
+    Plot::new("antenna velocity").height(110.0).legend(Legend::default()).allow_drag(false).allow_zoom(false).show(
+        ui,
+        |p| {
+            p.line(Line::new("vx fwd m/s", velocity.iter().map(|(t, v)| [*t, v.x]).collect::<PlotPoints>()));
+            p.line(Line::new("vy stbd m/s", velocity.iter().map(|(t, v)| [*t, v.y]).collect::<PlotPoints>()));
+            if let Some(az) = target_azimuth {
+                let along: PlotPoints = velocity.iter().map(|(t, v)| [*t, along_azimuth(*v, az)]).collect();
+                p.line(Line::new("towards selected m/s", along));
+            }
+        },
+    );
+    // The state of the latest scan (the same for all its targets), and why, when it is not
+    // applied.
+    let latest = app.targets.values().filter(|r| r.valid).max_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    match (latest, &app.doppler_note) {
+        (_, Some(note)) => ui.label(format!("Compensation: n/a ({note})")),
+        (Some(r), None) => {
+            let why = r.reason.as_ref().filter(|_| !r.compensation.applies()).map(|m| format!(" — {m}"));
+            ui.label(format!("Compensation: {}{}", r.compensation.name(), why.unwrap_or_default()))
+        }
+        (None, None) => ui.label("Compensation: waiting for the first scan"),
+    };
+    let a = app.lever_arm;
+    ui.label(format!("Lever arm (x fwd, y stbd, z down): ({:.1}, {:.1}, {:.1}) m", a.x, a.y, a.z));
+}
+
+pub fn status_bar(app: &ViewerApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        ui.label(format!("GPU: {}", app.adapter.split(" (").next().unwrap_or(&app.adapter)));
+        ui.separator();
+        ui.label(format!("{:.0} spokes/s", app.stats.spokes_per_s));
+        ui.separator();
+        if app.live() {
+            ui.label(format!("frame {:.1} ms", app.stats.frame_ms));
+            ui.separator();
+            ui.label(format!("lag {:.2} s", app.stats.lag_s));
+        } else {
+            ui.label("clocked by frames");
+        }
+        ui.separator();
+        ui.label(format!("dropped {}", app.dropped_sweeps() + app.ingest_bad)).on_hover_text(&app.ingest_summary);
+        if let Some((range, bearing)) = app.cursor {
+            ui.separator();
+            ui.label(format!("cursor {} {bearing:05.1}°T", scales::range_text(app.settings.units, range)));
+        }
+        if let (Some(h), Some(c), Some(s)) = (app.ownship.heading_deg, app.ownship.course_deg, app.ownship.speed_mps) {
+            ui.separator();
+            ui.label(format!("HDG {h:05.1}° COG {c:05.1}° SOG {:.1} kn", s / scales::KNOT));
+        }
+        if app.finished {
+            ui.separator();
+            ui.label("end of input");
+        }
+        if let Some(e) = &app.error {
+            ui.separator();
+            ui.colored_label(egui::Color32::LIGHT_RED, e);
+        }
+    });
+}
+
+pub fn help(app: &mut ViewerApp, ctx: &egui::Context) {
+    let mut open = app.settings.help;
+    egui::Window::new("Keys").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {
+        egui::Grid::new("keys").show(ui, |ui| {
+            for (key, what) in KEYS {
+                ui.label(RichText::new(key).monospace().strong());
+                ui.label(what);
+                ui.end_row();
+            }
+        });
+    });
+    app.settings.help = open;
+}

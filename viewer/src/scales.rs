@@ -1,0 +1,117 @@
+//! Range scales as a marine radar offers them, in nautical miles or the metric set, each with
+//! its ring spacing, and the formatting of ranges, bearings and speeds for the operator (knots
+//! only here, in the display).
+
+/// Metres in a nautical mile.
+pub const NM: f64 = 1852.0;
+/// Metres per second in a knot.
+pub const KNOT: f64 = 1852.0 / 3600.0;
+
+/// The unit set of the range scales.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Units {
+    Nautical,
+    Metric,
+}
+
+/// One range scale: the range on the inscribed circle, and the spacing of its rings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scale {
+    pub range_m: f64,
+    pub ring_m: f64,
+}
+
+/// (range, ring spacing) in nautical miles.
+const NAUTICAL: [(f64, f64); 8] =
+    [(0.25, 0.05), (0.5, 0.1), (0.75, 0.25), (1.5, 0.5), (3.0, 0.5), (6.0, 1.0), (12.0, 2.0), (24.0, 4.0)];
+/// (range, ring spacing) in kilometres.
+const METRIC: [(f64, f64); 8] =
+    [(0.25, 0.05), (0.5, 0.1), (1.0, 0.2), (2.0, 0.5), (4.0, 1.0), (8.0, 2.0), (16.0, 4.0), (32.0, 8.0)];
+
+/// Scales in a unit set.
+pub const SCALES: usize = 8;
+
+pub fn scale(units: Units, index: usize) -> Scale {
+    let (table, unit) = match units {
+        Units::Nautical => (&NAUTICAL, NM),
+        Units::Metric => (&METRIC, 1000.0),
+    };
+    let (range, ring) = table[index.min(SCALES - 1)];
+    Scale { range_m: range * unit, ring_m: ring * unit }
+}
+
+/// The scale to start with for a radar reaching `radar_range_m`: the shortest that shows
+/// nearly all of it.
+pub fn initial_index(units: Units, radar_range_m: f64) -> usize {
+    (0..SCALES).find(|&k| scale(units, k).range_m >= 0.9 * radar_range_m).unwrap_or(SCALES - 1)
+}
+
+/// A range for a label: "0.75 NM", "1.5 km", "250 m".
+pub fn range_text(units: Units, metres: f64) -> String {
+    match units {
+        Units::Nautical => {
+            let nm = metres / NM;
+            if nm < 1.0 { format!("{nm:.2} NM") } else { format!("{nm:.1} NM") }
+        }
+        Units::Metric => {
+            if metres < 1000.0 {
+                format!("{metres:.0} m")
+            } else {
+                format!("{:.1} km", metres / 1000.0)
+            }
+        }
+    }
+}
+
+/// A ring label, as short as it can be: "0.5", "1.5", "200".
+pub fn ring_text(units: Units, metres: f64) -> String {
+    let v = match units {
+        Units::Nautical => metres / NM,
+        Units::Metric if metres < 1000.0 => return format!("{metres:.0}"),
+        Units::Metric => metres / 1000.0,
+    };
+    let s = format!("{v:.2}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// A velocity in knots, signed (receding positive), for the target table.
+pub fn knots(mps: f64) -> String {
+    format!("{:+.1}", mps / KNOT)
+}
+
+/// A target's name for the operator: T5 for one the processor found and tracks, M1 for one
+/// the operator marked (acquired by clicking).
+pub fn target_name(id: u32) -> String {
+    match id.checked_sub(radar_ppi::doppler::processor::OPERATOR_IDS) {
+        Some(k) => format!("M{}", k + 1),
+        None => format!("T{id}"),
+    }
+}
+
+/// Angles in [0, 360).
+pub fn wrap360(deg: f64) -> f64 {
+    deg.rem_euclid(360.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_scales_are_the_ones_operators_know() {
+        let nm: Vec<f64> = (0..SCALES).map(|k| scale(Units::Nautical, k).range_m / NM).collect();
+        assert_eq!(nm, [0.25, 0.5, 0.75, 1.5, 3.0, 6.0, 12.0, 24.0]);
+        for units in [Units::Nautical, Units::Metric] {
+            for k in 0..SCALES {
+                let s = scale(units, k);
+                let rings = s.range_m / s.ring_m;
+                assert!((rings - rings.round()).abs() < 1e-9 && (3.0..=6.0).contains(&rings), "{units:?} {k}: {rings}");
+            }
+        }
+        assert_eq!(initial_index(Units::Nautical, 3000.0), 3, "1.5 NM for a 3 km radar");
+        assert_eq!(ring_text(Units::Nautical, 0.25 * NM), "0.25");
+        assert_eq!(ring_text(Units::Metric, 2000.0), "2");
+        assert_eq!(range_text(Units::Metric, 250.0), "250 m");
+        assert_eq!(knots(-KNOT * 3.0), "-3.0");
+    }
+}

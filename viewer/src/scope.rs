@@ -1,0 +1,257 @@
+//! The PPI on the screen: the compute pipeline's texture filling the central panel at its
+//! aspect ratio, and what an operator draws over it — range rings with labels, the heading
+//! line, the bearing scale, own ship, EBLs and VRMs, Doppler targets, the cursor readout —
+//! and the clicks that select or acquire a target.
+
+use crate::app::ViewerApp;
+use crate::scales::{self, KNOT};
+use eframe::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, Vec2};
+use radar_ppi::PaletteKind;
+use radar_ppi::doppler::processor::OPERATOR_IDS;
+
+/// Room outside the circle for the bearing scale's labels, points.
+const SCALE_MARGIN: f32 = 26.0;
+/// Full colour of a target's marker at this radial speed.
+const COLOUR_SCALE_MPS: f64 = 10.0 * KNOT;
+/// A click this close to a target (points) selects it rather than acquiring a new one.
+const PICK_RADIUS: f32 = 12.0;
+/// Own ship is drawn to scale from this length on (points), else as a symbol.
+const SHIP_TO_SCALE: f32 = 10.0;
+
+/// Screen geometry of the PPI: centre, radius, range on the circle, and the true bearing of up.
+#[derive(Clone, Copy, Debug)]
+pub struct Scope {
+    pub centre: Pos2,
+    pub radius: f32,
+    pub range_m: f64,
+    pub up_deg: f64,
+}
+
+impl Scope {
+    /// The screen point at a range and true bearing.
+    pub fn point(&self, range_m: f64, bearing_deg: f64) -> Pos2 {
+        let r = (range_m / self.range_m) as f32 * self.radius;
+        let a = ((bearing_deg - self.up_deg) as f32).to_radians();
+        self.centre + Vec2::new(r * a.sin(), -r * a.cos())
+    }
+
+    /// Range and true bearing of a screen point.
+    pub fn polar(&self, p: Pos2) -> (f64, f64) {
+        let d = p - self.centre;
+        let range = (d.length() / self.radius) as f64 * self.range_m;
+        let bearing = scales::wrap360((d.x as f64).atan2(-d.y as f64).to_degrees() + self.up_deg);
+        (range, bearing)
+    }
+}
+
+/// Line colour of the overlays for a palette: readable on it, and dim at night.
+pub fn overlay_colour(palette: PaletteKind) -> Color32 {
+    match palette {
+        PaletteKind::Gray => Color32::from_rgb(200, 200, 200),
+        PaletteKind::Day => Color32::from_rgb(170, 215, 255),
+        PaletteKind::Dusk => Color32::from_rgb(150, 180, 190),
+        PaletteKind::Night => Color32::from_rgb(140, 50, 30),
+    }
+}
+
+/// The screen's background colour: level 0 of the palette.
+fn background(palette: PaletteKind) -> Color32 {
+    let [r, g, b, _] = radar_ppi::palette::palette(palette)[0].to_le_bytes();
+    Color32::from_rgb(r, g, b)
+}
+
+pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click());
+    let rect = response.rect;
+    let radius = (rect.width().min(rect.height()) / 2.0 - SCALE_MARGIN).max(16.0);
+    let scope = Scope { centre: rect.center(), radius, range_m: app.settings.range_m(), up_deg: app.up_deg() };
+    app.last_scope = Some(scope);
+    // The raster matches the circle's size in pixels.
+    let pixels = (2.0 * radius * ui.ctx().pixels_per_point()).round() as u32;
+    if let Err(e) = app.ensure_display(pixels) {
+        app.error = Some(e);
+        return;
+    }
+    let colour = overlay_colour(app.settings.palette);
+    let image_rect = Rect::from_center_size(scope.centre, Vec2::splat(2.0 * radius));
+    let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
+    // The PPI paints its own background wherever a sweep has been; the circle shows where
+    // none has yet (drawn only then: each layer is a pass over the pixels on a CPU rasteriser).
+    match app.ppi_texture() {
+        Some((texture, _)) if app.stats.sweeps > 0 => painter.image(texture, image_rect, uv, Color32::WHITE),
+        _ => painter.circle_filled(scope.centre, radius, background(app.settings.palette)),
+    };
+    if app.settings.doppler_overlay
+        && let Some(marks) = &app.marks
+    {
+        painter.image(marks.id(), image_rect, uv, Color32::WHITE);
+    }
+    rings(app, &painter, &scope, colour);
+    bearing_scale(&painter, &scope, colour);
+    heading_line(app, &painter, &scope, colour);
+    own_ship(app, &painter, &scope, colour);
+    markers(app, &painter, &scope);
+    if app.settings.doppler_overlay {
+        targets(app, &painter, &scope);
+    }
+    // The cursor readout, and clicks: near a target selects it, elsewhere acquires one.
+    app.cursor = response.hover_pos().filter(|p| (*p - scope.centre).length() <= radius).map(|p| scope.polar(p));
+    if let (Some((range, bearing)), Some(p)) = (app.cursor, response.hover_pos()) {
+        let text = format!("{}  {bearing:05.1}°", scales::range_text(app.settings.units, range));
+        painter.text(p + Vec2::new(14.0, 14.0), Align2::LEFT_TOP, text, FontId::monospace(12.0), colour);
+    }
+    if response.clicked()
+        && let Some(p) = response.interact_pointer_pos()
+        && (p - scope.centre).length() <= radius
+    {
+        let near = app
+            .targets
+            .values()
+            .map(|t| (t.id, (scope.point(t.range_m, t.bearing_deg) - p).length()))
+            .filter(|(_, d)| *d <= PICK_RADIUS)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        match near {
+            Some((id, _)) => app.selected = Some(id),
+            None => {
+                let (range, bearing) = scope.polar(p);
+                app.acquire(range, bearing);
+            }
+        }
+    }
+}
+
+fn rings(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color32) {
+    let s = scales::scale(app.settings.units, app.settings.scale);
+    let stroke = Stroke::new(1.0, colour.gamma_multiply(0.6));
+    let n = (s.range_m / s.ring_m).round() as usize;
+    for k in 1..=n {
+        let r = k as f64 * s.ring_m;
+        painter.circle_stroke(scope.centre, (r / scope.range_m) as f32 * scope.radius, stroke);
+        // Labels up the 45° line from the screen's top, as on a chart plotter.
+        let at = scope.point(r, scope.up_deg + 45.0);
+        painter.text(
+            at,
+            Align2::LEFT_BOTTOM,
+            scales::ring_text(app.settings.units, r),
+            FontId::proportional(11.0),
+            colour,
+        );
+    }
+}
+
+fn bearing_scale(painter: &egui::Painter, scope: &Scope, colour: Color32) {
+    for deg in (0..360).step_by(5) {
+        let b = deg as f64;
+        let len = if deg % 30 == 0 {
+            9.0
+        } else if deg % 10 == 0 {
+            6.0
+        } else {
+            3.0
+        };
+        let outer = scope.radius + len;
+        let a = ((b - scope.up_deg) as f32).to_radians();
+        let dir = Vec2::new(a.sin(), -a.cos());
+        painter.line_segment([scope.centre + dir * scope.radius, scope.centre + dir * outer], Stroke::new(1.0, colour));
+        if deg % 30 == 0 {
+            let at = scope.centre + dir * (scope.radius + 18.0);
+            painter.text(at, Align2::CENTER_CENTER, format!("{deg:03}"), FontId::proportional(11.0), colour);
+        }
+    }
+}
+
+fn heading_line(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color32) {
+    if let Some(h) = app.ownship.heading_deg {
+        painter.line_segment([scope.centre, scope.point(scope.range_m, h)], Stroke::new(1.5, colour));
+    }
+}
+
+fn own_ship(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color32) {
+    let heading = app.ownship.heading_deg.unwrap_or(0.0);
+    let px_per_m = scope.radius / scope.range_m as f32;
+    if let Some(ship) = &app.ship {
+        let length = ship.outline.iter().map(|p| p[0]).fold(f64::MIN, f64::max)
+            - ship.outline.iter().map(|p| p[0]).fold(f64::MAX, f64::min);
+        if length as f32 * px_per_m >= SHIP_TO_SCALE {
+            let points: Vec<Pos2> = ship
+                .outline
+                .iter()
+                .map(|&[x, y]| {
+                    let (range, angle) = (x.hypot(y), y.atan2(x).to_degrees());
+                    scope.point(range, heading + angle)
+                })
+                .collect();
+            painter.add(Shape::closed_line(points, Stroke::new(1.5, colour)));
+            return;
+        }
+    }
+    // Too small to see at this range: a fixed symbol, a circle with the bow marked.
+    painter.circle_stroke(scope.centre, 5.0, Stroke::new(1.5, colour));
+    let a = ((heading - scope.up_deg) as f32).to_radians();
+    painter.line_segment([scope.centre, scope.centre + Vec2::new(a.sin(), -a.cos()) * 10.0], Stroke::new(1.5, colour));
+}
+
+fn markers(app: &ViewerApp, painter: &egui::Painter, scope: &Scope) {
+    let colours = [Color32::from_rgb(255, 170, 60), Color32::from_rgb(120, 255, 140)];
+    for (k, m) in app.settings.ebl.iter().enumerate().filter(|(_, m)| m.on) {
+        let stroke = Stroke::new(1.2, colours[k]);
+        let end = scope.point(scope.range_m, m.value);
+        painter.extend(Shape::dashed_line(&[scope.centre, end], stroke, 8.0, 5.0));
+        let label = format!("EBL{} {:05.1}°", k + 1, m.value);
+        painter.text(
+            scope.point(scope.range_m * 0.8, m.value),
+            Align2::LEFT_BOTTOM,
+            label,
+            FontId::proportional(11.0),
+            colours[k],
+        );
+    }
+    for (k, m) in app.settings.vrm.iter().enumerate().filter(|(_, m)| m.on) {
+        let stroke = Stroke::new(1.2, colours[k]);
+        let points: Vec<Pos2> = (0..=180).map(|i| scope.point(m.value, i as f64 * 2.0)).collect();
+        painter.extend(Shape::dashed_line(&points, stroke, 6.0, 4.0));
+        let label = format!("VRM{} {}", k + 1, scales::range_text(app.settings.units, m.value));
+        painter.text(
+            scope.point(m.value, scope.up_deg + 135.0),
+            Align2::LEFT_TOP,
+            label,
+            FontId::proportional(11.0),
+            colours[k],
+        );
+    }
+}
+
+fn targets(app: &ViewerApp, painter: &egui::Painter, scope: &Scope) {
+    for t in app.targets.values() {
+        let p = scope.point(t.range_m, t.bearing_deg);
+        if (p - scope.centre).length() > scope.radius {
+            continue;
+        }
+        let selected = app.selected == Some(t.id);
+        if t.valid {
+            let [r, g, b] = radar_ppi::overlay::velocity_colour(t.v_comp_mps, COLOUR_SCALE_MPS);
+            let c = Color32::from_rgb(r, g, b);
+            if t.id >= OPERATOR_IDS {
+                let d = 6.0;
+                let diamond =
+                    vec![p + Vec2::new(0.0, -d), p + Vec2::new(d, 0.0), p + Vec2::new(0.0, d), p + Vec2::new(-d, 0.0)];
+                painter.add(Shape::closed_line(diamond, Stroke::new(2.0, c)));
+            } else {
+                painter.circle_stroke(p, 6.0, Stroke::new(2.0, c));
+            }
+        } else if t.id >= OPERATOR_IDS || selected {
+            painter.circle_stroke(p, 5.0, Stroke::new(1.0, Color32::GRAY));
+        }
+        if selected {
+            let r = Rect::from_center_size(p, Vec2::splat(20.0));
+            painter.rect_stroke(r, 2.0, Stroke::new(2.0, Color32::YELLOW), egui::StrokeKind::Outside);
+            painter.text(
+                r.right_top(),
+                Align2::LEFT_BOTTOM,
+                scales::target_name(t.id),
+                FontId::proportional(11.0),
+                Color32::YELLOW,
+            );
+        }
+    }
+}

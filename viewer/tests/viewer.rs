@@ -1,0 +1,229 @@
+//! The viewer, headless (egui_kittest with its wgpu renderer on the same device as the
+//! compute pipeline): the main screen as a snapshot, and what an operator does — change the
+//! range, turn the orientation, pause and step, acquire and select a target, open the help.
+//!
+//! The feed is clocked by frames here, so every run sees the same picture. Snapshots live in
+//! tests/snapshots; `UPDATE_SNAPSHOTS=1 cargo test -p radar-ppi-viewer` re-blesses them.
+
+use eframe::egui;
+use eframe::egui_wgpu::{RenderState, RendererOptions};
+use egui_kittest::kittest::Queryable;
+use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
+use egui_kittest::{Harness, SnapshotOptions};
+use radar_ppi_viewer::app::{View, ViewerApp};
+use radar_ppi_viewer::options::{ViewOptions, viewer};
+
+/// The harness's device, or None (a skip) without an adapter, unless RADAR_PPI_REQUIRE_GPU=1
+/// (CI), where it fails: "skipped" must never pass for "ran".
+fn render_state() -> Option<RenderState> {
+    if let Err(e) = radar_ppi::gpu::GpuContext::new() {
+        if std::env::var("RADAR_PPI_REQUIRE_GPU").as_deref() == Ok("1") {
+            panic!("RADAR_PPI_REQUIRE_GPU=1 but {e}");
+        }
+        eprintln!("SKIPPED, no GPU: {e}");
+        return None;
+    }
+    Some(create_render_state(default_wgpu_setup(), RendererOptions::PREDICTABLE))
+}
+
+/// The default scene at `dt_s` of source time a frame, in a 1100×700 window.
+fn harness(rs: &RenderState, dt_s: f64, args: &[&str]) -> Harness<'static, ViewerApp> {
+    let args: Vec<String> = args.iter().map(|a| a.to_string()).collect();
+    let options = ViewOptions::parse(&args).unwrap();
+    let app = viewer(&options, rs, Some(dt_s)).unwrap();
+    Harness::builder()
+        .with_size(egui::vec2(1100.0, 700.0))
+        .renderer(WgpuTestRenderer::from_render_state(rs.clone()))
+        .build_ui_state(|ui, app: &mut ViewerApp| app.ui_contents(ui), app)
+}
+
+/// Frames until the Doppler table has rows (a few rotations), at most `frames`.
+fn until_targets(h: &mut Harness<'static, ViewerApp>, frames: usize) {
+    for _ in 0..frames {
+        h.step();
+        if h.state().targets.values().filter(|t| t.valid).count() >= 2 {
+            return;
+        }
+    }
+    panic!("no Doppler targets after {frames} frames");
+}
+
+#[test]
+fn main_screen_snapshot() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.25, &[]);
+    until_targets(&mut h, 80);
+    h.run_steps(2);
+    let app = h.state();
+    assert!(app.ppi().is_some(), "the PPI is drawn");
+    assert!(app.stats.sweeps > 2048, "at least a rotation drawn: {}", app.stats.sweeps);
+    assert_eq!(app.dropped_sweeps(), 0);
+    // The window shows what an operator reads off it.
+    for label in ["1.5 NM", "Targets", "Ship motion", "Gain threshold", "clocked by frames"] {
+        assert!(h.query_all_by_label_contains(label).next().is_some(), "'{label}' on screen");
+    }
+    h.snapshot_options("main_screen", &SnapshotOptions::new().threshold(1.0));
+}
+
+#[test]
+fn range_keys_and_buttons_change_the_scale() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.1, &[]);
+    h.run_steps(2);
+    assert_eq!(h.state().settings.range_m(), 1.5 * 1852.0);
+    h.key_press(egui::Key::Plus);
+    h.run_steps(1);
+    assert_eq!(h.state().settings.range_m(), 3.0 * 1852.0, "+ is a longer range");
+    assert!(h.query_by_label("3.0 NM").is_some(), "the scale label follows");
+    h.get_by_label("−").click();
+    h.run_steps(2);
+    h.get_by_label("−").click();
+    h.run_steps(2);
+    assert_eq!(h.state().settings.range_m(), 0.75 * 1852.0, "the − button is shorter");
+    h.key_press(egui::Key::Minus);
+    h.run_steps(1);
+    assert_eq!(h.state().settings.range_m(), 0.5 * 1852.0);
+    // The PPI was rebuilt for the new range and still has the picture (from its history).
+    let ppi = h.state().ppi().unwrap();
+    assert_eq!(ppi.config().display_range_m, 0.5 * 1852.0);
+    let image = ppi.image().unwrap();
+    let drawn = image.pixels().filter(|p| p.0[3] == 255).count() as f64;
+    assert!(drawn > 0.7 * std::f64::consts::PI / 4.0 * (image.width() as f64).powi(2), "{drawn} pixels");
+}
+
+#[test]
+fn orientation_key_turns_the_picture_head_up_then_course_up() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.1, &[]);
+    h.run_steps(3);
+    let heading = h.state().ownship.heading_deg.unwrap();
+    assert_eq!(h.state().up_deg(), 0.0);
+    h.key_press(egui::Key::O);
+    h.run_steps(2);
+    assert_eq!(h.state().settings.view, View::HeadUp);
+    assert_eq!(h.state().up_deg(), heading, "head-up: the bow is up");
+    assert_eq!(h.state().ppi().unwrap().config().orientation, radar_ppi::Orientation::HeadUp);
+    h.key_press(egui::Key::O);
+    h.run_steps(2);
+    assert_eq!(h.state().settings.view, View::CourseUp);
+    // The scene steams 020° at 6 kn: course-up is 020° up.
+    assert!((h.state().up_deg() - 20.0).abs() < 0.5, "{}", h.state().up_deg());
+    // A point on the screen's up line is at the course's true bearing.
+    let scope = h.state().last_scope.unwrap();
+    let (_, bearing) = scope.polar(scope.centre - egui::vec2(0.0, scope.radius / 2.0));
+    assert!((bearing - 20.0).abs() < 0.5, "{bearing}");
+}
+
+#[test]
+fn space_pauses_and_n_steps_one_rotation() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.1, &[]);
+    h.run_steps(2);
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(h.state().paused());
+    let (sweeps, shown) = (h.state().stats.sweeps, h.state().shown_s);
+    h.run_steps(5);
+    assert_eq!(h.state().stats.sweeps, sweeps, "nothing arrives while paused");
+    h.key_press(egui::Key::N);
+    h.run_steps(1);
+    let stepped = h.state().stats.sweeps - sweeps;
+    // 2048 sweeps a rotation (the step ends at the next pass of the bow).
+    assert!((1..=2048).contains(&stepped) && h.state().shown_s > shown, "{stepped} sweeps stepped");
+    assert!(h.state().paused(), "a step leaves it paused");
+    h.get_by_label("Run").click();
+    h.run_steps(2);
+    assert!(!h.state().paused());
+}
+
+#[test]
+fn clicking_acquires_a_target_and_selects_it_in_the_table_and_on_the_ppi() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.25, &[]);
+    until_targets(&mut h, 80);
+    h.run_steps(1);
+    // Click on an extracted target: it is selected.
+    let scope = h.state().last_scope.unwrap();
+    let (id, pos) = {
+        let t = h.state().targets.values().find(|t| t.valid && t.range_m < scope.range_m * 0.9).unwrap();
+        (t.id, scope.point(t.range_m, t.bearing_deg))
+    };
+    click(&mut h, pos);
+    assert_eq!(h.state().selected, Some(id));
+    // Click where there is nothing: an operator target is acquired there and selected, and
+    // the next scans measure it.
+    let at = scope.point(1200.0, 200.0);
+    click(&mut h, at);
+    let (range, bearing) = h.state().last_scope.unwrap().polar(at);
+    assert!((range - 1200.0).abs() < 5.0 && (bearing - 200.0).abs() < 0.5, "the PPI stays put: {range} {bearing}");
+    let acquired = h.state().selected.unwrap();
+    assert!(acquired >= radar_ppi::doppler::processor::OPERATOR_IDS, "{acquired}");
+    for _ in 0..40 {
+        h.step();
+        if h.state().targets.contains_key(&acquired) {
+            break;
+        }
+    }
+    let row = h.state().targets.get(&acquired).expect("the acquired target is measured").clone();
+    eprintln!("acquired at {range} m {bearing}°: row at {:.1} m {:.2}°", row.range_m, row.bearing_deg);
+    assert!((row.range_m - range).abs() < 30.0 && ((row.bearing_deg - bearing + 540.0) % 360.0 - 180.0).abs() < 2.0);
+    // It is in the table as the operator's first mark; a row clicked in the table is selected.
+    assert!(h.query_by_label("M1").is_some());
+    let first = h.state().targets.values().find(|t| t.valid).unwrap().id;
+    h.get_by_label(&radar_ppi_viewer::scales::target_name(first)).click();
+    h.run_steps(1);
+    assert_eq!(h.state().selected, Some(first), "selected from the table");
+}
+
+fn click(h: &mut Harness<'static, ViewerApp>, pos: egui::Pos2) {
+    h.hover_at(pos);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
+    h.run_steps(1);
+}
+
+#[test]
+fn help_lists_the_keys() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.1, &[]);
+    h.run_steps(1);
+    assert!(h.query_by_label("step one rotation (pauses)").is_none());
+    h.key_press(egui::Key::H);
+    h.run_steps(1);
+    for (key, what) in radar_ppi_viewer::panels::KEYS {
+        assert!(h.query_by_label(key).is_some() && h.query_by_label(what).is_some(), "{key}: {what}");
+    }
+    h.snapshot_options("help", &SnapshotOptions::new().threshold(1.0));
+}
+
+fn capture(name: &str) -> String {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/navico").join(name);
+    assert!(p.exists(), "the Navico capture is needed at {}", p.display());
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn a_capture_replays_with_its_doppler_marks_and_the_table_says_n_a() {
+    let Some(rs) = render_state() else { return };
+    let vt = capture("halo-velocitytrack-away.pcap.gz");
+    // 0.5 s of capture a frame: a rotation (~2 s) every few frames.
+    let mut h = harness(&rs, 0.5, &["--input", &vt]);
+    h.run_steps(8);
+    let app = h.state();
+    assert!(app.doppler_note.as_deref().is_some_and(|n| n.contains("radar")), "{:?}", app.doppler_note);
+    assert!(app.marks.is_some(), "the radar's own Doppler marks are an overlay");
+    assert!(app.stats.sweeps > 2048);
+    assert!(h.query_all_by_label_contains("Doppler n/a").next().is_some());
+    // A click marks a position; its velocities say n/a.
+    let scope = h.state().last_scope.unwrap();
+    click(&mut h, scope.point(scope.range_m / 2.0, 90.0));
+    h.run_steps(1);
+    assert!(h.query_by_label("M1").is_some());
+    assert!(h.query_all_by_label("n/a").count() >= 4, "raw, comp, ground, SQI");
+}
