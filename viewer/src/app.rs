@@ -422,7 +422,12 @@ impl ViewerApp {
         }
         let latest = batch.rows.iter().map(|r| r.scan).max();
         for r in batch.rows {
-            self.targets.insert(r.id, r);
+            // A scan whose estimate of a target failed does not hide the last good one (it
+            // still ages out with the target).
+            let keep_old = !r.valid && self.targets.get(&r.id).is_some_and(|old| old.valid && old.scan + 2 >= r.scan);
+            if !keep_old {
+                self.targets.insert(r.id, r);
+            }
         }
         if let Some(scan) = latest {
             // Targets not seen for two scans are gone (the selected one is kept).

@@ -446,3 +446,51 @@ fn run(feed: &mut Feed, tx: &SyncSender<Batch>, control: &Mutex<Control>, progre
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Feed {
+        let s = Scenario::parse(crate::options::DEFAULT_SCENE).unwrap();
+        Feed::new(Origin::Scenario(Box::new(s)), None).unwrap()
+    }
+
+    #[test]
+    fn the_scene_gives_sweeps_in_time_and_doppler_rows_within_a_few_rotations() {
+        let mut feed = scene();
+        let mut batch = Batch::default();
+        feed.advance_to(12.0, &mut batch).unwrap();
+        let sweeps = batch.events.iter().filter(|e| matches!(e, Event::Sweep(_))).count();
+        // 2048 sweeps a rotation at 24 rpm: 819.2 a second.
+        assert_eq!(sweeps, (12.0f64 * 819.2).floor() as usize + 1);
+        assert!(batch.events.iter().all(|e| !matches!(e, Event::Sweep(s) if s.iq.is_some())), "I/Q stays in the feed");
+        let valid = batch.rows.iter().filter(|r| r.valid).count();
+        assert!(valid >= 3, "{valid} valid rows of {}", batch.rows.len());
+        let mut times = batch.events.iter().map(Event::time_s);
+        let mut last = f64::MIN;
+        assert!(times.all(|t| std::mem::replace(&mut last, t) <= t), "events in time order");
+    }
+
+    #[test]
+    fn a_live_feed_keeps_to_the_wall_clock_and_pauses() {
+        let live = LiveFeed::start(scene(), Speed::Times4);
+        // A display taking what arrived every 50 ms, for 3 s: 12 s of source time at ×4.
+        let mut all = Batch::default();
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(3) {
+            std::thread::sleep(Duration::from_millis(50));
+            all.append(live.drain());
+        }
+        let produced = live.progress.lock().unwrap().produced_s;
+        assert!((11.0..13.5).contains(&produced), "{produced}");
+        let valid = all.rows.iter().filter(|r| r.valid).count();
+        assert!(valid >= 3, "{valid} valid rows of {}", all.rows.len());
+        live.with_control(|c| c.paused = true);
+        std::thread::sleep(Duration::from_millis(100));
+        live.drain();
+        let at = live.progress.lock().unwrap().produced_s;
+        std::thread::sleep(Duration::from_millis(300));
+        assert_eq!(live.progress.lock().unwrap().produced_s, at, "paused");
+    }
+}

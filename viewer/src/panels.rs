@@ -177,7 +177,7 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
             app.series.at(t).map(|a| (t - now, a))
         })
         .collect();
-    Plot::new("attitude").height(130.0).legend(Legend::default()).allow_drag(false).allow_zoom(false).show(ui, |p| {
+    Plot::new("attitude").height(130.0).x_axis_label("s").legend(Legend::default()).allow_drag(false).allow_zoom(false).show(ui, |p| {
         p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()));
         p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()));
         p.points(Points::new("roll readings", raw_roll).radius(2.0));
@@ -192,7 +192,7 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
         })
         .collect();
     let target_azimuth = app.selected.and_then(|id| app.targets.get(&id)).map(|t| t.azimuth_deg);
-    Plot::new("antenna velocity").height(110.0).legend(Legend::default()).allow_drag(false).allow_zoom(false).show(
+    Plot::new("antenna velocity").height(110.0).x_axis_label("s").legend(Legend::default()).allow_drag(false).allow_zoom(false).show(
         ui,
         |p| {
             p.line(Line::new("vx fwd m/s", velocity.iter().map(|(t, v)| [*t, v.x]).collect::<PlotPoints>()));
