@@ -54,6 +54,11 @@ impl Options {
         }
     }
 
+    /// A comma-separated list of finite numbers (`X,Y,Z`), or None when the option is absent.
+    pub fn numbers(&self, key: &str) -> Result<Option<Vec<f64>>, String> {
+        self.text(key).map(|t| numbers(t).map_err(|e| format!("--{key} {t}: {e}"))).transpose()
+    }
+
     /// `on` or `off`.
     pub fn switch(&self, key: &str, default: bool) -> Result<bool, String> {
         match self.text(key) {
@@ -63,4 +68,14 @@ impl Options {
             Some(v) => Err(format!("--{key} {v}: expected on|off")),
         }
     }
+}
+
+/// Finite numbers separated by commas: "3,0,-9.8".
+pub fn numbers(text: &str) -> Result<Vec<f64>, String> {
+    text.split(',')
+        .map(|p| {
+            let v: f64 = p.trim().parse().map_err(|e| format!("'{}': {e}", p.trim()))?;
+            if v.is_finite() { Ok(v) } else { Err(format!("'{}' is not finite", p.trim())) }
+        })
+        .collect()
 }

@@ -75,19 +75,10 @@ const INPUT_OPTIONS: [&str; 6] = ["input", "udp", "interface", "seconds", "nmea"
 /// The input named by `--input` or `--udp` (None when neither is given), with `--nmea`'s log
 /// merged in.
 fn open_input(o: &Options) -> Result<Option<Input>, Failure> {
-    let signs = match o.text("attitude-signs") {
+    let signs = match o.numbers("attitude-signs").map_err(usage)?.as_deref() {
         None => AttitudeSigns::default(),
-        Some(t) => {
-            let v: Vec<f64> = t
-                .split(',')
-                .map(|p| p.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|e| usage(format!("--attitude-signs {t}: {e}")))?;
-            match v[..] {
-                [roll, pitch] if [roll, pitch].iter().all(|x| x.abs() == 1.0) => AttitudeSigns { roll, pitch },
-                _ => return Err(usage(format!("--attitude-signs {t}: expected R,P each 1 or -1"))),
-            }
-        }
+        Some(&[roll, pitch]) if [roll, pitch].iter().all(|x| x.abs() == 1.0) => AttitudeSigns { roll, pitch },
+        Some(_) => return Err(usage("--attitude-signs: expected R,P each 1 or -1".into())),
     };
     let mut input = match (o.text("input"), o.text("udp")) {
         (Some(i), None) => input::open(Path::new(i), &signs).map_err(Failure::Run)?,
@@ -356,7 +347,6 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
         .chain(INPUT_OPTIONS)
         .collect();
     let o = Options::parse(args, &valued, &[]).map_err(usage)?;
-    let source = source(&o)?;
     let scans: u32 = o.get("scans", 5).map_err(usage)?;
     let lag: u32 = o.get("lag", 1).map_err(usage)?;
     if scans == 0 || lag == 0 {
@@ -365,22 +355,17 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
     let auto = o.text("lever-arm") == Some("auto");
     let lever_arm = match o.text("lever-arm") {
         None | Some("auto") => None,
-        Some(text) => {
-            let v: Vec<f64> = text
-                .split(',')
-                .map(|p| p.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|e| usage(format!("--lever-arm {text}: {e}")))?;
-            if v.len() != 3 || v.iter().any(|x| !x.is_finite()) {
-                return Err(usage(format!("--lever-arm {text}: expected X,Y,Z in metres")));
-            }
-            Some(glam::DVec3::new(v[0], v[1], v[2]))
-        }
+        Some(_) => match o.numbers("lever-arm").map_err(usage)?.as_deref() {
+            Some(&[x, y, z]) => Some(glam::DVec3::new(x, y, z)),
+            _ => return Err(usage("--lever-arm: expected auto or X,Y,Z in metres".into())),
+        },
     };
     let format = o.text("format").unwrap_or("csv");
     if !matches!(format, "csv" | "json") {
         return Err(usage(format!("--format {format}: expected csv|json")));
     }
+    // The options are checked before the source is read, so a typo is said at once.
+    let source = source(&o)?;
     let ctx = match o.text("backend").unwrap_or("gpu") {
         "cpu" => None,
         "gpu" => match GpuContext::new() {

@@ -30,6 +30,18 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
         (vec!["render", "--scenario"], "--scenario needs a value"),
         (vec!["render", "--out", "x.png"], "--scenario, --input or --udp is required"),
         (vec!["frobnicate"], "unknown command 'frobnicate'"),
+        (
+            vec!["doppler", "--scenario", "x.toml", "--lever-arm", "1,2"],
+            "--lever-arm: expected auto or X,Y,Z in metres",
+        ),
+        (
+            vec!["doppler", "--scenario", "x.toml", "--lever-arm", "1,a,3"],
+            "--lever-arm 1,a,3: 'a': invalid float literal",
+        ),
+        (
+            vec!["render", "--input", "x.pcap", "--out", "x.png", "--attitude-signs", "2,1"],
+            "--attitude-signs: expected R,P each 1 or -1",
+        ),
     ] {
         let (code, _, err) = radar_ppi(&args);
         assert_eq!(code, 2, "{args:?}");

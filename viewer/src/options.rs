@@ -81,12 +81,8 @@ impl ViewOptions {
                 "--ship" => o.ship = Some(value()?.into()),
                 "--lever-arm" => {
                     let text = value()?;
-                    let v: Vec<f64> = text
-                        .split(',')
-                        .map(|p| p.trim().parse::<f64>().map_err(|e| format!("--lever-arm {text}: {e}")))
-                        .collect::<Result<_, _>>()?;
-                    match v[..] {
-                        [x, y, z] if v.iter().all(|c| c.is_finite()) => o.lever_arm = Some(glam::DVec3::new(x, y, z)),
+                    match radar_ppi::cli::numbers(&text).map_err(|e| format!("--lever-arm {text}: {e}"))?[..] {
+                        [x, y, z] => o.lever_arm = Some(glam::DVec3::new(x, y, z)),
                         _ => return Err(format!("--lever-arm {text}: expected X,Y,Z in metres")),
                     }
                 }

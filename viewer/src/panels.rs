@@ -177,12 +177,18 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
             app.series.at(t).map(|a| (t - now, a))
         })
         .collect();
-    Plot::new("attitude").height(130.0).x_axis_label("s").legend(Legend::default()).allow_drag(false).allow_zoom(false).show(ui, |p| {
-        p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()));
-        p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()));
-        p.points(Points::new("roll readings", raw_roll).radius(2.0));
-        p.points(Points::new("pitch readings", raw_pitch).radius(2.0));
-    });
+    Plot::new("attitude")
+        .height(130.0)
+        .x_axis_label("s")
+        .legend(Legend::default())
+        .allow_drag(false)
+        .allow_zoom(false)
+        .show(ui, |p| {
+            p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()));
+            p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()));
+            p.points(Points::new("roll readings", raw_roll).radius(2.0));
+            p.points(Points::new("pitch readings", raw_pitch).radius(2.0));
+        });
     // The antenna's velocity about the centre of gravity (body axes), and towards the
     // selected target.
     let velocity: Vec<(f64, glam::DVec3)> = (0..=steps)
@@ -192,17 +198,20 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
         })
         .collect();
     let target_azimuth = app.selected.and_then(|id| app.targets.get(&id)).map(|t| t.azimuth_deg);
-    Plot::new("antenna velocity").height(110.0).x_axis_label("s").legend(Legend::default()).allow_drag(false).allow_zoom(false).show(
-        ui,
-        |p| {
+    Plot::new("antenna velocity")
+        .height(110.0)
+        .x_axis_label("s")
+        .legend(Legend::default())
+        .allow_drag(false)
+        .allow_zoom(false)
+        .show(ui, |p| {
             p.line(Line::new("vx fwd m/s", velocity.iter().map(|(t, v)| [*t, v.x]).collect::<PlotPoints>()));
             p.line(Line::new("vy stbd m/s", velocity.iter().map(|(t, v)| [*t, v.y]).collect::<PlotPoints>()));
             if let Some(az) = target_azimuth {
                 let along: PlotPoints = velocity.iter().map(|(t, v)| [*t, along_azimuth(*v, az)]).collect();
                 p.line(Line::new("towards selected m/s", along));
             }
-        },
-    );
+        });
     // The state of the latest scan (the same for all its targets), and why, when it is not
     // applied.
     let latest = app.targets.values().filter(|r| r.valid).max_by(|a, b| a.time_s.total_cmp(&b.time_s));

@@ -50,7 +50,8 @@ fn bad_options_exit_2_with_the_reason() {
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.starts_with("radar-ppi view: --speed 7: expected 1|4|max"), "{err}");
     // A missing input is said before any window is opened.
-    let run = Command::new(env!("CARGO_BIN_EXE_radar-ppi-view")).args(["--input", "/nonexistent.pcap"]).output().unwrap();
+    let run =
+        Command::new(env!("CARGO_BIN_EXE_radar-ppi-view")).args(["--input", "/nonexistent.pcap"]).output().unwrap();
     assert_eq!(run.status.code(), Some(1));
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.contains("/nonexistent.pcap"), "{err}");
