@@ -109,16 +109,10 @@ fn open_input(o: &Options) -> Result<Option<Input>, Failure> {
 /// The first `rotations` rotations of `sweeps` (all of them if there are fewer): up to the
 /// sweep that closes the last rotation back where the first began.
 fn first_rotations(sweeps: &[radar_ppi::Sweep], rotations: u32) -> &[radar_ppi::Sweep] {
-    let mut passes = 0;
-    for k in 1..sweeps.len() {
-        if sweeps[k].azimuth_deg + 180.0 < sweeps[k - 1].azimuth_deg {
-            passes += 1;
-            if passes > rotations {
-                return &sweeps[..=k];
-            }
-        }
+    match radar_ppi::sweep::bow_passes(sweeps).get(rotations as usize) {
+        Some(&k) => &sweeps[..=k],
+        None => sweeps,
     }
-    sweeps
 }
 
 enum Failure {

@@ -36,3 +36,28 @@ pub struct DopplerMark {
     pub sample: u16,
     pub motion: Motion,
 }
+
+/// The indices of the sweeps at which the antenna passes the bow (its azimuth falls back by
+/// more than half a turn from the sweep before).
+pub fn bow_passes(sweeps: &[Sweep]) -> Vec<usize> {
+    (1..sweeps.len()).filter(|&k| sweeps[k].azimuth_deg + 180.0 < sweeps[k - 1].azimuth_deg).collect()
+}
+
+/// Sweeps the radar sends a rotation: a turn over the commonest azimuth step between
+/// consecutive sweeps (sweeps lost on the way do not change it). None for fewer than two.
+pub fn sweeps_per_rotation(sweeps: &[Sweep]) -> Option<usize> {
+    let mut steps: Vec<f32> = sweeps
+        .windows(2)
+        .map(|w| (w[1].azimuth_deg - w[0].azimuth_deg).rem_euclid(360.0))
+        .filter(|&s| s > 1e-4)
+        .collect();
+    steps.sort_by(f32::total_cmp);
+    let step = *steps.get(steps.len() / 2)?;
+    Some((360.0 / step).round() as usize)
+}
+
+/// Rotations per minute, from the times of the passes of the bow; None for fewer than two.
+pub fn rotations_per_minute(sweeps: &[Sweep]) -> Option<f64> {
+    let times: Vec<f64> = bow_passes(sweeps).into_iter().map(|k| sweeps[k].time_s).collect();
+    (times.len() >= 2).then(|| 60.0 * (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]))
+}

@@ -3,11 +3,14 @@
 
 mod common;
 
-use radar_ppi::ingest::navico::{Capture, decode_frame, read_capture};
-use radar_ppi::ingest::nmea::true_headings;
+use radar_ppi::ingest::event::Event;
+use radar_ppi::ingest::input::{self, Input};
+use radar_ppi::ingest::navico::decode_frame;
+use radar_ppi::ingest::nmea::AttitudeSigns;
 use radar_ppi::ingest::pcap;
 use radar_ppi::sim::rng::Rng;
-use radar_ppi::{Orientation, Ppi, PpiConfig};
+use radar_ppi::sweep::{Motion, bow_passes, rotations_per_minute, sweeps_per_rotation};
+use radar_ppi::{Orientation, Ppi, PpiConfig, Sweep};
 use std::path::PathBuf;
 
 fn capture_path(name: &str) -> PathBuf {
@@ -16,27 +19,39 @@ fn capture_path(name: &str) -> PathBuf {
     p
 }
 
-fn capture(name: &str) -> Capture {
-    read_capture(&capture_path(name)).unwrap()
+/// A capture as every command reads it, and its sweeps.
+fn capture(name: &str) -> (Input, Vec<Sweep>) {
+    let input = input::open(&capture_path(name), &AttitudeSigns::default()).unwrap();
+    eprintln!("{}", input.stats.summary());
+    let sweeps = input.sweeps().cloned().collect();
+    (input, sweeps)
 }
 
 #[test]
 fn halo_capture_spokes_rotation_range_and_heading_match_its_nmea() {
-    let c = capture("halo_and_0183.pcap");
-    eprintln!("{}", c.summary());
-    assert_eq!(c.spokes_per_rotation(), Some(2048), "HALO angles step by 2 of 4096");
+    let (c, sweeps) = capture("halo_and_0183.pcap");
+    assert_eq!(sweeps_per_rotation(&sweeps), Some(2048), "HALO angles step by 2 of 4096");
     // 6.4 s of capture holding 6528 spokes = 3.2 rotations: about 30 rpm.
-    let rpm = c.rpm().unwrap();
+    assert_eq!(sweeps.len(), 6528);
+    let rpm = rotations_per_minute(&sweeps).unwrap();
     assert!((27.0..33.0).contains(&rpm), "{rpm} rpm");
-    let range = c.spokes[0].sweep.range_m;
-    assert!(c.spokes.iter().all(|s| s.sweep.range_m == range) && range > 50.0);
-    // Heading from the spoke headers against the capture's own $..HDT sentences.
-    let (hdt, refused) = true_headings(&c.nmea);
+    let range = sweeps[0].range_m;
+    assert!(sweeps.iter().all(|s| s.range_m == range) && range > 50.0);
+    // Heading from the spoke headers (true, as the HALO reports) against the capture's own
+    // $..HDT sentences.
+    let hdt: Vec<f64> = c
+        .events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Heading { degrees, .. } => Some(*degrees),
+            _ => None,
+        })
+        .collect();
     assert!(!hdt.is_empty(), "the capture carries HDT");
-    assert_eq!(refused, 0);
-    let spoke_heading: Vec<f64> = c.spokes.iter().filter_map(|s| s.sweep.heading_deg).map(f64::from).collect();
-    assert_eq!(spoke_heading.len(), c.spokes.len());
-    assert!(c.spokes.iter().all(|s| s.heading_true == Some(true)), "HALO reports true heading");
+    assert_eq!(c.stats.nmea.bad_checksum + c.stats.nmea.malformed, 0);
+    assert_eq!(c.stats.navico_magnetic, 0, "HALO reports true heading");
+    let spoke_heading: Vec<f64> = sweeps.iter().filter_map(|s| s.heading_deg).map(f64::from).collect();
+    assert_eq!(spoke_heading.len(), sweeps.len());
     let mean_spoke = spoke_heading.iter().sum::<f64>() / spoke_heading.len() as f64;
     let mean_hdt = hdt.iter().sum::<f64>() / hdt.len() as f64;
     assert!((mean_spoke - mean_hdt).abs() <= 0.1, "spokes {mean_spoke:.3}°, HDT {mean_hdt:.3}°");
@@ -44,38 +59,41 @@ fn halo_capture_spokes_rotation_range_and_heading_match_its_nmea() {
 
 #[test]
 fn navico_4g_capture_turns_at_24_rpm_for_21_rotations() {
-    let c = capture("4g-heading.pcap.gz");
-    eprintln!("{}", c.summary());
-    assert_eq!(c.spokes_per_rotation(), Some(2048));
-    let rpm = c.rpm().unwrap();
+    let (c, sweeps) = capture("4g-heading.pcap.gz");
+    assert_eq!(sweeps_per_rotation(&sweeps), Some(2048));
+    let rpm = rotations_per_minute(&sweeps).unwrap();
     assert!((22.0..26.0).contains(&rpm), "{rpm} rpm");
     // The 52.7 s capture at ~24 rpm holds about 21 rotations; its spokes start a few seconds in.
-    let passes = (1..c.spokes.len())
-        .filter(|&k| c.spokes[k].sweep.azimuth_deg + 180.0 < c.spokes[k - 1].sweep.azimuth_deg)
-        .count();
+    let passes = bow_passes(&sweeps).len();
     assert!((18..=22).contains(&passes), "{passes} passes of the bow");
-    assert!(c.spokes.iter().all(|s| s.sweep.heading_deg.is_some()), "the 4G capture has heading in its spokes");
+    assert!(sweeps.iter().all(|s| s.heading_deg.is_some()), "the 4G capture has heading in its spokes");
+    // Its heading is magnetic: drawn as given, and said so.
+    assert_eq!(c.stats.navico_magnetic as usize, sweeps.len());
+    assert!(c.stats.summary().contains("magnetic heading drawn as given"));
 }
 
 #[test]
 fn velocitytrack_capture_has_doppler_coded_samples_mostly_receding() {
-    let c = capture("halo-velocitytrack-away.pcap.gz");
-    let (receding, approaching) = c
-        .spokes
-        .iter()
-        .fold((0u64, 0u64), |(r, a), s| (r + s.doppler.receding as u64, a + s.doppler.approaching as u64));
-    eprintln!("{}; receding {receding}, approaching {approaching}", c.summary());
+    let (_, sweeps) = capture("halo-velocitytrack-away.pcap.gz");
+    let marks = sweeps.iter().flat_map(|s| &s.doppler);
+    let (receding, approaching) = marks.fold((0u64, 0u64), |(r, a), m| match m.motion {
+        Motion::Receding => (r + 1, a),
+        Motion::Approaching => (r, a + 1),
+    });
+    eprintln!("receding {receding}, approaching {approaching}");
     assert!(receding > 1000, "{receding} receding-coded samples");
     assert!(receding > approaching, "a capture of targets going away");
+    // A marked sample is a strong echo in the video too: 14·17 or 15·17.
+    let s = sweeps.iter().find(|s| !s.doppler.is_empty()).unwrap();
+    let m = s.doppler[0];
+    let level = s.amplitude[m.sample as usize];
+    assert_eq!(level, if m.motion == Motion::Receding { 14 * 17 } else { 255 });
 }
 
 /// One rotation of a capture (from its second pass of the bow), rendered north-up on `ppi`.
-fn one_rotation(c: &Capture, mut ppi: Ppi) -> Ppi {
-    let passes: Vec<usize> = (1..c.spokes.len())
-        .filter(|&k| c.spokes[k].sweep.azimuth_deg + 180.0 < c.spokes[k - 1].sweep.azimuth_deg)
-        .collect();
-    let sweeps: Vec<_> = c.spokes[passes[0]..=passes[1]].iter().map(|s| s.sweep.clone()).collect();
-    ppi.push(&sweeps);
+fn one_rotation(sweeps: &[Sweep], mut ppi: Ppi) -> Ppi {
+    let passes = bow_passes(sweeps);
+    ppi.push(&sweeps[passes[0]..=passes[1]]);
     ppi
 }
 
@@ -87,15 +105,15 @@ fn golden_images_of_one_rotation_of_each_capture() {
         ("navico_4g", "4g-heading.pcap.gz"),
         ("navico_velocitytrack", "halo-velocitytrack-away.pcap.gz"),
     ] {
-        let c = capture(file);
-        let mut config = PpiConfig::new(192, c.spokes[0].sweep.range_m, 1024);
+        let (_, sweeps) = capture(file);
+        let mut config = PpiConfig::new(192, sweeps[0].range_m, 1024);
         config.orientation = Orientation::NorthUp;
         config.palette = radar_ppi::PaletteKind::Day;
-        let cpu = one_rotation(&c, Ppi::new_cpu(config.clone()).unwrap());
+        let cpu = one_rotation(&sweeps, Ppi::new_cpu(config.clone()).unwrap());
         assert_eq!(cpu.counters().skipped(), 0, "{name}: {}", cpu.counters().summary());
         common::check_snapshot(name, &cpu.image().unwrap());
         if let Some(ctx) = &gpu {
-            let g = one_rotation(&c, Ppi::new_gpu(config, ctx).unwrap());
+            let g = one_rotation(&sweeps, Ppi::new_gpu(config, ctx).unwrap());
             common::check_gpu_against_snapshot(name, &g.image().unwrap());
         }
     }

@@ -17,6 +17,8 @@ pub struct IngestStats {
     pub navico_spokes: u64,
     /// Navico spokes with a bad header, or frames of the wrong length.
     pub navico_bad: u64,
+    /// Navico spokes whose heading is magnetic: drawn with it as it is (no variation known).
+    pub navico_magnetic: u64,
     pub asterix: AsterixStats,
     pub nmea: NmeaStats,
     /// Datagrams of no kind this reader knows.
@@ -34,7 +36,12 @@ impl IngestStats {
             parts.push(format!("recording: {}", r.summary()));
         }
         if self.navico_spokes + self.navico_bad > 0 {
-            parts.push(format!("navico: {} spokes, {} bad skipped", self.navico_spokes, self.navico_bad));
+            let magnetic = if self.navico_magnetic > 0 {
+                format!(", {} with magnetic heading drawn as given (variation unknown)", self.navico_magnetic)
+            } else {
+                String::new()
+            };
+            parts.push(format!("navico: {} spokes, {} bad skipped{magnetic}", self.navico_spokes, self.navico_bad));
         }
         if self.asterix.blocks + self.asterix.malformed > 0 {
             parts.push(format!("asterix: {}", self.asterix.summary()));
@@ -74,6 +81,7 @@ impl Decoder {
         if navico::is_spoke_frame(payload) {
             let (spokes, bad) = navico::decode_frame(payload, time_s);
             self.stats.navico_spokes += spokes.len() as u64;
+            self.stats.navico_magnetic += spokes.iter().filter(|s| s.heading_true == Some(false)).count() as u64;
             self.stats.navico_bad += bad as u64;
             out.extend(spokes.into_iter().map(|s| Event::Sweep(s.sweep)));
         } else if asterix::looks_like_cat240(payload) {

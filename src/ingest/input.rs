@@ -47,15 +47,11 @@ impl Input {
         })
     }
 
-    /// Adds the events of another input (an NMEA log beside a capture), in time order.
+    /// Adds the events of an NMEA log (beside a capture or a recording), in time order, and
+    /// its sentence counts.
     pub fn merge(&mut self, other: Input) {
         self.events = merge(std::mem::take(&mut self.events), other.events).collect();
-        let (a, b) = (&mut self.stats, other.stats);
-        a.nmea.read += b.nmea.read;
-        a.nmea.bad_checksum += b.nmea.bad_checksum;
-        a.nmea.malformed += b.nmea.malformed;
-        a.nmea.unused += b.nmea.unused;
-        a.nmea.untimed += b.nmea.untimed;
+        self.stats.nmea.add(&other.stats.nmea);
     }
 }
 

@@ -156,6 +156,15 @@ pub struct NmeaStats {
 }
 
 impl NmeaStats {
+    /// Adds another stream's counts.
+    pub fn add(&mut self, o: &NmeaStats) {
+        self.read += o.read;
+        self.bad_checksum += o.bad_checksum;
+        self.malformed += o.malformed;
+        self.unused += o.unused;
+        self.untimed += o.untimed;
+    }
+
     fn refuse(&mut self, why: &Refused) {
         match why {
             Refused::Checksum => self.bad_checksum += 1,
@@ -188,20 +197,6 @@ pub fn readings(text: &str, signs: &AttitudeSigns) -> (Vec<Reading>, NmeaStats) 
     (out, stats)
 }
 
-/// True headings (degrees) in a block of NMEA text, and the number of sentences refused for
-/// a bad checksum or form.
-pub fn true_headings(text: &str) -> (Vec<f64>, u32) {
-    let (r, stats) = readings(text, &AttitudeSigns::default());
-    let headings = r
-        .into_iter()
-        .filter_map(|r| match r {
-            Reading::Heading { degrees, true_north: true } => Some(degrees),
-            _ => None,
-        })
-        .collect();
-    (headings, (stats.bad_checksum + stats.malformed) as u32)
-}
-
 /// What a reading received at `t_s` says to the pipeline: a true heading, own ship's velocity
 /// (m/s), or attitude (a sentence without pitch, HRM, gives pitch 0). Magnetic headings and
 /// rates of turn are not used for drawing or compensation.
@@ -220,15 +215,9 @@ pub fn event(reading: Reading, t_s: f64) -> Option<Event> {
 
 /// The events of NMEA text received at `t_s` (one UDP datagram may hold several sentences).
 pub fn datagram_events(text: &str, t_s: f64, signs: &AttitudeSigns, stats: &mut NmeaStats, out: &mut Vec<Event>) {
-    for line in text.lines().map(str::trim).filter(|l| l.starts_with('$')) {
-        match parse_line(line, signs) {
-            Ok(r) => {
-                stats.read += 1;
-                out.extend(event(r, t_s));
-            }
-            Err(refused) => stats.refuse(&refused),
-        }
-    }
+    let (read, s) = readings(text, signs);
+    stats.add(&s);
+    out.extend(read.into_iter().filter_map(|r| event(r, t_s)));
 }
 
 /// The events of an NMEA log file. A line may begin with its receive time in Unix seconds

@@ -124,7 +124,11 @@ impl ViewOptions {
             let signs = AttitudeSigns::default();
             let mut input = input::open(path, &signs)?;
             if let Some(log) = &self.nmea {
-                input.merge(input::open(log, &signs)?);
+                let extra = input::open(log, &signs)?;
+                if extra.kind != input::InputKind::NmeaLog {
+                    return Err(format!("--nmea {}: a {}, not an NMEA log", log.display(), extra.kind.name()));
+                }
+                input.merge(extra);
             }
             return Ok((Origin::Input(Box::new(input)), ship));
         }
