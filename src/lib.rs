@@ -44,6 +44,13 @@
 //! calibration). docs/DOPPLER.md derives the signs. [`doppler::replay`] runs the processor
 //! over any event stream, so a recording gives the rows its scene would.
 //!
+//! # Users
+//!
+//! An embedded display renders into [`Ppi::texture`] (or reads back [`Ppi::image`]); the
+//! golden-image tests use the CPU reference; the operator's window is the `radar-ppi-viewer`
+//! crate (`viewer/`), which runs this pipeline on eframe's own wgpu device
+//! ([`gpu::GpuContext::from_device`]) — this crate has no GUI dependency.
+//!
 //! # Conventions
 //!
 //! Azimuth clockwise in degrees; antenna azimuth from the bow, true bearing from north. Range
