@@ -366,6 +366,9 @@ impl ViewerApp {
                 let b = l.drain();
                 if let Ok(p) = l.progress.lock() {
                     self.finished = p.finished;
+                    if !p.ingest.0.is_empty() {
+                        (self.ingest_summary, self.ingest_bad) = p.ingest.clone();
+                    }
                     if let Some(e) = &p.error {
                         self.error = Some(e.clone());
                     }
@@ -382,6 +385,7 @@ impl ViewerApp {
                     }
                 }
                 self.finished = feed.finished();
+                (self.ingest_summary, self.ingest_bad) = (feed.ingest.summary(), feed.ingest.bad());
                 b
             }
         };
@@ -663,7 +667,7 @@ pub struct FeedInfo {
 impl FeedInfo {
     pub fn of(feed: &Feed) -> Result<Self, String> {
         Ok(FeedInfo {
-            samples: feed.samples().ok_or("the input holds no sweeps")? as u32,
+            samples: feed.samples().ok_or("no sweeps: none in the input, or none arrived on UDP within 10 s")? as u32,
             radar_range_m: feed.radar_range_m().unwrap_or(3000.0) as f64,
             sweeps_per_rotation: feed.sweeps_per_rotation(),
             doppler_note: feed.doppler_note.clone(),

@@ -1,6 +1,6 @@
-//! Where the viewer's data comes from: a scenario simulated as it goes, or a recorded input
-//! (capture, recording) replayed, as one stream of events in source time, with the Doppler
-//! processor run on the sweeps that carry I/Q.
+//! Where the viewer's data comes from: a scenario simulated as it goes, a recorded input
+//! (capture, recording) replayed, or a radar live on UDP, as one stream of events in source
+//! time, with the Doppler processor run on the sweeps that carry I/Q.
 //!
 //! `Feed` is synchronous: `advance_to(t)` hands out everything up to source time t. The
 //! window runs it on a thread (`LiveFeed`), paced by the wall clock at ×1, ×4 or as fast as
@@ -9,10 +9,14 @@
 use radar_ppi::doppler::processor::{DopplerProcessor, OPERATOR_IDS, TargetRow};
 use radar_ppi::doppler::replay::config_for_input;
 use radar_ppi::doppler::simulate::config_for;
+use radar_ppi::ingest::decoder::Decoder;
 use radar_ppi::ingest::decoder::IngestStats;
 use radar_ppi::ingest::event::{Event, merge};
 use radar_ppi::ingest::input::Input;
+use radar_ppi::ingest::nmea::AttitudeSigns;
+use radar_ppi::ingest::udp::Listener;
 use radar_ppi::{Scenario, Simulator, Sweep};
+use std::net::{Ipv4Addr, SocketAddrV4};
 use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -21,6 +25,11 @@ use std::time::{Duration, Instant};
 pub enum Origin {
     Scenario(Box<Scenario>),
     Input(Box<Input>),
+    /// Live: these endpoints, multicast groups joined on the interface.
+    Udp {
+        endpoints: Vec<SocketAddrV4>,
+        interface: Ipv4Addr,
+    },
 }
 
 /// What the feed handed out since it was last asked.
@@ -55,7 +64,18 @@ enum Source {
         events: Vec<Event>,
         next: usize,
     },
+    Udp {
+        listener: Listener,
+        decoder: Box<Decoder>,
+        /// Decoded, not yet handed out.
+        arrived: std::collections::VecDeque<Event>,
+        /// The first sweep seen: its sample count and range describe the radar.
+        first: Option<Sweep>,
+    },
 }
+
+/// How long the first rotation from a live radar may take to arrive.
+const FIRST_ROTATION_WAIT: Duration = Duration::from_secs(10);
 
 /// Seconds of sensor readings simulated at a time.
 const SENSOR_CHUNK_S: f64 = 60.0;
@@ -124,13 +144,44 @@ impl Feed {
                     operator_targets: 0,
                 })
             }
+            Origin::Udp { endpoints, interface } => Ok(Feed {
+                source: Source::Udp {
+                    listener: Listener::open(&endpoints, interface)?,
+                    decoder: Box::new(Decoder::new(AttitudeSigns::default())),
+                    arrived: Default::default(),
+                    first: None,
+                },
+                doppler: None,
+                doppler_note: Some("a live Navico or CAT240 radar sends no I/Q".into()),
+                lever_arm: lever_arm.unwrap_or(radar_ppi::doppler::replay::DEFAULT_LEVER_ARM),
+                time_s: now_s(),
+                ingest: IngestStats::default(),
+                last_azimuth: None,
+                operator_targets: 0,
+            }),
         }
+    }
+
+    /// Decodes every datagram that has arrived (waiting up to `wait` for the first).
+    fn receive(&mut self, wait: Duration) {
+        let Source::Udp { listener, decoder, arrived, first } = &mut self.source else { return };
+        let mut events = Vec::new();
+        let mut timeout = wait;
+        while let Some(d) = listener.next(timeout) {
+            decoder.datagram(d.time_s, &d.payload, &mut events);
+            timeout = Duration::ZERO;
+        }
+        if first.is_none() {
+            *first = events.iter().find_map(|e| if let Event::Sweep(s) = e { Some(s.clone()) } else { None });
+        }
+        arrived.extend(events);
+        self.ingest = decoder.stats.clone();
     }
 
     /// True when a replay has nothing more to give (a scenario never ends).
     pub fn finished(&self) -> bool {
         match &self.source {
-            Source::Scenario { .. } => false,
+            Source::Scenario { .. } | Source::Udp { .. } => false,
             Source::Replay { events, next } => *next >= events.len(),
         }
     }
@@ -143,6 +194,7 @@ impl Feed {
                 events.iter().filter_map(|e| if let Event::Sweep(s) = e { Some(s) } else { None }),
             )
             .max(1),
+            Source::Udp { .. } => 2048,
         }
     }
 
@@ -154,6 +206,7 @@ impl Feed {
                 Event::Sweep(s) => Some(s.amplitude.len()),
                 _ => None,
             }),
+            Source::Udp { first, .. } => first.as_ref().map(|s| s.amplitude.len()),
         }
     }
 
@@ -165,6 +218,7 @@ impl Feed {
                 Event::Sweep(s) => Some(s.range_m),
                 _ => None,
             }),
+            Source::Udp { first, .. } => first.as_ref().map(|s| s.range_m),
         }
     }
 
@@ -195,11 +249,13 @@ impl Feed {
         *sensors_until = until;
     }
 
-    /// The next event in source order, None at the end of a replay.
+    /// The next event in source order, None at the end of a replay (or, live, when nothing
+    /// more has arrived).
     fn next_event(&mut self) -> Option<Event> {
+        self.receive_if_drained();
         let next_sweep_time = match &self.source {
             Source::Scenario { sim, next_sweep, .. } => *next_sweep as f64 / sim.scenario().radar.prf_hz,
-            Source::Replay { .. } => 0.0,
+            Source::Replay { .. } | Source::Udp { .. } => 0.0,
         };
         self.refill_sensors(next_sweep_time);
         match &mut self.source {
@@ -217,17 +273,27 @@ impl Feed {
                 *next += 1;
                 e
             }
+            Source::Udp { arrived, .. } => arrived.pop_front(),
+        }
+    }
+
+    /// Live: when everything decoded has been handed out, what has arrived since.
+    fn receive_if_drained(&mut self) {
+        if matches!(&self.source, Source::Udp { arrived, .. } if arrived.is_empty()) {
+            self.receive(Duration::ZERO);
         }
     }
 
     /// The source time of the next event, None at the end.
     fn peek_time(&mut self) -> Option<f64> {
+        self.receive_if_drained();
         match &self.source {
             Source::Scenario { sim, next_sweep, sensors, .. } => {
                 let t = *next_sweep as f64 / sim.scenario().radar.prf_hz;
                 Some(sensors.front().map_or(t, |e| e.time_s().min(t)))
             }
             Source::Replay { events, next } => events.get(*next).map(Event::time_s),
+            Source::Udp { arrived, .. } => arrived.front().map(Event::time_s),
         }
     }
 
@@ -276,15 +342,27 @@ impl Feed {
         Ok(())
     }
 
-    /// Up to and including the sweep that next passes the bow: one rotation.
+    /// Up to and including the sweep that next passes the bow: one rotation. A live radar
+    /// gets `FIRST_ROTATION_WAIT` for it, then whatever has arrived is taken.
     pub fn advance_rotation(&mut self, out: &mut Batch) -> Result<(), String> {
-        while let Some(e) = self.next_event() {
-            if self.emit(e, out)? {
-                break;
+        let live = matches!(self.source, Source::Udp { .. });
+        let deadline = Instant::now() + FIRST_ROTATION_WAIT;
+        loop {
+            match self.next_event() {
+                Some(e) => {
+                    if self.emit(e, out)? {
+                        return Ok(());
+                    }
+                }
+                None if live && Instant::now() < deadline => self.receive(Duration::from_millis(50)),
+                None => return Ok(()),
             }
         }
-        Ok(())
     }
+}
+
+fn now_s() -> f64 {
+    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
 }
 
 /// How fast a live feed runs.
@@ -327,6 +405,8 @@ pub struct Progress {
     pub produced_s: f64,
     pub finished: bool,
     pub error: Option<String>,
+    /// What reading the input skipped so far, and how many items were bad.
+    pub ingest: (String, u64),
 }
 
 /// A `Feed` on a thread of its own, paced by the wall clock.
@@ -431,6 +511,7 @@ fn run(feed: &mut Feed, tx: &SyncSender<Batch>, control: &Mutex<Control>, progre
         if let Ok(mut p) = progress.lock() {
             p.produced_s = feed.time_s;
             p.finished = feed.finished();
+            p.ingest = (feed.ingest.summary(), feed.ingest.bad());
             if let Err(e) = &result {
                 p.error = Some(e.clone());
             }

@@ -7,10 +7,12 @@ use radar_ppi::ingest::input;
 use radar_ppi::ingest::nmea::AttitudeSigns;
 use radar_ppi::ship::ShipModel;
 use radar_ppi::{PaletteKind, Scenario};
+use std::net::{Ipv4Addr, SocketAddrV4};
 use std::path::PathBuf;
 
 pub const USAGE: &str = "usage:
-  radar-ppi view [--scenario FILE | --input FILE [--nmea LOG]] [--speed 1|4|max]
+  radar-ppi view [--scenario FILE | --input FILE [--nmea LOG] | --udp ADDR:PORT[,…] [--interface IP]]
+                 [--speed 1|4|max]
                  [--palette day|dusk|night] [--orientation north-up|head-up|course-up]
                  [--ship MODEL.obj] [--lever-arm X,Y,Z] [--window 1280x800]
                  [--screenshot OUT.png --frames N] [--stats --frames N]
@@ -26,6 +28,9 @@ pub struct ViewOptions {
     pub scenario: Option<PathBuf>,
     pub input: Option<PathBuf>,
     pub nmea: Option<PathBuf>,
+    /// Live: endpoints to listen on, and the interface to join multicast groups on.
+    pub udp: Option<Vec<SocketAddrV4>>,
+    pub interface: Ipv4Addr,
     pub speed: Speed,
     pub palette: PaletteKind,
     pub view: View,
@@ -44,6 +49,8 @@ impl ViewOptions {
             scenario: None,
             input: None,
             nmea: None,
+            udp: None,
+            interface: Ipv4Addr::LOCALHOST,
             speed: Speed::RealTime,
             palette: PaletteKind::Day,
             view: View::NorthUp,
@@ -61,6 +68,11 @@ impl ViewOptions {
                 "--scenario" => o.scenario = Some(value()?.into()),
                 "--input" => o.input = Some(value()?.into()),
                 "--nmea" => o.nmea = Some(value()?.into()),
+                "--udp" => o.udp = Some(radar_ppi::ingest::udp::parse_endpoints(&value()?)?),
+                "--interface" => {
+                    let v = value()?;
+                    o.interface = v.parse().map_err(|e| format!("--interface {v}: {e}"))?;
+                }
                 "--speed" => {
                     o.speed = match value()?.as_str() {
                         "1" => Speed::RealTime,
@@ -105,8 +117,8 @@ impl ViewOptions {
                 other => return Err(format!("unknown option {other}")),
             }
         }
-        if o.scenario.is_some() && o.input.is_some() {
-            return Err("give --scenario or --input, not both".into());
+        if [o.scenario.is_some(), o.input.is_some(), o.udp.is_some()].iter().filter(|&&b| b).count() > 1 {
+            return Err("give one of --scenario, --input or --udp".into());
         }
         if o.nmea.is_some() && o.input.is_none() {
             return Err("--nmea goes with --input".into());
@@ -120,6 +132,9 @@ impl ViewOptions {
             Some(p) => Some(radar_ppi::ship::load(p)?),
             None => None,
         };
+        if let Some(endpoints) = &self.udp {
+            return Ok((Origin::Udp { endpoints: endpoints.clone(), interface: self.interface }, ship));
+        }
         if let Some(path) = &self.input {
             let signs = AttitudeSigns::default();
             let mut input = input::open(path, &signs)?;

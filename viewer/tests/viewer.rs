@@ -227,3 +227,37 @@ fn a_capture_replays_with_its_doppler_marks_and_the_table_says_n_a() {
     assert!(h.query_by_label("M1").is_some());
     assert!(h.query_all_by_label("n/a").count() >= 4, "raw, comp, ground, SQI");
 }
+
+#[test]
+fn a_live_radar_on_udp_multicast_is_drawn_as_it_arrives() {
+    let Some(rs) = render_state() else { return };
+    // 150 frames of the HALO capture (4 800 spokes, over two rotations) sent to a group on
+    // loopback, as the radar would send them.
+    let (datagrams, _) = radar_ppi::ingest::pcap::read(std::path::Path::new(&capture("halo_and_0183.pcap"))).unwrap();
+    let frames: Vec<Vec<u8>> = datagrams
+        .into_iter()
+        .filter(|d| radar_ppi::ingest::navico::is_spoke_frame(&d.payload))
+        .map(|d| d.payload)
+        .take(150)
+        .collect();
+    let group = format!("239.254.52.1:{}", 49_000 + std::process::id() % 1000);
+    let to: std::net::SocketAddrV4 = group.parse().unwrap();
+    let sender = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let socket = radar_ppi::ingest::udp::multicast_sender(std::net::Ipv4Addr::LOCALHOST).unwrap();
+        for f in &frames {
+            socket.send_to(f, to).unwrap();
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+    });
+    let mut h = harness(&rs, 0.1, &["--udp", &group, "--interface", "127.0.0.1"]);
+    sender.join().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.stats.sweeps, 150 * 32, "every spoke sent was drawn");
+    assert!(app.ingest_summary.contains("navico: 4800 spokes, 0 bad"), "{}", app.ingest_summary);
+    assert!(app.doppler_note.as_deref().is_some_and(|n| n.contains("no I/Q")));
+    assert_eq!(app.dropped_sweeps(), 0);
+    assert_eq!(app.ownship.heading_deg.map(|h| h.round()), Some(296.0), "north-up from the spokes' heading");
+}
