@@ -155,8 +155,10 @@ fn render(args: &[String]) -> Result<(), Failure> {
     // A real input's sweeps, each with a heading (its own, or the compass's before it).
     let input_sweeps = match &source {
         Source::Input(input) => {
-            let all = sweeps_with_heading(&input.events);
-            first_rotations(&all, rotations).to_vec()
+            let mut sweeps = sweeps_with_heading(&input.events);
+            let keep = first_rotations(&sweeps, rotations).len();
+            sweeps.truncate(keep);
+            sweeps
         }
         Source::Scenario(_) => Vec::new(),
     };

@@ -204,6 +204,11 @@ pub struct ViewerApp {
     started: Instant,
     /// Where the PPI was drawn last frame.
     pub last_scope: Option<crate::scope::Scope>,
+    /// Seconds a rotation takes, between the last two passes of the bow (2.5 until known).
+    pub rotation_s: f64,
+    last_bow_s: Option<f64>,
+    /// The palette egui's theme was last set for.
+    pub(crate) themed: Option<PaletteKind>,
 }
 
 /// Seconds of attitude kept for the motion panel.
@@ -257,6 +262,9 @@ impl ViewerApp {
             ctx: None,
             started: Instant::now(),
             last_scope: None,
+            rotation_s: 2.5,
+            last_bow_s: None,
+            themed: None,
         })
     }
 
@@ -456,14 +464,30 @@ impl ViewerApp {
         }
     }
 
-    /// A sweep as the display draws it: course-up draws north-up with the heading made
-    /// relative to the course reference.
-    fn display_sweep(&self, s: &Sweep) -> Sweep {
-        let mut s = s.clone();
-        if let (View::CourseUp, Some(r), Some(h)) = (self.settings.view, self.course_ref_deg, s.heading_deg) {
-            s.heading_deg = Some(scales::wrap360(h as f64 - r) as f32);
+    /// Sweeps as the display draws them: course-up draws north-up with each heading made
+    /// relative to the course reference (copies); the other views draw them as they are.
+    fn for_display<'a>(&self, sweeps: impl IntoIterator<Item = &'a Sweep>) -> Vec<std::borrow::Cow<'a, Sweep>> {
+        let course_ref = self.course_ref_deg.filter(|_| self.settings.view == View::CourseUp);
+        sweeps
+            .into_iter()
+            .map(|s| match (course_ref, s.heading_deg) {
+                (Some(r), Some(h)) => std::borrow::Cow::Owned(Sweep {
+                    heading_deg: Some(scales::wrap360(h as f64 - r) as f32),
+                    ..s.clone()
+                }),
+                _ => std::borrow::Cow::Borrowed(s),
+            })
+            .collect()
+    }
+
+    /// Pushes sweeps to a PPI as the display draws them.
+    fn push_shown(&self, ppi: &mut Ppi, sweeps: &[Sweep]) {
+        if self.settings.view == View::CourseUp && self.course_ref_deg.is_some() {
+            let shown: Vec<Sweep> = self.for_display(sweeps).into_iter().map(|c| c.into_owned()).collect();
+            ppi.push(&shown);
+        } else {
+            ppi.push(sweeps);
         }
-        s
     }
 
     /// Seconds on the clock the display runs by: the wall clock when live, source time when
@@ -485,10 +509,20 @@ impl ViewerApp {
         let n: usize = self.stats.recent.iter().map(|(_, n)| n).sum();
         let span = self.stats.recent.front().map_or(0.0, |(t, _)| now - *t);
         self.stats.spokes_per_s = if span > 0.2 { n as f64 / span } else { 0.0 };
-        let shown: Vec<Sweep> = sweeps.iter().map(|s| self.display_sweep(s)).collect();
+        if !sweeps.is_empty()
+            && let Some(mut d) = self.display.take()
+        {
+            self.push_shown(&mut d.ppi, &sweeps);
+            self.display = Some(d);
+        }
         for s in sweeps {
             let bow = self.history.back().is_some_and(|l| s.azimuth_deg + 180.0 < l.azimuth_deg);
             if bow {
+                // The rotation period, from one pass of the bow to the next.
+                if let Some(t0) = self.last_bow_s.filter(|&t0| s.time_s > t0) {
+                    self.rotation_s = s.time_s - t0;
+                }
+                self.last_bow_s = Some(s.time_s);
                 self.rotation_complete();
             }
             if !s.doppler.is_empty() || !self.marks_rotation.is_empty() {
@@ -498,11 +532,6 @@ impl ViewerApp {
             if self.history.len() > self.history_len {
                 self.history.pop_front();
             }
-        }
-        if let Some(d) = &mut self.display
-            && !shown.is_empty()
-        {
-            d.ppi.push(&shown);
         }
     }
 
@@ -517,7 +546,7 @@ impl ViewerApp {
         }
         let size = d.ppi.config().size;
         let mut image = image::RgbaImage::new(size, size);
-        let shown: Vec<Sweep> = rotation.iter().map(|s| self.display_sweep(s)).collect();
+        let shown: Vec<Sweep> = self.for_display(&rotation).into_iter().map(|c| c.into_owned()).collect();
         let orientation = d.ppi.config().orientation;
         radar_ppi::overlay::draw_doppler_marks(&mut image, &d.ppi.geometry(), orientation, &shown);
         let colour = egui::ColorImage::from_rgba_unmultiplied([size as usize, size as usize], image.as_raw());
@@ -555,8 +584,8 @@ impl ViewerApp {
             config.despeckle.n2 = self.settings.n2;
             config.trail_persistence = self.trail_persistence();
             let mut ppi = Ppi::new_gpu(config, &self.gpu)?;
-            let history: Vec<Sweep> = self.history.iter().map(|s| self.display_sweep(s)).collect();
-            ppi.push(&history);
+            let history: Vec<Sweep> = self.history.iter().cloned().collect();
+            self.push_shown(&mut ppi, &history);
             let texture = ppi.texture().ok_or("the PPI has no texture")?;
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             let rs = &self.render_state;
@@ -596,24 +625,7 @@ impl ViewerApp {
         if self.settings.trails_s <= 0.0 {
             return 0.0;
         }
-        let rotation_s = self.rotation_s();
-        ((-rotation_s / self.settings.trails_s as f64).exp() as f32).min(0.99)
-    }
-
-    /// Seconds a rotation takes, from the history (2.5 s until it is known).
-    pub fn rotation_s(&self) -> f64 {
-        match (self.history.front(), self.history.back()) {
-            (Some(a), Some(b)) if self.history.len() >= self.history_len / 2 => {
-                let turned: f64 = self
-                    .history
-                    .iter()
-                    .zip(self.history.iter().skip(1))
-                    .map(|(p, q)| scales::wrap360((q.azimuth_deg - p.azimuth_deg) as f64))
-                    .sum();
-                if turned > 30.0 { (b.time_s - a.time_s) * 360.0 / turned } else { 2.5 }
-            }
-            _ => 2.5,
-        }
+        ((-self.rotation_s / self.settings.trails_s as f64).exp() as f32).min(0.99)
     }
 
     /// Frame bookkeeping for the status bar (wall-clock frame time when live only).

@@ -91,7 +91,11 @@ impl ViewerApp {
     }
 
     /// Day is light around the PPI, dusk and night dark; night dims the text too.
-    fn apply_theme(&self, ctx: &egui::Context) {
+    fn apply_theme(&mut self, ctx: &egui::Context) {
+        if self.themed == Some(self.settings.palette) {
+            return;
+        }
+        self.themed = Some(self.settings.palette);
         let mut visuals = match self.settings.palette {
             PaletteKind::Day => egui::Visuals::light(),
             _ => egui::Visuals::dark(),
@@ -99,9 +103,7 @@ impl ViewerApp {
         if self.settings.palette == PaletteKind::Night {
             visuals.override_text_color = Some(egui::Color32::from_rgb(170, 70, 40));
         }
-        if ctx.global_style().visuals != visuals {
-            ctx.set_visuals(visuals);
-        }
+        ctx.set_visuals(visuals);
     }
 }
 

@@ -177,18 +177,12 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
             app.series.at(t).map(|a| (t - now, a))
         })
         .collect();
-    Plot::new("attitude")
-        .height(130.0)
-        .x_axis_label("s")
-        .legend(Legend::default())
-        .allow_drag(false)
-        .allow_zoom(false)
-        .show(ui, |p| {
-            p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()));
-            p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()));
-            p.points(Points::new("roll readings", raw_roll).radius(2.0));
-            p.points(Points::new("pitch readings", raw_pitch).radius(2.0));
-        });
+    motion_plot("attitude", 130.0).show(ui, |p| {
+        p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()));
+        p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()));
+        p.points(Points::new("roll readings", raw_roll).radius(2.0));
+        p.points(Points::new("pitch readings", raw_pitch).radius(2.0));
+    });
     // The antenna's velocity about the centre of gravity (body axes), and towards the
     // selected target.
     let velocity: Vec<(f64, glam::DVec3)> = (0..=steps)
@@ -198,20 +192,14 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
         })
         .collect();
     let target_azimuth = app.selected.and_then(|id| app.targets.get(&id)).map(|t| t.azimuth_deg);
-    Plot::new("antenna velocity")
-        .height(110.0)
-        .x_axis_label("s")
-        .legend(Legend::default())
-        .allow_drag(false)
-        .allow_zoom(false)
-        .show(ui, |p| {
-            p.line(Line::new("vx fwd m/s", velocity.iter().map(|(t, v)| [*t, v.x]).collect::<PlotPoints>()));
-            p.line(Line::new("vy stbd m/s", velocity.iter().map(|(t, v)| [*t, v.y]).collect::<PlotPoints>()));
-            if let Some(az) = target_azimuth {
-                let along: PlotPoints = velocity.iter().map(|(t, v)| [*t, along_azimuth(*v, az)]).collect();
-                p.line(Line::new("towards selected m/s", along));
-            }
-        });
+    motion_plot("antenna velocity", 110.0).show(ui, |p| {
+        p.line(Line::new("vx fwd m/s", velocity.iter().map(|(t, v)| [*t, v.x]).collect::<PlotPoints>()));
+        p.line(Line::new("vy stbd m/s", velocity.iter().map(|(t, v)| [*t, v.y]).collect::<PlotPoints>()));
+        if let Some(az) = target_azimuth {
+            let along: PlotPoints = velocity.iter().map(|(t, v)| [*t, along_azimuth(*v, az)]).collect();
+            p.line(Line::new("towards selected m/s", along));
+        }
+    });
     // The state of the latest scan (the same for all its targets), and why, when it is not
     // applied.
     let latest = app.targets.values().filter(|r| r.valid).max_by(|a, b| a.time_s.total_cmp(&b.time_s));
@@ -225,6 +213,12 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
     };
     let a = app.lever_arm;
     ui.label(format!("Lever arm (x fwd, y stbd, z down): ({:.1}, {:.1}, {:.1}) m", a.x, a.y, a.z));
+}
+
+/// A plot of the last `MOTION_WINDOW_S` seconds (time axis in seconds before now), fixed in
+/// place.
+fn motion_plot(id: &str, height: f32) -> Plot<'_> {
+    Plot::new(id).height(height).x_axis_label("s").legend(Legend::default()).allow_drag(false).allow_zoom(false)
 }
 
 pub fn status_bar(app: &ViewerApp, ui: &mut egui::Ui) {
