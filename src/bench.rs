@@ -41,13 +41,19 @@ pub struct Report {
     pub rows: Vec<Row>,
 }
 
-/// Process CPU time (user + system, all threads), seconds.
+/// Process CPU time (user + system, all threads), seconds (NaN where not known).
+#[cfg(unix)]
 fn cpu_seconds() -> f64 {
     // SAFETY: getrusage only writes the struct we pass.
     let mut u: libc::rusage = unsafe { std::mem::zeroed() };
     unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
     let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
     tv(u.ru_utime) + tv(u.ru_stime)
+}
+
+#[cfg(not(unix))]
+fn cpu_seconds() -> f64 {
+    f64::NAN
 }
 
 /// Peak resident set size so far, MiB.

@@ -62,6 +62,7 @@
 pub mod config;
 pub mod cpu;
 pub mod doppler;
+pub mod engine;
 pub mod gpu;
 pub mod ingest;
 pub mod layout;

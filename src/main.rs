@@ -1,60 +1,243 @@
-//! The `radar-ppi` command: `render` a scenario to PNG, `bench` the pipeline.
+//! The `radar-ppi` command: a thin shell over the library's engine. `render` draws an input
+//! to PNG, `record`/`convert` write it as a recording, a capture or CAT240, `doppler`
+//! prints per-target velocities; the `bench*` commands measure; `view` runs the viewer.
+//!
+//! Exit status: 0 done, 1 bad input or I/O, 2 bad arguments (clap's own usage errors
+//! included), with a one-line reason on stderr.
 
-use radar_ppi::bench;
-use radar_ppi::cli::Options;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use radar_ppi::cli::{InputArgs, ScenarioRun, parse_lever_arm};
 use radar_ppi::doppler;
+use radar_ppi::engine::{DisplayBackend, DisplaySetup, DopplerSetup, Engine, EngineConfig};
 use radar_ppi::gpu::GpuContext;
-use radar_ppi::ingest::event::{Event, sweeps_with_heading};
-use radar_ppi::ingest::input::{self, Input, InputKind};
-use radar_ppi::ingest::nmea::AttitudeSigns;
-use radar_ppi::ingest::{convert, recording, udp};
-use radar_ppi::{Orientation, Ppi, PpiConfig, Scenario, Simulator};
-use std::path::Path;
+use radar_ppi::ingest::convert::{Converter, Format};
+use radar_ppi::ingest::event::Event;
+use radar_ppi::ingest::input::{Input, Poll};
+use radar_ppi::{Interpolation, Orientation, PaletteKind, PpiConfig, Scenario, bench};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
-const USAGE: &str = "usage:
-  radar-ppi render (--scenario FILE | --input FILE | --udp GROUP:PORT[,…]) --out FILE.png [--size 1024] [--range METRES]
-                   [--orientation north-up|head-up] [--palette gray|day|night] [--rotations 1]
-                   [--interp linear|hold|average] [--despeckle on|off] [--despeckle-threshold 32]
-                   [--n1 1] [--n2 1] [--despeckle-azimuth on|off] [--max-gap DEG] [--trails 0..1]
-                   [--backend gpu|cpu] [--doppler] [--verbose]
-  radar-ppi record --out FILE.rppi (--scenario FILE [--rotations 1] [--iq] | --input FILE | --udp GROUP:PORT[,…])
-  radar-ppi convert --input FILE --out FILE.(rppi|pcap|ast) [--compress]
-  radar-ppi bench [--json] [--seconds 2]
-  radar-ppi doppler (--scenario FILE | --input RECORDING) [--scans 5] [--lag 1] [--format csv|json]
-                    [--lever-arm auto|X,Y,Z] [--backend gpu|cpu] [--threshold LEVEL]
-  inputs: --input takes a pcap capture (plain or gzip) of Navico spokes, ASTERIX CAT240 and NMEA,
-          a radar-ppi recording, a CAT240 file or an NMEA log (told by content); --nmea LOG adds an
-          NMEA log's heading, velocity and attitude; --udp listens live (--interface 127.0.0.1,
-          --seconds 10); --attitude-signs R,P flips a sensor's roll/pitch signs
-  radar-ppi bench-doppler [--json]
-  radar-ppi bench-ingest [--input CAPTURE] [--json]
-  radar-ppi adapter    (prints the GPU adapter the other commands would use)
-  radar-ppi view [--scenario FILE | --input FILE] …   (the operator's window: radar-ppi view --help)";
+#[derive(Parser)]
+#[command(
+    name = "radar-ppi",
+    version,
+    about = "Ship-radar PPI display engine: render, record, convert, Doppler, benchmarks"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Draw an input (scenario, file or live UDP) to a PNG.
+    Render(RenderArgs),
+    /// Write an input as a radar-ppi recording (.rppi).
+    Record(RecordArgs),
+    /// Write an input as a recording (.rppi), a CAT240 capture (.pcap) or CAT240 blocks (.ast).
+    Convert(ConvertArgs),
+    /// Per-target radial velocities of a scenario or a recording with I/Q, as CSV or JSON.
+    Doppler(DopplerArgs),
+    /// Benchmark the display pipeline against the naive baseline.
+    Bench(BenchArgs),
+    /// Benchmark the Doppler estimator against simulated truth.
+    BenchDoppler(JsonArg),
+    /// Benchmark decoding a capture, as a multiple of real time.
+    BenchIngest(BenchIngestArgs),
+    /// Print the GPU adapter the other commands would use.
+    Adapter,
+    /// The operator's window (runs radar-ppi-view; `radar-ppi view --help`).
+    #[command(disable_help_flag = true)]
+    View {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum BackendArg {
+    Gpu,
+    Cpu,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum OnOff {
+    On,
+    Off,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// The PNG to write.
+    #[arg(long, value_name = "FILE.png")]
+    out: PathBuf,
+    /// Raster width and height in pixels.
+    #[arg(long, default_value_t = 1024)]
+    size: u32,
+    /// Display range in metres (default: the radar's own).
+    #[arg(long, value_name = "METRES")]
+    range: Option<f32>,
+    #[arg(long, default_value = "north-up", value_parser = ["north-up", "head-up"])]
+    orientation: String,
+    #[arg(long, default_value = "gray", value_parser = ["gray", "day", "dusk", "night"])]
+    palette: String,
+    /// Whole rotations to draw (default 1; live: until --seconds or Ctrl-C).
+    #[arg(long)]
+    rotations: Option<u32>,
+    /// Live: how long to listen, seconds.
+    #[arg(long, default_value_t = 10.0)]
+    seconds: f64,
+    #[arg(long, default_value = "linear", value_parser = ["linear", "hold", "average"])]
+    interp: String,
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    despeckle: OnOff,
+    #[arg(long, default_value_t = 32)]
+    despeckle_threshold: u8,
+    #[arg(long, default_value_t = 1)]
+    n1: u32,
+    #[arg(long, default_value_t = 1)]
+    n2: u32,
+    #[arg(long, value_enum, default_value_t = OnOff::Off)]
+    despeckle_azimuth: OnOff,
+    /// Widest azimuth gap still interpolated, degrees.
+    #[arg(long, value_name = "DEG")]
+    max_gap: Option<f32>,
+    /// Trail persistence, 0..1 (0 = no trails).
+    #[arg(long, default_value_t = 0.0)]
+    trails: f32,
+    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
+    backend: BackendArg,
+    /// Draw Doppler: targets by compensated radial velocity (scenario), or the radar's own
+    /// VelocityTrack marks (capture).
+    #[arg(long)]
+    doppler: bool,
+    /// Say which adapter draws.
+    #[arg(long)]
+    verbose: bool,
+}
+
+#[derive(Args)]
+struct RecordArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    #[arg(long, value_name = "FILE.rppi")]
+    out: PathBuf,
+    /// Scenario: whole rotations to record.
+    #[arg(long, default_value_t = 1)]
+    rotations: u32,
+    /// Scenario: record coherent I/Q samples too.
+    #[arg(long)]
+    iq: bool,
+    /// Live: how long to listen, seconds.
+    #[arg(long, default_value_t = 10.0)]
+    seconds: f64,
+}
+
+#[derive(Args)]
+struct ConvertArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// The output; its extension says the format: .rppi, .pcap or .ast.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// zlib-compress CAT240 video.
+    #[arg(long)]
+    compress: bool,
+    /// Live: how long to listen, seconds.
+    #[arg(long, default_value_t = 10.0)]
+    seconds: f64,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum TableFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Args)]
+struct DopplerArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Scenario: scans to simulate.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    scans: u32,
+    /// Pulse-pair lag Δm, sweeps.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    lag: u32,
+    #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
+    format: TableFormat,
+    /// Antenna offset from the centre of gravity (body axes, metres), or auto to calibrate.
+    #[arg(long, value_name = "auto|X,Y,Z", allow_hyphen_values = true)]
+    lever_arm: Option<String>,
+    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
+    backend: BackendArg,
+    /// Video level at which a sample belongs to a target.
+    #[arg(long, value_name = "LEVEL")]
+    threshold: Option<u8>,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    #[arg(long)]
+    json: bool,
+    /// Seconds each measurement runs.
+    #[arg(long, default_value_t = 2.0)]
+    seconds: f64,
+}
+
+#[derive(Args)]
+struct JsonArg {
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct BenchIngestArgs {
+    #[arg(long, value_name = "CAPTURE", default_value = "../shared/data/navico/halo_and_0183.pcap")]
+    input: PathBuf,
+    #[arg(long)]
+    json: bool,
+}
+
+/// Why a command failed: bad arguments (exit 2) or bad input, I/O or the device (exit 1).
+enum Failure {
+    Usage(String),
+    Run(String),
+}
+
+fn usage(m: impl Into<String>) -> Failure {
+    Failure::Usage(m.into())
+}
+
+fn run_err(m: impl ToString) -> Failure {
+    Failure::Run(m.to_string())
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
-        Some("render") => render(&args[1..]),
-        Some("bench") => bench_command(&args[1..]),
-        Some("adapter") => adapter(),
-        Some("doppler") => doppler(&args[1..]),
-        Some("bench-doppler") => bench_doppler(&args[1..]),
-        Some("bench-ingest") => bench_ingest(&args[1..]),
-        Some("record") => record(&args[1..]),
-        Some("convert") => convert(&args[1..]),
-        Some("view") => return view(&args[1..]),
-        Some("--help" | "-h" | "help") => {
-            println!("{USAGE}");
-            return ExitCode::SUCCESS;
-        }
-        Some(other) => Err(Failure::Usage(format!("unknown command '{other}'"))),
-        None => Err(Failure::Usage("no command given".into())),
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return radar_ppi::cli::clap_exit(e, "radar-ppi"),
+    };
+    let result = match cli.command {
+        Command::Render(a) => render(a),
+        Command::Record(a) => record(a),
+        Command::Convert(a) => convert(a),
+        Command::Doppler(a) => doppler(a),
+        Command::Bench(a) => bench_command(a),
+        Command::BenchDoppler(a) => bench_doppler(a),
+        Command::BenchIngest(a) => bench_ingest(a),
+        Command::Adapter => adapter(),
+        Command::View { args } => return view(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Usage(m)) => {
-            eprintln!("radar-ppi: {m}\n{USAGE}");
+            eprintln!("radar-ppi: {m} (see radar-ppi --help)");
             ExitCode::from(2)
         }
         Err(Failure::Run(m)) => {
@@ -64,337 +247,322 @@ fn main() -> ExitCode {
     }
 }
 
-enum Source {
-    Scenario(Box<Scenario>),
-    Input(Box<Input>),
+/// Set by Ctrl-C: a live command stops listening and writes what it has.
+fn interrupted() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    // Without a handler Ctrl-C simply ends the process, as before.
+    let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));
+    flag
 }
 
-/// Options every command that reads real input takes.
-const INPUT_OPTIONS: [&str; 6] = ["input", "udp", "interface", "seconds", "nmea", "attitude-signs"];
+/// `--seconds` as a duration, refusing what is not a positive, representable time.
+fn listen_for(seconds: f64) -> Result<Duration, Failure> {
+    Duration::try_from_secs_f64(seconds)
+        .ok()
+        .filter(|d| !d.is_zero())
+        .ok_or_else(|| usage(format!("--seconds {seconds:?}: expected a positive number of seconds")))
+}
 
-/// The input named by `--input` or `--udp` (None when neither is given), with `--nmea`'s log
-/// merged in.
-fn open_input(o: &Options) -> Result<Option<Input>, Failure> {
-    let signs = match o.numbers("attitude-signs").map_err(usage)?.as_deref() {
-        None => AttitudeSigns::default(),
-        Some(&[roll, pitch]) if [roll, pitch].iter().all(|x| x.abs() == 1.0) => AttitudeSigns { roll, pitch },
-        Some(_) => return Err(usage("--attitude-signs: expected R,P each 1 or -1".into())),
-    };
-    let mut input = match (o.text("input"), o.text("udp")) {
-        (Some(i), None) => input::open(Path::new(i), &signs).map_err(Failure::Run)?,
-        (None, Some(u)) => {
-            let endpoints = udp::parse_endpoints(u).map_err(usage)?;
-            let interface: std::net::Ipv4Addr = o.get("interface", std::net::Ipv4Addr::LOCALHOST).map_err(usage)?;
-            let seconds: f64 = o.get("seconds", 10.0).map_err(usage)?;
-            if !(seconds.is_finite() && seconds > 0.0) {
-                return Err(usage("--seconds must be positive".into()));
-            }
-            eprintln!("listening on {u} (interface {interface}) for {seconds} s");
-            input::listen(&endpoints, interface, std::time::Duration::from_secs_f64(seconds), &signs)
-                .map_err(Failure::Run)?
-        }
-        (Some(_), Some(_)) => return Err(usage("give --input or --udp, not both".into())),
-        (None, None) => return Ok(None),
-    };
-    if let Some(log) = o.text("nmea") {
-        let extra = input::open(Path::new(log), &signs).map_err(Failure::Run)?;
-        if extra.kind != InputKind::NmeaLog {
-            return Err(usage(format!("--nmea {log}: a {}, not an NMEA log", extra.kind.name())));
-        }
-        input.merge(extra);
+/// The PNG path, checked before any work: its extension, and that its folder exists.
+fn png_out(out: &Path) -> Result<(), Failure> {
+    if out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
+        return Err(usage(format!("--out {}: the picture is written as PNG (FILE.png)", out.display())));
     }
-    Ok(Some(input))
-}
-
-/// The first `rotations` rotations of `sweeps` (all of them if there are fewer): up to the
-/// sweep that closes the last rotation back where the first began.
-fn first_rotations(sweeps: &[radar_ppi::Sweep], rotations: u32) -> &[radar_ppi::Sweep] {
-    match radar_ppi::sweep::bow_passes(sweeps).get(rotations as usize) {
-        Some(&k) => &sweeps[..=k],
-        None => sweeps,
+    let dir = out.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(run_err(format!("{}: no such folder", dir.display())));
     }
+    Ok(())
 }
 
-enum Failure {
-    Usage(String),
-    Run(String),
+/// Writes a PNG beside `out` and renames it into place, so an old picture survives a failure.
+fn save_png(image: &image::RgbaImage, out: &Path) -> Result<(), Failure> {
+    let name = out.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let partial = out.with_file_name(format!(".{name}.partial"));
+    let written = image
+        .save_with_format(&partial, image::ImageFormat::Png)
+        .map_err(|e| e.to_string())
+        .and_then(|()| std::fs::rename(&partial, out).map_err(|e| e.to_string()));
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        run_err(format!("{}: {e}", out.display()))
+    })
 }
 
-fn usage(m: String) -> Failure {
-    Failure::Usage(m)
-}
-
-fn render(args: &[String]) -> Result<(), Failure> {
-    let valued: Vec<&str> = [
-        "scenario",
-        "out",
-        "size",
-        "range",
-        "orientation",
-        "palette",
-        "rotations",
-        "interp",
-        "despeckle",
-        "despeckle-threshold",
-        "n1",
-        "n2",
-        "despeckle-azimuth",
-        "max-gap",
-        "backend",
-        "trails",
-    ]
-    .into_iter()
-    .chain(INPUT_OPTIONS)
-    .collect();
-    let o = Options::parse(args, &valued, &["verbose", "doppler"]).map_err(usage)?;
-    let source = source(&o)?;
-    let rotations: u32 = o.get("rotations", 1).map_err(usage)?;
-    if rotations == 0 {
-        return Err(usage("--rotations must be at least 1".into()));
-    }
-    // A real input's sweeps, each with a heading (its own, or the compass's before it).
-    let input_sweeps = match &source {
-        Source::Input(input) => {
-            let mut sweeps = sweeps_with_heading(&input.events);
-            let keep = first_rotations(&sweeps, rotations).len();
-            sweeps.truncate(keep);
-            sweeps
-        }
-        Source::Scenario(_) => Vec::new(),
-    };
-    let (samples, radar_range) = match &source {
-        Source::Scenario(s) => (s.radar.samples, s.radar.range_m as f32),
-        Source::Input(input) => {
-            let first = input_sweeps
-                .first()
-                .ok_or_else(|| Failure::Run(format!("the {} holds no sweeps", input.kind.name())))?;
-            (first.amplitude.len() as u32, first.range_m)
-        }
-    };
-    let out = o.required("out").map_err(usage)?.to_string();
-    let mut config =
-        PpiConfig::new(o.get("size", 1024).map_err(usage)?, o.get("range", radar_range).map_err(usage)?, samples);
-    config.orientation = o.get("orientation", Orientation::NorthUp).map_err(usage)?;
-    config.palette = o.get("palette", config.palette).map_err(usage)?;
-    config.interpolation = o.get("interp", config.interpolation).map_err(usage)?;
-    config.despeckle.enabled = o.switch("despeckle", true).map_err(usage)?;
-    config.despeckle.threshold = o.get("despeckle-threshold", config.despeckle.threshold).map_err(usage)?;
-    config.despeckle.n1 = o.get("n1", config.despeckle.n1).map_err(usage)?;
-    config.despeckle.n2 = o.get("n2", config.despeckle.n2).map_err(usage)?;
-    config.despeckle.along_azimuth = o.switch("despeckle-azimuth", false).map_err(usage)?;
-    config.max_gap_deg = o.get("max-gap", config.max_gap_deg).map_err(usage)?;
-    config.trail_persistence = o.get("trails", 0.0).map_err(usage)?;
+fn render_config(a: &RenderArgs) -> Result<PpiConfig, Failure> {
+    let mut config = PpiConfig::new(a.size, a.range.unwrap_or(1.0), 1);
+    config.orientation = a.orientation.parse::<Orientation>().map_err(usage)?;
+    config.palette = a.palette.parse::<PaletteKind>().map_err(usage)?;
+    config.interpolation = a.interp.parse::<Interpolation>().map_err(usage)?;
+    config.despeckle.enabled = a.despeckle == OnOff::On;
+    config.despeckle.threshold = a.despeckle_threshold;
+    config.despeckle.n1 = a.n1;
+    config.despeckle.n2 = a.n2;
+    config.despeckle.along_azimuth = a.despeckle_azimuth == OnOff::On;
+    config.max_gap_deg = a.max_gap.unwrap_or(config.max_gap_deg);
+    config.trail_persistence = a.trails;
+    // The sample count comes from the first sweep; everything else is checked now.
     config.validate().map_err(usage)?;
-    let backend = o.text("backend").unwrap_or("gpu");
-    let verbose = o.flag("verbose");
+    Ok(config)
+}
 
-    let mut ppi = match backend {
-        "cpu" => Ppi::new_cpu(config).map_err(Failure::Run)?,
-        "gpu" => match GpuContext::new() {
-            Ok(ctx) => {
-                if verbose {
-                    eprintln!("adapter: {}", ctx.describe());
-                }
-                Ppi::new_gpu(config, &ctx).map_err(Failure::Run)?
+/// The GPU asked for, or the CPU reference when there is none (said on stderr, with what
+/// runs on the CPU instead).
+fn gpu_or_cpu(backend: BackendArg, verbose: bool, instead: &str) -> Option<GpuContext> {
+    if backend == BackendArg::Cpu {
+        return None;
+    }
+    match GpuContext::new() {
+        Ok(ctx) => {
+            if verbose {
+                eprintln!("adapter: {}", ctx.describe());
             }
-            Err(e) => {
-                eprintln!("radar-ppi: {e}; rendering with the CPU backend instead");
-                Ppi::new_cpu(config).map_err(Failure::Run)?
-            }
-        },
-        other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
-    };
-    match &source {
-        Source::Scenario(scenario) => {
-            let mut sim = Simulator::new((**scenario).clone());
-            // One sweep past the last rotation closes the circle back to where the first began.
-            let mut left = rotations as u64 * sim.sweeps_per_rotation() + 1;
-            while left > 0 {
-                let n = left.min(256);
-                ppi.push(&sim.take(n));
-                left -= n;
-            }
+            Some(ctx)
         }
-        Source::Input(input) => {
-            ppi.push(&input_sweeps);
-            eprintln!("{}", input.stats.summary());
+        Err(e) => {
+            eprintln!("radar-ppi: {e}; {instead} instead");
+            None
         }
     }
-    ppi.flush();
-    let mut image = ppi.image().map_err(|e| Failure::Run(e.to_string()))?;
-    if o.flag("doppler") {
-        if let Source::Input(input) = &source {
-            // The radar's own Doppler layer of the last rotation drawn, or our estimate from I/Q.
-            let last = last_turn(&input_sweeps);
+}
+
+/// The Doppler setup `render --doppler` uses for a scenario, with its unambiguous velocity.
+fn scenario_doppler(scenario: &Scenario) -> Result<(DopplerSetup, f64), Failure> {
+    let lever_arm = doppler::simulate::scenario_lever_arm(scenario).map_err(run_err)?;
+    let config = doppler::simulate::config_for(scenario, 1, Some(lever_arm));
+    let r = &scenario.radar;
+    Ok((DopplerSetup::Given(config), doppler::unambiguous_velocity(r.frequency_hz, 1.0 / r.prf_hz, 1)))
+}
+
+fn render(a: RenderArgs) -> Result<(), Failure> {
+    if !a.input.given() {
+        return Err(usage("--scenario, --input or --udp is required"));
+    }
+    png_out(&a.out)?;
+    let config = render_config(&a)?;
+    let live = a.input.udp.is_some();
+    let deadline = if live { Some(Instant::now() + listen_for(a.seconds)?) } else { None };
+    let rotations = a.rotations.or((!live).then_some(1));
+    if rotations == Some(0) {
+        return Err(usage("--rotations must be at least 1"));
+    }
+    let scenario = a.input.load_scenario().map_err(run_err)?;
+    let (doppler_setup, v_max) = match (&scenario, a.doppler) {
+        (Some(s), true) => scenario_doppler(s)?,
+        _ => (DopplerSetup::Off, 0.0),
+    };
+    let run = ScenarioRun { rotations, iq: matches!(doppler_setup, DopplerSetup::Given(_)) };
+    let mut input = a.input.open(run).map_err(run_err)?;
+    let gpu = gpu_or_cpu(a.backend, a.verbose, "rendering with the CPU backend");
+    let backend = gpu.clone().map_or(DisplayBackend::Cpu, DisplayBackend::Gpu);
+    let setup = DisplaySetup { config, range_from_input: a.range.is_none(), backend, keep_history: false };
+    let engine_config = EngineConfig { source: a.input.radar, doppler: doppler_setup, doppler_gpu: None };
+    let mut engine = Engine::new(engine_config).with_display(setup);
+    if live {
+        eprintln!(
+            "listening on {} (interface {}) for {} s or until Ctrl-C",
+            endpoints(&a.input),
+            a.input.interface,
+            a.seconds
+        );
+    }
+    let rows = draw(&mut input, &mut engine, rotations, deadline)?;
+    eprintln!("{}", input.stats().summary());
+    let kind = input.kind.name();
+    let Some(mut image) = engine.image().map_err(run_err)? else {
+        let sources = engine.sources().summary();
+        return Err(run_err(format!(
+            "the {kind} holds no sweeps to draw{}",
+            if sources.is_empty() { String::new() } else { format!(" ({sources})") }
+        )));
+    };
+    let Some(ppi) = engine.display() else { return Err(run_err("no display")) };
+    let (geometry, orientation) = (ppi.geometry(), ppi.config().orientation);
+    if a.doppler {
+        if scenario.is_some() {
+            // The targets of the last completed scan, by compensated radial velocity.
+            let last = rows.iter().map(|r| r.scan).max();
+            let rows: Vec<_> = rows.into_iter().filter(|r| Some(r.scan) == last).collect();
+            radar_ppi::overlay::draw_doppler(&mut image, &geometry, orientation, &rows, v_max);
+            eprintln!("doppler: {} targets in scan {}", rows.len(), last.map_or(0, |s| s));
+        } else {
             let drawn =
-                radar_ppi::overlay::draw_doppler_marks(&mut image, &ppi.geometry(), ppi.config().orientation, last);
+                radar_ppi::overlay::draw_doppler_marks(&mut image, &geometry, orientation, engine.radar_marks());
             if drawn == 0 {
-                return Err(Failure::Run(format!(
-                    "--doppler: the {} has no Doppler-marked samples (HALO VelocityTrack) to draw",
-                    input.kind.name()
+                return Err(run_err(format!(
+                    "--doppler: the {kind} has no Doppler-marked samples (HALO VelocityTrack) to draw"
                 )));
             }
             eprintln!("doppler: {drawn} radar-marked samples drawn");
         }
     }
-    if let (true, Source::Scenario(scenario)) = (o.flag("doppler"), &source) {
-        // The targets of the last completed scan, by compensated radial velocity.
-        let scenario = (**scenario).clone();
-        let lever_arm = doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?;
-        let config = doppler::simulate::config_for(&scenario, 1, Some(lever_arm));
-        let rows = doppler::simulate::run(&scenario, rotations, config, None).map_err(Failure::Run)?;
-        let last = rows.iter().map(|r| r.scan).max();
-        let rows: Vec<_> = rows.into_iter().filter(|r| Some(r.scan) == last).collect();
-        let v_max = doppler::unambiguous_velocity(scenario.radar.frequency_hz, 1.0 / scenario.radar.prf_hz, 1);
-        radar_ppi::overlay::draw_doppler(&mut image, &ppi.geometry(), ppi.config().orientation, &rows, v_max);
-        eprintln!("doppler: {} targets in scan {}", rows.len(), last.map_or(0, |s| s));
+    save_png(&image, &a.out)?;
+    report_render(&engine, &a.out, &image);
+    Ok(())
+}
+
+/// Pushes the input into the engine until `rotations` whole rotations are drawn (live: until
+/// the deadline or Ctrl-C), then, while Doppler runs, the sensors' readings of the next 10 s
+/// (so the last scan's attitude is covered); the Doppler rows.
+fn draw(
+    input: &mut Input,
+    engine: &mut Engine,
+    rotations: Option<u32>,
+    deadline: Option<Instant>,
+) -> Result<Vec<doppler::processor::TargetRow>, Failure> {
+    let stop = interrupted();
+    let doppler = engine.doppler().unavailable().is_none();
+    let mut rows = Vec::new();
+    let mut drawn_until: Option<f64> = None;
+    loop {
+        if stop.load(Ordering::Relaxed) || deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
+        let event = match input.poll(Duration::from_millis(50)) {
+            Poll::Event(e) => e,
+            Poll::Idle => continue,
+            Poll::End => break,
+        };
+        if let Some(t) = drawn_until {
+            if event.time_s() > t + 10.0 {
+                break;
+            }
+            if matches!(event, Event::Sweep(_)) {
+                continue;
+            }
+        }
+        let step = engine.push(event).map_err(run_err)?;
+        rows.extend(step.rows);
+        if let (Some(bow), Some(n)) = (step.bow, rotations)
+            && bow.rotations >= n as u64
+            && drawn_until.is_none()
+        {
+            if !doppler {
+                break;
+            }
+            drawn_until = Some(bow.time_s);
+        }
     }
-    image.save(&out).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
-    let path = std::fs::canonicalize(&out).unwrap_or_else(|_| out.clone().into());
+    rows.extend(engine.finish().map_err(run_err)?);
+    Ok(rows)
+}
+
+fn report_render(engine: &Engine, out: &Path, image: &image::RgbaImage) {
+    let Some(ppi) = engine.display() else { return };
     let counters = ppi.counters();
-    eprintln!("{}", counters.summary());
+    eprintln!("{}", engine.summary());
     if counters.no_heading > 0 && ppi.config().orientation == Orientation::NorthUp {
         eprintln!(
             "radar-ppi: {} sweeps had no heading for north-up: give a compass with --nmea LOG, or use --orientation head-up",
             counters.no_heading
         );
     }
+    let path = std::fs::canonicalize(out).unwrap_or_else(|_| out.to_path_buf());
     println!(
         "wrote {} ({}×{} px, {} rotation(s), {})",
         path.display(),
         image.width(),
         image.height(),
-        rotations,
+        engine.rotation().rotations(),
         ppi.backend_name()
     );
+}
+
+fn endpoints(a: &InputArgs) -> String {
+    a.udp.as_ref().map(|e| e.0.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",")).unwrap_or_default()
+}
+
+fn record(a: RecordArgs) -> Result<(), Failure> {
+    if a.out.extension().and_then(|e| e.to_str()) != Some("rppi") {
+        return Err(usage(format!("--out {}: a recording is written as FILE.rppi", a.out.display())));
+    }
+    let run = ScenarioRun { rotations: Some(a.rotations), iq: a.iq };
+    write_out(&a.input, run, &a.out, Format::Recording, false, a.seconds)
+}
+
+fn convert(a: ConvertArgs) -> Result<(), Failure> {
+    let format = Format::from_path(&a.out).map_err(usage)?;
+    if a.input.scenario.is_some() {
+        return Err(usage("convert takes --input or --udp (record writes a scenario)"));
+    }
+    write_out(&a.input, ScenarioRun::default(), &a.out, format, a.compress, a.seconds)
+}
+
+/// Writes the events of the source chosen (`--radar`) and every reading to `out`: the
+/// input is checked (opened) before the output is created, and the output is put in place
+/// only when complete.
+fn write_out(
+    args: &InputArgs,
+    run: ScenarioRun,
+    out: &Path,
+    format: Format,
+    compress: bool,
+    seconds: f64,
+) -> Result<(), Failure> {
+    let live = args.udp.is_some();
+    let deadline = if live { Some(Instant::now() + listen_for(seconds)?) } else { None };
+    if !args.given() {
+        return Err(usage("--scenario, --input or --udp is required"));
+    }
+    let mut input = args.open(run).map_err(run_err)?;
+    if let Some(i) = &args.input
+        && std::fs::canonicalize(i).ok() == std::fs::canonicalize(out).ok()
+    {
+        return Err(usage(format!("--out {} is the input: write to another file", out.display())));
+    }
+    let mut writer = Converter::create(out, format, compress).map_err(run_err)?;
+    let mut engine = Engine::new(EngineConfig { source: args.radar, ..Default::default() });
+    let stop = interrupted();
+    while !stop.load(Ordering::Relaxed) && deadline.is_none_or(|d| Instant::now() < d) {
+        let event = match input.poll(Duration::from_millis(50)) {
+            Poll::Event(e) => e,
+            Poll::Idle => continue,
+            Poll::End => break,
+        };
+        let step = engine.push_ref(&event).map_err(run_err)?;
+        if step.admitted || !matches!(event, Event::Sweep(_)) {
+            writer.write(&event).map_err(run_err)?;
+        }
+    }
+    eprintln!("{}", input.stats().summary());
+    let sources = engine.sources().summary();
+    if !sources.is_empty() {
+        eprintln!("{sources}");
+    }
+    let report = writer.finish().map_err(run_err)?;
+    println!("wrote {}: {report}", out.display());
     Ok(())
 }
 
-/// The sweeps of the last full turn of the antenna in `sweeps` (all of them if less).
-fn last_turn(sweeps: &[radar_ppi::Sweep]) -> &[radar_ppi::Sweep] {
-    let mut turned = 0.0;
-    for k in (1..sweeps.len()).rev() {
-        turned += (sweeps[k].azimuth_deg - sweeps[k - 1].azimuth_deg).rem_euclid(360.0);
-        if turned >= 360.0 {
-            return &sweeps[k..];
-        }
-    }
-    sweeps
-}
-
-/// `--scenario FILE`, or a real input.
-fn source(o: &Options) -> Result<Source, Failure> {
-    match (o.text("scenario"), open_input(o)?) {
-        (Some(s), None) => Ok(Source::Scenario(Box::new(Scenario::load(Path::new(s)).map_err(Failure::Run)?))),
-        (None, Some(input)) => Ok(Source::Input(Box::new(input))),
-        (Some(_), Some(_)) => Err(usage("give --scenario or an input (--input, --udp), not both".into())),
-        (None, None) => Err(usage("--scenario, --input or --udp is required".into())),
-    }
-}
-
-fn record(args: &[String]) -> Result<(), Failure> {
-    let valued: Vec<&str> = ["out", "scenario", "rotations"].into_iter().chain(INPUT_OPTIONS).collect();
-    let o = Options::parse(args, &valued, &["iq"]).map_err(usage)?;
-    let out = o.required("out").map_err(usage)?;
-    let file = std::fs::File::create(out).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
-    let mut writer =
-        recording::Writer::new(std::io::BufWriter::new(file)).map_err(|e| Failure::Run(format!("{out}: {e}")))?;
-    let mut write = |e: &Event| writer.write(e).map_err(|e| Failure::Run(format!("{out}: {e}")));
-    match source(&o)? {
-        Source::Scenario(scenario) => {
-            let rotations: u32 = o.get("rotations", 1).map_err(usage)?;
-            let sim = Simulator::new(*scenario).with_iq(o.flag("iq"));
-            let sweeps = rotations as u64 * sim.sweeps_per_rotation() + 1;
-            // The sensors run a little past the last sweep, as on a ship, so every sweep can be
-            // interpolated to.
-            let t_end = sweeps as f64 / sim.scenario().radar.prf_hz + 10.0;
-            for e in sim.events(sweeps, t_end) {
-                write(&e)?;
-            }
-        }
-        Source::Input(input) => {
-            for e in &input.events {
-                write(e)?;
-            }
-            eprintln!("{}", input.stats.summary());
-        }
-    }
-    let records = writer.records;
-    writer.finish().map_err(|e| Failure::Run(format!("{out}: {e}")))?;
-    println!("wrote {out} ({records} records)");
-    Ok(())
-}
-
-fn convert(args: &[String]) -> Result<(), Failure> {
-    let valued: Vec<&str> = ["out"].into_iter().chain(INPUT_OPTIONS).collect();
-    let o = Options::parse(args, &valued, &["compress"]).map_err(usage)?;
-    let out = o.required("out").map_err(usage)?;
-    let format = convert::Format::from_path(Path::new(out)).map_err(usage)?;
-    let input = open_input(&o)?.ok_or_else(|| usage("--input (or --udp) is required".into()))?;
-    eprintln!("{}", input.stats.summary());
-    let report = convert::write(&input.events, format, Path::new(out), o.flag("compress")).map_err(Failure::Run)?;
-    println!("wrote {out}: {report}");
-    Ok(())
-}
-
-fn doppler(args: &[String]) -> Result<(), Failure> {
-    let valued: Vec<&str> = ["scenario", "scans", "lag", "format", "lever-arm", "backend", "threshold"]
-        .into_iter()
-        .chain(INPUT_OPTIONS)
-        .collect();
-    let o = Options::parse(args, &valued, &[]).map_err(usage)?;
-    let scans: u32 = o.get("scans", 5).map_err(usage)?;
-    let lag: u32 = o.get("lag", 1).map_err(usage)?;
-    if scans == 0 || lag == 0 {
-        return Err(usage("--scans and --lag must be at least 1".into()));
-    }
-    let auto = o.text("lever-arm") == Some("auto");
-    let lever_arm = match o.text("lever-arm") {
+fn doppler(a: DopplerArgs) -> Result<(), Failure> {
+    let auto = a.lever_arm.as_deref() == Some("auto");
+    let lever_arm = match a.lever_arm.as_deref() {
         None | Some("auto") => None,
-        Some(_) => match o.numbers("lever-arm").map_err(usage)?.as_deref() {
-            Some(&[x, y, z]) => Some(glam::DVec3::new(x, y, z)),
-            _ => return Err(usage("--lever-arm: expected auto or X,Y,Z in metres".into())),
-        },
+        Some(t) => Some(parse_lever_arm(t).map_err(|e| usage(format!("--lever-arm {t}: {e}")))?),
     };
-    let format = o.text("format").unwrap_or("csv");
-    if !matches!(format, "csv" | "json") {
-        return Err(usage(format!("--format {format}: expected csv|json")));
+    if !a.input.given() {
+        return Err(usage("--scenario, --input or --udp is required"));
     }
-    // The options are checked before the source is read, so a typo is said at once.
-    let source = source(&o)?;
-    let ctx = match o.text("backend").unwrap_or("gpu") {
-        "cpu" => None,
-        "gpu" => match GpuContext::new() {
-            Ok(ctx) => Some(ctx),
-            Err(e) => {
-                eprintln!("radar-ppi: {e}; estimating on the CPU instead");
-                None
-            }
-        },
-        other => return Err(usage(format!("--backend {other}: expected gpu|cpu"))),
-    };
-    let (mut rows, nominal) = match source {
-        Source::Scenario(scenario) => {
+    let ctx = gpu_or_cpu(a.backend, false, "estimating on the CPU");
+    let (mut rows, nominal) = match a.input.load_scenario().map_err(run_err)? {
+        Some(scenario) => {
             let lever_arm = match lever_arm {
-                Some(a) => a,
-                None => doppler::simulate::scenario_lever_arm(&scenario).map_err(Failure::Run)?,
+                Some(l) => l,
+                None => doppler::simulate::scenario_lever_arm(&scenario).map_err(run_err)?,
             };
-            let mut config = doppler::simulate::config_for(&scenario, lag, Some(lever_arm));
-            config.threshold = o.get("threshold", config.threshold).map_err(usage)?;
-            (doppler::simulate::run(&scenario, scans, config, ctx.as_ref()).map_err(Failure::Run)?, lever_arm)
+            let mut config = doppler::simulate::config_for(&scenario, a.lag, Some(lever_arm));
+            config.threshold = a.threshold.unwrap_or(config.threshold);
+            (doppler::simulate::run(&scenario, a.scans, config, ctx.as_ref()).map_err(run_err)?, lever_arm)
         }
-        Source::Input(input) => {
-            let replay = doppler::replay::from_input(
-                &input,
-                lag,
-                lever_arm,
-                o.text("threshold").map(str::parse).transpose().map_err(|e| usage(format!("--threshold: {e}")))?,
-                ctx.as_ref(),
-            )
-            .map_err(Failure::Run)?;
+        None => {
+            let mut input = a.input.open(ScenarioRun::default()).map_err(run_err)?;
+            let kind = input.kind.name();
+            let replay = doppler::replay::from_input(&mut input, a.lag, lever_arm, a.threshold, ctx.as_ref())
+                .map_err(|e| run_err(format!("the {kind}: {e}")))?;
             eprintln!(
                 "{}; {} sweeps without I/Q refused, {} attitude readings refused",
-                input.stats.summary(),
+                input.stats().summary(),
                 replay.refused,
                 replay.attitude_refused
             );
@@ -402,39 +570,56 @@ fn doppler(args: &[String]) -> Result<(), Failure> {
         }
     };
     if auto {
-        // Steady targets: seen, valid and compensated, in at least half the scans.
-        let scans_seen = rows.iter().map(|r| r.scan as usize + 1).max().unwrap_or(0);
-        let min_scans = (scans_seen / 2).max(2);
-        match doppler::lever_arm::calibrate(&rows, nominal, min_scans, &Default::default()) {
-            Some(c) => {
-                let a = c.lever_arm;
-                eprintln!(
-                    "lever arm: chosen ({:.2}, {:.2}, {:.2}) m, nominal ({:.2}, {:.2}, {:.2}); spread over {} targets {:.3} -> {:.3} m/s",
-                    a.x, a.y, a.z, nominal.x, nominal.y, nominal.z, c.targets, c.spread_nominal, c.spread_chosen
-                );
-                rows = rows.iter().map(|r| r.with_lever_arm(a)).collect();
-            }
-            None => eprintln!("lever arm: no target steady over {min_scans} scans; kept the nominal one"),
-        }
+        rows = calibrated(rows, nominal);
     }
-    let table = if format == "csv" { doppler::output::csv(&rows) } else { doppler::output::json(&rows) };
+    let table = match a.format {
+        TableFormat::Csv => doppler::output::csv(&rows),
+        TableFormat::Json => doppler::output::json(&rows),
+    };
     // A reader that stops early (`| head`) is not an error worth a message.
     let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), table.as_bytes());
     Ok(())
 }
 
-fn bench_doppler(args: &[String]) -> Result<(), Failure> {
-    let o = Options::parse(args, &[], &["json"]).map_err(usage)?;
-    let report = doppler::bench::run_suite().map_err(Failure::Run)?;
-    println!("{}", if o.flag("json") { report.to_json() } else { report.to_table() });
+/// `--lever-arm auto`: the rows recomputed for the lever arm that steadies the targets most.
+fn calibrated(rows: Vec<doppler::processor::TargetRow>, nominal: glam::DVec3) -> Vec<doppler::processor::TargetRow> {
+    // Steady targets: seen, valid and compensated, in at least half the scans.
+    let scans_seen = rows.iter().map(|r| r.scan as usize + 1).max().unwrap_or(0);
+    let min_scans = (scans_seen / 2).max(2);
+    match doppler::lever_arm::calibrate(&rows, nominal, min_scans, &Default::default()) {
+        Some(c) => {
+            let l = c.lever_arm;
+            eprintln!(
+                "lever arm: chosen ({:.2}, {:.2}, {:.2}) m, nominal ({:.2}, {:.2}, {:.2}); spread over {} targets {:.3} -> {:.3} m/s",
+                l.x, l.y, l.z, nominal.x, nominal.y, nominal.z, c.targets, c.spread_nominal, c.spread_chosen
+            );
+            rows.iter().map(|r| r.with_lever_arm(l)).collect()
+        }
+        None => {
+            eprintln!("lever arm: no target steady over {min_scans} scans; kept the nominal one");
+            rows
+        }
+    }
+}
+
+fn bench_doppler(a: JsonArg) -> Result<(), Failure> {
+    let report = doppler::bench::run_suite().map_err(run_err)?;
+    println!("{}", if a.json { report.to_json() } else { report.to_table() });
     Ok(())
 }
 
-fn bench_ingest(args: &[String]) -> Result<(), Failure> {
-    let o = Options::parse(args, &["input"], &["json"]).map_err(usage)?;
-    let input = o.text("input").unwrap_or("../shared/data/navico/halo_and_0183.pcap");
-    let report = radar_ppi::ingest::bench::run(Path::new(input), 7).map_err(Failure::Run)?;
-    println!("{}", if o.flag("json") { report.to_json() } else { report.to_table() });
+fn bench_ingest(a: BenchIngestArgs) -> Result<(), Failure> {
+    let report = radar_ppi::ingest::bench::run(&a.input, 7).map_err(run_err)?;
+    println!("{}", if a.json { report.to_json() } else { report.to_table() });
+    Ok(())
+}
+
+fn bench_command(a: BenchArgs) -> Result<(), Failure> {
+    if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 3600.0) {
+        return Err(usage("--seconds must be in (0, 3600]"));
+    }
+    let report = bench::run(a.seconds).map_err(run_err)?;
+    println!("{}", if a.json { report.to_json() } else { report.to_table() });
     Ok(())
 }
 
@@ -457,22 +642,7 @@ fn view(args: &[String]) -> ExitCode {
 }
 
 fn adapter() -> Result<(), Failure> {
-    let ctx = GpuContext::new().map_err(|e| Failure::Run(e.to_string()))?;
+    let ctx = GpuContext::new().map_err(run_err)?;
     println!("{}", ctx.describe());
-    Ok(())
-}
-
-fn bench_command(args: &[String]) -> Result<(), Failure> {
-    let o = Options::parse(args, &["seconds"], &["json"]).map_err(usage)?;
-    let seconds: f64 = o.get("seconds", 2.0).map_err(usage)?;
-    if !(seconds.is_finite() && seconds > 0.0) {
-        return Err(usage("--seconds must be positive".into()));
-    }
-    let report = bench::run(seconds).map_err(Failure::Run)?;
-    if o.flag("json") {
-        println!("{}", report.to_json());
-    } else {
-        println!("{}", report.to_table());
-    }
     Ok(())
 }

@@ -21,6 +21,24 @@ pub struct Sweep {
     /// Samples the radar itself marked as moving (HALO VelocityTrack), in sample order; a
     /// layer of its own, drawn over the video by `overlay::draw_doppler_marks`.
     pub doppler: Vec<DopplerMark>,
+    /// The stream it came in on; an engine draws one source per display.
+    pub source: SourceId,
+}
+
+/// Which stream a sweep belongs to: the address (multicast group or host, and port) it was
+/// sent to. A dual-range radar (Navico 4G, HALO) sends range A and range B to two groups,
+/// two radars send to two more. `None` for an input that holds one stream only (the
+/// simulator, a recording written from one source, a CAT240 file).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SourceId(pub Option<std::net::SocketAddrV4>);
+
+impl std::fmt::Display for SourceId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(a) => write!(f, "{a}"),
+            None => f.write_str("the input's one stream"),
+        }
+    }
 }
 
 /// Which way the radar found a sample moving.
@@ -35,29 +53,4 @@ pub enum Motion {
 pub struct DopplerMark {
     pub sample: u16,
     pub motion: Motion,
-}
-
-/// The indices of the sweeps at which the antenna passes the bow (its azimuth falls back by
-/// more than half a turn from the sweep before).
-pub fn bow_passes(sweeps: &[Sweep]) -> Vec<usize> {
-    (1..sweeps.len()).filter(|&k| sweeps[k].azimuth_deg + 180.0 < sweeps[k - 1].azimuth_deg).collect()
-}
-
-/// Sweeps the radar sends a rotation: a turn over the commonest azimuth step between
-/// consecutive sweeps (sweeps lost on the way do not change it). None for fewer than two.
-pub fn sweeps_per_rotation(sweeps: &[Sweep]) -> Option<usize> {
-    let mut steps: Vec<f32> = sweeps
-        .windows(2)
-        .map(|w| (w[1].azimuth_deg - w[0].azimuth_deg).rem_euclid(360.0))
-        .filter(|&s| s > 1e-4)
-        .collect();
-    steps.sort_by(f32::total_cmp);
-    let step = *steps.get(steps.len() / 2)?;
-    Some((360.0 / step).round() as usize)
-}
-
-/// Rotations per minute, from the times of the passes of the bow; None for fewer than two.
-pub fn rotations_per_minute(sweeps: &[Sweep]) -> Option<f64> {
-    let times: Vec<f64> = bow_passes(sweeps).into_iter().map(|k| sweeps[k].time_s).collect();
-    (times.len() >= 2).then(|| 60.0 * (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]))
 }

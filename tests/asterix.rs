@@ -117,6 +117,7 @@ fn a_sweep_survives_the_trip_through_cat240() {
         amplitude: (0..1024).map(|k| (k * 7 % 256) as u8).collect(),
         iq: None,
         doppler: Vec::new(),
+        source: Default::default(),
     };
     let v = video_from_sweep(&sweep, 0.18, 7, true);
     let (m, _) = decode(&encode_video(&v).unwrap());

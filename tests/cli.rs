@@ -26,33 +26,50 @@ fn harbour() -> String {
 #[test]
 fn bad_arguments_exit_2_with_a_one_line_reason() {
     for (args, reason) in [
-        (vec!["render", "--bogus", "1"], "unknown option --bogus"),
-        (vec!["render", "--scenario"], "--scenario needs a value"),
+        (vec!["render", "--bogus", "1"], "unexpected argument '--bogus' found"),
+        (vec!["render", "--scenario"], "a value is required for '--scenario <FILE>' but none was supplied"),
         (vec!["render", "--out", "x.png"], "--scenario, --input or --udp is required"),
-        (vec!["frobnicate"], "unknown command 'frobnicate'"),
-        (
-            vec!["doppler", "--scenario", "x.toml", "--lever-arm", "1,2"],
-            "--lever-arm: expected auto or X,Y,Z in metres",
-        ),
+        (vec!["frobnicate"], "unrecognized subcommand 'frobnicate'"),
+        (vec!["doppler", "--scenario", "x.toml", "--lever-arm", "1,2"], "--lever-arm 1,2: expected X,Y,Z in metres"),
         (
             vec!["doppler", "--scenario", "x.toml", "--lever-arm", "1,a,3"],
             "--lever-arm 1,a,3: 'a': invalid float literal",
         ),
         (
             vec!["render", "--input", "x.pcap", "--out", "x.png", "--attitude-signs", "2,1"],
-            "--attitude-signs: expected R,P each 1 or -1",
+            "invalid value '2,1' for '--attitude-signs <R,P>': expected R,P each 1 or -1",
         ),
+        (vec!["render", "--scenario", "x.toml", "--out", "x.jpeg"], "--out x.jpeg: the picture is written as PNG"),
+        (vec!["render", "--udp", "239.1.2.3:5", "--out", "x.png", "--seconds", "1e300"], "--seconds 1e300: expected"),
     ] {
         let (code, _, err) = radar_ppi(&args);
         assert_eq!(code, 2, "{args:?}");
-        assert_eq!(err.lines().next().unwrap(), format!("radar-ppi: {reason}"), "{args:?}");
+        let line = err.lines().next().unwrap();
+        assert!(line.starts_with(&format!("radar-ppi: {reason}")), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "one line: {err}");
     }
+    // Help and version are answers, not errors.
+    for args in [vec!["--help"], vec!["render", "--help"], vec!["doppler", "--help"], vec!["--version"]] {
+        let (code, out, _) = radar_ppi(&args);
+        assert_eq!(code, 0, "{args:?}");
+        assert!(out.contains("radar-ppi") || out.contains("Usage"), "{out}");
+    }
+    // --flag=value works as --flag value does.
+    let png = temp_png("equals.png");
+    let (code, _, err) = radar_ppi(&[
+        "render",
+        &format!("--scenario={}", harbour()),
+        &format!("--out={png}"),
+        "--size=64",
+        "--backend=cpu",
+    ]);
+    assert_eq!(code, 0, "{err}");
     let s = harbour();
     for (flag, value, reason) in [
-        ("--orientation", "sideways", "unknown orientation 'sideways'"),
-        ("--size", "-5", "--size -5"),
-        ("--despeckle", "maybe", "expected on|off"),
-        ("--backend", "fpga", "expected gpu|cpu"),
+        ("--orientation", "sideways", "[possible values: north-up, head-up]"),
+        ("--size", "-5", "'-5'"),
+        ("--despeckle", "maybe", "[possible values: on, off]"),
+        ("--backend", "fpga", "[possible values: gpu, cpu]"),
         ("--size", "8", "size must be 16..=4096"),
     ] {
         let (code, _, err) = radar_ppi(&["render", "--scenario", &s, "--out", &temp_png("x.png"), flag, value]);
@@ -160,7 +177,9 @@ fn render_input_draws_a_real_capture_and_refuses_what_it_does_not_know() {
         "cpu",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("6528 spokes"), "{err}");
+    // The capture is read as far as the rotation drawn: at least its 3795 spokes.
+    let spokes: u64 = err.split("navico: ").nth(1).and_then(|t| t.split(' ').next()?.parse().ok()).unwrap();
+    assert!(spokes >= 3795, "{err}");
     let img = image::open(&out).unwrap().to_rgba8();
     let drawn = img.pixels().filter(|p| p.0[3] == 255).count();
     assert!(drawn > 128 * 128 * 3 / 4 - 500, "{drawn} pixels drawn");
@@ -192,7 +211,7 @@ fn a_capture_converted_to_cat240_with_nmea_heading_draws_the_same_north_up_ppi()
     let (original, _) = render(&halo, &temp_png("halo-navico.png"), &[]);
     // CAT240 has no heading: north-up comes from the $HEHDT sentences beside the video.
     let (converted, err) = render(&cat, &temp_png("halo-cat.png"), &[]);
-    assert!(err.contains("asterix: 6529 ASTERIX blocks") && err.contains("no heading 0"), "{err}");
+    assert!(err.contains("asterix: ") && err.contains("no heading 0"), "{err}");
     let same = original.pixels().zip(converted.pixels()).filter(|(a, b)| a == b).count();
     assert!(same as f64 > 0.99 * (256 * 256) as f64, "{same} of {} pixels the same", 256 * 256);
     // Video alone (a CAT240 file) is drawn head-up; north-up without a compass says why not.

@@ -104,25 +104,7 @@ fn faster_attitude_gives_smaller_compensated_error() {
 fn bad_attitude_suspends_then_cancels_compensation_visibly() {
     let mut s = scenario("rolling");
     // A sensor that stops after 4 s: stale from then on.
-    let rows = {
-        let sim = Simulator::new(s.clone()).with_iq(true);
-        let readings: Vec<_> = sim.attitude_readings(4.0);
-        let mut p = radar_ppi::doppler::processor::DopplerProcessor::new(config_for(&s, 1, None), 512, 2502, None);
-        let mut out = Vec::new();
-        let mut next = 0;
-        for k in 0..(2500 * 9 + 1) {
-            let sweep = sim.sweep(k);
-            while next < readings.len() && readings[next].t_s <= sweep.time_s {
-                p.push_attitude(readings[next]);
-                next += 1;
-            }
-            if let Some(r) = p.push(&sweep).unwrap() {
-                out.extend(r);
-            }
-        }
-        out.extend(p.finish().unwrap());
-        out
-    };
+    let rows = radar_ppi::doppler::simulate::run_with(&s, 9, config_for(&s, 1, None), None, Some(4.0), &[]).unwrap();
     let states: Vec<(u32, Compensation)> = rows.iter().map(|r| (r.scan, r.compensation)).collect();
     let late: Vec<_> = states.iter().filter(|(scan, _)| *scan >= 6).collect();
     assert!(!late.is_empty());

@@ -1,11 +1,14 @@
 //! Live input over UDP, on loopback only: a rotation of a real HALO capture sent to its
 //! multicast group, with NMEA broadcast beside it, arrives and decodes as the capture does.
 
+use radar_ppi::cli::parse_endpoints;
 use radar_ppi::ingest::decoder::Decoder;
-use radar_ppi::ingest::event::{Event, sweeps_with_heading};
+use radar_ppi::ingest::event::Event;
+use radar_ppi::ingest::input::Input;
 use radar_ppi::ingest::nmea::{AttitudeSigns, sentence};
-use radar_ppi::ingest::udp::{Listener, multicast_sender, parse_endpoints};
-use radar_ppi::ingest::{navico, pcap};
+use radar_ppi::ingest::udp::{Listener, multicast_sender};
+use radar_ppi::ingest::{capture, navico};
+use radar_ppi::sweep::SourceId;
 use std::net::Ipv4Addr;
 use std::time::Duration;
 
@@ -13,12 +16,12 @@ use std::time::Duration;
 fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
     assert!(path.exists(), "the Navico capture is needed at {}", path.display());
-    let (datagrams, _) = pcap::read(&path).unwrap();
+    let (datagrams, _) = capture::parse(&std::fs::read(&path).unwrap()).unwrap();
     let frames: Vec<&[u8]> =
         datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(64).collect();
     // Ports of our own, so a radar on the test machine's network cannot interfere.
     let port = 47_000 + (std::process::id() % 1000) as u16;
-    let endpoints = parse_endpoints(&format!("239.254.51.7:{port},239.254.51.8:{}", port + 1)).unwrap();
+    let endpoints = parse_endpoints(&format!("239.254.51.7:{port},239.254.51.8:{}", port + 1)).unwrap().0;
     let listener = Listener::open(&endpoints, Ipv4Addr::LOCALHOST).unwrap();
     let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
     let hdt = sentence("HEHDT,123.40,T");
@@ -31,11 +34,13 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
         }
     }
     sender.send_to(b"not a kind anyone sends", endpoints[1]).unwrap();
+    // Sent to the port but not to the group: a listener bound to the group does not hear it.
+    sender.send_to(&frames[0], ("127.0.0.1", port)).unwrap();
     let mut decoder = Decoder::new(AttitudeSigns::default());
     let mut events = Vec::new();
     let mut received = 0;
     while let Some(d) = listener.next(Duration::from_millis(500)) {
-        decoder.datagram(d.time_s, &d.payload, &mut events);
+        decoder.datagram(d.time_s, SourceId(Some(d.endpoint)), &d.payload, &mut events);
         received += 1;
     }
     assert_eq!(received, frames.len() + frames.len().div_ceil(8) + 1, "every datagram arrived");
@@ -47,16 +52,17 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
         .filter(|e| matches!(e, Event::Heading { degrees, .. } if (*degrees - 123.4).abs() < 1e-4))
         .count();
     assert_eq!(headings, frames.len().div_ceil(8));
-    // Spokes keep their own heading (296°), not the compass's.
-    let sweeps = sweeps_with_heading(&events);
+    // Spokes carry their own heading (296°), and the group they came on as their source.
+    let sweeps: Vec<_> = events.iter().filter_map(|e| if let Event::Sweep(s) = e { Some(s) } else { None }).collect();
     assert!(sweeps.iter().all(|s| (s.heading_deg.unwrap() - 296.0).abs() < 0.1));
+    assert!(sweeps.iter().all(|s| s.source == SourceId(Some(endpoints[0]))));
     assert!(sweeps.windows(2).all(|w| w[1].time_s >= w[0].time_s), "receive times in order");
 }
 
 #[test]
 fn record_udp_keeps_what_arrives_in_a_recording() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
-    let (datagrams, _) = pcap::read(&path).unwrap();
+    let (datagrams, _) = capture::parse(&std::fs::read(&path).unwrap()).unwrap();
     let frames: Vec<&[u8]> =
         datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(32).collect();
     let port = 48_000 + (std::process::id() % 1000) as u16;
@@ -79,9 +85,10 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
     let mut err = String::new();
     std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
     assert!(status.success(), "{err}");
-    let input = radar_ppi::ingest::input::open(&out, &AttitudeSigns::default()).unwrap();
+    let input = Input::open(&out, &AttitudeSigns::default()).unwrap();
+    let recorded = input.filter(|e| matches!(e, Event::Sweep(_))).count();
     let _ = std::fs::remove_file(&out);
     let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0).0.len()).sum();
-    assert_eq!(input.sweeps().count(), expected, "{err}");
+    assert_eq!(recorded, expected, "{err}");
     assert!(err.contains(&format!("navico: {expected} spokes")), "{err}");
 }

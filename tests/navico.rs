@@ -3,13 +3,15 @@
 
 mod common;
 
+use radar_ppi::engine::RotationTracker;
+use radar_ppi::ingest::capture;
+use radar_ppi::ingest::decoder::IngestStats;
 use radar_ppi::ingest::event::Event;
-use radar_ppi::ingest::input::{self, Input};
+use radar_ppi::ingest::input::Input;
 use radar_ppi::ingest::navico::decode_frame;
 use radar_ppi::ingest::nmea::AttitudeSigns;
-use radar_ppi::ingest::pcap;
 use radar_ppi::sim::rng::Rng;
-use radar_ppi::sweep::{Motion, bow_passes, rotations_per_minute, sweeps_per_rotation};
+use radar_ppi::sweep::Motion;
 use radar_ppi::{Orientation, Ppi, PpiConfig, Sweep};
 use std::path::PathBuf;
 
@@ -19,21 +21,36 @@ fn capture_path(name: &str) -> PathBuf {
     p
 }
 
-/// A capture as every command reads it, and its sweeps.
-fn capture(name: &str) -> (Input, Vec<Sweep>) {
-    let input = input::open(&capture_path(name), &AttitudeSigns::default()).unwrap();
-    eprintln!("{}", input.stats.summary());
-    let sweeps = input.sweeps().cloned().collect();
-    (input, sweeps)
+/// A capture's events as every command reads them, what was skipped, and its sweeps.
+struct Capture {
+    events: Vec<Event>,
+    stats: IngestStats,
+}
+
+fn capture(name: &str) -> (Capture, Vec<Sweep>) {
+    let mut input = Input::open(&capture_path(name), &AttitudeSigns::default()).unwrap();
+    let events: Vec<Event> = input.by_ref().collect();
+    let stats = input.stats();
+    eprintln!("{}", stats.summary());
+    let sweeps = events.iter().filter_map(|e| if let Event::Sweep(s) = e { Some(s.clone()) } else { None }).collect();
+    (Capture { events, stats }, sweeps)
+}
+
+/// The engine's rotation tracker over the sweeps, and the indices of the passes of the bow.
+fn rotations(sweeps: &[Sweep]) -> (RotationTracker, Vec<usize>) {
+    let mut t = RotationTracker::new();
+    let passes = sweeps.iter().enumerate().filter_map(|(k, s)| t.observe(s.azimuth_deg, s.time_s).map(|_| k)).collect();
+    (t, passes)
 }
 
 #[test]
 fn halo_capture_spokes_rotation_range_and_heading_match_its_nmea() {
     let (c, sweeps) = capture("halo_and_0183.pcap");
-    assert_eq!(sweeps_per_rotation(&sweeps), Some(2048), "HALO angles step by 2 of 4096");
+    let (tracker, _) = rotations(&sweeps);
+    assert_eq!(tracker.sweeps_per_rotation(), Some(2048), "HALO angles step by 2 of 4096");
     // 6.4 s of capture holding 6528 spokes = 3.2 rotations: about 30 rpm.
     assert_eq!(sweeps.len(), 6528);
-    let rpm = rotations_per_minute(&sweeps).unwrap();
+    let rpm = tracker.rotations_per_minute().unwrap();
     assert!((27.0..33.0).contains(&rpm), "{rpm} rpm");
     let range = sweeps[0].range_m;
     assert!(sweeps.iter().all(|s| s.range_m == range) && range > 50.0);
@@ -60,11 +77,12 @@ fn halo_capture_spokes_rotation_range_and_heading_match_its_nmea() {
 #[test]
 fn navico_4g_capture_turns_at_24_rpm_for_21_rotations() {
     let (c, sweeps) = capture("4g-heading.pcap.gz");
-    assert_eq!(sweeps_per_rotation(&sweeps), Some(2048));
-    let rpm = rotations_per_minute(&sweeps).unwrap();
+    let (tracker, passes) = rotations(&sweeps);
+    assert_eq!(tracker.sweeps_per_rotation(), Some(2048));
+    let rpm = tracker.rotations_per_minute().unwrap();
     assert!((22.0..26.0).contains(&rpm), "{rpm} rpm");
     // The 52.7 s capture at ~24 rpm holds about 21 rotations; its spokes start a few seconds in.
-    let passes = bow_passes(&sweeps).len();
+    let passes = passes.len();
     assert!((18..=22).contains(&passes), "{passes} passes of the bow");
     assert!(sweeps.iter().all(|s| s.heading_deg.is_some()), "the 4G capture has heading in its spokes");
     // Its heading is magnetic: drawn as given, and said so.
@@ -92,7 +110,7 @@ fn velocitytrack_capture_has_doppler_coded_samples_mostly_receding() {
 
 /// One rotation of a capture (from its second pass of the bow), rendered north-up on `ppi`.
 fn one_rotation(sweeps: &[Sweep], mut ppi: Ppi) -> Ppi {
-    let passes = bow_passes(sweeps);
+    let (_, passes) = rotations(sweeps);
     ppi.push(&sweeps[passes[0]..=passes[1]]);
     ppi
 }
@@ -122,14 +140,14 @@ fn golden_images_of_one_rotation_of_each_capture() {
 #[test]
 fn truncated_captures_keep_the_good_records_and_count_the_rest() {
     let bytes = std::fs::read(capture_path("halo_and_0183.pcap")).unwrap();
-    let (all, stats) = pcap::parse(&bytes).unwrap();
+    let (all, stats) = capture::parse(&bytes).unwrap();
     for cut in [25, 1000, bytes.len() / 3, bytes.len() - 7] {
-        let (some, s) = pcap::parse(&bytes[..cut]).unwrap();
+        let (some, s) = capture::parse(&bytes[..cut]).unwrap();
         assert!(some.len() <= all.len());
         assert!(s.truncated <= 1 && s.records <= stats.records);
         assert_eq!(some[..], all[..some.len()], "datagrams before the cut are kept as they were");
     }
-    assert!(pcap::parse(b"definitely not a capture").is_err());
+    assert!(capture::parse(b"definitely not a capture").is_err());
 }
 
 #[test]
@@ -143,7 +161,7 @@ fn random_bytes_never_panic_the_parsers() {
         if k % 2 == 0 && b.len() > 24 {
             b[..24].copy_from_slice(&real[..24]); // a valid header, garbage after it
         }
-        let _ = pcap::parse(&b);
+        let _ = capture::parse(&b);
         let _ = decode_frame(&b, 0.0);
         // A real capture with bytes flipped.
         let mut m = real[..real.len().min(200_000)].to_vec();
@@ -151,6 +169,6 @@ fn random_bytes_never_panic_the_parsers() {
             let i = (rng.uniform() * m.len() as f64) as usize;
             m[i] ^= (rng.next_u64() & 0xFF) as u8;
         }
-        let _ = pcap::parse(&m);
+        let _ = capture::parse(&m);
     }
 }

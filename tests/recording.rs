@@ -6,7 +6,7 @@ use radar_ppi::ingest::event::{Event, RadarInfo};
 use radar_ppi::ingest::recording::{Reader, Writer};
 use radar_ppi::motion::Attitude;
 use radar_ppi::sim::rng::Rng;
-use radar_ppi::sweep::{DopplerMark, Motion};
+use radar_ppi::sweep::{DopplerMark, Motion, SourceId};
 use std::io::Read;
 
 fn events() -> Vec<Event> {
@@ -30,6 +30,8 @@ fn events() -> Vec<Event> {
             } else {
                 Vec::new()
             },
+            // Two streams, one after the other: the recording keeps which is which.
+            source: SourceId((k >= 20).then(|| "236.6.7.13:6657".parse().unwrap())),
         }));
         if k % 4 == 0 {
             out.push(Event::Attitude(Attitude { t_s: t, roll_deg: 3.5, pitch_deg: -1.25 }));
@@ -68,7 +70,8 @@ fn everything_written_is_read_back_in_any_chunking() {
         let mut r = Reader::new(Trickle(&bytes, chunk)).unwrap();
         let back: Vec<Event> = r.by_ref().map(Result::unwrap).collect();
         assert_eq!(back, events, "read {chunk} bytes at a time");
-        assert_eq!((r.stats.records, r.stats.malformed, r.stats.truncated), (events.len() as u64, 0, 0));
+        // Every event, and one source record where the stream changes.
+        assert_eq!((r.stats.records, r.stats.malformed, r.stats.truncated), (events.len() as u64 + 1, 0, 0));
     }
 }
 

@@ -9,7 +9,7 @@ use radar_ppi::doppler::replay::from_input;
 use radar_ppi::doppler::simulate::{config_for, run};
 use radar_ppi::doppler::validity::Compensation;
 use radar_ppi::ingest::event::Event;
-use radar_ppi::ingest::input::{self, InputKind};
+use radar_ppi::ingest::input::{Input, InputKind};
 use radar_ppi::ingest::nmea::{AttitudeSigns, sentence};
 use radar_ppi::ingest::recording::Writer;
 use radar_ppi::sim::Simulator;
@@ -24,20 +24,24 @@ fn temp(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("radar-ppi-{}-{k}-{name}", std::process::id()))
 }
 
-/// The scene recorded as `record --scenario … --iq` does it.
-fn recorded(s: &Scenario) -> input::Input {
+/// The scene recorded as `record --scenario … --iq` does it (without its attitude readings
+/// when `attitude` is false): the recording's path.
+fn recorded(s: &Scenario, attitude: bool) -> PathBuf {
     let sim = Simulator::new(s.clone()).with_iq(true);
     let sweeps = sim.sweeps_per_rotation() * SCANS as u64 + 1;
     let t_end = sweeps as f64 / s.radar.prf_hz + 10.0;
     let path = temp("scene.rppi");
     let mut w = Writer::new(std::io::BufWriter::new(std::fs::File::create(&path).unwrap())).unwrap();
-    for e in sim.events(sweeps, t_end) {
+    for e in sim.events(sweeps, t_end).filter(|e| attitude || !matches!(e, Event::Attitude(_))) {
         w.write(&e).unwrap();
     }
     w.finish().unwrap();
-    let input = input::open(&path, &AttitudeSigns::default()).unwrap();
-    let _ = std::fs::remove_file(&path);
-    assert_eq!(input.kind, InputKind::Recording);
+    path
+}
+
+fn open(path: &PathBuf) -> Input {
+    let input = Input::open(path, &AttitudeSigns::default()).unwrap();
+    assert_ne!(input.kind, InputKind::Udp);
     input
 }
 
@@ -46,8 +50,11 @@ fn a_recorded_scene_gives_the_rows_of_the_scene() {
     let s = Scenario::load(&common::repo("assets/scenarios/rolling.toml")).unwrap();
     let config = config_for(&s, 1, None);
     let live = run(&s, SCANS, config.clone(), None).unwrap();
-    let input = recorded(&s);
-    let replayed = from_input(&input, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap();
+    let path = recorded(&s, true);
+    let input = open(&path);
+    assert_eq!(input.kind, InputKind::Recording);
+    let replayed = from_input(input, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap();
+    let _ = std::fs::remove_file(&path);
     assert!(live.len() >= 6, "{} rows", live.len());
     assert_eq!(replayed.rows, live);
     assert_eq!(replayed.refused, 0);
@@ -57,17 +64,17 @@ fn a_recorded_scene_gives_the_rows_of_the_scene() {
 fn attitude_from_an_nmea_log_feeds_the_compensation() {
     let s = Scenario::load(&common::repo("assets/scenarios/rolling.toml")).unwrap();
     let config = config_for(&s, 1, None);
-    let full = recorded(&s);
-    let reference = from_input(&full, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
+    let (full, bare) = (recorded(&s, true), recorded(&s, false));
+    let replay =
+        |input: Input| from_input(input, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
+    let reference = replay(open(&full));
 
     // The same recording without its attitude: nothing to compensate with.
-    let mut bare = recorded(&s);
-    let attitude: Vec<Event> = bare.events.iter().filter(|e| matches!(e, Event::Attitude(_))).cloned().collect();
-    bare.events.retain(|e| !matches!(e, Event::Attitude(_)));
-    let without = from_input(&bare, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
+    let without = replay(open(&bare));
     assert!(without.iter().all(|r| r.compensation != Compensation::Applied && r.v_comp_mps == r.v_raw_mps));
 
     // The attitude as a Furuno sensor's sentences, each line stamped with its receive time.
+    let attitude: Vec<Event> = open(&full).filter(|e| matches!(e, Event::Attitude(_))).collect();
     let log: String = attitude
         .iter()
         .map(|e| {
@@ -77,12 +84,14 @@ fn attitude_from_an_nmea_log_feeds_the_compensation() {
         .collect();
     let path = temp("attitude.nmea");
     std::fs::write(&path, log).unwrap();
-    let nmea = input::open(&path, &AttitudeSigns::default()).unwrap();
-    let _ = std::fs::remove_file(&path);
+    let mut nmea = open(&path);
     assert_eq!(nmea.kind, InputKind::NmeaLog);
-    assert_eq!(nmea.stats.nmea.read as usize, attitude.len());
-    bare.merge(nmea);
-    let with_nmea = from_input(&bare, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
+    assert_eq!(nmea.by_ref().count(), attitude.len());
+    assert_eq!(nmea.stats().nmea.read as usize, attitude.len());
+    let with_nmea = replay(open(&bare).with_log(open(&path)).unwrap());
+    for p in [&full, &bare, &path] {
+        let _ = std::fs::remove_file(p);
+    }
     assert_eq!(with_nmea.len(), reference.len());
     let applied = |rows: &[radar_ppi::doppler::processor::TargetRow]| {
         rows.iter().filter(|r| r.compensation == Compensation::Applied).count()
@@ -104,7 +113,7 @@ fn attitude_from_an_nmea_log_feeds_the_compensation() {
 #[test]
 fn input_without_iq_or_radar_settings_is_refused_with_a_reason() {
     let capture = common::repo("../shared/data/navico/halo_and_0183.pcap");
-    let input = input::open(&capture, &AttitudeSigns::default()).unwrap();
-    let err = from_input(&input, 1, None, None, None).err().unwrap();
+    let input = Input::open(&capture, &AttitudeSigns::default()).unwrap();
+    let err = from_input(input, 1, None, None, None).err().unwrap();
     assert!(err.contains("frequency") || err.contains("I/Q"), "{err}");
 }

@@ -150,7 +150,8 @@ struct ScanSweep {
 
 pub struct DopplerProcessor {
     config: DopplerConfig,
-    gpu: Option<PulsePairGpu>,
+    /// The device, and the pulse-pair pass built on it for the longest scan so far.
+    gpu: Option<(GpuContext, Option<PulsePairGpu>)>,
     samples: usize,
     scan: Vec<ScanSweep>,
     /// Completed rotations waiting for attitude readings to cover their last sweep.
@@ -172,7 +173,7 @@ pub struct DopplerProcessor {
 /// Ids of operator-given targets start here, clear of extracted ones.
 pub const OPERATOR_IDS: u32 = 1_000_000;
 
-/// Completed rotations held back for their attitude before they are processed regardless.
+/// Completed scans held back for their attitude before they are processed regardless.
 const MAX_WAITING: usize = 4;
 
 /// Longest dwell, in sweeps: the head of the scan is repeated this far past its end, so a
@@ -180,13 +181,12 @@ const MAX_WAITING: usize = 4;
 const MAX_DWELL: usize = 64;
 
 impl DopplerProcessor {
-    /// A processor for sweeps of `samples` samples, up to `max_scan` sweeps a rotation; on the
-    /// GPU when `ctx` is given.
-    pub fn new(config: DopplerConfig, samples: usize, max_scan: usize, ctx: Option<&GpuContext>) -> Self {
-        let gpu = ctx.map(|c| PulsePairGpu::new(c, samples as u32, (max_scan + MAX_DWELL) as u32, 4096));
+    /// A processor for sweeps of `samples` samples; on the GPU when `ctx` is given (its I/Q
+    /// ring is sized by the first scan and grows with a longer one).
+    pub fn new(config: DopplerConfig, samples: usize, ctx: Option<&GpuContext>) -> Self {
         DopplerProcessor {
             config,
-            gpu,
+            gpu: ctx.map(|c| (c.clone(), None)),
             samples,
             scan: Vec::new(),
             pending: Default::default(),
@@ -210,6 +210,10 @@ impl DopplerProcessor {
         id
     }
 
+    pub fn config(&self) -> &DopplerConfig {
+        &self.config
+    }
+
     /// An inclination reading; bad ones are counted in `attitude()` and refused.
     pub fn push_attitude(&mut self, a: Attitude) {
         let _ = self.attitude.push(a);
@@ -224,29 +228,32 @@ impl DopplerProcessor {
         self.ownship = (speed_mps, course_deg);
     }
 
-    /// Feeds one sweep. A rotation is complete when the antenna passes the bow; its rows come
-    /// out once the attitude readings reach far enough past its last sweep to interpolate
-    /// there (the sensor is slower than the sweeps), or at the latest when four more rotations
-    /// are complete.
+    /// Ends the scan in progress: the engine's rotation tracker calls this as the antenna
+    /// passes the bow, before the sweep that passed it.
+    pub fn end_scan(&mut self) {
+        if !self.scan.is_empty() {
+            self.pending.push_back(std::mem::take(&mut self.scan));
+        }
+    }
+
+    /// Feeds one sweep of the scan in progress. A completed scan's rows come out once the
+    /// attitude readings reach far enough past its last sweep to interpolate there (the
+    /// sensor is slower than the sweeps), or at the latest when four more scans are complete.
     pub fn push(&mut self, sweep: &Sweep) -> Result<Option<Vec<TargetRow>>, String> {
         let Some(iq) = sweep.iq.as_ref().filter(|iq| iq.len() == self.samples && sweep.amplitude.len() == self.samples)
         else {
             self.refused += 1;
             return Ok(None);
         };
-        let wrapped = self.scan.last().is_some_and(|l| (sweep.azimuth_deg as f64) < l.azimuth_deg - 180.0);
-        if wrapped {
-            self.pending.push_back(std::mem::take(&mut self.scan));
-        }
         let prt = 1.0 / self.config.prf_hz;
         let covered = |p: &Vec<ScanSweep>, a: &AttitudeSeries| {
             let end = p.last().map_or(0.0, |s| s.time_s) + prt + a.support_s();
             a.samples().last().is_some_and(|l| l.t_s >= end)
         };
-        // Oldest first; a rotation waits for its attitude at most until two more are complete.
+        // Oldest first; a scan waits for its attitude at most until four more are complete.
         let mut rows: Option<Vec<TargetRow>> = None;
         while self.pending.front().is_some_and(|p| covered(p, &self.attitude)) || self.pending.len() > MAX_WAITING {
-            let waiting = self.pending.pop_front().expect("checked above");
+            let Some(waiting) = self.pending.pop_front() else { break };
             let scan_rows = self.process_scan(waiting)?;
             rows.get_or_insert_with(Vec::new).extend(scan_rows);
         }
@@ -342,8 +349,13 @@ impl DopplerProcessor {
         for k in 0..slots {
             ring.extend_from_slice(&scan[k % k_n].iq);
         }
+        let samples = self.samples as u32;
         let autocorrelations = match &mut self.gpu {
-            Some(gpu) => {
+            Some((ctx, built)) => {
+                if built.as_ref().is_none_or(|g| g.slots() < slots as u32) {
+                    *built = Some(PulsePairGpu::new(ctx, samples, slots as u32, 4096));
+                }
+                let Some(gpu) = built.as_mut() else { return Err("pulse pair: no GPU pass".into()) };
                 gpu.write_sweeps(0, &ring);
                 gpu.run(&dwells).map_err(|e| e.to_string())?
             }

@@ -3,10 +3,11 @@
 
 use super::processor::{DopplerConfig, TargetRow};
 use super::replay::replay;
+use crate::engine::DopplerSetup;
 use crate::gpu::GpuContext;
 use crate::ingest::event::Event;
 use crate::scenario::Scenario;
-use crate::sim::Simulator;
+use crate::sim::{ScenarioEvents, Simulator};
 use glam::DVec3;
 
 /// The lever arm the processor should use for a scenario: from its ship model if it names
@@ -51,15 +52,18 @@ pub fn run_with(
     attitude_until: Option<f64>,
     operator_targets: &[(f64, f64)],
 ) -> Result<Vec<TargetRow>, String> {
-    let sim = Simulator::new(scenario.clone()).with_iq(true);
-    let per_rotation = sim.sweeps_per_rotation();
-    let total = per_rotation * scans as u64 + 1;
-    let t_end = total as f64 / scenario.radar.prf_hz;
-    // The sensors run on a little after the last sweep simulated, so the last rotations can
-    // be interpolated like the others. Readings arrive as they are made; a rotation's rows
-    // come out at its end, by when readings cover every sweep of it.
     let silent_from = attitude_until.unwrap_or(f64::INFINITY);
-    let events = sim.events(total, t_end + 10.0).filter(|e| !matches!(e, Event::Attitude(a) if a.t_s > silent_from));
-    let samples = scenario.radar.samples as usize;
-    Ok(replay(events, config, samples, per_rotation as usize, ctx, operator_targets)?.rows)
+    let events = events(scenario, scans).filter(|e| !matches!(e, Event::Attitude(a) if a.t_s > silent_from));
+    Ok(replay(events, DopplerSetup::Given(config), ctx, operator_targets)?.rows)
+}
+
+/// `scans` full rotations of the scenario with I/Q, and the sensors' readings. The sensors
+/// run on a little after the last sweep, so the last rotations can be interpolated like
+/// the others: readings arrive as they are made, and a rotation's rows come out once
+/// readings cover every sweep of it.
+pub fn events(scenario: &Scenario, scans: u32) -> ScenarioEvents {
+    let sim = Simulator::new(scenario.clone()).with_iq(true);
+    let total = sim.sweeps_per_rotation() * scans as u64 + 1;
+    let t_end = total as f64 / scenario.radar.prf_hz;
+    ScenarioEvents::new(sim, Some(total), Some(t_end + 10.0))
 }

@@ -11,7 +11,8 @@ use std::time::Duration;
 /// but a wait without a bound could hang CI.
 pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
 
-/// A GPU device and queue to run the pipeline on.
+/// A GPU device and queue to run the pipeline on (clones share the device).
+#[derive(Clone, Debug)]
 pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,

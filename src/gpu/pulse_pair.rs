@@ -66,6 +66,11 @@ impl PulsePairGpu {
         }
     }
 
+    /// Sweeps the I/Q ring holds.
+    pub fn slots(&self) -> u32 {
+        self.params.slots
+    }
+
     /// Stores consecutive sweeps' I/Q from ring slot `slot` on (`samples` values each).
     pub fn write_sweeps(&self, slot: u32, iq: &[[f32; 2]]) {
         self.queue.write_buffer(&self.iq, slot as u64 * self.params.samples as u64 * 8, cast_slice(iq));

@@ -499,5 +499,6 @@ pub fn sweep_from_video(v: &Video, time_s: f64) -> Option<Sweep> {
         amplitude,
         iq: None,
         doppler: Vec::new(),
+        source: Default::default(),
     })
 }

@@ -3,10 +3,12 @@
 //! sweeps, NMEA to readings — the `Decoder` live UDP uses too), in memory (a gzip capture is
 //! unpacked first, untimed), single-threaded.
 
+use super::capture::CaptureReader;
 use super::decoder::Decoder;
 use super::event::Event;
 use super::nmea::AttitudeSigns;
-use super::pcap;
+use crate::sweep::SourceId;
+use std::io::Read;
 use std::path::Path;
 use std::time::Instant;
 
@@ -50,20 +52,26 @@ impl IngestReport {
 
 /// Decodes the capture at `path` (already read into memory) `runs` times; the median time.
 pub fn run(path: &Path, runs: usize) -> Result<IngestReport, String> {
-    let bytes = pcap::load(path)?;
+    let bytes = load(path)?;
     let mut times = Vec::new();
     let (mut spokes, mut span) = (0, 0.0);
     for _ in 0..runs.max(1) {
+        let copy = std::io::Cursor::new(bytes.clone());
         let t = Instant::now();
-        let (datagrams, _) = pcap::parse(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut reader = CaptureReader::new(copy).map_err(|e| format!("{}: {e}", path.display()))?;
         let mut decoder = Decoder::new(AttitudeSigns::default());
         let mut events = Vec::new();
-        for d in &datagrams {
-            decoder.datagram(d.time_s, &d.payload, &mut events);
+        let (mut first, mut last) = (None, 0.0);
+        spokes = 0;
+        for d in reader.by_ref() {
+            first.get_or_insert(d.time_s);
+            last = d.time_s;
+            decoder.datagram(d.time_s, SourceId(Some(d.destination())), &d.payload, &mut events);
+            spokes += events.iter().filter(|e| matches!(e, Event::Sweep(_))).count();
+            events.clear();
         }
         times.push(t.elapsed().as_secs_f64());
-        spokes = events.iter().filter(|e| matches!(e, Event::Sweep(_))).count();
-        span = datagrams.last().map_or(0.0, |l| l.time_s) - datagrams.first().map_or(0.0, |f| f.time_s);
+        span = last - first.unwrap_or(last);
     }
     times.sort_by(f64::total_cmp);
     Ok(IngestReport {
@@ -73,4 +81,17 @@ pub fn run(path: &Path, runs: usize) -> Result<IngestReport, String> {
         decode_s: times[times.len() / 2],
         runs: times.len(),
     })
+}
+
+/// A capture's bytes, gunzipped if it is compressed.
+fn load(path: &Path) -> Result<Vec<u8>, String> {
+    let raw = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if !raw.starts_with(&[0x1f, 0x8b]) {
+        return Ok(raw);
+    }
+    let mut out = Vec::new();
+    flate2::read::MultiGzDecoder::new(&raw[..])
+        .read_to_end(&mut out)
+        .map_err(|e| format!("{}: gzip: {e}", path.display()))?;
+    Ok(out)
 }

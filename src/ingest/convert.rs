@@ -11,8 +11,9 @@ use super::event::Event;
 use super::nmea::{event_sentence, sentence};
 use super::pcap;
 use super::recording;
+use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// What to write, told by the output's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -67,45 +68,27 @@ impl std::fmt::Display for ConvertReport {
     }
 }
 
-/// Writes `events` to `path` in `format`; `compress` zlib-compresses CAT240 video.
-pub fn write(events: &[Event], format: Format, path: &Path, compress: bool) -> Result<ConvertReport, String> {
-    let name = path.display().to_string();
-    let io = |e: std::io::Error| format!("{name}: {e}");
-    let file = BufWriter::new(std::fs::File::create(path).map_err(io)?);
-    let mut report = ConvertReport::default();
-    match format {
-        Format::Recording => {
-            let mut w = recording::Writer::new(file).map_err(io)?;
-            for e in events {
-                w.write(e).map_err(io)?;
-            }
-            report.records = w.records;
-            w.finish().map_err(io)?;
-        }
-        Format::Pcap => {
-            let mut w = pcap::Writer::new(file).map_err(io)?;
-            cat240(events, compress, &mut report, |t, kind, payload| {
-                let dst = if kind == Payload::Asterix { ASTERIX_GROUP } else { NMEA_BROADCAST };
-                w.write(t, SOURCE, dst, payload)
-            })
-            .map_err(io)?;
-            w.finish().map_err(io)?;
-        }
-        Format::Asterix => {
-            let mut w = file;
-            cat240(
-                events,
-                compress,
-                &mut report,
-                |_, kind, payload| {
-                    if kind == Payload::Asterix { w.write_all(payload) } else { Ok(()) }
-                },
-            )
-            .map_err(io)?;
-            w.flush().map_err(io)?;
-        }
-    }
-    Ok(report)
+/// An output file being written: events go in one at a time. It is written beside its
+/// final name and renamed into place by `finish`, so an old file of that name survives a
+/// failure part-way (a full disk, bad input, Ctrl-C).
+pub struct Converter {
+    /// None once finished.
+    sink: Option<Sink>,
+    compress: bool,
+    report: ConvertReport,
+    path: PathBuf,
+    partial: PathBuf,
+    /// The CAT240 video message index, the last heading sent (time, degrees) and azimuth.
+    index: u32,
+    last_heading: Option<(f64, f32)>,
+    last_azimuth: Option<f32>,
+    summary_sent: bool,
+}
+
+enum Sink {
+    Recording(recording::Writer<BufWriter<File>>),
+    Pcap(pcap::Writer<BufWriter<File>>),
+    Asterix(BufWriter<File>),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -114,51 +97,116 @@ enum Payload {
     Nmea,
 }
 
-/// The events as CAT240 blocks and NMEA sentences, each handed to `emit` with its time.
-fn cat240(
-    events: &[Event],
-    compress: bool,
-    report: &mut ConvertReport,
-    mut emit: impl FnMut(f64, Payload, &[u8]) -> std::io::Result<()>,
-) -> std::io::Result<()> {
-    let invalid = |e: String| std::io::Error::new(std::io::ErrorKind::InvalidData, e);
-    let first_t = events.first().map_or(0.0, Event::time_s);
-    let summary =
-        encode_summary(0, 1, concat!("radar-ppi ", env!("CARGO_PKG_VERSION")), Some(first_t)).map_err(invalid)?;
-    emit(first_t, Payload::Asterix, &summary)?;
-    let mut index = 0u32;
-    let mut last_heading: Option<(f64, f32)> = None;
-    let mut last_azimuth: Option<f32> = None;
-    for e in events {
-        match e {
+impl Converter {
+    /// Starts writing `path` in `format`; `compress` zlib-compresses CAT240 video.
+    pub fn create(path: &Path, format: Format, compress: bool) -> Result<Self, String> {
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let partial = path.with_file_name(format!(".{name}.partial"));
+        let io = |e: std::io::Error| format!("{}: {e}", path.display());
+        let file = BufWriter::new(File::create(&partial).map_err(io)?);
+        let sink = match format {
+            Format::Recording => Sink::Recording(recording::Writer::new(file).map_err(io)?),
+            Format::Pcap => Sink::Pcap(pcap::Writer::new(file).map_err(io)?),
+            Format::Asterix => Sink::Asterix(file),
+        };
+        Ok(Converter {
+            sink: Some(sink),
+            compress,
+            report: ConvertReport::default(),
+            path: path.to_path_buf(),
+            partial,
+            index: 0,
+            last_heading: None,
+            last_azimuth: None,
+            summary_sent: false,
+        })
+    }
+
+    pub fn write(&mut self, event: &Event) -> Result<(), String> {
+        let result = match &mut self.sink {
+            Some(Sink::Recording(w)) => w.write(event),
+            _ => self.cat240(event),
+        };
+        result.map_err(|e| format!("{}: {e}", self.path.display()))
+    }
+
+    /// Finishes the file and puts it in place; what was written.
+    pub fn finish(mut self) -> Result<ConvertReport, String> {
+        let io = |e: std::io::Error| format!("{}: {e}", self.path.display());
+        let file = match self.sink.take() {
+            Some(Sink::Recording(w)) => {
+                self.report.records = w.records;
+                w.finish().map_err(io)?
+            }
+            Some(Sink::Pcap(w)) => w.finish().map_err(io)?,
+            Some(Sink::Asterix(mut w)) => {
+                w.flush().map_err(io)?;
+                w
+            }
+            None => return Ok(self.report),
+        };
+        file.into_inner().map_err(|e| io(e.into_error()))?.sync_all().map_err(io)?;
+        std::fs::rename(&self.partial, &self.path).map_err(io)?;
+        Ok(self.report)
+    }
+
+    /// An event as CAT240 blocks and NMEA sentences.
+    fn cat240(&mut self, event: &Event) -> std::io::Result<()> {
+        let invalid = |e: String| std::io::Error::new(std::io::ErrorKind::InvalidData, e);
+        if !self.summary_sent {
+            self.summary_sent = true;
+            let t = event.time_s();
+            let text = concat!("radar-ppi ", env!("CARGO_PKG_VERSION"));
+            self.emit(t, Payload::Asterix, &encode_summary(0, 1, text, Some(t)).map_err(invalid)?)?;
+        }
+        match event {
             Event::Sweep(s) => {
                 if let Some(h) = s.heading_deg {
-                    let due = last_heading.is_none_or(|(t, lh)| lh != h || s.time_s - t >= HEADING_INTERVAL_S);
+                    let due = self.last_heading.is_none_or(|(t, lh)| lh != h || s.time_s - t >= HEADING_INTERVAL_S);
                     if due {
-                        emit(s.time_s, Payload::Nmea, sentence(&format!("HEHDT,{h:.2},T")).as_bytes())?;
-                        report.sentences += 1;
-                        last_heading = Some((s.time_s, h));
+                        self.emit(s.time_s, Payload::Nmea, sentence(&format!("HEHDT,{h:.2},T")).as_bytes())?;
+                        self.report.sentences += 1;
+                        self.last_heading = Some((s.time_s, h));
                     }
                 }
                 // The message covers the azimuth from this sweep to where the next one is
                 // expected: the step from the last one.
-                let width = last_azimuth.map_or(0.0, |a| (s.azimuth_deg - a).rem_euclid(360.0) as f64);
-                last_azimuth = Some(s.azimuth_deg);
-                let video = video_from_sweep(s, if width > 0.0 && width < 10.0 { width } else { 0.0 }, index, compress);
-                emit(s.time_s, Payload::Asterix, &encode_video(&video).map_err(invalid)?)?;
-                index = index.wrapping_add(1);
-                report.sweeps += 1;
-                report.iq_dropped += s.iq.is_some() as u64;
-                report.marks_dropped += s.doppler.len() as u64;
+                let width = self.last_azimuth.map_or(0.0, |a| (s.azimuth_deg - a).rem_euclid(360.0) as f64);
+                self.last_azimuth = Some(s.azimuth_deg);
+                let width = if width > 0.0 && width < 10.0 { width } else { 0.0 };
+                let video = video_from_sweep(s, width, self.index, self.compress);
+                self.emit(s.time_s, Payload::Asterix, &encode_video(&video).map_err(invalid)?)?;
+                self.index = self.index.wrapping_add(1);
+                self.report.sweeps += 1;
+                self.report.iq_dropped += s.iq.is_some() as u64;
+                self.report.marks_dropped += s.doppler.len() as u64;
             }
             Event::Radar(_) => {}
             other => {
                 if let Some(text) = event_sentence(other) {
-                    emit(other.time_s(), Payload::Nmea, text.as_bytes())?;
-                    report.sentences += 1;
+                    self.emit(other.time_s(), Payload::Nmea, text.as_bytes())?;
+                    self.report.sentences += 1;
                 }
             }
         }
+        Ok(())
     }
-    Ok(())
+
+    fn emit(&mut self, t: f64, kind: Payload, payload: &[u8]) -> std::io::Result<()> {
+        match &mut self.sink {
+            Some(Sink::Pcap(w)) => {
+                let dst = if kind == Payload::Asterix { ASTERIX_GROUP } else { NMEA_BROADCAST };
+                w.write(t, SOURCE, dst, payload)
+            }
+            Some(Sink::Asterix(w)) if kind == Payload::Asterix => w.write_all(payload),
+            _ => Ok(()),
+        }
+    }
+}
+
+impl Drop for Converter {
+    /// A file never finished is not left half-written beside the output.
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.partial);
+    }
 }

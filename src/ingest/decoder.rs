@@ -3,11 +3,12 @@
 //! anything else is counted. `IngestStats` gathers what every parser skipped into one line.
 
 use super::asterix::{self, AsterixStats, Message};
+use super::capture::PcapStats;
 use super::event::Event;
 use super::navico;
 use super::nmea::{self, AttitudeSigns, NmeaStats};
-use super::pcap::PcapStats;
 use super::recording::RecordingStats;
+use crate::sweep::{SourceId, Sweep};
 
 /// What one input's parsers read and skipped.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -23,6 +24,8 @@ pub struct IngestStats {
     pub nmea: NmeaStats,
     /// Datagrams of no kind this reader knows.
     pub unknown_datagrams: u64,
+    /// Live: datagrams lost because the reader fell behind.
+    pub udp_dropped: u64,
 }
 
 impl IngestStats {
@@ -52,6 +55,9 @@ impl IngestStats {
         if self.unknown_datagrams > 0 {
             parts.push(format!("{} datagrams of no known kind skipped", self.unknown_datagrams));
         }
+        if self.udp_dropped > 0 {
+            parts.push(format!("{} datagrams lost while the display fell behind", self.udp_dropped));
+        }
         if parts.is_empty() { "input: nothing read".into() } else { format!("input: {}", parts.join("; ")) }
     }
 
@@ -59,7 +65,12 @@ impl IngestStats {
     pub fn bad(&self) -> u64 {
         let pcap = self.pcap.map_or(0, |p| p.truncated + p.malformed + p.incomplete);
         let rec = self.recording.map_or(0, |r| r.malformed + r.truncated);
-        pcap + rec + self.navico_bad + self.asterix.malformed + self.nmea.bad_checksum + self.nmea.malformed
+        pcap + rec
+            + self.navico_bad
+            + self.asterix.malformed
+            + self.nmea.bad_checksum
+            + self.nmea.malformed
+            + self.udp_dropped
     }
 }
 
@@ -76,21 +87,21 @@ impl Decoder {
         Decoder { stats: IngestStats::default(), asterix: asterix::Decoder::new(), signs, messages: Vec::new() }
     }
 
-    /// One datagram received at `time_s`.
-    pub fn datagram(&mut self, time_s: f64, payload: &[u8], out: &mut Vec<Event>) {
+    /// One datagram received at `time_s`, sent to `source` (its sweeps carry it).
+    pub fn datagram(&mut self, time_s: f64, source: SourceId, payload: &[u8], out: &mut Vec<Event>) {
         if navico::is_spoke_frame(payload) {
             let (spokes, bad) = navico::decode_frame(payload, time_s);
             self.stats.navico_spokes += spokes.len() as u64;
             self.stats.navico_magnetic += spokes.iter().filter(|s| s.heading_true == Some(false)).count() as u64;
             self.stats.navico_bad += bad as u64;
-            out.extend(spokes.into_iter().map(|s| Event::Sweep(s.sweep)));
+            out.extend(spokes.into_iter().map(|s| Event::Sweep(Sweep { source, ..s.sweep })));
         } else if asterix::looks_like_cat240(payload) {
             self.messages.clear();
             self.asterix.decode(payload, &mut self.messages);
             for m in &self.messages {
                 if let Message::Video(v) = m {
                     match asterix::sweep_from_video(v, time_s) {
-                        Some(s) => out.push(Event::Sweep(s)),
+                        Some(s) => out.push(Event::Sweep(Sweep { source, ..s })),
                         None => self.asterix.stats.malformed += 1,
                     }
                 }

@@ -1,15 +1,28 @@
-//! `--input FILE`: any file radar-ppi reads, its kind told by its content — a libpcap
-//! capture (plain or gzip) of Navico spokes, ASTERIX CAT240 and NMEA; a radar-ppi
-//! recording; a file of concatenated CAT240 blocks; an NMEA log — turned into one
-//! time-ordered event stream with the counts of what was skipped.
+//! An input: anything radar-ppi reads, as one time-ordered stream of events read as it is
+//! needed — a capture (pcap or pcapng, plain or gzip) of Navico spokes, ASTERIX CAT240 and
+//! NMEA; a radar-ppi recording; a file of CAT240 blocks; an NMEA log; a radar live on UDP;
+//! a simulated scenario. A file's kind is told by its content. Memory stays bounded by a
+//! record (or a datagram's events), whatever the input's length.
+//!
+//! `poll` gives the next event, says a live input has nothing yet, or says the input has
+//! ended; a file input is also an `Iterator` of events. `stats` counts what was skipped.
 
+use super::asterix;
+use super::capture::{self, CaptureReader};
 use super::decoder::{Decoder, IngestStats};
-use super::event::{Event, merge};
-use super::nmea::{self, AttitudeSigns};
-use super::{asterix, pcap, recording};
+use super::event::Event;
+use super::nmea::{AttitudeSigns, LogParser};
+use super::recording;
+use super::udp::Listener;
+use crate::sim::{ScenarioEvents, Simulator};
+use crate::sweep::{SourceId, Sweep};
+use std::collections::VecDeque;
+use std::io::{BufRead, BufReader, Read};
+use std::net::{Ipv4Addr, SocketAddrV4};
 use std::path::Path;
+use std::time::Duration;
 
-/// What kind of file an input was.
+/// What kind of input it is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum InputKind {
     Capture,
@@ -18,6 +31,8 @@ pub enum InputKind {
     NmeaLog,
     /// Received live.
     Udp,
+    /// Simulated.
+    Scenario,
 }
 
 impl InputKind {
@@ -28,36 +43,253 @@ impl InputKind {
             InputKind::Asterix => "ASTERIX CAT240 file",
             InputKind::NmeaLog => "NMEA 0183 log",
             InputKind::Udp => "UDP stream",
+            InputKind::Scenario => "scenario",
         }
     }
 }
 
-/// A whole input, decoded.
-pub struct Input {
-    pub kind: InputKind,
-    pub events: Vec<Event>,
-    pub stats: IngestStats,
+/// What `poll` found.
+#[derive(Debug, PartialEq)]
+pub enum Poll {
+    Event(Event),
+    /// A live input has nothing yet.
+    Idle,
+    /// The input has ended.
+    End,
 }
 
+type Bytes = BufReader<Box<dyn Read + Send>>;
+
+enum Stream {
+    Capture { reader: Box<CaptureReader>, decoder: Box<Decoder> },
+    Recording(Box<recording::Reader<Bytes>>),
+    Asterix { bytes: Bytes, decoder: asterix::Decoder, done: bool },
+    NmeaLog { lines: Bytes, parser: LogParser, done: bool },
+    Udp { listener: Listener, decoder: Box<Decoder> },
+    Scenario(Box<ScenarioEvents>),
+}
+
+/// An input, read as it goes (see the module docs).
+pub struct Input {
+    pub kind: InputKind,
+    stream: Stream,
+    /// Events decoded and not yet handed out (a datagram or a line may hold several).
+    queue: VecDeque<Event>,
+    /// An NMEA log merged in by time (`--nmea`), with its next event.
+    log: Option<(Box<Input>, Option<Event>)>,
+    /// The next event of the main stream, while the log's next is earlier.
+    held: Option<Event>,
+}
+
+/// Longest NMEA line kept; a longer one is damage, counted and skipped.
+const MAX_LINE: usize = 4096;
+
 impl Input {
-    pub fn sweeps(&self) -> impl Iterator<Item = &crate::Sweep> {
-        self.events.iter().filter_map(|e| match e {
-            Event::Sweep(s) => Some(s),
-            _ => None,
-        })
+    fn new(kind: InputKind, stream: Stream) -> Self {
+        Input { kind, stream, queue: VecDeque::new(), log: None, held: None }
     }
 
-    /// Adds the events of an NMEA log (beside a capture or a recording), in time order, and
-    /// its sentence counts.
-    pub fn merge(&mut self, other: Input) {
-        self.events = merge(std::mem::take(&mut self.events), other.events).collect();
-        self.stats.nmea.add(&other.stats.nmea);
+    /// Opens a file of any kind radar-ppi reads (gzip-compressed or not), told by its content.
+    pub fn open(path: &Path, signs: &AttitudeSigns) -> Result<Input, String> {
+        let name = path.display();
+        let file = std::fs::File::open(path).map_err(|e| format!("{name}: {e}"))?;
+        let mut bytes: Bytes = BufReader::with_capacity(1 << 16, Box::new(file));
+        let head = bytes.fill_buf().map_err(|e| format!("{name}: {e}"))?;
+        if head.starts_with(&[0x1f, 0x8b]) {
+            let gz = flate2::read::MultiGzDecoder::new(bytes);
+            bytes = BufReader::with_capacity(1 << 16, Box::new(gz));
+        }
+        let head = bytes.fill_buf().map_err(|e| format!("{name}: {e}"))?;
+        let kind = detect(head).ok_or_else(|| {
+            format!(
+                "{name}: not a recognised input (a pcap or pcapng capture, a radar-ppi recording, ASTERIX CAT240 or an NMEA log)"
+            )
+        })?;
+        let stream = match kind {
+            InputKind::Capture => Stream::Capture {
+                reader: Box::new(CaptureReader::new(bytes).map_err(|e| format!("{name}: {e}"))?),
+                decoder: Box::new(Decoder::new(*signs)),
+            },
+            InputKind::Recording => {
+                Stream::Recording(Box::new(recording::Reader::new(bytes).map_err(|e| format!("{name}: {e}"))?))
+            }
+            InputKind::Asterix => Stream::Asterix { bytes, decoder: asterix::Decoder::new(), done: false },
+            InputKind::NmeaLog => Stream::NmeaLog { lines: bytes, parser: LogParser::new(*signs), done: false },
+            InputKind::Udp | InputKind::Scenario => unreachable!("detect tells files only"),
+        };
+        Ok(Input::new(kind, stream))
+    }
+
+    /// Listens on UDP endpoints (multicast groups joined on `interface`) until dropped;
+    /// what arrives is decoded as a capture of it would be.
+    pub fn listen(endpoints: &[SocketAddrV4], interface: Ipv4Addr, signs: &AttitudeSigns) -> Result<Input, String> {
+        let listener = Listener::open(endpoints, interface)?;
+        Ok(Input::new(InputKind::Udp, Stream::Udp { listener, decoder: Box::new(Decoder::new(*signs)) }))
+    }
+
+    /// A simulated scenario's events (see `ScenarioEvents`).
+    pub fn scenario(events: ScenarioEvents) -> Input {
+        Input::new(InputKind::Scenario, Stream::Scenario(Box::new(events)))
+    }
+
+    /// The simulator, for a scenario input.
+    pub fn simulator(&self) -> Option<&Simulator> {
+        match &self.stream {
+            Stream::Scenario(s) => Some(s.simulator()),
+            _ => None,
+        }
+    }
+
+    /// This input with an NMEA log's heading, velocity and attitude merged in by time.
+    pub fn with_log(mut self, log: Input) -> Result<Input, String> {
+        if log.kind != InputKind::NmeaLog {
+            return Err(format!("a {}, not an NMEA log", log.kind.name()));
+        }
+        if self.kind == InputKind::Udp {
+            return Err("a log cannot be merged into a live stream".into());
+        }
+        self.log = Some((Box::new(log), None));
+        Ok(self)
+    }
+
+    /// True for a live input (its `poll` may be `Idle`).
+    pub fn is_live(&self) -> bool {
+        self.kind == InputKind::Udp
+    }
+
+    /// The next event; a live input waits up to `wait` for one.
+    pub fn poll(&mut self, wait: Duration) -> Poll {
+        let Some((mut log, mut log_next)) = self.log.take() else { return self.poll_own(wait) };
+        let polled = self.merged(&mut log, &mut log_next, wait);
+        self.log = Some((log, log_next));
+        polled
+    }
+
+    /// The earlier of this input's next event and its log's (this input's first at equal
+    /// times).
+    fn merged(&mut self, log: &mut Input, log_next: &mut Option<Event>, wait: Duration) -> Poll {
+        if log_next.is_none() {
+            *log_next = log.next();
+        }
+        let own = match self.held.take() {
+            Some(e) => Some(e),
+            None => match self.poll_own(wait) {
+                Poll::Event(e) => Some(e),
+                Poll::Idle => return Poll::Idle,
+                Poll::End => None,
+            },
+        };
+        match (own, log_next.take()) {
+            (Some(a), Some(b)) if b.time_s() < a.time_s() => {
+                self.held = Some(a);
+                Poll::Event(b)
+            }
+            (Some(a), b) => {
+                *log_next = b;
+                Poll::Event(a)
+            }
+            (None, Some(b)) => Poll::Event(b),
+            (None, None) => Poll::End,
+        }
+    }
+
+    fn poll_own(&mut self, wait: Duration) -> Poll {
+        loop {
+            if let Some(e) = self.queue.pop_front() {
+                return Poll::Event(e);
+            }
+            match self.fill(wait) {
+                Fill::More => {}
+                Fill::Idle => return Poll::Idle,
+                Fill::End => return Poll::End,
+            }
+        }
+    }
+
+    /// Decodes the next unit of input (a datagram, a record, a block, a line) into the queue.
+    fn fill(&mut self, wait: Duration) -> Fill {
+        let queue = &mut self.queue;
+        match &mut self.stream {
+            Stream::Capture { reader, decoder } => match reader.next() {
+                Some(d) => {
+                    let mut out = Vec::new();
+                    decoder.datagram(d.time_s, SourceId(Some(d.destination())), &d.payload, &mut out);
+                    queue.extend(out);
+                    Fill::More
+                }
+                None => Fill::End,
+            },
+            Stream::Recording(r) => match r.next() {
+                Some(Ok(e)) => {
+                    queue.push_back(e);
+                    Fill::More
+                }
+                Some(Err(_)) | None => Fill::End,
+            },
+            Stream::Asterix { bytes, decoder, done } => asterix_block(bytes, decoder, done, queue),
+            Stream::NmeaLog { lines, parser, done } => log_line(lines, parser, done, queue),
+            Stream::Udp { listener, decoder } => match listener.next(wait) {
+                Some(d) => {
+                    let mut out = Vec::new();
+                    decoder.datagram(d.time_s, SourceId(Some(d.endpoint)), &d.payload, &mut out);
+                    queue.extend(out);
+                    Fill::More
+                }
+                None => Fill::Idle,
+            },
+            Stream::Scenario(s) => match s.next() {
+                Some(e) => {
+                    queue.push_back(e);
+                    Fill::More
+                }
+                None => Fill::End,
+            },
+        }
+    }
+
+    /// What every parser read and skipped so far.
+    pub fn stats(&self) -> IngestStats {
+        let mut stats = match &self.stream {
+            Stream::Capture { reader, decoder } => IngestStats { pcap: Some(reader.stats), ..decoder.stats.clone() },
+            Stream::Recording(r) => IngestStats { recording: Some(r.stats), ..Default::default() },
+            Stream::Asterix { decoder, .. } => IngestStats { asterix: decoder.stats, ..Default::default() },
+            Stream::NmeaLog { parser, .. } => IngestStats { nmea: parser.stats, ..Default::default() },
+            Stream::Udp { decoder, listener } => {
+                IngestStats { udp_dropped: listener.dropped(), ..decoder.stats.clone() }
+            }
+            Stream::Scenario(_) => IngestStats::default(),
+        };
+        if let Some((log, _)) = &self.log {
+            stats.nmea.add(&log.stats().nmea);
+        }
+        stats
+    }
+}
+
+enum Fill {
+    More,
+    Idle,
+    End,
+}
+
+impl Iterator for Input {
+    type Item = Event;
+
+    /// The next event (a live input waits until one arrives).
+    fn next(&mut self) -> Option<Event> {
+        loop {
+            match self.poll(Duration::from_millis(100)) {
+                Poll::Event(e) => return Some(e),
+                Poll::Idle => {}
+                Poll::End => return None,
+            }
+        }
     }
 }
 
 /// The kind of a file from its first bytes.
 pub fn detect(head: &[u8]) -> Option<InputKind> {
-    if pcap::looks_like_pcap(head) {
+    if capture::looks_like_capture(head) {
         Some(InputKind::Capture)
     } else if recording::looks_like_recording(head) {
         Some(InputKind::Recording)
@@ -72,75 +304,120 @@ pub fn detect(head: &[u8]) -> Option<InputKind> {
     }
 }
 
-/// Reads and decodes a file of any kind radar-ppi knows.
-pub fn open(path: &Path, signs: &AttitudeSigns) -> Result<Input, String> {
-    let name = path.display();
-    let bytes = pcap::load(path)?;
-    let kind = detect(&bytes).ok_or_else(|| {
-        format!("{name}: not a recognised input (a pcap capture, a radar-ppi recording, ASTERIX CAT240 or an NMEA log)")
-    })?;
-    let mut decoder = Decoder::new(*signs);
-    let mut events = Vec::new();
-    match kind {
-        InputKind::Capture => {
-            let (datagrams, stats) = pcap::parse(&bytes).map_err(|e| format!("{name}: {e}"))?;
-            for d in &datagrams {
-                decoder.datagram(d.time_s, &d.payload, &mut events);
-            }
-            decoder.stats.pcap = Some(stats);
+/// One CAT240 block of a file: CAT, a 2-byte LEN, and the rest of the block. A file of
+/// blocks carries only the time of day: sweeps take it (a day's seconds).
+fn asterix_block(
+    bytes: &mut Bytes,
+    decoder: &mut asterix::Decoder,
+    done: &mut bool,
+    queue: &mut VecDeque<Event>,
+) -> Fill {
+    if *done {
+        return Fill::End;
+    }
+    let mut block = vec![0u8; 3];
+    let got = read_up_to(bytes, &mut block);
+    if got < 3 {
+        if got > 0 {
+            decoder.stats.malformed += 1;
         }
-        InputKind::Asterix => {
-            // A file of blocks carries only the time of day: sweeps take it (a day's seconds).
-            let mut messages = Vec::new();
-            let mut d = asterix::Decoder::new();
-            d.decode(&bytes, &mut messages);
-            for m in &messages {
-                if let asterix::Message::Video(v) = m {
-                    match asterix::sweep_from_video(v, v.time_of_day_s.unwrap_or(0.0)) {
-                        Some(s) => events.push(Event::Sweep(s)),
-                        None => d.stats.malformed += 1,
-                    }
-                }
+        *done = true;
+        return Fill::End;
+    }
+    let len = u16::from_be_bytes([block[1], block[2]]) as usize;
+    if len < 3 {
+        // Nothing after a wrong LEN can be framed.
+        decoder.stats.malformed += 1;
+        *done = true;
+        return Fill::End;
+    }
+    block.resize(len, 0);
+    let got = read_up_to(bytes, &mut block[3..]);
+    block.truncate(3 + got);
+    let mut messages = Vec::new();
+    decoder.decode(&block, &mut messages);
+    for m in &messages {
+        if let asterix::Message::Video(v) = m {
+            match asterix::sweep_from_video(v, v.time_of_day_s.unwrap_or(0.0)) {
+                Some(s) => queue.push_back(Event::Sweep(s)),
+                None => decoder.stats.malformed += 1,
             }
-            decoder.stats.asterix = d.stats;
-        }
-        InputKind::Recording => {
-            let mut reader = recording::Reader::new(&bytes[..]).map_err(|e| format!("{name}: {e}"))?;
-            for e in reader.by_ref() {
-                events.push(e.map_err(|e| format!("{name}: {e}"))?);
-            }
-            decoder.stats.recording = Some(reader.stats);
-        }
-        InputKind::Udp => return Err(format!("{name}: a file cannot be a live stream")),
-        InputKind::NmeaLog => {
-            let (e, stats) = nmea::log_events(&String::from_utf8_lossy(&bytes), signs);
-            events = e;
-            decoder.stats.nmea = stats;
         }
     }
-    Ok(Input { kind, events, stats: decoder.stats })
+    if got < len - 3 {
+        *done = true;
+    }
+    Fill::More
 }
 
-/// Listens on UDP endpoints for `duration` and decodes what arrives (Navico spokes, ASTERIX,
-/// NMEA), as a capture of it would be.
-pub fn listen(
-    endpoints: &[std::net::SocketAddrV4],
-    interface: std::net::Ipv4Addr,
-    duration: std::time::Duration,
-    signs: &AttitudeSigns,
-) -> Result<Input, String> {
-    let listener = super::udp::Listener::open(endpoints, interface)?;
-    let mut decoder = Decoder::new(*signs);
-    let mut events = Vec::new();
-    let end = std::time::Instant::now() + duration;
-    loop {
-        let left = end.saturating_duration_since(std::time::Instant::now());
-        if left.is_zero() {
-            break;
-        }
-        if let Some(d) = listener.next(left) {
-            decoder.datagram(d.time_s, &d.payload, &mut events);
+/// Reads until `buf` is full or the input ends (a read error, as from a gzip stream cut
+/// short, ends it too); the bytes read.
+fn read_up_to(bytes: &mut Bytes, buf: &mut [u8]) -> usize {
+    let mut got = 0;
+    while got < buf.len() {
+        match bytes.read(&mut buf[got..]) {
+            Ok(0) => break,
+            Ok(n) => got += n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(_) => break,
         }
     }
-    Ok(Input { kind: InputKind::Udp, events, stats: decoder.stats })
+    got
+}
+
+/// One line of an NMEA log, at most `MAX_LINE` bytes kept.
+fn log_line(lines: &mut Bytes, parser: &mut LogParser, done: &mut bool, queue: &mut VecDeque<Event>) -> Fill {
+    if *done {
+        return Fill::End;
+    }
+    let mut line = Vec::new();
+    let mut too_long = false;
+    loop {
+        let (used, end) = match lines.fill_buf() {
+            Ok([]) | Err(_) => {
+                *done = true;
+                (0, true)
+            }
+            Ok(buf) => match buf.iter().position(|&b| b == b'\n') {
+                Some(p) => {
+                    keep(&mut line, &buf[..p], &mut too_long);
+                    (p + 1, true)
+                }
+                None => {
+                    keep(&mut line, buf, &mut too_long);
+                    (buf.len(), false)
+                }
+            },
+        };
+        lines.consume(used);
+        if end {
+            break;
+        }
+    }
+    if too_long {
+        parser.stats.malformed += 1;
+    } else {
+        let mut out = Vec::new();
+        parser.line(&String::from_utf8_lossy(&line), &mut out);
+        queue.extend(out);
+    }
+    Fill::More
+}
+
+/// Appends to a line while it is within `MAX_LINE`.
+fn keep(line: &mut Vec<u8>, part: &[u8], too_long: &mut bool) {
+    if line.len() + part.len() > MAX_LINE {
+        *too_long = true;
+        line.clear();
+    } else if !*too_long {
+        line.extend_from_slice(part);
+    }
+}
+
+/// Every sweep of a file input, read whole: for tests and tools that look at a capture as a
+/// set (the commands stream).
+pub fn sweeps_of(path: &Path, signs: &AttitudeSigns) -> Result<(Vec<Sweep>, IngestStats), String> {
+    let mut input = Input::open(path, signs)?;
+    let sweeps = input.by_ref().filter_map(|e| if let Event::Sweep(s) = e { Some(s) } else { None }).collect();
+    Ok((sweeps, input.stats()))
 }

@@ -6,6 +6,7 @@
 
 pub mod asterix;
 pub mod bench;
+pub mod capture;
 pub mod convert;
 pub mod decoder;
 pub mod event;

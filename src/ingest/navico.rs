@@ -74,6 +74,7 @@ pub fn decode_frame(payload: &[u8], time_s: f64) -> (Vec<Spoke>, u32) {
                 amplitude,
                 iq: None,
                 doppler: marks,
+                source: Default::default(),
             },
             heading_true: heading_ok.then_some(heading & 0x4000 != 0),
         });

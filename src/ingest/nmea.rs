@@ -220,34 +220,57 @@ pub fn datagram_events(text: &str, t_s: f64, signs: &AttitudeSigns, stats: &mut 
     out.extend(read.into_iter().filter_map(|r| event(r, t_s)));
 }
 
-/// The events of an NMEA log file. A line may begin with its receive time in Unix seconds
-/// (`1707312345.250 $HEHDT,…`); a line without one takes the UTC date and time of the last
-/// RMC before it. Sentences before any time is known are counted in `untimed` and skipped.
+/// The events of an NMEA log file (see `LogParser`).
 pub fn log_events(text: &str, signs: &AttitudeSigns) -> (Vec<Event>, NmeaStats) {
+    let mut parser = LogParser::new(*signs);
     let mut out = Vec::new();
-    let mut stats = NmeaStats::default();
-    let mut clock: Option<f64> = None;
-    for line in text.lines().map(str::trim).filter(|l| !l.is_empty()) {
+    for line in text.lines() {
+        parser.line(line, &mut out);
+    }
+    (out, parser.stats)
+}
+
+/// An NMEA log read a line at a time. A line may begin with its receive time in Unix
+/// seconds (`1707312345.250 $HEHDT,…`); a line without one takes the UTC date and time of
+/// the last RMC before it. Sentences before any time is known are counted in `untimed` and
+/// skipped.
+pub struct LogParser {
+    pub stats: NmeaStats,
+    signs: AttitudeSigns,
+    clock: Option<f64>,
+}
+
+impl LogParser {
+    pub fn new(signs: AttitudeSigns) -> Self {
+        LogParser { stats: NmeaStats::default(), signs, clock: None }
+    }
+
+    /// One line of the log; its events go to `out`.
+    pub fn line(&mut self, line: &str, out: &mut Vec<Event>) {
+        let line = line.trim();
+        if line.is_empty() {
+            return;
+        }
         let (stamp, sentence) = match line.split_once(char::is_whitespace) {
             Some((t, rest)) if !t.starts_with('$') => (t.parse::<f64>().ok().filter(|t| t.is_finite()), rest.trim()),
             _ => (None, line),
         };
         if !sentence.starts_with('$') {
-            stats.malformed += 1;
-            continue;
+            self.stats.malformed += 1;
+            return;
         }
-        if stamp.is_none() && checked(sentence).is_ok() {
-            if let Some(t) = rmc_time(sentence) {
-                clock = Some(t);
-            }
+        if stamp.is_none()
+            && checked(sentence).is_ok()
+            && let Some(t) = rmc_time(sentence)
+        {
+            self.clock = Some(t);
         }
-        let Some(t_s) = stamp.or(clock) else {
-            stats.untimed += 1;
-            continue;
+        let Some(t_s) = stamp.or(self.clock) else {
+            self.stats.untimed += 1;
+            return;
         };
-        datagram_events(sentence, t_s, signs, &mut stats, &mut out);
+        datagram_events(sentence, t_s, &self.signs, &mut self.stats, out);
     }
-    (out, stats)
 }
 
 /// Unix seconds of an RMC sentence's UTC time (field 1, hhmmss.ss) and date (field 9, ddmmyy).

@@ -12,6 +12,8 @@
 //! kind 3  heading:  f64 time · f64 degrees true
 //! kind 4  velocity: f64 time · f64 speed m/s · f64 course degrees true
 //! kind 5  radar:    f64 time · f64 frequency Hz · f64 PRF Hz · f64 beamwidth degrees
+//! kind 6  source:   u8 has address (0/1) · u8 ipv4[4] · u16 port — the stream the sweeps
+//!                   after it came from (none before the first such record)
 //! ```
 //!
 //! A reader skips (and counts) record kinds it does not know, so later minor additions stay
@@ -21,7 +23,7 @@
 
 use super::event::{Event, RadarInfo};
 use crate::motion::Attitude;
-use crate::sweep::{DopplerMark, Motion, Sweep};
+use crate::sweep::{DopplerMark, Motion, SourceId, Sweep};
 use std::io::{self, Read, Write};
 
 pub const MAGIC: &[u8; 8] = b"RPPIREC\n";
@@ -32,6 +34,7 @@ const ATTITUDE: u8 = 2;
 const HEADING: u8 = 3;
 const VELOCITY: u8 = 4;
 const RADAR: u8 = 5;
+const SOURCE: u8 = 6;
 const FLAG_IQ: u8 = 1;
 const FLAG_MARKS: u8 = 2;
 /// Largest record accepted: a sweep of 65 536 samples with I/Q and marks fits.
@@ -47,6 +50,8 @@ pub struct Writer<W: Write> {
     out: W,
     buf: Vec<u8>,
     pub records: u64,
+    /// The source the last sweep written came from.
+    source: SourceId,
 }
 
 impl<W: Write> Writer<W> {
@@ -54,10 +59,15 @@ impl<W: Write> Writer<W> {
         out.write_all(MAGIC)?;
         out.write_all(&VERSION.to_le_bytes())?;
         out.write_all(&0u16.to_le_bytes())?;
-        Ok(Writer { out, buf: Vec::new(), records: 0 })
+        Ok(Writer { out, buf: Vec::new(), records: 0, source: SourceId::default() })
     }
 
     pub fn write(&mut self, event: &Event) -> io::Result<()> {
+        if let Event::Sweep(s) = event
+            && s.source != self.source
+        {
+            self.write_source(s.source)?;
+        }
         let b = &mut self.buf;
         b.clear();
         let kind = match event {
@@ -112,6 +122,23 @@ impl<W: Write> Writer<W> {
                 RADAR
             }
         };
+        self.record(kind)
+    }
+
+    /// A source record: the sweeps after it came from `source`.
+    fn write_source(&mut self, source: SourceId) -> io::Result<()> {
+        self.source = source;
+        let b = &mut self.buf;
+        b.clear();
+        let (ip, port) = source.0.map_or(([0; 4], 0), |a| (a.ip().octets(), a.port()));
+        b.push(source.0.is_some() as u8);
+        b.extend_from_slice(&ip);
+        b.extend_from_slice(&port.to_le_bytes());
+        self.record(SOURCE)
+    }
+
+    fn record(&mut self, kind: u8) -> io::Result<()> {
+        let b = &self.buf;
         if b.len() > MAX_RECORD {
             return Err(io::Error::new(io::ErrorKind::InvalidInput, "sweep too large for a recording record"));
         }
@@ -155,6 +182,8 @@ pub struct Reader<R: Read> {
     payload: Vec<u8>,
     pub stats: RecordingStats,
     done: bool,
+    /// The stream the sweeps read now came from.
+    source: SourceId,
 }
 
 impl<R: Read> Reader<R> {
@@ -169,7 +198,13 @@ impl<R: Read> Reader<R> {
         if version != VERSION {
             return Err(format!("recording format version {version}; this radar-ppi reads version {VERSION}"));
         }
-        Ok(Reader { input, payload: Vec::new(), stats: RecordingStats::default(), done: false })
+        Ok(Reader {
+            input,
+            payload: Vec::new(),
+            stats: RecordingStats::default(),
+            done: false,
+            source: SourceId::default(),
+        })
     }
 
     /// Reads `len` bytes into the payload buffer; false at the end of the stream, counted as
@@ -187,7 +222,12 @@ impl<R: Read> Reader<R> {
                 }
                 Ok(n) => got += n,
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
-                Err(e) => return Err(e.to_string()),
+                // A compressed stream cut short fails to read: the rest is lost, as with
+                // a cut, and everything before it is kept.
+                Err(_) => {
+                    self.stats.truncated += 1;
+                    return Ok(false);
+                }
             }
         }
         Ok(true)
@@ -218,7 +258,9 @@ impl<R: Read> Iterator for Reader<R> {
             }
             self.stats.records += 1;
             match decode(kind, &self.payload) {
+                Decoded::Event(Event::Sweep(s)) => return Some(Ok(Event::Sweep(Sweep { source: self.source, ..s }))),
                 Decoded::Event(e) => return Some(Ok(e)),
+                Decoded::Source(source) => self.source = source,
                 Decoded::Unknown => self.stats.unknown += 1,
                 Decoded::Malformed => self.stats.malformed += 1,
             }
@@ -230,6 +272,7 @@ impl<R: Read> Iterator for Reader<R> {
 
 enum Decoded {
     Event(Event),
+    Source(SourceId),
     Unknown,
     Malformed,
 }
@@ -261,6 +304,14 @@ impl Fields<'_> {
 
 fn decode(kind: u8, payload: &[u8]) -> Decoded {
     let mut f = Fields(payload);
+    if kind == SOURCE {
+        return match (f.take::<1>(), f.take::<4>(), f.take::<2>()) {
+            (Some([has]), Some(ip), Some(port)) if f.0.is_empty() && has <= 1 => Decoded::Source(SourceId(
+                (has == 1).then(|| std::net::SocketAddrV4::new(ip.into(), u16::from_le_bytes(port))),
+            )),
+            _ => Decoded::Malformed,
+        };
+    }
     let event = match kind {
         SWEEP => sweep(&mut f).map(Event::Sweep),
         ATTITUDE => (|| Some(Event::Attitude(Attitude { t_s: f.f64()?, roll_deg: f.f64()?, pitch_deg: f.f64()? })))(),
@@ -339,5 +390,6 @@ fn sweep(f: &mut Fields) -> Option<Sweep> {
         amplitude,
         iq,
         doppler,
+        source: Default::default(),
     })
 }

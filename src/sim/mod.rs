@@ -9,7 +9,7 @@
 
 pub mod rng;
 
-use crate::ingest::event::{Event, RadarInfo, merge};
+use crate::ingest::event::{Event, RadarInfo};
 use crate::motion::{Attitude, antenna_position};
 use crate::scenario::{Oscillation, Scenario};
 use crate::sweep::Sweep;
@@ -22,6 +22,7 @@ const C: f64 = 299_792_458.0;
 /// Mean of a Rayleigh amplitude per unit component standard deviation: √(π/2).
 const RAYLEIGH_MEAN: f64 = 1.253_314_137_315_500_3;
 
+#[derive(Clone)]
 pub struct Simulator {
     scenario: Scenario,
     with_iq: bool,
@@ -118,47 +119,30 @@ impl Simulator {
 
     /// Own ship's log: speed and course over ground once a second up to `t_end`.
     pub fn velocity_readings(&self, t_end: f64) -> Vec<Event> {
+        let mut sensors = Sensors::new(self);
         let mut out = Vec::new();
-        let mut t = 0.0;
-        while t <= t_end {
-            let [e, n] = self.ownship_velocity(t);
-            out.push(Event::Velocity {
-                t_s: t,
-                speed_mps: e.hypot(n),
-                course_deg: e.atan2(n).to_degrees().rem_euclid(360.0),
-            });
-            t += 1.0;
+        while sensors.next_velocity_s <= t_end {
+            out.push(sensors.velocity(self));
         }
         out
     }
 
     /// Everything the ship's sensors and the radar send for the first `sweeps` sweeps, in
     /// time order: the log and the inclination sensor run on to `sensors_until` (a reading
-    /// at a sweep's time comes before the sweep, as if it had just arrived).
-    /// Sweeps are computed as the stream is read, so a long run holds one at a time.
-    pub fn events(&self, sweeps: u64, sensors_until: f64) -> impl Iterator<Item = Event> + '_ {
-        let attitude = self.attitude_readings(sensors_until).into_iter().map(Event::Attitude);
-        let sensors = merge(self.velocity_readings(sensors_until), attitude);
-        let r = &self.scenario.radar;
-        let radar =
-            RadarInfo { t_s: 0.0, frequency_hz: r.frequency_hz, prf_hz: r.prf_hz, beamwidth_deg: r.beamwidth_deg };
-        std::iter::once(Event::Radar(radar)).chain(merge(sensors, (0..sweeps).map(|k| Event::Sweep(self.sweep(k)))))
+    /// at a sweep's time comes before the sweep, as if it had just arrived). Made as the
+    /// stream is read, so a long run holds one sweep at a time.
+    pub fn events(&self, sweeps: u64, sensors_until: f64) -> ScenarioEvents {
+        ScenarioEvents::new(self.clone(), Some(sweeps), Some(sensors_until))
     }
 
     /// The inclination sensor's readings up to `t_end`: at `attitude_rate_hz`, starting a
     /// third of a period in (so not in step with the sweeps), each the attitude of
     /// `attitude_delay_s` earlier plus Gaussian noise of `attitude_noise_deg`.
     pub fn attitude_readings(&self, t_end: f64) -> Vec<Attitude> {
-        let o = &self.scenario.ownship;
-        let period = 1.0 / o.attitude_rate_hz;
-        let mut rng = Rng::new(self.scenario.seed ^ 0xA771_7DE5);
+        let mut sensors = Sensors::new(self);
         let mut out = Vec::new();
-        let mut t = period / 3.0;
-        while t <= t_end {
-            let truth = self.attitude(t - o.attitude_delay_s);
-            let n = rng.complex_normal(o.attitude_noise_deg);
-            out.push(Attitude { t_s: t, roll_deg: truth.roll_deg + n[0], pitch_deg: truth.pitch_deg + n[1] });
-            t += period;
+        while sensors.next_attitude_s <= t_end {
+            out.push(sensors.attitude(self));
         }
         out
     }
@@ -286,6 +270,7 @@ impl Simulator {
             amplitude,
             iq,
             doppler: Vec::new(),
+            source: Default::default(),
         }
     }
 }
@@ -337,4 +322,123 @@ fn ray_polygon(origin: [f64; 2], dir: [f64; 2], points: &[[f64; 2]]) -> Vec<(f64
         hits.insert(0, 0.0);
     }
     hits.chunks(2).map(|p| (p[0], p[1])).collect()
+}
+
+/// The ship's sensors as the simulator makes them: the log once a second from t = 0, the
+/// inclination sensor at `attitude_rate_hz` from a third of a period in, each reading the
+/// attitude of `attitude_delay_s` earlier plus noise — one reading at a time.
+#[derive(Clone)]
+pub struct Sensors {
+    rng: Rng,
+    next_velocity_s: f64,
+    next_attitude_s: f64,
+}
+
+impl Sensors {
+    pub fn new(sim: &Simulator) -> Self {
+        Sensors {
+            rng: Rng::new(sim.scenario.seed ^ 0xA771_7DE5),
+            next_velocity_s: 0.0,
+            next_attitude_s: 1.0 / sim.scenario.ownship.attitude_rate_hz / 3.0,
+        }
+    }
+
+    /// Time of the next reading.
+    pub fn next_time(&self) -> f64 {
+        self.next_velocity_s.min(self.next_attitude_s)
+    }
+
+    /// The next reading (the log's first at equal times).
+    pub fn next(&mut self, sim: &Simulator) -> Event {
+        if self.next_velocity_s <= self.next_attitude_s {
+            self.velocity(sim)
+        } else {
+            Event::Attitude(self.attitude(sim))
+        }
+    }
+
+    fn velocity(&mut self, sim: &Simulator) -> Event {
+        let t = self.next_velocity_s;
+        self.next_velocity_s += 1.0;
+        let [e, n] = sim.ownship_velocity(t);
+        Event::Velocity { t_s: t, speed_mps: e.hypot(n), course_deg: e.atan2(n).to_degrees().rem_euclid(360.0) }
+    }
+
+    fn attitude(&mut self, sim: &Simulator) -> Attitude {
+        let o = &sim.scenario.ownship;
+        let t = self.next_attitude_s;
+        self.next_attitude_s += 1.0 / o.attitude_rate_hz;
+        let truth = sim.attitude(t - o.attitude_delay_s);
+        let n = self.rng.complex_normal(o.attitude_noise_deg);
+        Attitude { t_s: t, roll_deg: truth.roll_deg + n[0], pitch_deg: truth.pitch_deg + n[1] }
+    }
+}
+
+/// A scenario as an event stream: the radar's settings, then sweeps and sensor readings in
+/// time order (a reading at a sweep's time first), made as they are read. Without a sweep
+/// limit it runs for ever, as a live radar would.
+#[derive(Clone)]
+pub struct ScenarioEvents {
+    sim: Simulator,
+    sensors: Sensors,
+    next_sweep: u64,
+    sweeps: Option<u64>,
+    sensors_until: Option<f64>,
+    radar_sent: bool,
+}
+
+impl ScenarioEvents {
+    /// `sweeps` sweeps (unlimited when None), the sensors running to `sensors_until`.
+    pub fn new(sim: Simulator, sweeps: Option<u64>, sensors_until: Option<f64>) -> Self {
+        ScenarioEvents { sensors: Sensors::new(&sim), sim, next_sweep: 0, sweeps, sensors_until, radar_sent: false }
+    }
+
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// Time of the next event, None at the end.
+    pub fn peek_time(&self) -> Option<f64> {
+        if !self.radar_sent {
+            return Some(0.0);
+        }
+        let sweep = self.sweep_due().map(|k| k as f64 / self.sim.scenario.radar.prf_hz);
+        let sensor = Some(self.sensors.next_time()).filter(|&t| self.sensors_until.is_none_or(|u| t <= u));
+        match (sweep, sensor) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    fn sweep_due(&self) -> Option<u64> {
+        Some(self.next_sweep).filter(|&k| self.sweeps.is_none_or(|n| k < n))
+    }
+}
+
+impl Iterator for ScenarioEvents {
+    type Item = Event;
+
+    fn next(&mut self) -> Option<Event> {
+        if !self.radar_sent {
+            self.radar_sent = true;
+            let r = &self.sim.scenario.radar;
+            return Some(Event::Radar(RadarInfo {
+                t_s: 0.0,
+                frequency_hz: r.frequency_hz,
+                prf_hz: r.prf_hz,
+                beamwidth_deg: r.beamwidth_deg,
+            }));
+        }
+        let sweep_t = self.sweep_due().map(|k| k as f64 / self.sim.scenario.radar.prf_hz);
+        let sensor_t = Some(self.sensors.next_time()).filter(|&t| self.sensors_until.is_none_or(|u| t <= u));
+        match (sweep_t, sensor_t) {
+            (_, Some(s)) if sweep_t.is_none_or(|w| s <= w) => Some(self.sensors.next(&self.sim)),
+            (Some(_), _) => {
+                let k = self.next_sweep;
+                self.next_sweep += 1;
+                Some(Event::Sweep(self.sim.sweep(k)))
+            }
+            (None, _) => None,
+        }
+    }
 }

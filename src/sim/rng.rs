@@ -1,6 +1,7 @@
 //! A small deterministic generator (SplitMix64): the same seed gives the same sweeps on every
 //! platform and in every build, which the golden images rely on.
 
+#[derive(Clone)]
 pub struct Rng(u64);
 
 impl Rng {

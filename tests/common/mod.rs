@@ -39,6 +39,7 @@ pub fn flat(time_s: f64, azimuth_deg: f32, heading_deg: f32, samples: usize, val
         amplitude: vec![value; samples],
         iq: None,
         doppler: Vec::new(),
+        source: Default::default(),
     }
 }
 

@@ -1,19 +1,19 @@
-//! The viewer's state and its frame: data from the feed into the PPI (drawn by the compute
-//! pipeline into a texture on eframe's own wgpu device, shown by egui without a CPU copy),
-//! the operator's settings, the targets, the ship's motion, and the status figures.
+//! The viewer's state and its frame: the engine's PPI (drawn by the compute pipeline into a
+//! texture on eframe's own wgpu device, shown by egui without a CPU copy), the operator's
+//! settings applied to it, the targets, the ship's motion, and the status figures.
 
-use crate::feed::{Batch, Feed, LiveFeed, Speed};
+use crate::feed::{Batch, Feed, LiveFeed, SharedEngine, Speed, lock};
 use crate::scales::{self, Units};
 use eframe::egui;
 use eframe::egui_wgpu::RenderState;
 use radar_ppi::doppler::processor::{OPERATOR_IDS, TargetRow};
 use radar_ppi::doppler::validity::Compensation;
-use radar_ppi::gpu::GpuContext;
-use radar_ppi::ingest::event::Event;
+use radar_ppi::engine::{Engine, Ownship};
 use radar_ppi::motion::{Attitude, AttitudeSeries};
 use radar_ppi::ship::ShipModel;
-use radar_ppi::{Interpolation, Orientation, PaletteKind, Ppi, PpiConfig, Sweep};
+use radar_ppi::{Interpolation, Orientation, PaletteKind, PpiConfig, Sweep};
 use std::collections::{BTreeMap, VecDeque};
+use std::sync::MutexGuard;
 use std::time::Instant;
 
 /// Which way is up on the screen.
@@ -123,14 +123,6 @@ impl Settings {
     }
 }
 
-/// Own ship as the sensors last said.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Ownship {
-    pub heading_deg: Option<f64>,
-    pub course_deg: Option<f64>,
-    pub speed_mps: Option<f64>,
-}
-
 /// The source, and how it is clocked.
 pub enum Clock {
     /// On its own thread, paced by the wall clock.
@@ -153,26 +145,26 @@ pub struct Stats {
     last_frame: Option<Instant>,
 }
 
-/// The display: a Ppi on the GPU and its texture as egui sees it.
+/// The engine's PPI texture as egui sees it.
 struct Display {
-    ppi: Ppi,
+    /// The engine's texture it shows (a new one after each rebuild).
+    texture: wgpu::Texture,
     /// Kept alive for egui's bind group.
     _view: wgpu::TextureView,
-    texture: egui::TextureId,
+    id: egui::TextureId,
+    size: u32,
 }
 
 pub struct ViewerApp {
-    gpu: GpuContext,
     render_state: RenderState,
+    /// The engine: source, rotation tracker, Doppler processor and the PPI, shared with the
+    /// feed that pushes into it.
+    engine: SharedEngine,
     display: Option<Display>,
-    built_with: Option<(PipelineKey, u32)>,
+    built_with: Option<(PipelineKey, u32, Option<u64>)>,
     pub settings: Settings,
     pub clock: Clock,
-    samples: u32,
     pub radar_range_m: f64,
-    /// The last rotation and a bit, to draw a new PPI at once when it must be rebuilt.
-    history: VecDeque<Sweep>,
-    history_len: usize,
     /// The course-up reference, degrees true.
     pub course_ref_deg: Option<f64>,
     /// Latest row of each target.
@@ -196,7 +188,6 @@ pub struct ViewerApp {
     pub cursor: Option<(f64, f64)>,
     /// The radar's own Doppler marks of the last rotation, as an overlay texture.
     pub marks: Option<egui::TextureHandle>,
-    marks_rotation: Vec<Sweep>,
     pub finished: bool,
     pub error: Option<String>,
     /// egui's context, from the first frame on (for managed textures).
@@ -206,7 +197,6 @@ pub struct ViewerApp {
     pub last_scope: Option<crate::scope::Scope>,
     /// Seconds a rotation takes, between the last two passes of the bow (2.5 until known).
     pub rotation_s: f64,
-    last_bow_s: Option<f64>,
     /// The palette egui's theme was last set for.
     pub(crate) themed: Option<PaletteKind>,
 }
@@ -222,23 +212,14 @@ impl ViewerApp {
         info: FeedInfo,
         ship: Option<ShipModel>,
     ) -> Result<Self, String> {
-        let gpu = GpuContext::from_device(
-            render_state.device.clone(),
-            render_state.queue.clone(),
-            render_state.adapter.get_info(),
-        );
-        let adapter = gpu.describe();
         Ok(ViewerApp {
-            gpu,
             render_state: render_state.clone(),
+            engine: info.engine,
             display: None,
             built_with: None,
             settings: Settings::new(info.radar_range_m),
             clock,
-            samples: info.samples,
             radar_range_m: info.radar_range_m,
-            history: VecDeque::new(),
-            history_len: info.sweeps_per_rotation + info.sweeps_per_rotation / 8 + 2,
             course_ref_deg: None,
             targets: BTreeMap::new(),
             selected: None,
@@ -252,34 +233,35 @@ impl ViewerApp {
             ownship: Ownship::default(),
             ship,
             stats: Stats::default(),
-            adapter,
+            adapter: info.adapter,
             shown_s: 0.0,
             cursor: None,
             marks: None,
-            marks_rotation: Vec::new(),
             finished: false,
             error: None,
             ctx: None,
             started: Instant::now(),
             last_scope: None,
             rotation_s: 2.5,
-            last_bow_s: None,
             themed: None,
         })
     }
 
     /// The egui texture of the PPI, and the raster size it has.
     pub fn ppi_texture(&self) -> Option<(egui::TextureId, u32)> {
-        self.display.as_ref().map(|d| (d.texture, d.ppi.config().size))
+        self.display.as_ref().map(|d| (d.id, d.size))
     }
 
-    pub fn ppi(&self) -> Option<&Ppi> {
-        self.display.as_ref().map(|d| &d.ppi)
+    /// The engine (its display: `engine().display()`), locked.
+    pub fn engine(&self) -> MutexGuard<'_, Engine> {
+        lock(&self.engine)
     }
 
-    /// Sweeps refused by the display (wrong sample count, bad values, no heading, time back).
+    /// Sweeps refused by the display (wrong sample count, bad values, no heading, time back),
+    /// and those of other sources.
     pub fn dropped_sweeps(&self) -> u64 {
-        self.display.as_ref().map_or(0, |d| d.ppi.counters().skipped())
+        let engine = self.engine();
+        engine.display().map_or(0, |p| p.counters().skipped()) + engine.sources().not_drawn()
     }
 
     /// True bearing of the screen's up.
@@ -333,9 +315,10 @@ impl ViewerApp {
             Clock::Frames { feed, paused, .. } => {
                 *paused = true;
                 let mut batch = Batch::default();
-                match feed.advance_rotation(&mut batch) {
-                    Ok(()) => self.take(batch),
-                    Err(e) => self.error = Some(e),
+                let advanced = feed.advance_rotation(&mut batch);
+                self.take(batch);
+                if let Err(e) = advanced {
+                    self.error = Some(e);
                 }
             }
         }
@@ -351,13 +334,9 @@ impl ViewerApp {
             self.selected = Some(id);
             return;
         }
-        match &mut self.clock {
-            Clock::Live(l) => l.with_control(|c| c.acquire.push((range_m, bearing_deg))),
-            Clock::Frames { feed, .. } => {
-                if let Some(id) = feed.add_operator_target(range_m, bearing_deg) {
-                    self.selected = Some(id);
-                }
-            }
+        let id = self.engine().add_operator_target(range_m, bearing_deg);
+        if id.is_some() {
+            self.selected = id;
         }
     }
 
@@ -393,10 +372,13 @@ impl ViewerApp {
                     }
                 }
                 self.finished = feed.finished();
-                (self.ingest_summary, self.ingest_bad) = (feed.ingest.summary(), feed.ingest.bad());
+                let stats = feed.input().stats();
+                (self.ingest_summary, self.ingest_bad) = (stats.summary(), stats.bad());
                 b
             }
         };
+        let note = self.engine().doppler().unavailable().map(str::to_string);
+        self.doppler_note = note;
         self.take(batch);
     }
 
@@ -406,30 +388,18 @@ impl ViewerApp {
     }
 
     fn take(&mut self, batch: Batch) {
-        let mut sweeps = Vec::new();
-        for e in batch.events {
-            match e {
-                Event::Sweep(s) => {
-                    if let Some(h) = s.heading_deg {
-                        self.ownship.heading_deg = Some(h as f64);
-                    }
-                    self.shown_s = s.time_s;
-                    sweeps.push(s);
+        if let Some(o) = batch.ownship {
+            self.ownship = o;
+        }
+        if let Some(t) = batch.shown_s {
+            self.shown_s = t;
+        }
+        for a in batch.attitude {
+            if self.series.push(a).is_ok() {
+                self.attitude.push_back(a);
+                while self.attitude.front().is_some_and(|f| a.t_s - f.t_s > MOTION_WINDOW_S) {
+                    self.attitude.pop_front();
                 }
-                Event::Heading { degrees, .. } => self.ownship.heading_deg = Some(degrees),
-                Event::Velocity { speed_mps, course_deg, .. } => {
-                    self.ownship.speed_mps = Some(speed_mps);
-                    self.ownship.course_deg = Some(course_deg);
-                }
-                Event::Attitude(a) => {
-                    if self.series.push(a).is_ok() {
-                        self.attitude.push_back(a);
-                        while self.attitude.front().is_some_and(|f| a.t_s - f.t_s > MOTION_WINDOW_S) {
-                            self.attitude.pop_front();
-                        }
-                    }
-                }
-                Event::Radar(_) => {}
             }
         }
         let latest = batch.rows.iter().map(|r| r.scan).max();
@@ -446,8 +416,14 @@ impl ViewerApp {
             let selected = self.selected;
             self.targets.retain(|id, r| r.scan.saturating_add(2) >= scan || Some(*id) == selected);
         }
+        if let Some(period) = batch.bows.iter().rev().find_map(|b| b.period_s) {
+            self.rotation_s = period;
+        }
+        if let Some(marks) = batch.marks {
+            self.rotation_complete(&marks);
+        }
         self.update_course_ref();
-        self.draw(sweeps);
+        self.count(batch.sweeps);
     }
 
     fn update_course_ref(&mut self) {
@@ -456,37 +432,11 @@ impl ViewerApp {
         match (self.settings.view, self.course_ref_deg, current) {
             (View::CourseUp, None, Some(c)) => self.course_ref_deg = Some(c),
             (View::CourseUp, Some(r), Some(c)) if ((c - r + 540.0) % 360.0 - 180.0).abs() > COURSE_UP_RESET_DEG => {
+                // The picture turns: the engine draws it again from what it keeps.
                 self.course_ref_deg = Some(c);
-                self.built_with = None; // the picture turns: draw it again from the history
             }
             (View::NorthUp | View::HeadUp, Some(_), _) => self.course_ref_deg = None,
             _ => {}
-        }
-    }
-
-    /// Sweeps as the display draws them: course-up draws north-up with each heading made
-    /// relative to the course reference (copies); the other views draw them as they are.
-    fn for_display<'a>(&self, sweeps: impl IntoIterator<Item = &'a Sweep>) -> Vec<std::borrow::Cow<'a, Sweep>> {
-        let course_ref = self.course_ref_deg.filter(|_| self.settings.view == View::CourseUp);
-        sweeps
-            .into_iter()
-            .map(|s| match (course_ref, s.heading_deg) {
-                (Some(r), Some(h)) => std::borrow::Cow::Owned(Sweep {
-                    heading_deg: Some(scales::wrap360(h as f64 - r) as f32),
-                    ..s.clone()
-                }),
-                _ => std::borrow::Cow::Borrowed(s),
-            })
-            .collect()
-    }
-
-    /// Pushes sweeps to a PPI as the display draws them.
-    fn push_shown(&self, ppi: &mut Ppi, sweeps: &[Sweep]) {
-        if self.settings.view == View::CourseUp && self.course_ref_deg.is_some() {
-            let shown: Vec<Sweep> = self.for_display(sweeps).into_iter().map(|c| c.into_owned()).collect();
-            ppi.push(&shown);
-        } else {
-            ppi.push(sweeps);
         }
     }
 
@@ -499,56 +449,43 @@ impl ViewerApp {
         }
     }
 
-    fn draw(&mut self, sweeps: Vec<Sweep>) {
+    /// Sweeps drawn this frame, for the rate in the status bar.
+    fn count(&mut self, sweeps: usize) {
         let now = self.clock_s();
-        self.stats.sweeps += sweeps.len() as u64;
-        self.stats.recent.push_back((now, sweeps.len()));
+        self.stats.sweeps += sweeps as u64;
+        self.stats.recent.push_back((now, sweeps));
         while self.stats.recent.front().is_some_and(|(t, _)| now - *t > 2.0) {
             self.stats.recent.pop_front();
         }
         let n: usize = self.stats.recent.iter().map(|(_, n)| n).sum();
         let span = self.stats.recent.front().map_or(0.0, |(t, _)| now - *t);
         self.stats.spokes_per_s = if span > 0.2 { n as f64 / span } else { 0.0 };
-        if !sweeps.is_empty()
-            && let Some(mut d) = self.display.take()
-        {
-            self.push_shown(&mut d.ppi, &sweeps);
-            self.display = Some(d);
-        }
-        for s in sweeps {
-            let bow = self.history.back().is_some_and(|l| s.azimuth_deg + 180.0 < l.azimuth_deg);
-            if bow {
-                // The rotation period, from one pass of the bow to the next.
-                if let Some(t0) = self.last_bow_s.filter(|&t0| s.time_s > t0) {
-                    self.rotation_s = s.time_s - t0;
-                }
-                self.last_bow_s = Some(s.time_s);
-                self.rotation_complete();
-            }
-            if !s.doppler.is_empty() || !self.marks_rotation.is_empty() {
-                self.marks_rotation.push(s.clone());
-            }
-            self.history.push_back(s);
-            if self.history.len() > self.history_len {
-                self.history.pop_front();
-            }
-        }
+    }
+
+    /// True bearing at the top of a north-up picture: the course reference in course-up.
+    fn picture_up_deg(&self) -> f64 {
+        self.course_ref_deg.filter(|_| self.settings.view == View::CourseUp).unwrap_or(0.0)
     }
 
     /// At each pass of the bow: the radar's own Doppler marks of the rotation become the
     /// overlay texture.
-    fn rotation_complete(&mut self) {
-        let rotation = std::mem::take(&mut self.marks_rotation);
-        let Some(d) = &self.display else { return };
+    fn rotation_complete(&mut self, rotation: &[Sweep]) {
+        let Some(size) = self.display.as_ref().map(|d| d.size) else { return };
         if rotation.iter().all(|s| s.doppler.is_empty()) {
             self.marks = None;
             return;
         }
-        let size = d.ppi.config().size;
+        let Some((geometry, orientation)) = self.engine().display().map(|p| (p.geometry(), p.config().orientation))
+        else {
+            return;
+        };
+        let up = self.picture_up_deg();
+        let shown: Vec<Sweep> = rotation
+            .iter()
+            .map(|s| Sweep { heading_deg: s.heading_deg.map(|h| scales::wrap360(h as f64 - up) as f32), ..s.clone() })
+            .collect();
         let mut image = image::RgbaImage::new(size, size);
-        let shown: Vec<Sweep> = self.for_display(&rotation).into_iter().map(|c| c.into_owned()).collect();
-        let orientation = d.ppi.config().orientation;
-        radar_ppi::overlay::draw_doppler_marks(&mut image, &d.ppi.geometry(), orientation, &shown);
+        radar_ppi::overlay::draw_doppler_marks(&mut image, &geometry, orientation, &shown);
         let colour = egui::ColorImage::from_rgba_unmultiplied([size as usize, size as usize], image.as_raw());
         self.marks = self.render_ctx_texture(colour);
     }
@@ -564,13 +501,19 @@ impl ViewerApp {
         }
     }
 
-    /// Builds the PPI again when what it is built from changed (size included), drawing the
-    /// last rotation into it at once; applies the live settings to it.
+    /// Rebuilds the engine's PPI when what it is built from changed (size, and the course-up
+    /// reference, included; the engine redraws the last rotation it keeps), applies the live
+    /// settings to it, and shows its texture.
     pub fn ensure_display(&mut self, size: u32) -> Result<(), String> {
         let size = size.clamp(128, 2048) / 32 * 32;
-        let key = (self.settings.pipeline_key(), size);
+        let up = self.picture_up_deg();
+        let key = (self.settings.pipeline_key(), size, (up != 0.0).then_some(up.to_bits()));
+        let trails = self.trail_persistence();
+        let engine = self.engine.clone();
+        let mut engine = lock(&engine);
         if self.built_with.as_ref() != Some(&key) {
-            let mut config = PpiConfig::new(size, self.settings.range_m() as f32, self.samples);
+            let Some(samples) = engine.display().map(|p| p.config().samples) else { return Ok(()) };
+            let mut config = PpiConfig::new(size, self.settings.range_m() as f32, samples);
             config.orientation = match self.settings.view {
                 View::HeadUp => Orientation::HeadUp,
                 View::NorthUp | View::CourseUp => Orientation::NorthUp,
@@ -582,42 +525,48 @@ impl ViewerApp {
             config.despeckle.threshold = self.settings.despeckle_threshold;
             config.despeckle.n1 = self.settings.n1;
             config.despeckle.n2 = self.settings.n2;
-            config.trail_persistence = self.trail_persistence();
-            let mut ppi = Ppi::new_gpu(config, &self.gpu)?;
-            let history: Vec<Sweep> = self.history.iter().cloned().collect();
-            self.push_shown(&mut ppi, &history);
-            let texture = ppi.texture().ok_or("the PPI has no texture")?;
-            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            let rs = &self.render_state;
-            let id = match &self.display {
-                Some(old) => {
-                    rs.renderer.write().update_egui_texture_from_wgpu_texture(
-                        &rs.device,
-                        &view,
-                        wgpu::FilterMode::Linear,
-                        old.texture,
-                    );
-                    old.texture
-                }
-                None => rs.renderer.write().register_native_texture(&rs.device, &view, wgpu::FilterMode::Linear),
-            };
-            self.display = Some(Display { ppi, _view: view, texture: id });
+            config.trail_persistence = trails;
+            engine.reconfigure_display(config, up).map_err(|e| e.to_string())?;
             self.built_with = Some(key);
         }
-        let trails = self.trail_persistence();
         let (palette, gain) = (self.settings.palette, self.settings.gain);
-        let d = self.display.as_mut().expect("built above");
-        let c = d.ppi.config().clone();
+        let Some(ppi) = engine.display_mut() else { return Ok(()) };
+        let c = ppi.config().clone();
         if c.palette != palette {
-            d.ppi.set_palette(palette);
+            ppi.set_palette(palette);
         }
         if c.gain_threshold != gain {
-            d.ppi.set_gain(gain);
+            ppi.set_gain(gain);
         }
         if (c.trail_persistence - trails).abs() > 1e-6 {
-            d.ppi.set_trails(trails)?;
+            ppi.set_trails(trails)?;
         }
+        let texture = ppi.texture().ok_or("the PPI has no texture")?.clone();
+        drop(engine);
+        self.show(texture, size);
         Ok(())
+    }
+
+    /// Registers the engine's texture with egui (in place of the last one) when it is new.
+    fn show(&mut self, texture: wgpu::Texture, size: u32) {
+        if self.display.as_ref().is_some_and(|d| d.texture == texture) {
+            return;
+        }
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let rs = &self.render_state;
+        let id = match &self.display {
+            Some(old) => {
+                rs.renderer.write().update_egui_texture_from_wgpu_texture(
+                    &rs.device,
+                    &view,
+                    wgpu::FilterMode::Linear,
+                    old.id,
+                );
+                old.id
+            }
+            None => rs.renderer.write().register_native_texture(&rs.device, &view, wgpu::FilterMode::Linear),
+        };
+        self.display = Some(Display { texture, _view: view, id, size });
     }
 
     /// The share of its level a trail keeps each rotation for the trail time constant set.
@@ -667,25 +616,34 @@ fn position_only(id: u32, range_m: f64, bearing_deg: f64, why: &str) -> TargetRo
 
 /// What the app needs to know about its feed before the first frame.
 pub struct FeedInfo {
-    pub samples: u32,
+    pub engine: SharedEngine,
     pub radar_range_m: f64,
-    pub sweeps_per_rotation: usize,
     pub doppler_note: Option<String>,
     pub lever_arm: glam::DVec3,
     pub ingest_summary: String,
     pub ingest_bad: u64,
+    /// The adapter the engine draws on.
+    pub adapter: String,
 }
 
 impl FeedInfo {
-    pub fn of(feed: &Feed) -> Result<Self, String> {
+    /// From a feed whose first rotation has been pushed.
+    pub fn of(feed: &Feed, adapter: String) -> Result<Self, String> {
+        let engine = feed.engine();
+        let stats = feed.input().stats();
+        let (radar_range_m, doppler_note, lever_arm) = {
+            let e = lock(&engine);
+            let range = e.display().map(|p| p.config().display_range_m as f64).ok_or("no sweeps to draw")?;
+            (range, e.doppler().unavailable().map(str::to_string), e.doppler().lever_arm())
+        };
         Ok(FeedInfo {
-            samples: feed.samples().ok_or("no sweeps: none in the input, or none arrived on UDP within 10 s")? as u32,
-            radar_range_m: feed.radar_range_m().unwrap_or(3000.0) as f64,
-            sweeps_per_rotation: feed.sweeps_per_rotation(),
-            doppler_note: feed.doppler_note.clone(),
-            lever_arm: feed.lever_arm,
-            ingest_summary: feed.ingest.summary(),
-            ingest_bad: feed.ingest.bad(),
+            engine,
+            radar_range_m,
+            doppler_note,
+            lever_arm,
+            ingest_summary: stats.summary(),
+            ingest_bad: stats.bad(),
+            adapter,
         })
     }
 }

@@ -3,23 +3,16 @@
 //! says otherwise), or, with `--screenshot`, N frames to a PNG and exit.
 
 use eframe::{egui, egui_wgpu};
-use radar_ppi_viewer::options::{USAGE, ViewOptions, start, viewer_of};
+use radar_ppi_viewer::options::{ViewOptions, start, viewer_of};
 use radar_ppi_viewer::{Screenshot, Window};
 use std::process::ExitCode;
 use std::sync::Arc;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        println!("{USAGE}");
-        return ExitCode::SUCCESS;
-    }
     let options = match ViewOptions::parse(&args) {
         Ok(o) => o,
-        Err(e) => {
-            eprintln!("radar-ppi view: {e}\n{USAGE}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return radar_ppi::cli::clap_exit(e, "radar-ppi view"),
     };
     let started = match start(&options) {
         Ok(s) => s,
@@ -37,7 +30,7 @@ fn main() -> ExitCode {
         ..Default::default()
     });
     let native = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_inner_size(options.window).with_title("radar-ppi"),
+        viewport: egui::ViewportBuilder::default().with_inner_size(options.window.0).with_title("radar-ppi"),
         renderer: eframe::Renderer::Wgpu,
         wgpu_options: egui_wgpu::WgpuConfiguration {
             wgpu_setup: egui_wgpu::WgpuSetup::CreateNew(setup),

@@ -1,155 +1,121 @@
-//! `radar-ppi view` options, and the source they name: the default scene (built in, so the
-//! viewer runs from anywhere), a scenario file, or a recorded input.
+//! `radar-ppi view` options (clap, with the input arguments `radar-ppi` takes too), and the
+//! source they name: the default scene (built in, so the viewer runs from anywhere), a
+//! scenario file, a recorded input or a radar live on UDP — opened, with its first rotation
+//! read, before any window exists, so a bad input is a plain error.
 
 use crate::app::{Clock, FeedInfo, View, ViewerApp};
-use crate::feed::{Batch, Feed, LiveFeed, Origin, Speed};
-use radar_ppi::ingest::input;
-use radar_ppi::ingest::nmea::AttitudeSigns;
+use crate::feed::{Batch, Feed, LiveFeed, Speed};
+use radar_ppi::cli::{InputArgs, ScenarioRun, parse_lever_arm, scenario_input};
+use radar_ppi::engine::{DisplayBackend, DisplaySetup, DopplerSetup, Engine, EngineConfig};
+use radar_ppi::gpu::GpuContext;
+use radar_ppi::ingest::event::Event;
+use radar_ppi::ingest::input::{Input, Poll};
 use radar_ppi::ship::ShipModel;
-use radar_ppi::{PaletteKind, Scenario};
-use std::net::{Ipv4Addr, SocketAddrV4};
+use radar_ppi::{PaletteKind, PpiConfig, Scenario};
 use std::path::PathBuf;
-
-pub const USAGE: &str = "usage:
-  radar-ppi view [--scenario FILE | --input FILE [--nmea LOG] | --udp ADDR:PORT[,…] [--interface IP]]
-                 [--speed 1|4|max]
-                 [--palette day|dusk|night] [--orientation north-up|head-up|course-up]
-                 [--ship MODEL.obj] [--lever-arm X,Y,Z] [--window 1280x800]
-                 [--screenshot OUT.png --frames N] [--stats --frames N]
-  Without a source it runs the built-in harbour scene live. Keys: + - range, o orientation,
-  space pause, n step a rotation, h help; click the PPI to acquire a target.";
+use std::time::{Duration, Instant};
 
 /// The scene `radar-ppi view` shows when given no source (assets/scenarios/bridge.toml).
 pub const DEFAULT_SCENE: &str = include_str!("../../assets/scenarios/bridge.toml");
 /// The ship of the default scene (assets/ships/patrol_boat.obj).
 pub const DEFAULT_SHIP: &str = include_str!("../../assets/ships/patrol_boat.obj");
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SpeedArg {
+    #[value(name = "1")]
+    One,
+    #[value(name = "4")]
+    Four,
+    Max,
+}
+
+/// The operator's window. Without a source it runs the built-in harbour scene live. Keys:
+/// + - range, o orientation, space pause, n step a rotation, h help; click the PPI to
+/// acquire a target.
+#[derive(clap::Parser, Clone, Debug)]
+#[command(name = "radar-ppi view", version)]
 pub struct ViewOptions {
-    pub scenario: Option<PathBuf>,
-    pub input: Option<PathBuf>,
-    pub nmea: Option<PathBuf>,
-    /// Live: endpoints to listen on, and the interface to join multicast groups on.
-    pub udp: Option<Vec<SocketAddrV4>>,
-    pub interface: Ipv4Addr,
-    pub speed: Speed,
-    pub palette: PaletteKind,
-    pub view: View,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// How fast a recording or scenario plays.
+    #[arg(long, value_enum, default_value = "1")]
+    speed: SpeedArg,
+    #[arg(long, default_value = "day", value_parser = ["day", "dusk", "night"])]
+    palette: String,
+    #[arg(long, default_value = "north-up", value_parser = ["north-up", "head-up", "course-up"])]
+    orientation: String,
+    /// The ship's outline (and lever arm) from an OBJ model.
+    #[arg(long, value_name = "MODEL.obj")]
     pub ship: Option<PathBuf>,
+    /// Antenna offset from the centre of gravity (body axes, metres).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_lever_arm, allow_hyphen_values = true)]
     pub lever_arm: Option<glam::DVec3>,
-    pub window: [f32; 2],
+    /// Window size.
+    #[arg(long, value_name = "WxH", default_value = "1280x800", value_parser = parse_window)]
+    pub window: WindowSize,
+    /// Write the window to this PNG after --frames frames, and exit.
+    #[arg(long, value_name = "OUT.png")]
     pub screenshot: Option<PathBuf>,
+    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u64).range(1..))]
     pub frames: u64,
-    /// Print frame statistics at exit (after `frames` frames).
+    /// Print frame statistics at exit (after --frames frames).
+    #[arg(long)]
     pub stats: bool,
 }
 
+/// A window size in points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowSize(pub [f32; 2]);
+
+fn parse_window(text: &str) -> Result<WindowSize, String> {
+    let (w, h) = text.split_once('x').ok_or("expected WxH")?;
+    match (w.parse::<f32>(), h.parse::<f32>()) {
+        (Ok(w), Ok(h)) if w >= 320.0 && h >= 240.0 => Ok(WindowSize([w, h])),
+        _ => Err("expected WxH of at least 320x240".into()),
+    }
+}
+
 impl ViewOptions {
-    pub fn parse(args: &[String]) -> Result<Self, String> {
-        let mut o = ViewOptions {
-            scenario: None,
-            input: None,
-            nmea: None,
-            udp: None,
-            interface: Ipv4Addr::LOCALHOST,
-            speed: Speed::RealTime,
-            palette: PaletteKind::Day,
-            view: View::NorthUp,
-            ship: None,
-            lever_arm: None,
-            window: [1280.0, 800.0],
-            screenshot: None,
-            frames: 60,
-            stats: false,
-        };
-        let mut it = args.iter();
-        while let Some(arg) = it.next() {
-            let mut value = || it.next().cloned().ok_or_else(|| format!("{arg} needs a value"));
-            match arg.as_str() {
-                "--scenario" => o.scenario = Some(value()?.into()),
-                "--input" => o.input = Some(value()?.into()),
-                "--nmea" => o.nmea = Some(value()?.into()),
-                "--udp" => o.udp = Some(radar_ppi::ingest::udp::parse_endpoints(&value()?)?),
-                "--interface" => {
-                    let v = value()?;
-                    o.interface = v.parse().map_err(|e| format!("--interface {v}: {e}"))?;
-                }
-                "--speed" => {
-                    o.speed = match value()?.as_str() {
-                        "1" => Speed::RealTime,
-                        "4" => Speed::Times4,
-                        "max" => Speed::Max,
-                        v => return Err(format!("--speed {v}: expected 1|4|max")),
-                    }
-                }
-                "--palette" => o.palette = value()?.parse()?,
-                "--orientation" => {
-                    o.view = match value()?.as_str() {
-                        "north-up" => View::NorthUp,
-                        "head-up" => View::HeadUp,
-                        "course-up" => View::CourseUp,
-                        v => return Err(format!("--orientation {v}: expected north-up|head-up|course-up")),
-                    }
-                }
-                "--ship" => o.ship = Some(value()?.into()),
-                "--lever-arm" => {
-                    let text = value()?;
-                    match radar_ppi::cli::numbers(&text).map_err(|e| format!("--lever-arm {text}: {e}"))?[..] {
-                        [x, y, z] => o.lever_arm = Some(glam::DVec3::new(x, y, z)),
-                        _ => return Err(format!("--lever-arm {text}: expected X,Y,Z in metres")),
-                    }
-                }
-                "--window" => {
-                    let text = value()?;
-                    let (w, h) = text.split_once('x').ok_or_else(|| format!("--window {text}: expected WxH"))?;
-                    let (w, h) = (w.parse::<f32>(), h.parse::<f32>());
-                    match (w, h) {
-                        (Ok(w), Ok(h)) if w >= 320.0 && h >= 240.0 => o.window = [w, h],
-                        _ => return Err(format!("--window {text}: expected WxH of at least 320x240")),
-                    }
-                }
-                "--screenshot" => o.screenshot = Some(value()?.into()),
-                "--stats" => o.stats = true,
-                "--frames" => {
-                    let v = value()?;
-                    o.frames =
-                        v.parse().ok().filter(|n| *n > 0).ok_or_else(|| format!("--frames {v}: expected N ≥ 1"))?;
-                }
-                other => return Err(format!("unknown option {other}")),
-            }
-        }
-        if [o.scenario.is_some(), o.input.is_some(), o.udp.is_some()].iter().filter(|&&b| b).count() > 1 {
-            return Err("give one of --scenario, --input or --udp".into());
-        }
-        if o.nmea.is_some() && o.input.is_none() {
-            return Err("--nmea goes with --input".into());
-        }
-        Ok(o)
+    /// The options from the arguments after `radar-ppi view`.
+    pub fn parse(args: &[String]) -> Result<Self, clap::Error> {
+        use clap::Parser;
+        Self::try_parse_from(std::iter::once("radar-ppi view".to_string()).chain(args.iter().cloned()))
     }
 
-    /// The source and the ship it is drawn with.
-    pub fn origin(&self) -> Result<(Origin, Option<ShipModel>), String> {
+    pub fn speed(&self) -> Speed {
+        match self.speed {
+            SpeedArg::One => Speed::RealTime,
+            SpeedArg::Four => Speed::Times4,
+            SpeedArg::Max => Speed::Max,
+        }
+    }
+
+    pub fn palette(&self) -> PaletteKind {
+        self.palette.parse().unwrap_or(PaletteKind::Day)
+    }
+
+    pub fn view(&self) -> View {
+        match self.orientation.as_str() {
+            "head-up" => View::HeadUp,
+            "course-up" => View::CourseUp,
+            _ => View::NorthUp,
+        }
+    }
+
+    /// The source (the default scene when none is named), how its Doppler is set up, and
+    /// the ship it is drawn with.
+    fn open(&self) -> Result<(Input, DopplerSetup, Option<ShipModel>), String> {
         let ship = match &self.ship {
             Some(p) => Some(radar_ppi::ship::load(p)?),
             None => None,
         };
-        if let Some(endpoints) = &self.udp {
-            return Ok((Origin::Udp { endpoints: endpoints.clone(), interface: self.interface }, ship));
+        if self.input.input.is_some() || self.input.udp.is_some() {
+            let lever_arm = self.lever_arm.or(ship.as_ref().map(|s| s.lever_arm));
+            let doppler = DopplerSetup::FromInput { lag: 1, lever_arm, threshold: None };
+            return Ok((self.input.open(ScenarioRun::default())?, doppler, ship));
         }
-        if let Some(path) = &self.input {
-            let signs = AttitudeSigns::default();
-            let mut input = input::open(path, &signs)?;
-            if let Some(log) = &self.nmea {
-                let extra = input::open(log, &signs)?;
-                if extra.kind != input::InputKind::NmeaLog {
-                    return Err(format!("--nmea {}: a {}, not an NMEA log", log.display(), extra.kind.name()));
-                }
-                input.merge(extra);
-            }
-            return Ok((Origin::Input(Box::new(input)), ship));
-        }
-        let (scenario, default_ship) = match &self.scenario {
-            Some(path) => {
-                let s = Scenario::load(path)?;
+        let (scenario, default_ship) = match self.input.load_scenario()? {
+            Some(s) => {
                 let model = match &s.ownship.ship_model {
                     Some(m) => Some(radar_ppi::ship::load(std::path::Path::new(m))?),
                     None => None,
@@ -158,32 +124,52 @@ impl ViewOptions {
             }
             None => (Scenario::parse(DEFAULT_SCENE)?, Some(radar_ppi::ship::parse(DEFAULT_SHIP, "patrol_boat.obj")?)),
         };
-        Ok((Origin::Scenario(Box::new(scenario)), ship.or(default_ship)))
-    }
-
-    /// The lever arm to compensate with: given, or the ship model's, or the source's own.
-    pub fn lever_arm(&self, ship: &Option<ShipModel>) -> Option<glam::DVec3> {
-        self.lever_arm.or(ship.as_ref().map(|s| s.lever_arm))
+        let ship = ship.or(default_ship);
+        let lever_arm = self.lever_arm.or(ship.as_ref().map(|s| s.lever_arm));
+        let doppler = DopplerSetup::Given(radar_ppi::doppler::simulate::config_for(&scenario, 1, lever_arm));
+        Ok((scenario_input(scenario, ScenarioRun { rotations: None, iq: true }), doppler, ship))
     }
 }
 
+/// How long the first rotation from a live radar may take to arrive.
+const FIRST_ROTATION_WAIT: Duration = Duration::from_secs(10);
+
 /// A source opened, its first rotation already read (so the PPI is whole from the first
-/// frame), with what the app needs to start.
+/// frame), with what the viewer is built from.
 pub struct Started {
-    feed: Feed,
-    first: Batch,
-    info: FeedInfo,
+    input: Input,
+    first: Vec<Event>,
+    doppler: DopplerSetup,
     ship: Option<ShipModel>,
 }
 
-/// Opens the source of `options` (before any window, so a bad input is a plain error).
+/// Opens the source of `options` and reads its first rotation (before any window, so a bad
+/// input is a plain error).
 pub fn start(options: &ViewOptions) -> Result<Started, String> {
-    let (origin, ship) = options.origin()?;
-    let mut feed = Feed::new(origin, options.lever_arm(&ship))?;
-    let mut first = Batch::default();
-    feed.advance_rotation(&mut first)?;
-    let info = FeedInfo::of(&feed)?;
-    Ok(Started { feed, first, info, ship })
+    let (mut input, doppler, ship) = options.open()?;
+    // An engine of its own tells where the first rotation ends (the window's is built on
+    // eframe's device, which does not exist yet).
+    let mut probe = Engine::new(EngineConfig { source: options.input.radar, ..Default::default() });
+    let mut first = Vec::new();
+    let mut sweeps = 0;
+    let deadline = Instant::now() + FIRST_ROTATION_WAIT;
+    while Instant::now() < deadline {
+        let event = match input.poll(Duration::from_millis(50)) {
+            Poll::Event(e) => e,
+            Poll::Idle => continue,
+            Poll::End => break,
+        };
+        let step = probe.push_ref(&event).map_err(|e| e.to_string())?;
+        first.push(event);
+        sweeps += step.admitted as usize;
+        if step.bow.is_some() {
+            break;
+        }
+    }
+    if sweeps == 0 {
+        return Err(format!("no sweeps: none in the {}, or none arrived within 10 s", input.kind.name()));
+    }
+    Ok(Started { input, first, doppler, ship })
 }
 
 /// A viewer for `options` on `render_state`'s device: live, or clocked by frames at
@@ -196,21 +182,36 @@ pub fn viewer(
     viewer_of(start(options)?, options, render_state, frame_dt_s)
 }
 
-/// `viewer`, for a source already opened.
+/// `viewer`, for a source already opened: the engine on eframe's device, the first
+/// rotation drawn.
 pub fn viewer_of(
     started: Started,
     options: &ViewOptions,
     render_state: &eframe::egui_wgpu::RenderState,
     frame_dt_s: Option<f64>,
 ) -> Result<ViewerApp, String> {
-    let Started { feed, first, info, ship } = started;
+    let Started { input, first, doppler, ship } = started;
+    let gpu = GpuContext::from_device(
+        render_state.device.clone(),
+        render_state.queue.clone(),
+        render_state.adapter.get_info(),
+    );
+    let adapter = gpu.describe();
+    let mut config = PpiConfig::new(512, 1.0, 1);
+    config.palette = options.palette();
+    let setup = DisplaySetup { config, range_from_input: true, backend: DisplayBackend::Gpu(gpu), keep_history: true };
+    let engine = Engine::new(EngineConfig { source: options.input.radar, doppler, doppler_gpu: None });
+    let mut feed = Feed::new(input, engine.with_display(setup), first);
+    let mut batch = Batch::default();
+    feed.advance_rotation(&mut batch)?;
+    let info = FeedInfo::of(&feed, adapter)?;
     let clock = match frame_dt_s {
         Some(dt_s) => Clock::Frames { feed: Box::new(feed), dt_s, paused: false },
-        None => Clock::Live(LiveFeed::start(feed, options.speed)),
+        None => Clock::Live(LiveFeed::start(feed, options.speed())),
     };
     let mut app = ViewerApp::new(render_state, clock, info, ship)?;
-    app.settings.palette = options.palette;
-    app.settings.view = options.view;
-    app.preload(first);
+    app.settings.palette = options.palette();
+    app.settings.view = options.view();
+    app.preload(batch);
     Ok(app)
 }

@@ -55,7 +55,7 @@ fn main_screen_snapshot() {
     until_targets(&mut h, 80);
     h.run_steps(2);
     let app = h.state();
-    assert!(app.ppi().is_some(), "the PPI is drawn");
+    assert!(app.engine().display().is_some(), "the PPI is drawn");
     assert!(app.stats.sweeps > 2048, "at least a rotation drawn: {}", app.stats.sweeps);
     assert_eq!(app.dropped_sweeps(), 0);
     // The window shows what an operator reads off it.
@@ -84,7 +84,8 @@ fn range_keys_and_buttons_change_the_scale() {
     h.run_steps(1);
     assert_eq!(h.state().settings.range_m(), 0.5 * 1852.0);
     // The PPI was rebuilt for the new range and still has the picture (from its history).
-    let ppi = h.state().ppi().unwrap();
+    let engine = h.state().engine();
+    let ppi = engine.display().unwrap();
     assert_eq!(ppi.config().display_range_m, 0.5 * 1852.0);
     let image = ppi.image().unwrap();
     let drawn = image.pixels().filter(|p| p.0[3] == 255).count() as f64;
@@ -102,7 +103,7 @@ fn orientation_key_turns_the_picture_head_up_then_course_up() {
     h.run_steps(2);
     assert_eq!(h.state().settings.view, View::HeadUp);
     assert_eq!(h.state().up_deg(), heading, "head-up: the bow is up");
-    assert_eq!(h.state().ppi().unwrap().config().orientation, radar_ppi::Orientation::HeadUp);
+    assert_eq!(h.state().engine().display().unwrap().config().orientation, radar_ppi::Orientation::HeadUp);
     h.key_press(egui::Key::O);
     h.run_steps(2);
     assert_eq!(h.state().settings.view, View::CourseUp);
@@ -216,7 +217,7 @@ fn a_capture_replays_with_its_doppler_marks_and_the_table_says_n_a() {
     let mut h = harness(&rs, 0.5, &["--input", &vt]);
     h.run_steps(8);
     let app = h.state();
-    assert!(app.doppler_note.as_deref().is_some_and(|n| n.contains("radar")), "{:?}", app.doppler_note);
+    assert!(app.doppler_note.as_deref().is_some_and(|n| n.contains("no I/Q")), "{:?}", app.doppler_note);
     assert!(app.marks.is_some(), "the radar's own Doppler marks are an overlay");
     assert!(app.stats.sweeps > 2048);
     assert!(h.query_all_by_label_contains("Doppler n/a").next().is_some());
@@ -233,7 +234,8 @@ fn a_live_radar_on_udp_multicast_is_drawn_as_it_arrives() {
     let Some(rs) = render_state() else { return };
     // 150 frames of the HALO capture (4 800 spokes, over two rotations) sent to a group on
     // loopback, as the radar would send them.
-    let (datagrams, _) = radar_ppi::ingest::pcap::read(std::path::Path::new(&capture("halo_and_0183.pcap"))).unwrap();
+    let bytes = std::fs::read(capture("halo_and_0183.pcap")).unwrap();
+    let (datagrams, _) = radar_ppi::ingest::capture::parse(&bytes).unwrap();
     let frames: Vec<Vec<u8>> = datagrams
         .into_iter()
         .filter(|d| radar_ppi::ingest::navico::is_spoke_frame(&d.payload))

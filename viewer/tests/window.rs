@@ -48,7 +48,15 @@ fn bad_options_exit_2_with_the_reason() {
     let run = Command::new(env!("CARGO_BIN_EXE_radar-ppi-view")).args(["--speed", "7"]).output().unwrap();
     assert_eq!(run.status.code(), Some(2));
     let err = String::from_utf8_lossy(&run.stderr);
-    assert!(err.starts_with("radar-ppi view: --speed 7: expected 1|4|max"), "{err}");
+    assert!(
+        err.starts_with("radar-ppi view: invalid value '7' for '--speed <SPEED>' [possible values: 1, 4, max]"),
+        "{err}"
+    );
+    // The same input arguments as radar-ppi's, and help is an answer.
+    let help = Command::new(env!("CARGO_BIN_EXE_radar-ppi-view")).arg("--help").output().unwrap();
+    assert_eq!(help.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&help.stdout);
+    assert!(["--input", "--udp", "--nmea", "--radar", "--attitude-signs"].iter().all(|f| text.contains(f)), "{text}");
     // A missing input is said before any window is opened.
     let run =
         Command::new(env!("CARGO_BIN_EXE_radar-ppi-view")).args(["--input", "/nonexistent.pcap"]).output().unwrap();

@@ -1,0 +1,169 @@
+//! The engine's display: a `Ppi` built when the first sweep of its source says how many
+//! samples a sweep holds (and, unless given, the range), fed in batches, with the last
+//! rotation or so kept so that a change of settings redraws the picture at once.
+
+use crate::config::PpiConfig;
+use crate::gpu::GpuContext;
+use crate::ppi::Ppi;
+use crate::sweep::Sweep;
+use std::collections::VecDeque;
+
+/// Where a display runs.
+#[derive(Clone, Debug)]
+pub enum DisplayBackend {
+    /// The CPU reference.
+    Cpu,
+    /// The GPU, on this device.
+    Gpu(GpuContext),
+}
+
+/// How to build a display.
+#[derive(Clone, Debug)]
+pub struct DisplaySetup {
+    /// Its settings; `samples` comes from the first sweep drawn, and `display_range_m` too
+    /// when `range_from_input` is set.
+    pub config: PpiConfig,
+    pub range_from_input: bool,
+    pub backend: DisplayBackend,
+    /// Keep about a rotation of sweeps, to redraw after `reconfigure` (costs their memory).
+    pub keep_history: bool,
+}
+
+impl DisplaySetup {
+    /// A display of `size` pixels at the radar's own range, on `backend`.
+    pub fn new(size: u32, backend: DisplayBackend) -> Self {
+        DisplaySetup { config: PpiConfig::new(size, 1.0, 1), range_from_input: true, backend, keep_history: false }
+    }
+}
+
+/// Sweeps kept for a redraw before a rotation's length is known, and at most.
+const HISTORY_DEFAULT: usize = 4096;
+const HISTORY_MAX: usize = 16_384;
+
+pub(crate) struct Display {
+    setup: DisplaySetup,
+    ppi: Option<Ppi>,
+    /// Sweeps waiting to be drawn in one batch.
+    pending: Vec<Sweep>,
+    history: VecDeque<Sweep>,
+    history_len: usize,
+    /// Sweeps of this rotation that carry the radar's own Doppler marks, and of the last.
+    marks: Vec<Sweep>,
+    last_marks: Vec<Sweep>,
+    /// Degrees subtracted from each heading as it is drawn: course-up turns north-up this way.
+    up_deg: f64,
+}
+
+impl Display {
+    pub(crate) fn new(setup: DisplaySetup) -> Self {
+        Display {
+            setup,
+            ppi: None,
+            pending: Vec::new(),
+            history: VecDeque::new(),
+            history_len: HISTORY_DEFAULT,
+            marks: Vec::new(),
+            last_marks: Vec::new(),
+            up_deg: 0.0,
+        }
+    }
+
+    pub(crate) fn ppi(&self) -> Option<&Ppi> {
+        self.ppi.as_ref()
+    }
+
+    pub(crate) fn ppi_mut(&mut self) -> Option<&mut Ppi> {
+        self.ppi.as_mut()
+    }
+
+    /// One sweep of the display's source (without its I/Q).
+    pub(crate) fn push(&mut self, sweep: Sweep) -> Result<(), String> {
+        if self.ppi.is_none() {
+            let mut config = self.setup.config.clone();
+            config.samples = sweep.amplitude.len() as u32;
+            if self.setup.range_from_input {
+                config.display_range_m = sweep.range_m;
+            }
+            self.ppi = Some(self.build(config)?);
+        }
+        if !sweep.doppler.is_empty() {
+            self.marks.push(sweep.clone());
+        }
+        self.pending.push(sweep);
+        let batch = self.ppi.as_ref().map_or(256, |p| p.config().max_batch as usize);
+        if self.pending.len() >= batch {
+            self.flush();
+        }
+        Ok(())
+    }
+
+    fn build(&self, config: PpiConfig) -> Result<Ppi, String> {
+        match &self.setup.backend {
+            DisplayBackend::Cpu => Ppi::new_cpu(config),
+            DisplayBackend::Gpu(ctx) => Ppi::new_gpu(config, ctx),
+        }
+    }
+
+    /// Draws the sweeps waiting.
+    pub(crate) fn flush(&mut self) {
+        if let Some(ppi) = &mut self.ppi {
+            push_turned(ppi, &self.pending, self.up_deg);
+        }
+        if self.setup.keep_history {
+            self.history.extend(self.pending.drain(..));
+            while self.history.len() > self.history_len {
+                self.history.pop_front();
+            }
+        } else {
+            self.pending.clear();
+        }
+    }
+
+    /// The antenna passed the bow: the rotation's marks become the last rotation's.
+    pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) {
+        self.flush();
+        self.last_marks = std::mem::take(&mut self.marks);
+        if let Some(n) = sweeps_per_rotation {
+            self.history_len = (n + n / 8 + 2).min(HISTORY_MAX);
+        }
+    }
+
+    /// The sweeps with the radar's own Doppler marks of the last whole rotation (of the one
+    /// in progress before the first pass of the bow).
+    pub(crate) fn radar_marks(&self) -> &[Sweep] {
+        if self.last_marks.is_empty() { &self.marks } else { &self.last_marks }
+    }
+
+    /// Builds the display again with `config` (its sample count kept), turned by `up_deg`,
+    /// and redraws what the history holds.
+    pub(crate) fn reconfigure(&mut self, mut config: PpiConfig, up_deg: f64) -> Result<(), String> {
+        self.flush();
+        self.up_deg = up_deg;
+        let Some(old) = &self.ppi else {
+            self.setup.config = config;
+            self.setup.range_from_input = false;
+            return Ok(());
+        };
+        config.samples = old.config().samples;
+        let mut ppi = self.build(config)?;
+        push_turned(&mut ppi, self.history.make_contiguous(), self.up_deg);
+        self.ppi = Some(ppi);
+        Ok(())
+    }
+}
+
+/// Draws sweeps, their headings turned by `up_deg` (copies only when it is not zero).
+fn push_turned(ppi: &mut Ppi, sweeps: &[Sweep], up_deg: f64) {
+    if up_deg == 0.0 {
+        ppi.push(sweeps);
+        return;
+    }
+    let turned: Vec<Sweep> = sweeps
+        .iter()
+        .map(|s| Sweep {
+            heading_deg: s.heading_deg.map(|h| (h as f64 - up_deg).rem_euclid(360.0) as f32),
+            ..s.clone()
+        })
+        .collect();
+    ppi.push(&turned);
+}

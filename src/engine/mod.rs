@@ -1,0 +1,283 @@
+//! The engine: the one place where events become pictures and target rows.
+//!
+//! Events arrive one at a time from any source (`ingest::input::Input`: a capture, a
+//! recording, live UDP, the simulator) — sweeps, heading, attitude, own ship's velocity, the
+//! radar's settings. The engine
+//!
+//! 1. admits the sweeps of the one source its display draws (`sources`), counting others;
+//! 2. gives a sweep without its own heading the compass's, while fresh (`HEADING_STALE_S`);
+//! 3. tracks the antenna's rotations (`rotation`: the only bow-pass detector there is);
+//! 4. feeds the Doppler processor (`doppler`): sweeps with I/Q, attitude, own ship's
+//!    velocity, the ends of scans;
+//! 5. draws the sweeps in batches on its display (`display`: a `Ppi`, built when the first
+//!    sweep says its sample count), keeping about a rotation to redraw after a change.
+//!
+//! Each `push` says what happened (`Step`): whether the sweep was drawn, the pass of the
+//! bow it made, and the Doppler rows of scans completed. The commands, the viewer and the
+//! replays are loops over an input that push into an engine. A tracker, or a second display
+//! (range B beside range A), plugs in here: another consumer of the admitted sweeps and of
+//! the rows, fed in step 4 and 5's place.
+
+pub mod display;
+pub mod doppler;
+pub mod rotation;
+pub mod sources;
+
+pub use display::{DisplayBackend, DisplaySetup};
+pub use doppler::{DEFAULT_LEVER_ARM, DopplerSetup};
+pub use rotation::{BowPass, RotationTracker};
+pub use sources::{SourceChoice, Sources};
+
+use crate::config::PpiConfig;
+use crate::doppler::processor::TargetRow;
+use crate::gpu::{GpuContext, GpuError};
+use crate::ingest::event::Event;
+use crate::ppi::Ppi;
+use crate::sweep::Sweep;
+use display::Display;
+use doppler::DopplerStage;
+
+/// How long a compass reading stands for the sweeps after it, seconds: a heading older than
+/// this is not used to draw north-up (the sweep is then refused as heading-less).
+pub const HEADING_STALE_S: f64 = 5.0;
+
+/// What an engine is built from.
+#[derive(Clone, Debug, Default)]
+pub struct EngineConfig {
+    /// The source its display draws and its Doppler processor reads.
+    pub source: SourceChoice,
+    pub doppler: DopplerSetup,
+    /// The device the Doppler processor's pulse-pair pass runs on; the CPU when None.
+    pub doppler_gpu: Option<GpuContext>,
+}
+
+/// Why the engine could not go on.
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    #[error("display: {0}")]
+    Display(String),
+    #[error("doppler: {0}")]
+    Doppler(String),
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+}
+
+/// What one event did.
+#[derive(Clone, Debug, Default)]
+pub struct Step {
+    /// The event was a sweep of the chosen source (drawn, if there is a display).
+    pub admitted: bool,
+    /// The sweep passed the bow.
+    pub bow: Option<BowPass>,
+    /// Rows of Doppler scans this event completed.
+    pub rows: Vec<TargetRow>,
+}
+
+/// Own ship as the sensors last said.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Ownship {
+    /// Degrees true: the compass's, or the last sweep's own.
+    pub heading_deg: Option<f64>,
+    /// Course over ground, degrees true.
+    pub course_deg: Option<f64>,
+    /// Speed over ground, m/s.
+    pub speed_mps: Option<f64>,
+}
+
+/// See the module docs.
+pub struct Engine {
+    sources: Sources,
+    rotation: RotationTracker,
+    ownship: Ownship,
+    /// The last compass reading: (time, degrees true).
+    compass: Option<(f64, f64)>,
+    doppler: DopplerStage,
+    display: Option<Display>,
+    last_time_s: Option<f64>,
+}
+
+impl Engine {
+    pub fn new(config: EngineConfig) -> Self {
+        Engine {
+            sources: Sources::new(config.source),
+            rotation: RotationTracker::new(),
+            ownship: Ownship::default(),
+            compass: None,
+            doppler: DopplerStage::new(config.doppler, config.doppler_gpu),
+            display: None,
+            last_time_s: None,
+        }
+    }
+
+    /// The engine with a display, built as `setup` says at the first sweep drawn.
+    pub fn with_display(mut self, setup: DisplaySetup) -> Self {
+        self.display = Some(Display::new(setup));
+        self
+    }
+
+    /// One event, in the order the input gives them.
+    pub fn push(&mut self, event: Event) -> Result<Step, EngineError> {
+        self.last_time_s = Some(event.time_s());
+        match event {
+            Event::Sweep(sweep) => return self.sweep(sweep),
+            Event::Heading { t_s, degrees } => {
+                self.compass = Some((t_s, degrees));
+                self.ownship.heading_deg = Some(degrees);
+            }
+            Event::Attitude(a) => self.doppler.attitude(a),
+            Event::Velocity { speed_mps, course_deg, .. } => {
+                self.ownship.speed_mps = Some(speed_mps);
+                self.ownship.course_deg = Some(course_deg);
+                self.doppler.ownship(speed_mps, course_deg);
+            }
+            Event::Radar(info) => self.doppler.radar(info),
+        }
+        Ok(Step::default())
+    }
+
+    /// `push` for a caller that keeps the event (a writer): the engine copies only what it
+    /// keeps, so with neither display nor Doppler a sweep is not copied at all.
+    pub fn push_ref(&mut self, event: &Event) -> Result<Step, EngineError> {
+        match event {
+            Event::Sweep(s) if self.display.is_none() && self.doppler.unavailable().is_some() => {
+                if !self.sources.admit(s.source) {
+                    return Ok(Step::default());
+                }
+                let bow = self.track(s);
+                Ok(Step { admitted: true, bow, rows: Vec::new() })
+            }
+            other => self.push(other.clone()),
+        }
+    }
+
+    fn sweep(&mut self, mut sweep: Sweep) -> Result<Step, EngineError> {
+        if !self.sources.admit(sweep.source) {
+            return Ok(Step::default());
+        }
+        if sweep.heading_deg.is_none() {
+            sweep.heading_deg = self
+                .compass
+                .filter(|(t, _)| sweep.time_s - t <= HEADING_STALE_S && sweep.time_s >= *t)
+                .map(|(_, h)| h as f32);
+        }
+        let bow = self.track(&sweep);
+        let rows = self.doppler.sweep(&sweep).map_err(EngineError::Doppler)?;
+        if let Some(d) = &mut self.display {
+            sweep.iq = None;
+            d.push(sweep).map_err(EngineError::Display)?;
+        }
+        Ok(Step { admitted: true, bow, rows })
+    }
+
+    /// Own ship's heading and the rotation from an admitted sweep; at a pass of the bow the
+    /// Doppler scan ends and the display starts its next rotation.
+    fn track(&mut self, sweep: &Sweep) -> Option<BowPass> {
+        if let Some(h) = sweep.heading_deg {
+            self.ownship.heading_deg = Some(h as f64);
+        }
+        let bow = self.rotation.observe(sweep.azimuth_deg, sweep.time_s);
+        if bow.is_some() {
+            self.doppler.end_scan();
+            let per_rotation = self.rotation.sweeps_per_rotation();
+            if let Some(d) = &mut self.display {
+                d.bow_pass(per_rotation);
+            }
+        }
+        bow
+    }
+
+    /// The end of the input: draws what waits and processes the scans still waiting for
+    /// attitude; their rows.
+    pub fn finish(&mut self) -> Result<Vec<TargetRow>, EngineError> {
+        if let Some(d) = &mut self.display {
+            d.flush();
+            if let Some(p) = d.ppi_mut() {
+                p.flush();
+            }
+        }
+        self.doppler.finish().map_err(EngineError::Doppler)
+    }
+
+    /// Draws the sweeps waiting for a full batch (before reading the picture mid-stream).
+    pub fn flush_display(&mut self) {
+        if let Some(d) = &mut self.display {
+            d.flush();
+        }
+    }
+
+    /// The display's picture, once a sweep has been drawn (waits for the GPU).
+    pub fn image(&mut self) -> Result<Option<image::RgbaImage>, EngineError> {
+        self.flush_display();
+        match self.display() {
+            Some(p) => Ok(Some(p.image()?)),
+            None => Ok(None),
+        }
+    }
+
+    /// The display, once its first sweep has built it.
+    pub fn display(&self) -> Option<&Ppi> {
+        self.display.as_ref()?.ppi()
+    }
+
+    /// The display, for changes that apply in place (palette, gain, trails).
+    pub fn display_mut(&mut self) -> Option<&mut Ppi> {
+        self.display.as_mut()?.ppi_mut()
+    }
+
+    /// Builds the display again with other settings (its sample count kept), turned so that
+    /// true bearing `up_deg` is up in north-up (course-up; 0 otherwise), and redraws the
+    /// sweeps it keeps (`DisplaySetup::keep_history`).
+    pub fn reconfigure_display(&mut self, config: PpiConfig, up_deg: f64) -> Result<(), EngineError> {
+        match &mut self.display {
+            Some(d) => d.reconfigure(config, up_deg).map_err(EngineError::Display),
+            None => Err(EngineError::Display("this engine has no display".into())),
+        }
+    }
+
+    /// The sweeps carrying the radar's own Doppler marks (HALO VelocityTrack) of the last
+    /// whole rotation drawn.
+    pub fn radar_marks(&self) -> &[Sweep] {
+        self.display.as_ref().map_or(&[], |d| d.radar_marks())
+    }
+
+    /// Measures a target where the operator points (range m, true bearing °) every scan from
+    /// now on; its id, or None when the input gives no Doppler.
+    pub fn add_operator_target(&mut self, range_m: f64, bearing_deg: f64) -> Option<u32> {
+        self.doppler.add_operator_target(range_m, bearing_deg)
+    }
+
+    pub fn rotation(&self) -> &RotationTracker {
+        &self.rotation
+    }
+
+    pub fn sources(&self) -> &Sources {
+        &self.sources
+    }
+
+    pub fn ownship(&self) -> Ownship {
+        self.ownship
+    }
+
+    pub fn doppler(&self) -> &doppler::DopplerStage {
+        &self.doppler
+    }
+
+    /// Time of the last event pushed.
+    pub fn time_s(&self) -> Option<f64> {
+        self.last_time_s
+    }
+
+    /// One line: the sources seen (when there was more than one) and what the display did
+    /// with the sweeps.
+    pub fn summary(&self) -> String {
+        let mut parts = Vec::new();
+        let sources = self.sources.summary();
+        if !sources.is_empty() {
+            parts.push(sources);
+        }
+        if let Some(p) = self.display() {
+            parts.push(p.counters().summary());
+        }
+        parts.join("; ")
+    }
+}

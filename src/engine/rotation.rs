@@ -1,0 +1,133 @@
+//! The one rotation tracker: it watches the antenna azimuth of one source's sweeps and says
+//! when the antenna passes the bow (the azimuth falls back by more than half a turn), whether
+//! that pass closed a whole rotation, how many sweeps a rotation holds and how fast it turns.
+//!
+//! The span before the first pass closes a rotation only when it covered a whole turn (a
+//! stream that starts at the bow, as the simulator's does); a capture that starts part-way
+//! round gives a partial first turn, which is not counted.
+
+use std::collections::VecDeque;
+
+/// A pass of the bow, as the sweep that makes it arrives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BowPass {
+    /// Time of the sweep that passed the bow.
+    pub time_s: f64,
+    /// Whether the turn it ends was whole (false for a stream's partial first turn).
+    pub closed_rotation: bool,
+    /// Whole rotations completed so far, this one included.
+    pub rotations: u64,
+    /// Seconds since the previous pass, once there was one.
+    pub period_s: Option<f64>,
+}
+
+/// Azimuth steps remembered for the sweeps-per-rotation estimate.
+const STEPS_KEPT: usize = 512;
+
+/// Watches azimuths; see the module docs.
+#[derive(Clone, Debug, Default)]
+pub struct RotationTracker {
+    last_azimuth: Option<f32>,
+    /// Degrees turned since the stream began, up to the first pass.
+    first_turn_deg: f64,
+    largest_step_deg: f64,
+    passes: u64,
+    rotations: u64,
+    first_pass_s: Option<f64>,
+    last_pass_s: Option<f64>,
+    steps: VecDeque<f32>,
+}
+
+impl RotationTracker {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// One sweep's antenna azimuth (degrees from the bow) at its time; the pass of the bow
+    /// it makes, if it makes one.
+    pub fn observe(&mut self, azimuth_deg: f32, time_s: f64) -> Option<BowPass> {
+        let last = self.last_azimuth.replace(azimuth_deg);
+        let last = last?;
+        let step = (azimuth_deg - last).rem_euclid(360.0);
+        if step > 1e-4 {
+            if self.steps.len() == STEPS_KEPT {
+                self.steps.pop_front();
+            }
+            self.steps.push_back(step);
+        }
+        if azimuth_deg + 180.0 >= last {
+            if self.passes == 0 && azimuth_deg > last {
+                self.first_turn_deg += (azimuth_deg - last) as f64;
+                self.largest_step_deg = self.largest_step_deg.max((azimuth_deg - last) as f64);
+            }
+            return None;
+        }
+        // The first turn is whole if what it covered, with the steps into and out of it,
+        // makes 360°.
+        let closed = self.passes > 0 || self.first_turn_deg + 2.0 * self.largest_step_deg.max(step as f64) >= 360.0;
+        self.passes += 1;
+        self.rotations += closed as u64;
+        let period_s = self.last_pass_s.map(|t| time_s - t);
+        self.first_pass_s.get_or_insert(time_s);
+        self.last_pass_s = Some(time_s);
+        Some(BowPass { time_s, closed_rotation: closed, rotations: self.rotations, period_s })
+    }
+
+    /// Whole rotations completed.
+    pub fn rotations(&self) -> u64 {
+        self.rotations
+    }
+
+    /// Passes of the bow seen.
+    pub fn passes(&self) -> u64 {
+        self.passes
+    }
+
+    /// Sweeps the radar sends a rotation: a turn over the median azimuth step of recent
+    /// sweeps (sweeps lost on the way do not change it). None before two sweeps.
+    pub fn sweeps_per_rotation(&self) -> Option<usize> {
+        let mut steps: Vec<f32> = self.steps.iter().copied().collect();
+        steps.sort_by(f32::total_cmp);
+        let step = *steps.get(steps.len() / 2)?;
+        Some((360.0 / step).round() as usize)
+    }
+
+    /// Rotations per minute, from the times of the passes of the bow; None before two.
+    pub fn rotations_per_minute(&self) -> Option<f64> {
+        let (first, last) = (self.first_pass_s?, self.last_pass_s?);
+        (self.passes >= 2 && last > first).then(|| 60.0 * (self.passes - 1) as f64 / (last - first))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(start_deg: f32, step_deg: f32, sweeps: usize) -> (RotationTracker, Vec<BowPass>) {
+        let mut t = RotationTracker::new();
+        let passes = (0..sweeps)
+            .filter_map(|k| t.observe((start_deg + k as f32 * step_deg).rem_euclid(360.0), k as f64))
+            .collect();
+        (t, passes)
+    }
+
+    #[test]
+    fn a_stream_from_the_bow_closes_a_rotation_at_its_first_pass() {
+        let (t, passes) = run(0.0, 360.0 / 2048.0, 2 * 2048 + 1);
+        assert_eq!(passes.len(), 2);
+        assert!(passes[0].closed_rotation);
+        assert_eq!(t.rotations(), 2);
+        assert_eq!(t.sweeps_per_rotation(), Some(2048));
+        assert_eq!(passes[1].period_s, Some(2048.0));
+    }
+
+    #[test]
+    fn a_stream_from_part_way_round_does_not_count_its_first_turn() {
+        let (t, passes) = run(53.0, 360.0 / 2048.0, 3 * 2048);
+        assert!(!passes[0].closed_rotation);
+        assert!(passes[1].closed_rotation);
+        assert_eq!(t.rotations(), passes.len() as u64 - 1);
+        // One pass a 2048 sweeps at one sweep a second: 60/2048 rpm.
+        assert!((t.rotations_per_minute().unwrap() - 60.0 / 2048.0).abs() < 1e-9);
+    }
+}

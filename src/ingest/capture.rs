@@ -1,0 +1,374 @@
+//! Packet captures read as a stream: libpcap and pcapng files (plain or gzip), through the
+//! `pcap-parser` crate, with Ethernet (VLAN-tagged too), Linux "cooked" SLL and SLL2 (what
+//! `tcpdump -i any` writes) and raw IPv4 link types; IPv4 fragments reassembled; UDP
+//! datagrams out, one at a time, so memory does not grow with the capture's length.
+//!
+//! Bad input — a record cut short, a non-IPv4 or non-UDP packet, a fragment that never
+//! completes — is counted in `PcapStats` and skipped; the datagrams around it are kept.
+//! (The small capture *writer* `convert` needs stays in `pcap`: no crate writes one as
+//! plainly.)
+
+use pcap_parser::pcapng::Block;
+use pcap_parser::traits::PcapReaderIterator;
+use pcap_parser::{Linktype, PcapBlockOwned, PcapError};
+use std::collections::HashMap;
+use std::io::Read;
+
+/// One UDP datagram from a capture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Datagram {
+    /// Capture time, seconds since the Unix epoch.
+    pub time_s: f64,
+    pub src: [u8; 4],
+    pub dst: [u8; 4],
+    pub src_port: u16,
+    pub dst_port: u16,
+    pub payload: Vec<u8>,
+}
+
+impl Datagram {
+    /// Where it was sent: the group (or host) and port that tell one radar stream from another.
+    pub fn destination(&self) -> std::net::SocketAddrV4 {
+        std::net::SocketAddrV4::new(self.dst.into(), self.dst_port)
+    }
+}
+
+/// What was read and skipped, and why.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PcapStats {
+    pub records: u64,
+    pub datagrams: u64,
+    /// Records cut short by the end of the file.
+    pub truncated: u64,
+    /// Not IPv4 UDP (ARP, IPv6, TCP, …), or a link type this reader does not know.
+    pub not_udp: u64,
+    /// Malformed IPv4 or UDP headers.
+    pub malformed: u64,
+    /// Fragmented datagrams never completed (at the end, or pushed out by newer ones).
+    pub incomplete: u64,
+}
+
+impl PcapStats {
+    pub fn summary(&self) -> String {
+        format!(
+            "{} records, {} UDP datagrams; skipped: {} truncated, {} not UDP, {} malformed, {} incomplete fragments",
+            self.records, self.datagrams, self.truncated, self.not_udp, self.malformed, self.incomplete
+        )
+    }
+}
+
+/// True when `bytes` start like a pcap or pcapng file.
+pub fn looks_like_capture(bytes: &[u8]) -> bool {
+    bytes.len() >= 4
+        && matches!(
+            &bytes[..4],
+            [0xd4, 0xc3, 0xb2, 0xa1]
+                | [0xa1, 0xb2, 0xc3, 0xd4]
+                | [0x4d, 0x3c, 0xb2, 0xa1]
+                | [0xa1, 0xb2, 0x3c, 0x4d]
+                | [0x0a, 0x0d, 0x0d, 0x0a]
+        )
+}
+
+/// Bytes the reader buffers: more than the largest record (a 64 KiB snap length plus headers).
+const BUFFER: usize = 1 << 20;
+
+/// Fragmented datagrams reassembled at once at most; the oldest gives way to a new one.
+const MAX_REASSEMBLING: usize = 64;
+
+/// A capture's datagrams, read as they are needed.
+pub struct CaptureReader {
+    reader: Box<dyn PcapReaderIterator + Send>,
+    /// Per pcapng interface (or the one of a pcap file): link type, ticks per second, offset.
+    interfaces: Vec<Interface>,
+    fragments: HashMap<([u8; 4], [u8; 4], u16), Fragments>,
+    pub stats: PcapStats,
+    done: bool,
+}
+
+#[derive(Clone, Copy)]
+struct Interface {
+    link: Linktype,
+    ticks_per_s: u64,
+    offset_s: i64,
+}
+
+impl CaptureReader {
+    /// A reader of the capture `input` holds (pcap or pcapng, already gunzipped).
+    pub fn new(input: impl Read + Send + 'static) -> Result<Self, String> {
+        let reader = pcap_parser::create_reader(BUFFER, input).map_err(|e| match e {
+            PcapError::Eof | PcapError::Incomplete(_) => "too short for a capture header".to_string(),
+            PcapError::HeaderNotRecognized => "not a pcap or pcapng file (bad magic)".to_string(),
+            other => format!("not a capture: {other}"),
+        })?;
+        Ok(CaptureReader {
+            reader,
+            interfaces: Vec::new(),
+            fragments: HashMap::new(),
+            stats: PcapStats::default(),
+            done: false,
+        })
+    }
+
+    /// The next block's datagram, if it held one; None at the end. `Some(None)` for a block
+    /// that held none (a header, a fragment, a skipped packet).
+    fn next_block(&mut self) -> Option<Option<Datagram>> {
+        loop {
+            match self.reader.next() {
+                Ok((consumed, block)) => {
+                    let frame = frame_of(&block, &mut self.interfaces);
+                    let datagram = frame.map(|(t, link, bytes)| {
+                        self.stats.records += 1;
+                        self.packet(t, link, bytes)
+                    });
+                    self.reader.consume(consumed);
+                    return Some(datagram.flatten());
+                }
+                Err(PcapError::Eof) => return None,
+                Err(PcapError::Incomplete(_)) => {
+                    if self.reader.reader_exhausted() || self.reader.refill().is_err() {
+                        self.stats.truncated += 1;
+                        return None;
+                    }
+                }
+                Err(_) => {
+                    // A block the parser cannot read: everything after it is lost to it.
+                    self.stats.truncated += 1;
+                    return None;
+                }
+            }
+        }
+    }
+
+    fn packet(&mut self, time_s: f64, link: Linktype, frame: Vec<u8>) -> Option<Datagram> {
+        let ip = match ip_packet(link, &frame) {
+            Ok(ip) => ip,
+            Err(skip) => {
+                self.count(skip);
+                return None;
+            }
+        };
+        match ipv4(ip, time_s, &mut self.fragments) {
+            Ok(Some(d)) => {
+                self.stats.datagrams += 1;
+                Some(d)
+            }
+            Ok(None) => {
+                self.bound_fragments();
+                None
+            }
+            Err(skip) => {
+                self.count(skip);
+                None
+            }
+        }
+    }
+
+    fn count(&mut self, skip: Skip) {
+        match skip {
+            Skip::NotUdp => self.stats.not_udp += 1,
+            Skip::Malformed => self.stats.malformed += 1,
+        }
+    }
+
+    /// Keeps the reassembly table bounded: a flood of fragments that never complete cannot
+    /// grow it.
+    fn bound_fragments(&mut self) {
+        while self.fragments.len() > MAX_REASSEMBLING {
+            let oldest = self.fragments.iter().min_by(|a, b| a.1.time_s.total_cmp(&b.1.time_s)).map(|(k, _)| *k);
+            if let Some(k) = oldest {
+                self.fragments.remove(&k);
+                self.stats.incomplete += 1;
+            }
+        }
+    }
+}
+
+impl Iterator for CaptureReader {
+    type Item = Datagram;
+
+    fn next(&mut self) -> Option<Datagram> {
+        while !self.done {
+            match self.next_block() {
+                Some(Some(d)) => return Some(d),
+                Some(None) => {}
+                None => {
+                    self.done = true;
+                    self.stats.incomplete += self.fragments.len() as u64;
+                    self.fragments.clear();
+                }
+            }
+        }
+        None
+    }
+}
+
+/// The packet a block holds (time, link type, bytes), recording interfaces as they are
+/// described; None for blocks that hold no packet.
+fn frame_of(block: &PcapBlockOwned, interfaces: &mut Vec<Interface>) -> Option<(f64, Linktype, Vec<u8>)> {
+    match block {
+        PcapBlockOwned::LegacyHeader(h) => {
+            let ticks_per_s = if h.is_nanosecond_precision() { 1_000_000_000 } else { 1_000_000 };
+            interfaces.clear();
+            interfaces.push(Interface { link: h.network, ticks_per_s, offset_s: 0 });
+            None
+        }
+        PcapBlockOwned::Legacy(b) => {
+            let i = *interfaces.first()?;
+            let t = b.ts_sec as f64 + b.ts_usec as f64 / i.ticks_per_s as f64;
+            Some((t, i.link, b.data.to_vec()))
+        }
+        PcapBlockOwned::NG(Block::SectionHeader(_)) => {
+            interfaces.clear();
+            None
+        }
+        PcapBlockOwned::NG(Block::InterfaceDescription(idb)) => {
+            let ticks_per_s = idb.ts_resolution().unwrap_or(1_000_000).max(1);
+            interfaces.push(Interface { link: idb.linktype, ticks_per_s, offset_s: idb.ts_offset() });
+            None
+        }
+        PcapBlockOwned::NG(Block::EnhancedPacket(epb)) => {
+            let i = *interfaces.get(epb.if_id as usize)?;
+            let ticks = ((epb.ts_high as u64) << 32) | epb.ts_low as u64;
+            let t = i.offset_s as f64 + ticks as f64 / i.ticks_per_s as f64;
+            let len = (epb.caplen as usize).min(epb.data.len());
+            Some((t, i.link, epb.data[..len].to_vec()))
+        }
+        PcapBlockOwned::NG(Block::SimplePacket(spb)) => {
+            let i = *interfaces.first()?;
+            let len = (spb.origlen as usize).min(spb.data.len());
+            Some((0.0, i.link, spb.data[..len].to_vec()))
+        }
+        PcapBlockOwned::NG(_) => None,
+    }
+}
+
+enum Skip {
+    NotUdp,
+    Malformed,
+}
+
+/// The IPv4 packet inside a link-layer frame.
+fn ip_packet(link: Linktype, frame: &[u8]) -> Result<&[u8], Skip> {
+    let be16 = |k: usize| frame.get(k..k + 2).map(|b| u16::from_be_bytes([b[0], b[1]])).ok_or(Skip::Malformed);
+    let (ether, at) = match link {
+        Linktype::ETHERNET => match be16(12)? {
+            0x8100 => (be16(16)?, 18),
+            t => (t, 14),
+        },
+        // SLL: packet type, ARPHRD, address length, 8 address bytes, protocol.
+        Linktype::LINUX_SLL => (be16(14)?, 16),
+        // SLL2: protocol, reserved, interface index, ARPHRD, packet type, address length, address.
+        Linktype::LINUX_SLL2 => (be16(0)?, 20),
+        Linktype::RAW | Linktype::IPV4 => (0x0800, 0),
+        _ => return Err(Skip::NotUdp),
+    };
+    if ether != 0x0800 {
+        return Err(Skip::NotUdp);
+    }
+    frame.get(at..).ok_or(Skip::Malformed)
+}
+
+#[derive(Default)]
+struct Fragments {
+    parts: Vec<(usize, Vec<u8>)>,
+    /// Length of the whole payload, once the last fragment (MF clear) has been seen.
+    total: Option<usize>,
+    time_s: f64,
+}
+
+/// One IPv4 packet: a whole UDP datagram, None while its fragments are incomplete.
+fn ipv4(
+    packet: &[u8],
+    time_s: f64,
+    fragments: &mut HashMap<([u8; 4], [u8; 4], u16), Fragments>,
+) -> Result<Option<Datagram>, Skip> {
+    let be16 = |k: usize| -> Result<u16, Skip> {
+        packet.get(k..k + 2).map(|b| u16::from_be_bytes([b[0], b[1]])).ok_or(Skip::Malformed)
+    };
+    let version_ihl = *packet.first().ok_or(Skip::Malformed)?;
+    let ihl = (version_ihl & 0x0F) as usize * 4;
+    if version_ihl >> 4 != 4 {
+        return Err(Skip::NotUdp);
+    }
+    if ihl < 20 {
+        return Err(Skip::Malformed);
+    }
+    let total = be16(2)? as usize;
+    let id = be16(4)?;
+    let flags = be16(6)?;
+    let proto = *packet.get(9).ok_or(Skip::Malformed)?;
+    let address = |k: usize| -> Result<[u8; 4], Skip> {
+        packet.get(k..k + 4).and_then(|b| b.try_into().ok()).ok_or(Skip::Malformed)
+    };
+    let (src, dst) = (address(12)?, address(16)?);
+    if proto != 17 {
+        return Err(Skip::NotUdp);
+    }
+    let body = packet.get(ihl..total).ok_or(Skip::Malformed)?;
+    let more = flags & 0x2000 != 0;
+    let offset = (flags & 0x1FFF) as usize * 8;
+    let whole = if !more && offset == 0 {
+        body.to_vec()
+    } else {
+        match reassemble(fragments, (src, dst, id), (offset, body, more), time_s)? {
+            Some(whole) => whole,
+            None => return Ok(None),
+        }
+    };
+    udp(&whole, time_s, src, dst).map(Some)
+}
+
+/// Adds a fragment; the whole payload once every part is in.
+fn reassemble(
+    fragments: &mut HashMap<([u8; 4], [u8; 4], u16), Fragments>,
+    key: ([u8; 4], [u8; 4], u16),
+    (offset, body, more): (usize, &[u8], bool),
+    time_s: f64,
+) -> Result<Option<Vec<u8>>, Skip> {
+    let f = fragments.entry(key).or_default();
+    f.time_s = if f.parts.is_empty() { time_s } else { f.time_s };
+    f.parts.push((offset, body.to_vec()));
+    if !more {
+        f.total = Some(offset + body.len());
+    }
+    let Some(len) = f.total else { return Ok(None) };
+    let have: usize = f.parts.iter().map(|(_, p)| p.len()).sum();
+    if have < len {
+        return Ok(None);
+    }
+    let Some(f) = fragments.remove(&key) else { return Ok(None) };
+    let mut buf = vec![0u8; len];
+    for (o, p) in &f.parts {
+        let part = buf.get_mut(*o..o + p.len()).ok_or(Skip::Malformed)?;
+        part.copy_from_slice(p);
+    }
+    Ok(Some(buf))
+}
+
+/// A UDP datagram from its header and payload.
+fn udp(whole: &[u8], time_s: f64, src: [u8; 4], dst: [u8; 4]) -> Result<Datagram, Skip> {
+    if whole.len() < 8 {
+        return Err(Skip::Malformed);
+    }
+    let udp_len = u16::from_be_bytes([whole[4], whole[5]]) as usize;
+    if udp_len < 8 || udp_len > whole.len() {
+        return Err(Skip::Malformed);
+    }
+    Ok(Datagram {
+        time_s,
+        src,
+        dst,
+        src_port: u16::from_be_bytes([whole[0], whole[1]]),
+        dst_port: u16::from_be_bytes([whole[2], whole[3]]),
+        payload: whole[8..udp_len].to_vec(),
+    })
+}
+
+/// Every datagram of capture bytes in memory, and what was skipped (for tests and the
+/// ingest benchmark; commands stream).
+pub fn parse(bytes: &[u8]) -> Result<(Vec<Datagram>, PcapStats), String> {
+    let mut reader = CaptureReader::new(std::io::Cursor::new(bytes.to_vec()))?;
+    let datagrams: Vec<Datagram> = reader.by_ref().collect();
+    Ok((datagrams, reader.stats))
+}
