@@ -23,7 +23,7 @@ fi
 if ! command -v cargo >/dev/null 2>&1; then
     [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
 fi
-command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found: install Rust 1.87 or newer (rustup)" >&2; exit 1; }
+command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found: install Rust 1.95 or newer (rustup)" >&2; exit 1; }
 
 # Mesa complains on every start without a private runtime directory.
 if [ -z "${XDG_RUNTIME_DIR:-}" ] || [ ! -d "$XDG_RUNTIME_DIR" ]; then

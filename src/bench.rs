@@ -56,8 +56,8 @@ fn cpu_seconds() -> f64 {
     f64::NAN
 }
 
-/// Peak resident set size so far, MiB.
-fn peak_rss_mib() -> f64 {
+/// Peak resident set size of this process so far, MiB (Linux; NaN elsewhere).
+pub fn peak_rss_mib() -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {

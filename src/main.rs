@@ -136,6 +136,9 @@ struct RecordArgs {
     /// Live: how long to listen, seconds.
     #[arg(long, default_value_t = 10.0)]
     seconds: f64,
+    /// Say the peak memory used.
+    #[arg(long)]
+    verbose: bool,
 }
 
 #[derive(Args)]
@@ -151,6 +154,9 @@ struct ConvertArgs {
     /// Live: how long to listen, seconds.
     #[arg(long, default_value_t = 10.0)]
     seconds: f64,
+    /// Say the peak memory used.
+    #[arg(long)]
+    verbose: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -355,7 +361,7 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     let run = ScenarioRun { rotations, iq: matches!(doppler_setup, DopplerSetup::Given(_)) };
     let mut input = a.input.open(run).map_err(run_err)?;
     let gpu = gpu_or_cpu(a.backend, a.verbose, "rendering with the CPU backend");
-    let backend = gpu.clone().map_or(DisplayBackend::Cpu, DisplayBackend::Gpu);
+    let backend = gpu.map_or(DisplayBackend::Cpu, |g| DisplayBackend::Gpu(Box::new(g)));
     let setup = DisplaySetup { config, range_from_input: a.range.is_none(), backend, keep_history: false };
     let engine_config = EngineConfig { source: a.input.radar, doppler: doppler_setup, doppler_gpu: None };
     let mut engine = Engine::new(engine_config).with_display(setup);
@@ -399,6 +405,7 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     }
     save_png(&image, &a.out)?;
     report_render(&engine, &a.out, &image);
+    say_memory(a.verbose);
     Ok(())
 }
 
@@ -478,7 +485,17 @@ fn record(a: RecordArgs) -> Result<(), Failure> {
         return Err(usage(format!("--out {}: a recording is written as FILE.rppi", a.out.display())));
     }
     let run = ScenarioRun { rotations: Some(a.rotations), iq: a.iq };
-    write_out(&a.input, run, &a.out, Format::Recording, false, a.seconds)
+    write_out(&a.input, run, &a.out, Format::Recording, false, a.seconds)?;
+    say_memory(a.verbose);
+    Ok(())
+}
+
+/// `--verbose`: the peak memory the command used.
+fn say_memory(verbose: bool) {
+    let mib = bench::peak_rss_mib();
+    if verbose && mib.is_finite() {
+        eprintln!("peak memory {mib:.1} MiB");
+    }
 }
 
 fn convert(a: ConvertArgs) -> Result<(), Failure> {
@@ -486,7 +503,9 @@ fn convert(a: ConvertArgs) -> Result<(), Failure> {
     if a.input.scenario.is_some() {
         return Err(usage("convert takes --input or --udp (record writes a scenario)"));
     }
-    write_out(&a.input, ScenarioRun::default(), &a.out, format, a.compress, a.seconds)
+    write_out(&a.input, ScenarioRun::default(), &a.out, format, a.compress, a.seconds)?;
+    say_memory(a.verbose);
+    Ok(())
 }
 
 /// Writes the events of the source chosen (`--radar`) and every reading to `out`: the

@@ -35,7 +35,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
     }
     sender.send_to(b"not a kind anyone sends", endpoints[1]).unwrap();
     // Sent to the port but not to the group: a listener bound to the group does not hear it.
-    sender.send_to(&frames[0], ("127.0.0.1", port)).unwrap();
+    sender.send_to(frames[0], ("127.0.0.1", port)).unwrap();
     let mut decoder = Decoder::new(AttitudeSigns::default());
     let mut events = Vec::new();
     let mut received = 0;

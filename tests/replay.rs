@@ -13,7 +13,7 @@ use radar_ppi::ingest::input::{Input, InputKind};
 use radar_ppi::ingest::nmea::{AttitudeSigns, sentence};
 use radar_ppi::ingest::recording::Writer;
 use radar_ppi::sim::Simulator;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 const SCANS: u32 = 3;
 
@@ -39,7 +39,7 @@ fn recorded(s: &Scenario, attitude: bool) -> PathBuf {
     path
 }
 
-fn open(path: &PathBuf) -> Input {
+fn open(path: &Path) -> Input {
     let input = Input::open(path, &AttitudeSigns::default()).unwrap();
     assert_ne!(input.kind, InputKind::Udp);
     input

@@ -14,7 +14,7 @@ pub enum DisplayBackend {
     /// The CPU reference.
     Cpu,
     /// The GPU, on this device.
-    Gpu(GpuContext),
+    Gpu(Box<GpuContext>),
 }
 
 /// How to build a display.

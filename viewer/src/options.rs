@@ -29,9 +29,10 @@ enum SpeedArg {
     Max,
 }
 
-/// The operator's window. Without a source it runs the built-in harbour scene live. Keys:
-/// + - range, o orientation, space pause, n step a rotation, h help; click the PPI to
-/// acquire a target.
+/// The operator's window. Without a source it runs the built-in harbour scene live.
+///
+/// Keys: plus and minus change the range, o the orientation, space pauses, n steps a
+/// rotation, h shows the help; a click on the PPI acquires a target.
 #[derive(clap::Parser, Clone, Debug)]
 #[command(name = "radar-ppi view", version)]
 pub struct ViewOptions {
@@ -199,7 +200,7 @@ pub fn viewer_of(
     let adapter = gpu.describe();
     let mut config = PpiConfig::new(512, 1.0, 1);
     config.palette = options.palette();
-    let setup = DisplaySetup { config, range_from_input: true, backend: DisplayBackend::Gpu(gpu), keep_history: true };
+    let setup = DisplaySetup { config, range_from_input: true, backend: DisplayBackend::Gpu(Box::new(gpu)), keep_history: true };
     let engine = Engine::new(EngineConfig { source: options.input.radar, doppler, doppler_gpu: None });
     let mut feed = Feed::new(input, engine.with_display(setup), first);
     let mut batch = Batch::default();
