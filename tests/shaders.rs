@@ -20,10 +20,10 @@ fn every_stage_validates() {
 fn wgsl_struct(stage: &str, name: &str) -> (Vec<(String, u32)>, u32) {
     let (module, _) = validate(stage).unwrap();
     for (_, ty) in module.types.iter() {
-        if ty.name.as_deref() == Some(name) {
-            if let naga::TypeInner::Struct { members, span } = &ty.inner {
-                return (members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect(), *span);
-            }
+        if ty.name.as_deref() == Some(name)
+            && let naga::TypeInner::Struct { members, span } = &ty.inner
+        {
+            return (members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect(), *span);
         }
     }
     panic!("struct {name} not found in stage {stage}");

@@ -67,10 +67,10 @@ pub fn parse(bytes: &[u8], name: &str) -> Result<Matrix, String> {
         } else {
             (kind, data)
         };
-        if kind == MI_MATRIX {
-            if let Some(m) = matrix(data, name)? {
-                return Ok(m);
-            }
+        if kind == MI_MATRIX
+            && let Some(m) = matrix(data, name)?
+        {
+            return Ok(m);
         }
     }
     Err(format!("no matrix named '{name}'"))
