@@ -68,7 +68,8 @@ impl Ppi {
             config.max_batch,
             &table,
             &palette_with_gain(config.palette, config.gain_threshold),
-        );
+        )
+        .map_err(|e| e.to_string())?;
         Ok(Self::with_backend(config, table, Backend::Gpu(Box::new(backend))))
     }
 
@@ -152,6 +153,15 @@ impl Ppi {
 
     pub fn counters(&self) -> SweepCounters {
         self.planner.counters()
+    }
+
+    /// The first error the GPU reported while drawing since the last call (a device lost, out
+    /// of memory); the picture may be incomplete from then on.
+    pub fn take_error(&mut self) -> Option<GpuError> {
+        match &mut self.backend {
+            Backend::Cpu(_) => None,
+            Backend::Gpu(b) => b.take_error(),
+        }
     }
 
     /// The displayed image (waits for the GPU).

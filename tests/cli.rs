@@ -267,3 +267,23 @@ fn velocitytrack_doppler_marks_are_drawn_as_their_own_layer() {
     let img = image::open(&plain).unwrap().to_rgba8();
     assert_eq!(img.pixels().filter(|p| p.0[..3] == [0, 200, 255]).count(), 0);
 }
+
+#[test]
+fn a_raster_beyond_the_gpus_limits_is_refused_with_the_limit_named() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let out = temp_png("huge.png");
+    let (code, _, err) = radar_ppi(&["render", "--scenario", &harbour(), "--out", &out, "--size", "4096"]);
+    // lavapipe binds at most 128 MiB, and a 4096 px display's pixel table is larger; a GPU
+    // that can bind it draws the picture.
+    assert!(!err.contains("panicked"), "{err}");
+    match code {
+        0 => assert!(std::path::Path::new(&out).exists()),
+        1 => assert!(
+            err.contains("max_storage_buffer_binding_size") || err.contains("max_texture_dimension_2d"),
+            "{err}"
+        ),
+        other => panic!("exit {other}: {err}"),
+    }
+}

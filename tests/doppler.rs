@@ -124,7 +124,7 @@ fn gpu_autocorrelation_equals_cpu() {
     }
     let pp = PulsePairParams { samples, slots, dwells: dwells.len() as u32, _pad: 0 };
     let cpu = run_cpu(&pp, &dwells, &iq);
-    let mut gpu = PulsePairGpu::new(&ctx, samples, slots, 1024);
+    let mut gpu = PulsePairGpu::new(&ctx, samples, slots, 1024).unwrap();
     gpu.write_sweeps(0, &iq);
     let got = gpu.run(&dwells).unwrap();
     // f32 sums in the same order; only the GPU's fused multiply-adds may round differently.
@@ -196,7 +196,7 @@ fn ipix_on_the_gpu_equals_cpu() {
     let (pp, iq) = ipix();
     let dwells: Vec<Dwell> = ipix_dwells(64);
     let cpu = run_cpu(&PulsePairParams { dwells: dwells.len() as u32, ..pp }, &dwells, &iq);
-    let mut gpu = PulsePairGpu::new(&ctx, 28, 60000, dwells.len() as u32);
+    let mut gpu = PulsePairGpu::new(&ctx, 28, 60000, dwells.len() as u32).unwrap();
     gpu.write_sweeps(0, &iq);
     let got = gpu.run(&dwells).unwrap();
     for (g, c) in got.iter().zip(&cpu) {

@@ -353,7 +353,7 @@ impl DopplerProcessor {
         let autocorrelations = match &mut self.gpu {
             Some((ctx, built)) => {
                 if built.as_ref().is_none_or(|g| g.slots() < slots as u32) {
-                    *built = Some(PulsePairGpu::new(ctx, samples, slots as u32, 4096));
+                    *built = Some(PulsePairGpu::new(ctx, samples, slots as u32, 4096).map_err(|e| e.to_string())?);
                 }
                 let Some(gpu) = built.as_mut() else { return Err("pulse pair: no GPU pass".into()) };
                 gpu.write_sweeps(0, &ring);

@@ -92,7 +92,7 @@ impl Display {
         self.pending.push(sweep);
         let batch = self.ppi.as_ref().map_or(256, |p| p.config().max_batch as usize);
         if self.pending.len() >= batch {
-            self.flush();
+            self.flush().map_err(|e| e.to_string())?;
         }
         Ok(())
     }
@@ -104,10 +104,12 @@ impl Display {
         }
     }
 
-    /// Draws the sweeps waiting.
-    pub(crate) fn flush(&mut self) {
+    /// Draws the sweeps waiting; an error the GPU reported doing so.
+    pub(crate) fn flush(&mut self) -> Result<(), crate::gpu::GpuError> {
+        let mut error = None;
         if let Some(ppi) = &mut self.ppi {
             push_turned(ppi, &self.pending, self.up_deg);
+            error = ppi.take_error();
         }
         if self.setup.keep_history {
             self.history.extend(self.pending.drain(..));
@@ -117,15 +119,17 @@ impl Display {
         } else {
             self.pending.clear();
         }
+        error.map_or(Ok(()), Err)
     }
 
     /// The antenna passed the bow: the rotation's marks become the last rotation's.
-    pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) {
-        self.flush();
+    pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) -> Result<(), crate::gpu::GpuError> {
+        self.flush()?;
         self.last_marks = std::mem::take(&mut self.marks);
         if let Some(n) = sweeps_per_rotation {
             self.history_len = (n + n / 8 + 2).min(HISTORY_MAX);
         }
+        Ok(())
     }
 
     /// The sweeps with the radar's own Doppler marks of the last whole rotation (of the one
@@ -137,7 +141,7 @@ impl Display {
     /// Builds the display again with `config` (its sample count kept), turned by `up_deg`,
     /// and redraws what the history holds.
     pub(crate) fn reconfigure(&mut self, mut config: PpiConfig, up_deg: f64) -> Result<(), String> {
-        self.flush();
+        self.flush().map_err(|e| e.to_string())?;
         self.up_deg = up_deg;
         let Some(old) = &self.ppi else {
             self.setup.config = config;
@@ -147,8 +151,9 @@ impl Display {
         config.samples = old.config().samples;
         let mut ppi = self.build(config)?;
         push_turned(&mut ppi, self.history.make_contiguous(), self.up_deg);
+        let error = ppi.take_error();
         self.ppi = Some(ppi);
-        Ok(())
+        error.map_or(Ok(()), |e| Err(e.to_string()))
     }
 }
 

@@ -143,7 +143,7 @@ impl Engine {
                 if !self.sources.admit(s.source) {
                     return Ok(Step::default());
                 }
-                let bow = self.track(s);
+                let bow = self.track(s)?;
                 Ok(Step { admitted: true, bow, rows: Vec::new() })
             }
             other => self.push(other.clone()),
@@ -160,7 +160,7 @@ impl Engine {
                 .filter(|(t, _)| sweep.time_s - t <= HEADING_STALE_S && sweep.time_s >= *t)
                 .map(|(_, h)| h as f32);
         }
-        let bow = self.track(&sweep);
+        let bow = self.track(&sweep)?;
         let rows = self.doppler.sweep(&sweep).map_err(EngineError::Doppler)?;
         if let Some(d) = &mut self.display {
             sweep.iq = None;
@@ -171,7 +171,7 @@ impl Engine {
 
     /// Own ship's heading and the rotation from an admitted sweep; at a pass of the bow the
     /// Doppler scan ends and the display starts its next rotation.
-    fn track(&mut self, sweep: &Sweep) -> Option<BowPass> {
+    fn track(&mut self, sweep: &Sweep) -> Result<Option<BowPass>, EngineError> {
         if let Some(h) = sweep.heading_deg {
             self.ownship.heading_deg = Some(h as f64);
         }
@@ -180,34 +180,38 @@ impl Engine {
             self.doppler.end_scan();
             let per_rotation = self.rotation.sweeps_per_rotation();
             if let Some(d) = &mut self.display {
-                d.bow_pass(per_rotation);
+                d.bow_pass(per_rotation)?;
             }
         }
-        bow
+        Ok(bow)
     }
 
     /// The end of the input: draws what waits and processes the scans still waiting for
     /// attitude; their rows.
     pub fn finish(&mut self) -> Result<Vec<TargetRow>, EngineError> {
         if let Some(d) = &mut self.display {
-            d.flush();
+            d.flush()?;
             if let Some(p) = d.ppi_mut() {
                 p.flush();
+                if let Some(e) = p.take_error() {
+                    return Err(e.into());
+                }
             }
         }
         self.doppler.finish().map_err(EngineError::Doppler)
     }
 
     /// Draws the sweeps waiting for a full batch (before reading the picture mid-stream).
-    pub fn flush_display(&mut self) {
-        if let Some(d) = &mut self.display {
-            d.flush();
+    pub fn flush_display(&mut self) -> Result<(), EngineError> {
+        match &mut self.display {
+            Some(d) => Ok(d.flush()?),
+            None => Ok(()),
         }
     }
 
     /// The display's picture, once a sweep has been drawn (waits for the GPU).
     pub fn image(&mut self) -> Result<Option<image::RgbaImage>, EngineError> {
-        self.flush_display();
+        self.flush_display()?;
         match self.display() {
             Some(p) => Ok(Some(p.image()?)),
             None => Ok(None),

@@ -9,7 +9,7 @@
 
 use std::num::NonZeroU64;
 
-use super::context::{GpuContext, GpuError};
+use super::context::{GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
 use crate::layout::{Chunk, DespeckleJob, Group, Params, Sector, WORKGROUP};
@@ -56,6 +56,24 @@ pub struct GpuBackend {
     despeckle: (wgpu::ComputePipeline, wgpu::BindGroup),
     scan_convert: (wgpu::ComputePipeline, wgpu::BindGroup),
     colorize: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// The first error the device reported while drawing, until taken.
+    error: Option<GpuError>,
+}
+
+/// Refuses a display whose buffers or texture exceed the device's limits, naming the limit.
+fn check_limits(device: &wgpu::Device, params: &Params, ring: u32, table: &PixelTable) -> Result<(), GpuError> {
+    let max_2d = device.limits().max_texture_dimension_2d;
+    if params.size > max_2d {
+        return Err(GpuError::Limit(format!(
+            "a {} px display; this device's textures are at most {max_2d} px (max_texture_dimension_2d)",
+            params.size
+        )));
+    }
+    let words = |n: u64| n * 4;
+    check_binding(device, "the raster", words(params.size as u64 * params.size as u64))?;
+    check_binding(device, "the pixel table", std::mem::size_of_val(&table.entries[..]) as u64)?;
+    check_binding(device, "the despeckled sweep ring", words(ring as u64 * params.rings as u64))?;
+    check_binding(device, "the raw sweep ring", words(ring as u64 * params.sweep_words as u64))
 }
 
 pub(crate) fn layout_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
@@ -145,7 +163,23 @@ pub(crate) fn image_texture(device: &wgpu::Device, size: u32) -> wgpu::Texture {
 }
 
 impl GpuBackend {
+    /// The buffers, texture and pipelines of a display; an error (never a panic) when they
+    /// exceed the device's limits or the device refuses them.
     pub fn new(
+        ctx: &GpuContext,
+        params: Params,
+        ring_capacity: u32,
+        max_batch: u32,
+        table: &PixelTable,
+        palette: &[u32],
+    ) -> Result<Self, GpuError> {
+        check_limits(&ctx.device, &params, ring_capacity, table)?;
+        scoped(&ctx.device, "creating the display", || {
+            Self::create(ctx, params, ring_capacity, max_batch, table, palette)
+        })
+    }
+
+    fn create(
         ctx: &GpuContext,
         params: Params,
         ring_capacity: u32,
@@ -281,11 +315,25 @@ impl GpuBackend {
             despeckle,
             scan_convert,
             colorize,
+            error: None,
         }
     }
 
-    /// Uploads the batch's new data and encodes its passes; does not wait for the GPU.
+    /// Uploads the batch's new data and encodes its passes; does not wait for the GPU. An
+    /// error the device reports is kept for `take_error`.
     pub fn execute(&mut self, plan: &BatchPlan) {
+        let device = self.device.clone();
+        if let Err(e) = scoped(&device, "drawing a batch", || self.encode_batch(plan)) {
+            self.error.get_or_insert(e);
+        }
+    }
+
+    /// The first error the device reported since the last call.
+    pub fn take_error(&mut self) -> Option<GpuError> {
+        self.error.take()
+    }
+
+    fn encode_batch(&mut self, plan: &BatchPlan) {
         assert!(
             plan.jobs.len() as u32 <= self.max_jobs
                 && plan.sectors.len() as u32 <= self.max_sectors
@@ -329,6 +377,13 @@ impl GpuBackend {
 
     /// Recolours with a plan from `Planner::whole_table` after a palette upload (colorize only).
     pub fn recolor(&mut self, palette: &[u32], plan: &BatchPlan) {
+        let device = self.device.clone();
+        if let Err(e) = scoped(&device, "recolouring", || self.encode_recolor(palette, plan)) {
+            self.error.get_or_insert(e);
+        }
+    }
+
+    fn encode_recolor(&mut self, palette: &[u32], plan: &BatchPlan) {
         let mut encoder = self.begin("recolor");
         self.stage(&mut encoder, Target::Palette, 0, cast_slice(palette));
         self.stage_sectors(&mut encoder, plan);

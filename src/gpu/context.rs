@@ -19,11 +19,13 @@ pub struct GpuContext {
     pub adapter_info: wgpu::AdapterInfo,
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum GpuError {
     NoAdapter(String),
     Device(String),
     Timeout(String),
+    /// What was asked for exceeds a limit of the device (named in the message).
+    Limit(String),
 }
 
 impl fmt::Display for GpuError {
@@ -32,6 +34,7 @@ impl fmt::Display for GpuError {
             GpuError::NoAdapter(m) => write!(f, "no GPU adapter: {m}"),
             GpuError::Device(m) => write!(f, "GPU device: {m}"),
             GpuError::Timeout(m) => write!(f, "GPU timeout: {m}"),
+            GpuError::Limit(m) => write!(f, "beyond the GPU's limits: {m}"),
         }
     }
 }
@@ -74,7 +77,8 @@ impl GpuContext {
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("radar-ppi"),
                 required_features: wgpu::Features::empty(),
-                required_limits: wgpu::Limits::default(),
+                // The adapter's own limits: a large raster needs more than WebGPU's defaults.
+                required_limits: adapter.limits(),
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
                 memory_hints: wgpu::MemoryHints::Performance,
                 trace: wgpu::Trace::Off,
@@ -102,4 +106,33 @@ pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
         .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(GPU_TIMEOUT) })
         .map(|_| ())
         .map_err(|e| GpuError::Timeout(e.to_string()))
+}
+
+/// Runs `f` with the device's validation and out-of-memory errors captured: they come back
+/// as `Err` naming `what` instead of reaching wgpu's uncaptured-error handler, which panics.
+pub fn scoped<T>(device: &wgpu::Device, what: &str, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+    let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let value = f();
+    let invalid = pollster::block_on(validation.pop());
+    let out_of_memory = pollster::block_on(memory.pop());
+    match invalid.or(out_of_memory) {
+        Some(e) => Err(GpuError::Device(format!("{what}: {e}"))),
+        None => Ok(value),
+    }
+}
+
+/// Checks that a storage buffer of `bytes` can be bound on `device`; the error names the
+/// limit and both sizes.
+pub fn check_binding(device: &wgpu::Device, what: &str, bytes: u64) -> Result<(), GpuError> {
+    let limits = device.limits();
+    let max = (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+    if bytes > max {
+        return Err(GpuError::Limit(format!(
+            "{what} needs {} MiB; this device binds at most {} MiB (max_storage_buffer_binding_size / max_buffer_size)",
+            bytes.div_ceil(1 << 20),
+            max >> 20
+        )));
+    }
+    Ok(())
 }

@@ -2,7 +2,7 @@
 //! (shaders/pulse_pair.wgsl).
 
 use super::backend::{layout_entry, pipeline, storage, storage_buffer, uniform};
-use super::context::{GpuContext, GpuError};
+use super::context::{GpuContext, GpuError, check_binding, scoped};
 use super::readback::read_buffer;
 use crate::layout::{Autocorrelation, Dwell, PulsePairParams};
 use bytemuck::{bytes_of, cast_slice};
@@ -20,8 +20,14 @@ pub struct PulsePairGpu {
 }
 
 impl PulsePairGpu {
-    /// A ring of `slots` sweeps of `samples` complex samples, for up to `max_dwells` a run.
-    pub fn new(ctx: &GpuContext, samples: u32, slots: u32, max_dwells: u32) -> Self {
+    /// A ring of `slots` sweeps of `samples` complex samples, for up to `max_dwells` a run;
+    /// an error (never a panic) when it exceeds the device's limits or the device refuses it.
+    pub fn new(ctx: &GpuContext, samples: u32, slots: u32, max_dwells: u32) -> Result<Self, GpuError> {
+        check_binding(&ctx.device, "the I/Q ring", samples as u64 * slots as u64 * 8)?;
+        scoped(&ctx.device, "creating the pulse-pair pass", || Self::create(ctx, samples, slots, max_dwells))
+    }
+
+    fn create(ctx: &GpuContext, samples: u32, slots: u32, max_dwells: u32) -> Self {
         let device = &ctx.device;
         let params = PulsePairParams { samples, slots, dwells: 0, _pad: 0 };
         let params_buf = device.create_buffer(&wgpu::BufferDescriptor {
@@ -78,10 +84,20 @@ impl PulsePairGpu {
 
     /// Autocorrelates every dwell (at most `max_dwells`) and reads the results back.
     pub fn run(&mut self, dwells: &[Dwell]) -> Result<Vec<Autocorrelation>, GpuError> {
-        assert!(dwells.len() as u32 <= self.max_dwells, "more dwells than the buffers hold");
+        if dwells.len() as u32 > self.max_dwells {
+            return Err(GpuError::Limit(format!("{} dwells; the pass holds {}", dwells.len(), self.max_dwells)));
+        }
         if dwells.is_empty() {
             return Ok(Vec::new());
         }
+        let device = self.device.clone();
+        scoped(&device, "the pulse-pair pass", || self.submit(dwells))?;
+        let bytes =
+            read_buffer(&self.device, &self.queue, &self.out, (dwells.len() * size_of::<Autocorrelation>()) as u64)?;
+        Ok(cast_slice(&bytes).to_vec())
+    }
+
+    fn submit(&mut self, dwells: &[Dwell]) {
         self.params.dwells = dwells.len() as u32;
         self.queue.write_buffer(&self.params_buf, 0, bytes_of(&self.params));
         self.queue.write_buffer(&self.dwells, 0, cast_slice(dwells));
@@ -95,8 +111,5 @@ impl PulsePairGpu {
             pass.dispatch_workgroups((dwells.len() as u32).div_ceil(64), 1, 1);
         }
         self.queue.submit([encoder.finish()]);
-        let bytes =
-            read_buffer(&self.device, &self.queue, &self.out, (dwells.len() * size_of::<Autocorrelation>()) as u64)?;
-        Ok(cast_slice(&bytes).to_vec())
     }
 }

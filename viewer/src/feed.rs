@@ -153,7 +153,7 @@ impl Feed {
             let Some(e) = self.next.take() else { break };
             self.emit(&mut engine, e, out)?;
         }
-        engine.flush_display();
+        engine.flush_display().map_err(|e| e.to_string())?;
         if !self.ended {
             self.time_s = self.time_s.max(t_s);
         }
@@ -180,7 +180,7 @@ impl Feed {
                 break;
             }
         }
-        engine.flush_display();
+        engine.flush_display().map_err(|e| e.to_string())?;
         Ok(())
     }
 }

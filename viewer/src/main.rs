@@ -23,10 +23,10 @@ fn main() -> ExitCode {
     };
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
     setup.instance_descriptor.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
-    // The compute pipeline needs WebGPU's default limits (egui asks for less on GL).
-    setup.device_descriptor = Arc::new(|_| wgpu::DeviceDescriptor {
+    // The adapter's own limits, as the library asks for them (egui asks for less on GL).
+    setup.device_descriptor = Arc::new(|adapter| wgpu::DeviceDescriptor {
         label: Some("radar-ppi view"),
-        required_limits: wgpu::Limits::default(),
+        required_limits: adapter.limits(),
         ..Default::default()
     });
     let native = eframe::NativeOptions {
