@@ -126,7 +126,7 @@ pub fn scoped<T>(device: &wgpu::Device, what: &str, f: impl FnOnce() -> T) -> Re
 /// limit and both sizes.
 pub fn check_binding(device: &wgpu::Device, what: &str, bytes: u64) -> Result<(), GpuError> {
     let limits = device.limits();
-    let max = (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+    let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
     if bytes > max {
         return Err(GpuError::Limit(format!(
             "{what} needs {} MiB; this device binds at most {} MiB (max_storage_buffer_binding_size / max_buffer_size)",
