@@ -1,0 +1,369 @@
+//! radar-ppi's C ABI (`include/radar_ppi.h`, made by cbindgen from this file): a display a
+//! C or C++ program — a chart plotter such as OpenCPN — creates from a configuration, pushes
+//! spokes, heading and attitude into, reads back as RGBA, re-ranges and turns, and asks for
+//! its counters. Behind it is the library's engine with one display (CPU reference or GPU).
+//!
+//! Every entry point returns a status (`RPP_OK` or an error code); the reason for the last
+//! error on the calling thread is `rpp_last_error`. No panic crosses the boundary: each entry
+//! point catches unwinding and returns `RPP_ERROR_INTERNAL`. Not covered: Doppler rows, the
+//! GPU texture handle (a C caller has no wgpu to use it with), and several displays sharing
+//! one engine.
+
+use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+use radar_ppi::gpu::GpuContext;
+use radar_ppi::ingest::event::Event;
+use radar_ppi::motion::Attitude;
+use radar_ppi::{Orientation, PaletteKind, PpiConfig, Sweep};
+use std::cell::RefCell;
+use std::ffi::{CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// Done.
+pub const RPP_OK: i32 = 0;
+/// An argument was out of range or a pointer was null.
+pub const RPP_ERROR_ARGUMENT: i32 = 1;
+/// The data pushed could not be used (a spoke the display refuses is counted, not an error).
+pub const RPP_ERROR_INPUT: i32 = 2;
+/// The GPU refused or failed (no adapter, beyond its limits, device lost).
+pub const RPP_ERROR_GPU: i32 = 3;
+/// An internal error (a panic caught at the boundary).
+pub const RPP_ERROR_INTERNAL: i32 = 4;
+
+/// North at the top (each spoke's heading added to its azimuth).
+pub const RPP_NORTH_UP: u32 = 0;
+/// The bow at the top.
+pub const RPP_HEAD_UP: u32 = 1;
+
+pub const RPP_PALETTE_GRAY: u32 = 0;
+pub const RPP_PALETTE_DAY: u32 = 1;
+pub const RPP_PALETTE_DUSK: u32 = 2;
+pub const RPP_PALETTE_NIGHT: u32 = 3;
+
+/// What a display is built from.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct RppConfig {
+    /// Raster width and height, pixels (16..=4096).
+    pub size: u32,
+    /// Display range, metres; 0 takes the first spoke's own range.
+    pub range_m: f32,
+    /// `RPP_NORTH_UP` or `RPP_HEAD_UP`.
+    pub orientation: u32,
+    /// `RPP_PALETTE_*`.
+    pub palette: u32,
+    /// 1 to draw on the GPU (falls back to an error if there is none), 0 for the CPU reference.
+    pub use_gpu: u32,
+}
+
+/// What the display did with the spokes pushed.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RppCounters {
+    /// Spokes pushed.
+    pub received: u64,
+    /// Spokes drawn.
+    pub drawn: u64,
+    /// Spokes refused (wrong sample count, bad values, no heading for north-up, time back).
+    pub skipped: u64,
+    /// Whole rotations of the antenna seen.
+    pub rotations: u64,
+}
+
+/// A display (opaque to C).
+pub struct RppDisplay {
+    engine: Engine,
+    config: PpiConfig,
+    range_from_input: bool,
+}
+
+thread_local! {
+    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+}
+
+fn set_error(message: &str) {
+    let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+    LAST_ERROR.with(|e| *e.borrow_mut() = text);
+}
+
+/// Runs an entry point: its error becomes the thread's last error and its code; a panic is
+/// caught here and returned as `RPP_ERROR_INTERNAL`.
+fn guard(f: impl FnOnce() -> Result<(), (i32, String)>) -> i32 {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(())) => RPP_OK,
+        Ok(Err((code, message))) => {
+            set_error(&message);
+            code
+        }
+        Err(panic) => {
+            let what = panic.downcast_ref::<&str>().map(|s| s.to_string()).or(panic.downcast_ref::<String>().cloned());
+            set_error(&format!("internal error: {}", what.unwrap_or_else(|| "panic".into())));
+            RPP_ERROR_INTERNAL
+        }
+    }
+}
+
+fn argument(message: impl Into<String>) -> (i32, String) {
+    (RPP_ERROR_ARGUMENT, message.into())
+}
+
+/// The display behind a pointer, or an argument error for a null one.
+///
+/// # Safety
+/// `display` is null or came from `rpp_display_new` and has not been freed.
+unsafe fn display_of<'a>(display: *mut RppDisplay) -> Result<&'a mut RppDisplay, (i32, String)> {
+    // SAFETY: the caller's contract above.
+    unsafe { display.as_mut() }.ok_or_else(|| argument("display is null"))
+}
+
+fn ppi_config(c: &RppConfig) -> Result<PpiConfig, (i32, String)> {
+    let mut config = PpiConfig::new(c.size, if c.range_m > 0.0 { c.range_m } else { 1.0 }, 1);
+    config.orientation = match c.orientation {
+        RPP_NORTH_UP => Orientation::NorthUp,
+        RPP_HEAD_UP => Orientation::HeadUp,
+        other => return Err(argument(format!("orientation {other}: expected RPP_NORTH_UP or RPP_HEAD_UP"))),
+    };
+    config.palette = match c.palette {
+        RPP_PALETTE_GRAY => PaletteKind::Gray,
+        RPP_PALETTE_DAY => PaletteKind::Day,
+        RPP_PALETTE_DUSK => PaletteKind::Dusk,
+        RPP_PALETTE_NIGHT => PaletteKind::Night,
+        other => return Err(argument(format!("palette {other}: expected one of RPP_PALETTE_*"))),
+    };
+    config.validate().map_err(argument)?;
+    Ok(config)
+}
+
+/// Creates a display; `*out` is set to it on success (free it with `rpp_display_free`).
+///
+/// # Safety
+/// `config` points to an `RppConfig` and `out` to writable storage for a pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_display_new(config: *const RppConfig, out: *mut *mut RppDisplay) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above; null pointers are refused.
+        let (config, out) = unsafe { (config.as_ref(), out.as_mut()) };
+        let (Some(c), Some(out)) = (config, out) else { return Err(argument("config or out is null")) };
+        let ppi = ppi_config(c)?;
+        let backend = match c.use_gpu {
+            0 => DisplayBackend::Cpu,
+            _ => DisplayBackend::Gpu(Box::new(GpuContext::new().map_err(|e| (RPP_ERROR_GPU, e.to_string()))?)),
+        };
+        let range_from_input = c.range_m <= 0.0;
+        let setup = DisplaySetup { config: ppi.clone(), range_from_input, backend, keep_history: true };
+        let engine = Engine::new(EngineConfig::default()).with_display(setup);
+        *out = Box::into_raw(Box::new(RppDisplay { engine, config: ppi, range_from_input }));
+        Ok(())
+    })
+}
+
+/// Frees a display (null is allowed).
+///
+/// # Safety
+/// `display` is null or came from `rpp_display_new` and is not used again.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_display_free(display: *mut RppDisplay) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        if !display.is_null() {
+            // SAFETY: the caller's contract above: ours, from Box::into_raw, freed once.
+            drop(unsafe { Box::from_raw(display) });
+        }
+    }));
+}
+
+fn push(d: &mut RppDisplay, event: Event) -> Result<(), (i32, String)> {
+    d.engine.push(event).map(|_| ()).map_err(|e| match e {
+        radar_ppi::engine::EngineError::Gpu(g) => (RPP_ERROR_GPU, g.to_string()),
+        other => (RPP_ERROR_INPUT, other.to_string()),
+    })
+}
+
+/// Pushes one spoke: its time (seconds, any epoch, not going back), antenna azimuth (degrees
+/// clockwise from the bow), own ship's heading (degrees true; NaN when there is none), the
+/// range of its last sample (metres) and its `len` amplitude samples (0–255; 4-bit radars ×17).
+/// The first spoke fixes the sample count; spokes the display cannot draw are counted.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`; `samples` points to `len` readable bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_push_spoke(
+    display: *mut RppDisplay,
+    time_s: f64,
+    azimuth_deg: f32,
+    heading_deg: f32,
+    range_m: f32,
+    samples: *const u8,
+    len: usize,
+) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        if samples.is_null() || len == 0 || len > 65_536 {
+            return Err(argument(format!("samples: expected 1..=65536 of them, got {len}")));
+        }
+        // SAFETY: `samples` points to `len` bytes (the caller's contract), checked non-null.
+        let amplitude = unsafe { std::slice::from_raw_parts(samples, len) }.to_vec();
+        let sweep = Sweep {
+            time_s,
+            azimuth_deg,
+            heading_deg: heading_deg.is_finite().then_some(heading_deg),
+            range_m,
+            amplitude,
+            iq: None,
+            doppler: Vec::new(),
+            source: Default::default(),
+        };
+        push(d, Event::Sweep(sweep))
+    })
+}
+
+/// Pushes a compass heading (degrees true): spokes without their own heading take it for
+/// north-up while it is fresh (5 s).
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_push_heading(display: *mut RppDisplay, time_s: f64, degrees: f64) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        push(d, Event::Heading { t_s: time_s, degrees })
+    })
+}
+
+/// Pushes an attitude reading: roll (+ starboard down) and pitch (+ bow up), degrees.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_push_attitude(
+    display: *mut RppDisplay,
+    time_s: f64,
+    roll_deg: f64,
+    pitch_deg: f64,
+) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        push(d, Event::Attitude(Attitude { t_s: time_s, roll_deg, pitch_deg }))
+    })
+}
+
+/// Copies the picture into `out`: `size`×`size` RGBA pixels, rows from the top, 8 bits a
+/// channel (gamma-encoded); `len` must be `size * size * 4`. Before the first spoke the
+/// picture is transparent.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`; `out` points to `len` writable bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_read_rgba(display: *mut RppDisplay, out: *mut u8, len: usize) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        let size = d.config.size as usize;
+        if out.is_null() || len != size * size * 4 {
+            return Err(argument(format!("out: expected {} bytes ({size}×{size}×4), got {len}", size * size * 4)));
+        }
+        // SAFETY: `out` points to `len` writable bytes (the caller's contract), checked non-null.
+        let dst = unsafe { std::slice::from_raw_parts_mut(out, len) };
+        match d.engine.image().map_err(|e| (RPP_ERROR_GPU, e.to_string()))? {
+            Some(image) => dst.copy_from_slice(image.as_raw()),
+            None => dst.fill(0),
+        }
+        Ok(())
+    })
+}
+
+fn reconfigure(d: &mut RppDisplay, change: impl FnOnce(&mut PpiConfig)) -> Result<(), (i32, String)> {
+    let mut config = d.engine.display().map_or(d.config.clone(), |p| p.config().clone());
+    change(&mut config);
+    config.validate().map_err(argument)?;
+    d.engine.reconfigure_display(config.clone(), 0.0).map_err(|e| (RPP_ERROR_GPU, e.to_string()))?;
+    d.config = config;
+    Ok(())
+}
+
+/// Changes the display range (metres) and redraws the last rotation at it.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_set_range(display: *mut RppDisplay, range_m: f32) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        d.range_from_input = false;
+        reconfigure(d, |c| c.display_range_m = range_m)
+    })
+}
+
+/// Changes the orientation (`RPP_NORTH_UP`, `RPP_HEAD_UP`) and redraws the last rotation.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_set_orientation(display: *mut RppDisplay, orientation: u32) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        let orientation = match orientation {
+            RPP_NORTH_UP => Orientation::NorthUp,
+            RPP_HEAD_UP => Orientation::HeadUp,
+            other => return Err(argument(format!("orientation {other}: expected RPP_NORTH_UP or RPP_HEAD_UP"))),
+        };
+        reconfigure(d, |c| c.orientation = orientation)
+    })
+}
+
+/// The display's counters.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`; `out` points to a writable `RppCounters`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_counters(display: *mut RppDisplay, out: *mut RppCounters) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        // SAFETY: the caller's contract above; null is refused.
+        let out = unsafe { out.as_mut() }.ok_or_else(|| argument("out is null"))?;
+        // Spokes waiting for a full batch are drawn first, so the counts cover every one.
+        d.engine.flush_display().map_err(|e| (RPP_ERROR_GPU, e.to_string()))?;
+        let c = d.engine.display().map(|p| p.counters()).unwrap_or_default();
+        *out = RppCounters {
+            received: c.received,
+            drawn: c.accepted,
+            skipped: c.skipped(),
+            rotations: d.engine.rotation().rotations(),
+        };
+        Ok(())
+    })
+}
+
+/// Copies the calling thread's last error message, NUL-terminated and cut to fit, into
+/// `buf` (`len` bytes; may be null to ask the length); the message's full length in bytes.
+///
+/// # Safety
+/// `buf` is null or points to `len` writable bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_last_error(buf: *mut c_char, len: usize) -> usize {
+    catch_unwind(AssertUnwindSafe(|| {
+        LAST_ERROR.with(|e| {
+            let message = e.borrow();
+            let bytes = message.as_bytes();
+            if !buf.is_null() && len > 0 {
+                let n = bytes.len().min(len - 1);
+                // SAFETY: `buf` points to `len` writable bytes (the caller's contract); n < len.
+                let dst = unsafe { std::slice::from_raw_parts_mut(buf as *mut u8, len) };
+                dst[..n].copy_from_slice(&bytes[..n]);
+                dst[n] = 0;
+            }
+            bytes.len()
+        })
+    }))
+    .unwrap_or(0)
+}
+
+/// The library's version, as a static NUL-terminated string.
+#[unsafe(no_mangle)]
+pub extern "C" fn rpp_version() -> *const c_char {
+    concat!(env!("CARGO_PKG_VERSION"), "\0").as_ptr() as *const c_char
+}

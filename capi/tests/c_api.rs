@@ -1,0 +1,121 @@
+//! The C API as a C program uses it: the committed header is what cbindgen makes of the
+//! crate today, and a C program (c/render_spokes.c), built with the system C compiler
+//! against the library, draws the HALO capture's spokes exactly as the Rust engine does.
+
+use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+use radar_ppi::ingest::event::Event;
+use radar_ppi::ingest::input::Input;
+use radar_ppi::ingest::nmea::AttitudeSigns;
+use radar_ppi::{PaletteKind, PpiConfig, Sweep};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn crate_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn the_committed_header_is_what_cbindgen_makes() {
+    let config = cbindgen::Config::from_file(crate_dir().join("cbindgen.toml")).unwrap();
+    let header = crate_dir().join("include/radar_ppi.h");
+    let made = cbindgen::generate_with_config(crate_dir(), config).unwrap();
+    if std::env::var("UPDATE_SNAPSHOTS").as_deref() == Ok("1") {
+        made.write_to_file(&header);
+    }
+    let mut text = Vec::new();
+    made.write(&mut text);
+    let committed = std::fs::read(&header).unwrap_or_default();
+    assert!(committed == text, "{} is out of date: UPDATE_SNAPSHOTS=1 cargo test -p radar-ppi-capi", header.display());
+}
+
+/// The sweeps of the capture's first whole rotation, and the picture the engine draws of
+/// them (`size` px, north-up, day palette, CPU reference).
+fn rust_picture(capture: &Path, size: u32) -> (Vec<Sweep>, image::RgbaImage) {
+    let mut config = PpiConfig::new(size, 1.0, 1);
+    config.palette = PaletteKind::Day;
+    let setup = DisplaySetup { config, ..DisplaySetup::new(size, DisplayBackend::Cpu) };
+    let mut engine = Engine::new(EngineConfig::default()).with_display(setup);
+    let mut sweeps = Vec::new();
+    for event in Input::open(capture, &AttitudeSigns::default()).unwrap() {
+        let sweep = if let Event::Sweep(s) = &event { Some(s.clone()) } else { None };
+        let step = engine.push(event).unwrap();
+        if step.admitted {
+            sweeps.extend(sweep);
+        }
+        if step.bow.is_some_and(|b| b.rotations >= 1) {
+            break;
+        }
+    }
+    engine.finish().unwrap();
+    (sweeps, engine.image().unwrap().unwrap())
+}
+
+/// The spoke file render_spokes.c reads.
+fn spoke_file(sweeps: &[Sweep]) -> Vec<u8> {
+    let mut b = b"RPPSPOKE".to_vec();
+    b.extend_from_slice(&(sweeps.len() as u32).to_le_bytes());
+    for s in sweeps {
+        b.extend_from_slice(&s.time_s.to_le_bytes());
+        b.extend_from_slice(&s.azimuth_deg.to_le_bytes());
+        b.extend_from_slice(&s.heading_deg.unwrap_or(f32::NAN).to_le_bytes());
+        b.extend_from_slice(&s.range_m.to_le_bytes());
+        b.extend_from_slice(&(s.amplitude.len() as u32).to_le_bytes());
+        b.extend_from_slice(&s.amplitude);
+    }
+    b
+}
+
+#[test]
+fn a_c_program_draws_the_halo_capture_as_the_rust_engine_does() {
+    let capture = crate_dir().join("../../shared/data/navico/halo_and_0183.pcap");
+    assert!(capture.exists(), "the Navico capture is needed at {}", capture.display());
+    // The C library, beside this test's binary (target/PROFILE/deps/..): built now, since
+    // `cargo test` builds the crate for Rust only.
+    let exe = std::env::current_exe().unwrap();
+    let lib_dir = exe.parent().and_then(|d| d.parent()).unwrap().to_path_buf();
+    let mut cargo = Command::new(env!("CARGO"));
+    cargo.args(["build", "--locked", "-p", "radar-ppi-capi"]);
+    if lib_dir.ends_with("release") {
+        cargo.arg("--release");
+    }
+    let status = cargo.status().unwrap();
+    assert!(status.success(), "building the C library failed");
+    let so = lib_dir.join("libradar_ppi_capi.so");
+    assert!(so.exists(), "the C library is needed at {}", so.display());
+    let dir = std::env::temp_dir().join(format!("radar-ppi-capi-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let program = dir.join("render_spokes");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = Command::new(&cc)
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-o"])
+        .arg(&program)
+        .arg(crate_dir().join("c/render_spokes.c"))
+        .arg("-I")
+        .arg(crate_dir().join("include"))
+        .arg("-L")
+        .arg(&lib_dir)
+        .arg(format!("-Wl,-rpath,{}", lib_dir.display()))
+        .arg("-lradar_ppi_capi")
+        .output()
+        .unwrap_or_else(|e| panic!("the system C compiler ({cc}) is needed: {e}"));
+    assert!(built.status.success(), "{}", String::from_utf8_lossy(&built.stderr));
+
+    let size = 256;
+    let (sweeps, rust) = rust_picture(&capture, size);
+    let spokes = dir.join("halo.spokes");
+    std::fs::write(&spokes, spoke_file(&sweeps)).unwrap();
+    let rgba = dir.join("halo.rgba");
+    let run = Command::new(&program).arg(&spokes).arg(size.to_string()).arg(&rgba).output().unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{err}");
+    let said = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        said.contains(&format!("{} spokes, {} drawn, 0 skipped, 1 rotations", sweeps.len(), sweeps.len())),
+        "{said}"
+    );
+    let c = std::fs::read(&rgba).unwrap();
+    assert_eq!(c.len(), rust.as_raw().len());
+    let same = c.iter().zip(rust.as_raw()).filter(|(a, b)| a == b).count();
+    assert!(c == *rust.as_raw(), "{same} of {} bytes the same", c.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}
