@@ -7,8 +7,11 @@
 //! 1. **Sweeps** ([`sweep::Sweep`]) arrive from the simulator ([`sim`], driven by a
 //!    [`scenario::Scenario`] file) or from real radars ([`ingest`]: Navico spokes and ASTERIX
 //!    CAT240 from captures or live UDP, radar-ppi recordings), in one time-ordered stream of
-//!    events ([`ingest::event::Event`]) with the ship's heading, velocity and attitude from
-//!    NMEA 0183. A sweep without its own heading takes the compass's for north-up.
+//!    events ([`ingest::event::Event`], read as they are needed by [`ingest::input::Input`])
+//!    with the ship's heading, velocity and attitude from NMEA 0183. The [`engine::Engine`]
+//!    takes the events one at a time: it draws one source (range A or B, one radar), gives a
+//!    sweep without its own heading the compass's for north-up, tracks the rotations, runs
+//!    the Doppler processor, and feeds the display below in batches (docs/ARCHITECTURE.md).
 //! 2. **Planning** ([`plan::Planner`], on the CPU, shared by both backends). Each accepted sweep
 //!    gets a slot in a ring buffer, a despeckle job, and the *sectors* it rewrites: the pixels
 //!    whose own angle lies between the previous real sweep's display azimuth β and this one's α
@@ -42,14 +45,16 @@
 //! The antenna's velocity comes from the attitude interpolated to each sweep ([`motion`]) and
 //! the lever arm (scenario, config, ship model in [`ship`], or [`doppler::lever_arm`]
 //! calibration). docs/DOPPLER.md derives the signs. [`doppler::replay`] runs the processor
-//! over any event stream, so a recording gives the rows its scene would.
+//! through the engine over any event stream, so a recording gives the rows its scene would.
 //!
 //! # Users
 //!
-//! An embedded display renders into [`Ppi::texture`] (or reads back [`Ppi::image`]); the
-//! golden-image tests use the CPU reference; the operator's window is the `radar-ppi-viewer`
-//! crate (`viewer/`), which runs this pipeline on eframe's own wgpu device
-//! ([`gpu::GpuContext::from_device`]) — this crate has no GUI dependency.
+//! An embedded display pushes events into an [`engine::Engine`] and renders into its
+//! [`Ppi::texture`] (or reads back [`Ppi::image`]), on its own wgpu device through
+//! [`gpu::GpuContext::from_device`] (`examples/chart_overlay.rs`), or from C through the
+//! `radar-ppi-capi` crate (`capi/`); the golden-image tests use the CPU reference; the
+//! operator's window is the `radar-ppi-viewer` crate (`viewer/`), which runs the engine on
+//! eframe's own wgpu device — this crate has no GUI dependency.
 //!
 //! # Conventions
 //!

@@ -17,6 +17,29 @@
 //! replays are loops over an input that push into an engine. A tracker, or a second display
 //! (range B beside range A), plugs in here: another consumer of the admitted sweeps and of
 //! the rows, fed in step 4 and 5's place.
+//!
+//! ```
+//! use radar_ppi::cli::{ScenarioRun, scenario_input};
+//! use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+//!
+//! let toml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/harbour.toml"))?;
+//! let scenario = radar_ppi::Scenario::parse(&toml)?;
+//! let input = scenario_input(scenario, ScenarioRun { rotations: Some(1), iq: false });
+//! let mut engine = Engine::new(EngineConfig::default()).with_display(DisplaySetup::new(256, DisplayBackend::Cpu));
+//! for event in input {
+//!     let step = engine.push(event)?;
+//!     if step.bow.is_some_and(|b| b.rotations >= 1) {
+//!         break;
+//!     }
+//! }
+//! engine.finish()?;
+//! let image = engine.image()?.expect("a sweep was drawn");
+//! // Own ship at the centre of the 256 px raster; every sweep of the rotation drawn.
+//! assert_eq!(image.get_pixel(128, 128).0[3], 255);
+//! assert_eq!(engine.display().unwrap().counters().skipped(), 0);
+//! assert_eq!(engine.rotation().rotations(), 1);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod display;
 pub mod doppler;
