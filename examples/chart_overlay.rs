@@ -76,7 +76,8 @@ fn main() -> Result<(), String> {
     let setup = DisplaySetup::new(PPI, DisplayBackend::Gpu(Box::new(gpu)));
     let mut engine = Engine::new(EngineConfig::default()).with_display(DisplaySetup { config, ..setup });
 
-    // One whole rotation of the capture, read as it streams.
+    // One whole rotation of the capture, read as it streams. The engine draws full batches
+    // as they fill; the rest is recorded into the plotter's own frame below.
     let input = Input::open(&capture, &AttitudeSigns::default())?;
     for event in input {
         let step = engine.push(event).map_err(|e| e.to_string())?;
@@ -84,20 +85,22 @@ fn main() -> Result<(), String> {
             break;
         }
     }
-    engine.finish().map_err(|e| e.to_string())?;
     let range_m = engine.display().map(|p| p.config().display_range_m).ok_or("no sweeps in the capture")?;
     let texture = engine.display().and_then(|p| p.texture()).ok_or("the display is not on the GPU")?.clone();
 
-    let frame = composite(&device, &queue, &texture, range_m)?;
+    let mut encoder = device.create_command_encoder(&Default::default());
+    // The sweeps still waiting are drawn in the plotter's encoder, ahead of its render pass.
+    engine.encode_display(&mut encoder).map_err(|e| e.to_string())?;
+    let frame = composite(&device, &queue, encoder, &texture, range_m)?;
     frame.save(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     println!("wrote {} ({FRAME}×{FRAME} px: chart, and the radar's {range_m:.0} m picture over it)", out.display());
     Ok(())
 }
 
-/// The plotter's device: the first Vulkan adapter (lavapipe on a machine without a GPU).
+/// The plotter's device: the platform's first adapter (lavapipe on a machine without a GPU).
 async fn open_device() -> Result<(wgpu::Device, wgpu::Queue, wgpu::AdapterInfo), String> {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
-    desc.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+    desc.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
     let instance = wgpu::Instance::new(desc);
     let adapter = instance
         .request_adapter(&wgpu::RequestAdapterOptions::default())
@@ -112,10 +115,12 @@ async fn open_device() -> Result<(wgpu::Device, wgpu::Queue, wgpu::AdapterInfo),
     Ok((device, queue, adapter.get_info()))
 }
 
-/// The chart, then the PPI over it, into a frame of the plotter's; read back.
+/// The chart, then the PPI over it, into a frame of the plotter's (recorded after what
+/// `encoder` holds); read back.
 fn composite(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
+    mut encoder: wgpu::CommandEncoder,
     ppi: &wgpu::Texture,
     range_m: f32,
 ) -> Result<image::RgbaImage, String> {
@@ -176,7 +181,6 @@ fn composite(
             wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&sampler) },
         ],
     });
-    let mut encoder = device.create_command_encoder(&Default::default());
     {
         let frame_view = target.create_view(&Default::default());
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {

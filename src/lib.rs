@@ -87,5 +87,7 @@ pub use ppi::Ppi;
 pub use scenario::Scenario;
 pub use sim::Simulator;
 pub use sweep::Sweep;
+/// The wgpu this crate is built on, so an embedder shares its device with matching types.
+pub use wgpu;
 pub mod bench;
 pub mod cli;

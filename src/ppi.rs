@@ -95,6 +95,26 @@ impl Ppi {
         }
     }
 
+    /// `push`, recorded into the caller's command encoder instead of submitted: the caller
+    /// orders the drawing with its own passes (a plotter's frame) and submits the encoder
+    /// before its next call on this display. GPU displays only.
+    pub fn push_encoded(&mut self, encoder: &mut wgpu::CommandEncoder, sweeps: &[Sweep]) -> Result<(), String> {
+        let Backend::Gpu(gpu) = &mut self.backend else {
+            return Err("the CPU reference records into no encoder: use push".into());
+        };
+        gpu.begin_encoding();
+        let mut rest = sweeps;
+        while !rest.is_empty() {
+            let (plan, consumed) = self.planner.plan(&self.table, rest);
+            if !plan.is_empty() {
+                gpu.encode(encoder, &plan);
+            }
+            rest = &rest[consumed..];
+        }
+        gpu.end_encoding();
+        Ok(())
+    }
+
     /// Draws any sweep still held back (along-azimuth despeckle waits for the next sweep).
     pub fn flush(&mut self) {
         let plan = self.planner.flush(&self.table);
@@ -204,7 +224,9 @@ impl Ppi {
         }
     }
 
-    /// The GPU texture the display is drawn into, when on the GPU.
+    /// The GPU texture the display is drawn into, when on the GPU: Rgba8Unorm holding
+    /// gamma-encoded values; a view of format Rgba8UnormSrgb (with usage TEXTURE_BINDING)
+    /// samples it decoded to linear.
     pub fn texture(&self) -> Option<&wgpu::Texture> {
         match &self.backend {
             Backend::Cpu(_) => None,

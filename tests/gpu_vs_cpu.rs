@@ -183,3 +183,65 @@ fn stages_agree_with_trails_on_a_moving_scene() {
     let trails = cpu.raster().unwrap().iter().filter(|w| *w >> 16 != 0).count();
     assert!(trails > 20, "the harbour's moving vessels leave trails ({trails} pixels)");
 }
+
+#[test]
+fn a_display_built_again_reuses_the_devices_pipelines_and_redraws_its_history() {
+    let Some(ctx) = common::gpu() else { return };
+    use radar_ppi::cli::{ScenarioRun, scenario_input};
+    use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+    let scenario = Scenario::load(&common::repo("assets/scenarios/harbour.toml")).unwrap();
+    let input = scenario_input(scenario, ScenarioRun { rotations: Some(1), iq: false });
+    let setup =
+        DisplaySetup { keep_history: true, ..DisplaySetup::new(256, DisplayBackend::Gpu(Box::new(ctx.clone()))) };
+    let mut engine = Engine::new(EngineConfig::default()).with_display(setup);
+    for event in input {
+        engine.push(event).unwrap();
+    }
+    engine.finish().unwrap();
+    let built = ctx.pipelines_built();
+    assert_eq!(built, 3, "despeckle, scan_convert, colorize");
+    // Half the range, another size, head-up: a new display on the same pipelines, with the
+    // rotation it keeps drawn again at once.
+    let mut config = engine.display().unwrap().config().clone();
+    config.display_range_m /= 2.0;
+    config.size = 384;
+    config.orientation = Orientation::HeadUp;
+    engine.reconfigure_display(config.clone(), 0.0).unwrap();
+    assert_eq!(ctx.pipelines_built(), built, "no shader compiled again");
+    let gpu = engine.image().unwrap().unwrap();
+    assert_eq!(gpu.dimensions(), (384, 384));
+    let drawn = gpu.pixels().filter(|p| p.0[3] == 255).count() as f64;
+    assert!(drawn > 0.7 * std::f64::consts::PI / 4.0 * 384.0 * 384.0, "{drawn} pixels redrawn");
+    // The texture may be sampled through an sRGB view.
+    let texture = engine.display().unwrap().texture().unwrap();
+    let scope = ctx.device.push_error_scope(radar_ppi::wgpu::ErrorFilter::Validation);
+    let _ = texture.create_view(&radar_ppi::wgpu::TextureViewDescriptor {
+        format: Some(radar_ppi::wgpu::TextureFormat::Rgba8UnormSrgb),
+        usage: Some(radar_ppi::wgpu::TextureUsages::TEXTURE_BINDING),
+        ..Default::default()
+    });
+    assert!(pollster::block_on(scope.pop()).is_none(), "an sRGB view for sampling");
+    radar_ppi::gpu::context::wait(&ctx.device).unwrap();
+}
+
+#[test]
+fn recorded_into_the_callers_encoder_the_picture_is_the_same() {
+    let Some(ctx) = gpu() else { return };
+    let scenario = Scenario::load(&repo("assets/scenarios/harbour.toml")).unwrap();
+    let mut sim = Simulator::new(scenario.clone());
+    let sweeps = sim.take(sim.sweeps_per_rotation() + 1);
+    let config = PpiConfig::new(256, scenario.radar.range_m as f32, scenario.radar.samples);
+    let mut submitted = Ppi::new_gpu(config.clone(), &ctx).unwrap();
+    submitted.push(&sweeps);
+    let mut encoded = Ppi::new_gpu(config, &ctx).unwrap();
+    // A caller's frames: 300 sweeps recorded into each, the caller submitting it.
+    for part in sweeps.chunks(300) {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoded.push_encoded(&mut encoder, part).unwrap();
+        ctx.queue.submit([encoder.finish()]);
+    }
+    assert!(encoded.image().unwrap() == submitted.image().unwrap());
+    let mut cpu = Ppi::new_cpu(PpiConfig::new(64, 1000.0, 16)).unwrap();
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    assert!(cpu.push_encoded(&mut encoder, &sweeps[..1]).is_err(), "the CPU reference has no encoder to record into");
+}

@@ -111,6 +111,26 @@ impl Display {
             push_turned(ppi, &self.pending, self.up_deg);
             error = ppi.take_error();
         }
+        self.keep_drawn();
+        error.map_or(Ok(()), Err)
+    }
+
+    /// Records the sweeps waiting into the caller's encoder (see `Ppi::push_encoded`).
+    pub(crate) fn encode(&mut self, encoder: &mut wgpu::CommandEncoder) -> Result<(), String> {
+        if let Some(ppi) = &mut self.ppi {
+            if self.up_deg == 0.0 {
+                ppi.push_encoded(encoder, &self.pending)?;
+            } else {
+                let copies: Vec<Sweep> = self.pending.iter().map(|s| turned(s, self.up_deg)).collect();
+                ppi.push_encoded(encoder, &copies)?;
+            }
+        }
+        self.keep_drawn();
+        Ok(())
+    }
+
+    /// Moves the sweeps just drawn into the history (when one is kept).
+    fn keep_drawn(&mut self) {
         if self.setup.keep_history {
             self.history.extend(self.pending.drain(..));
             while self.history.len() > self.history_len {
@@ -119,7 +139,6 @@ impl Display {
         } else {
             self.pending.clear();
         }
-        error.map_or(Ok(()), Err)
     }
 
     /// The antenna passed the bow: the rotation's marks become the last rotation's.
@@ -163,12 +182,11 @@ fn push_turned(ppi: &mut Ppi, sweeps: &[Sweep], up_deg: f64) {
         ppi.push(sweeps);
         return;
     }
-    let turned: Vec<Sweep> = sweeps
-        .iter()
-        .map(|s| Sweep {
-            heading_deg: s.heading_deg.map(|h| (h as f64 - up_deg).rem_euclid(360.0) as f32),
-            ..s.clone()
-        })
-        .collect();
+    let turned: Vec<Sweep> = sweeps.iter().map(|s| turned(s, up_deg)).collect();
     ppi.push(&turned);
+}
+
+/// A copy of the sweep with its heading turned by `up_deg`.
+fn turned(s: &Sweep, up_deg: f64) -> Sweep {
+    Sweep { heading_deg: s.heading_deg.map(|h| (h as f64 - up_deg).rem_euclid(360.0) as f32), ..s.clone() }
 }

@@ -232,6 +232,16 @@ impl Engine {
         }
     }
 
+    /// Records the sweeps waiting for a full batch into the caller's command encoder instead
+    /// of submitting them (a plotter's frame: the PPI drawn in order with its own passes); the
+    /// caller submits the encoder before its next call on this engine.
+    pub fn encode_display(&mut self, encoder: &mut wgpu::CommandEncoder) -> Result<(), EngineError> {
+        match &mut self.display {
+            Some(d) => d.encode(encoder).map_err(EngineError::Display),
+            None => Ok(()),
+        }
+    }
+
     /// The display's picture, once a sweep has been drawn (waits for the GPU).
     pub fn image(&mut self) -> Result<Option<image::RgbaImage>, EngineError> {
         self.flush_display()?;

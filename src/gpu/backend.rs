@@ -58,6 +58,9 @@ pub struct GpuBackend {
     colorize: (wgpu::ComputePipeline, wgpu::BindGroup),
     /// The first error the device reported while drawing, until taken.
     error: Option<GpuError>,
+    /// Batches were recorded into a caller's encoder: their upload buffers come back at the
+    /// next call.
+    recall_pending: bool,
 }
 
 /// Refuses a display whose buffers or texture exceed the device's limits, naming the limit.
@@ -104,27 +107,30 @@ pub(crate) fn image_binding() -> wgpu::BindingType {
     }
 }
 
-/// A compute pipeline for `stage` with one bind group of `entries` bound to `resources`.
+/// The compute pipeline of `stage` (built once per device) and a bind group of `entries`
+/// bound to `resources`.
 pub(crate) fn pipeline(
-    device: &wgpu::Device,
-    stage: &str,
+    ctx: &GpuContext,
+    stage: &'static str,
     entries: &[wgpu::BindGroupLayoutEntry],
     resources: Vec<wgpu::BindingResource<'_>>,
 ) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
-    let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(stage), entries });
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(stage),
-        bind_group_layouts: &[Some(&bgl)],
-        immediate_size: 0,
-    });
-    let module = create_module(device, stage);
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some(stage),
-        layout: Some(&layout),
-        module: &module,
-        entry_point: Some("main"),
-        compilation_options: Default::default(),
-        cache: None,
+    let device = &ctx.device;
+    let (bgl, pipeline) = ctx.pipeline(stage, entries, |bgl| {
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(stage),
+            bind_group_layouts: &[Some(bgl)],
+            immediate_size: 0,
+        });
+        let module = create_module(device, stage);
+        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(stage),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        })
     });
     let bind_entries: Vec<wgpu::BindGroupEntry> = entries
         .iter()
@@ -158,7 +164,8 @@ pub(crate) fn image_texture(device: &wgpu::Device, size: u32) -> wgpu::Texture {
         usage: wgpu::TextureUsages::STORAGE_BINDING
             | wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
+        // A caller may view it as Rgba8UnormSrgb, so sampling decodes the gamma for it.
+        view_formats: &[wgpu::TextureFormat::Rgba8UnormSrgb],
     })
 }
 
@@ -226,7 +233,7 @@ impl GpuBackend {
         };
 
         let despeckle = pipeline(
-            device,
+            ctx,
             "despeckle",
             &[
                 layout_entry(0, uniform(false)),
@@ -242,7 +249,7 @@ impl GpuBackend {
             ],
         );
         let scan_convert = pipeline(
-            device,
+            ctx,
             "scan_convert",
             &[
                 layout_entry(0, uniform(false)),
@@ -268,7 +275,7 @@ impl GpuBackend {
             ],
         );
         let colorize = pipeline(
-            device,
+            ctx,
             "colorize",
             &[
                 layout_entry(0, uniform(false)),
@@ -316,6 +323,7 @@ impl GpuBackend {
             scan_convert,
             colorize,
             error: None,
+            recall_pending: false,
         }
     }
 
@@ -334,19 +342,53 @@ impl GpuBackend {
     }
 
     fn encode_batch(&mut self, plan: &BatchPlan) {
+        let mut encoder = self.begin("batch");
+        self.record(&mut encoder, plan);
+        self.submit(encoder);
+    }
+
+    /// Records batches into the caller's `encoder`: `begin_encoding`, then `encode` for each
+    /// batch, then `end_encoding`; the caller submits the encoder before its next call on this
+    /// backend (which takes the upload buffers back then).
+    pub fn begin_encoding(&mut self) {
+        self.recall();
+    }
+
+    /// One batch's uploads and passes, into the caller's encoder (see `begin_encoding`).
+    pub fn encode(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &BatchPlan) {
+        let device = self.device.clone();
+        if let Err(e) = scoped(&device, "recording a batch", || self.record(encoder, plan)) {
+            self.error.get_or_insert(e);
+        }
+    }
+
+    /// The batches recorded are ready for the caller's submission.
+    pub fn end_encoding(&mut self) {
+        self.belt.finish();
+        self.recall_pending = true;
+    }
+
+    /// Takes back the upload buffers of batches recorded into a caller's encoder (submitted
+    /// by now).
+    fn recall(&mut self) {
+        if std::mem::take(&mut self.recall_pending) {
+            self.belt.recall();
+        }
+    }
+
+    fn record(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &BatchPlan) {
         assert!(
             plan.jobs.len() as u32 <= self.max_jobs
                 && plan.sectors.len() as u32 <= self.max_sectors
                 && plan.chunks.len() as u32 <= self.max_chunks,
             "planner bounds"
         );
-        let mut encoder = self.begin("batch");
         let bytes = self.params.sweep_words as u64 * 4;
         for run in &plan.uploads {
-            self.stage(&mut encoder, Target::Raw, run.slot as u64 * bytes, cast_slice(&run.words));
+            self.stage(encoder, Target::Raw, run.slot as u64 * bytes, cast_slice(&run.words));
         }
-        self.stage(&mut encoder, Target::Jobs, 0, cast_slice(&plan.jobs));
-        self.stage_sectors(&mut encoder, plan);
+        self.stage(encoder, Target::Jobs, 0, cast_slice(&plan.jobs));
+        self.stage_sectors(encoder, plan);
         {
             let mut pass = encoder
                 .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("batch"), timestamp_writes: None });
@@ -366,7 +408,6 @@ impl GpuBackend {
                 pass.dispatch_workgroups(x, y, 1);
             }
         }
-        self.submit(encoder);
     }
 
     /// New shader constants (trails switched); the next batch runs with them.
@@ -398,7 +439,8 @@ impl GpuBackend {
         self.submit(encoder);
     }
 
-    fn begin(&self, label: &str) -> wgpu::CommandEncoder {
+    fn begin(&mut self, label: &str) -> wgpu::CommandEncoder {
+        self.recall();
         // Lets the staging belt take back the chunks of batches the GPU has finished.
         let _ = self.device.poll(wgpu::PollType::Poll);
         self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) })

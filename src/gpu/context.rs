@@ -4,19 +4,35 @@
 //! `WGPU_ADAPTER_NAME` honoured. A hardware adapter is preferred over a CPU one when both are
 //! present. The viewer builds a `GpuContext` from eframe's own device instead.
 
+use std::collections::HashMap;
 use std::fmt;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 /// How long any wait on the GPU may take before it is reported as an error; lavapipe is slow,
 /// but a wait without a bound could hang CI.
 pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
 
-/// A GPU device and queue to run the pipeline on (clones share the device).
+/// A GPU device and queue to run the pipeline on (clones share the device, and the compute
+/// pipelines built on it).
 #[derive(Clone, Debug)]
 pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub adapter_info: wgpu::AdapterInfo,
+    pipelines: PipelineCache,
+}
+
+/// The compute pipelines built on a device, by stage: a display built again (another range,
+/// size or orientation) binds its new buffers to them instead of compiling the shaders anew.
+#[derive(Clone, Default)]
+struct PipelineCache(Arc<Mutex<HashMap<&'static str, (wgpu::BindGroupLayout, wgpu::ComputePipeline)>>>);
+
+impl std::fmt::Debug for PipelineCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.0.lock().map_or(0, |m| m.len());
+        write!(f, "PipelineCache({n} pipelines)")
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -48,7 +64,8 @@ impl GpuContext {
     }
 
     async fn new_async() -> Result<Self, GpuError> {
-        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+        // Vulkan, Metal or DX12, whichever the platform has (lavapipe where there is no GPU).
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
         desc.backends = backends;
         let instance = wgpu::Instance::new(desc);
@@ -85,12 +102,37 @@ impl GpuContext {
             })
             .await
             .map_err(|e| GpuError::Device(e.to_string()))?;
-        Ok(GpuContext { device, queue, adapter_info })
+        Ok(GpuContext { device, queue, adapter_info, pipelines: PipelineCache::default() })
     }
 
     /// Wraps a device someone else opened (eframe's, in the viewer).
     pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, adapter_info: wgpu::AdapterInfo) -> Self {
-        GpuContext { device, queue, adapter_info }
+        GpuContext { device, queue, adapter_info, pipelines: PipelineCache::default() }
+    }
+
+    /// Compute pipelines built on this device so far (each stage once, however many displays).
+    pub fn pipelines_built(&self) -> usize {
+        self.pipelines.0.lock().map_or(0, |m| m.len())
+    }
+
+    /// The pipeline of `stage` with its bind group layout, built at its first use.
+    pub(crate) fn pipeline(
+        &self,
+        stage: &'static str,
+        entries: &[wgpu::BindGroupLayoutEntry],
+        build: impl FnOnce(&wgpu::BindGroupLayout) -> wgpu::ComputePipeline,
+    ) -> (wgpu::BindGroupLayout, wgpu::ComputePipeline) {
+        let mut cache = self.pipelines.0.lock().unwrap_or_else(|e| e.into_inner());
+        cache
+            .entry(stage)
+            .or_insert_with(|| {
+                let bgl = self
+                    .device
+                    .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(stage), entries });
+                let pipeline = build(&bgl);
+                (bgl, pipeline)
+            })
+            .clone()
     }
 
     /// One line naming the adapter, its backend and driver.

@@ -32,7 +32,7 @@ impl FullRedraw {
         let texture = image_texture(device, redraw.size);
         let view = texture.create_view(&Default::default());
         let pass = pipeline(
-            device,
+            ctx,
             "full_redraw",
             &[
                 layout_entry(0, uniform(false)),

@@ -44,7 +44,7 @@ impl PulsePairGpu {
             &vec![0u8; max_dwells.max(1) as usize * size_of::<Autocorrelation>()],
         );
         let pass = pipeline(
-            device,
+            ctx,
             "pulse_pair",
             &[
                 layout_entry(0, uniform(false)),
