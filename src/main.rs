@@ -253,6 +253,44 @@ fn main() -> ExitCode {
     }
 }
 
+/// A progress bar for reading `input` (its file's bytes; a live one's seconds), drawn only
+/// when stderr is a terminal.
+fn progress_for(input: &Input, live_s: Option<f64>) -> indicatif::ProgressBar {
+    let style = |template: &str| indicatif::ProgressStyle::with_template(template).ok();
+    let bar = match (input.progress(), live_s) {
+        (Some((_, length)), _) => indicatif::ProgressBar::new(length).with_style(
+            style("{msg} {wide_bar} {bytes}/{total_bytes} {binary_bytes_per_sec} {eta} left")
+                .unwrap_or_else(indicatif::ProgressStyle::default_bar),
+        ),
+        (None, Some(seconds)) => indicatif::ProgressBar::new(seconds.ceil() as u64)
+            .with_style(style("{msg} {wide_bar} {pos}/{len} s").unwrap_or_else(indicatif::ProgressStyle::default_bar)),
+        (None, None) => indicatif::ProgressBar::hidden(),
+    };
+    bar.set_message(input.kind.name());
+    bar
+}
+
+/// Moves the bar to where the input is (every few hundred events: cheap enough per event).
+fn tick(bar: &indicatif::ProgressBar, input: &Input, events: u64, started: Instant) {
+    if events % 256 == 0 {
+        match input.progress() {
+            Some((read, _)) => bar.set_position(read),
+            None => bar.set_position(started.elapsed().as_secs()),
+        }
+    }
+}
+
+/// A spinner with the time taken, for the benchmarks (hidden when stderr is no terminal).
+fn spinner(what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new_spinner();
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}") {
+        bar.set_style(style);
+    }
+    bar.set_message(what.to_string());
+    bar.enable_steady_tick(Duration::from_millis(200));
+    bar
+}
+
 /// Set by Ctrl-C: a live command stops listening and writes what it has.
 fn interrupted() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
@@ -422,7 +460,12 @@ fn draw(
     let doppler = engine.doppler().unavailable().is_none();
     let mut rows = Vec::new();
     let mut drawn_until: Option<f64> = None;
+    let started = Instant::now();
+    let bar = progress_for(input, deadline.map(|d| d.saturating_duration_since(started).as_secs_f64()));
+    let mut events = 0u64;
     loop {
+        events += 1;
+        tick(&bar, input, events, started);
         if stop.load(Ordering::Relaxed) || deadline.is_some_and(|d| Instant::now() >= d) {
             break;
         }
@@ -451,6 +494,7 @@ fn draw(
             drawn_until = Some(bow.time_s);
         }
     }
+    bar.finish_and_clear();
     rows.extend(engine.finish().map_err(run_err)?);
     Ok(rows)
 }
@@ -533,7 +577,12 @@ fn write_out(
     let mut writer = Converter::create(out, format, compress).map_err(run_err)?;
     let mut engine = Engine::new(EngineConfig { source: args.radar, ..Default::default() });
     let stop = interrupted();
+    let started = Instant::now();
+    let bar = progress_for(&input, live.then_some(seconds));
+    let mut events = 0u64;
     while !stop.load(Ordering::Relaxed) && deadline.is_none_or(|d| Instant::now() < d) {
+        events += 1;
+        tick(&bar, &input, events, started);
         let event = match input.poll(Duration::from_millis(50)) {
             Poll::Event(e) => e,
             Poll::Idle => continue,
@@ -544,6 +593,7 @@ fn write_out(
             writer.write(&event).map_err(run_err)?;
         }
     }
+    bar.finish_and_clear();
     eprintln!("{}", input.stats().summary());
     let sources = engine.sources().summary();
     if !sources.is_empty() {
@@ -622,13 +672,19 @@ fn calibrated(rows: Vec<doppler::processor::TargetRow>, nominal: glam::DVec3) ->
 }
 
 fn bench_doppler(a: JsonArg) -> Result<(), Failure> {
-    let report = doppler::bench::run_suite().map_err(run_err)?;
+    let bar = spinner("bench-doppler: the scenes against their truth");
+    let report = doppler::bench::run_suite().map_err(run_err);
+    bar.finish_and_clear();
+    let report = report?;
     println!("{}", if a.json { report.to_json() } else { report.to_table() });
     Ok(())
 }
 
 fn bench_ingest(a: BenchIngestArgs) -> Result<(), Failure> {
-    let report = radar_ppi::ingest::bench::run(&a.input, 7).map_err(run_err)?;
+    let bar = spinner("bench-ingest: decoding the capture 7 times");
+    let report = radar_ppi::ingest::bench::run(&a.input, 7).map_err(run_err);
+    bar.finish_and_clear();
+    let report = report?;
     println!("{}", if a.json { report.to_json() } else { report.to_table() });
     Ok(())
 }
@@ -637,7 +693,10 @@ fn bench_command(a: BenchArgs) -> Result<(), Failure> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 3600.0) {
         return Err(usage("--seconds must be in (0, 3600]"));
     }
-    let report = bench::run(a.seconds).map_err(run_err)?;
+    let bar = spinner("bench: the pipeline against the baseline");
+    let report = bench::run(a.seconds).map_err(run_err);
+    bar.finish_and_clear();
+    let report = report?;
     println!("{}", if a.json { report.to_json() } else { report.to_table() });
     Ok(())
 }

@@ -20,6 +20,8 @@ use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Read};
 use std::net::{Ipv4Addr, SocketAddrV4};
 use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 /// What kind of input it is.
@@ -73,6 +75,8 @@ enum Stream {
 pub struct Input {
     pub kind: InputKind,
     stream: Stream,
+    /// A file's bytes read so far (shared with its reader) and its length.
+    read: Option<(Arc<AtomicU64>, u64)>,
     /// Events decoded and not yet handed out (a datagram or a line may hold several).
     queue: VecDeque<Event>,
     /// An NMEA log merged in by time (`--nmea`), with its next event.
@@ -81,19 +85,36 @@ pub struct Input {
     held: Option<Event>,
 }
 
+/// A file that counts the bytes read from it, for a progress bar.
+struct Counted {
+    inner: std::fs::File,
+    read: Arc<AtomicU64>,
+}
+
+impl Read for Counted {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.read.fetch_add(n as u64, Ordering::Relaxed);
+        Ok(n)
+    }
+}
+
 /// Longest NMEA line kept; a longer one is damage, counted and skipped.
 const MAX_LINE: usize = 4096;
 
 impl Input {
     fn new(kind: InputKind, stream: Stream) -> Self {
-        Input { kind, stream, queue: VecDeque::new(), log: None, held: None }
+        Input { kind, stream, read: None, queue: VecDeque::new(), log: None, held: None }
     }
 
     /// Opens a file of any kind radar-ppi reads (gzip-compressed or not), told by its content.
     pub fn open(path: &Path, signs: &AttitudeSigns) -> Result<Input, String> {
         let name = path.display();
         let file = std::fs::File::open(path).map_err(|e| format!("{name}: {e}"))?;
-        let mut bytes: Bytes = BufReader::with_capacity(1 << 16, Box::new(file));
+        let length = file.metadata().map_or(0, |m| m.len());
+        let read = Arc::new(AtomicU64::new(0));
+        let counted = Counted { inner: file, read: read.clone() };
+        let mut bytes: Bytes = BufReader::with_capacity(1 << 16, Box::new(counted));
         let head = bytes.fill_buf().map_err(|e| format!("{name}: {e}"))?;
         if head.starts_with(&[0x1f, 0x8b]) {
             let gz = flate2::read::MultiGzDecoder::new(bytes);
@@ -117,7 +138,13 @@ impl Input {
             InputKind::NmeaLog => Stream::NmeaLog { lines: bytes, parser: LogParser::new(*signs), done: false },
             InputKind::Udp | InputKind::Scenario => unreachable!("detect tells files only"),
         };
-        Ok(Input::new(kind, stream))
+        Ok(Input { read: Some((read, length)), ..Input::new(kind, stream) })
+    }
+
+    /// How far through its file the input is: (bytes read, the file's length); None for a
+    /// live or simulated input.
+    pub fn progress(&self) -> Option<(u64, u64)> {
+        self.read.as_ref().map(|(read, length)| (read.load(Ordering::Relaxed), *length))
     }
 
     /// Listens on UDP endpoints (multicast groups joined on `interface`) until dropped;
