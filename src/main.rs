@@ -272,7 +272,7 @@ fn progress_for(input: &Input, live_s: Option<f64>) -> indicatif::ProgressBar {
 
 /// Moves the bar to where the input is (every few hundred events: cheap enough per event).
 fn tick(bar: &indicatif::ProgressBar, input: &Input, events: u64, started: Instant) {
-    if events % 256 == 0 {
+    if events.is_multiple_of(256) {
         match input.progress() {
             Some((read, _)) => bar.set_position(read),
             None => bar.set_position(started.elapsed().as_secs()),
