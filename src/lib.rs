@@ -68,8 +68,8 @@ pub mod config;
 pub mod cpu;
 pub mod doppler;
 pub mod engine;
+pub mod event;
 pub mod gpu;
-pub mod ingest;
 pub mod layout;
 pub mod motion;
 pub mod overlay;
@@ -77,17 +77,27 @@ pub mod palette;
 pub mod plan;
 pub mod ppi;
 pub mod raster;
-pub mod scenario;
-pub mod ship;
-pub mod sim;
 pub mod sweep;
+
+#[cfg(feature = "sim")]
+pub mod bench;
+#[cfg(feature = "cli")]
+pub mod cli;
+#[cfg(feature = "ingest")]
+pub mod ingest;
+#[cfg(feature = "sim")]
+pub mod scenario;
+#[cfg(feature = "ship")]
+pub mod ship;
+#[cfg(feature = "sim")]
+pub mod sim;
 
 pub use config::{DespeckleConfig, Interpolation, Orientation, PaletteKind, PpiConfig};
 pub use ppi::Ppi;
+#[cfg(feature = "sim")]
 pub use scenario::Scenario;
+#[cfg(feature = "sim")]
 pub use sim::Simulator;
 pub use sweep::Sweep;
 /// The wgpu this crate is built on, so an embedder shares its device with matching types.
 pub use wgpu;
-pub mod bench;
-pub mod cli;

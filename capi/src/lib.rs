@@ -10,8 +10,8 @@
 //! one engine.
 
 use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+use radar_ppi::event::Event;
 use radar_ppi::gpu::GpuContext;
-use radar_ppi::ingest::event::Event;
 use radar_ppi::motion::Attitude;
 use radar_ppi::{Orientation, PaletteKind, PpiConfig, Sweep};
 use std::cell::RefCell;

@@ -81,11 +81,13 @@ pub fn estimate(ac: &Autocorrelation, frequency_hz: f64, prt_s: f64, config: &Pu
     VelocityEstimate { v_mps: v, v_max_mps: v_max, sqi, invalid }
 }
 
+#[cfg(feature = "sim")]
 pub mod bench;
 pub mod lever_arm;
 pub mod output;
 pub mod processor;
 pub mod replay;
+#[cfg(feature = "sim")]
 pub mod simulate;
 pub mod targets;
 pub mod validity;

@@ -4,8 +4,8 @@
 
 use super::processor::TargetRow;
 use crate::engine::{DopplerSetup, Engine, EngineConfig, SourceChoice};
+use crate::event::Event;
 use crate::gpu::GpuContext;
-use crate::ingest::event::Event;
 use glam::DVec3;
 
 pub use crate::engine::DEFAULT_LEVER_ARM;

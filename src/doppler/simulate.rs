@@ -4,8 +4,8 @@
 use super::processor::{DopplerConfig, TargetRow};
 use super::replay::replay;
 use crate::engine::DopplerSetup;
+use crate::event::Event;
 use crate::gpu::GpuContext;
-use crate::ingest::event::Event;
 use crate::scenario::Scenario;
 use crate::sim::{ScenarioEvents, Simulator};
 use glam::DVec3;

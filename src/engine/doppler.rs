@@ -7,8 +7,8 @@
 //! start.
 
 use crate::doppler::processor::{DopplerConfig, DopplerProcessor, OPERATOR_IDS, TargetRow};
+use crate::event::RadarInfo;
 use crate::gpu::GpuContext;
-use crate::ingest::event::RadarInfo;
 use crate::motion::Attitude;
 use crate::sweep::Sweep;
 use glam::DVec3;

@@ -53,8 +53,8 @@ pub use sources::{SourceChoice, Sources};
 
 use crate::config::PpiConfig;
 use crate::doppler::processor::TargetRow;
+use crate::event::Event;
 use crate::gpu::{GpuContext, GpuError};
-use crate::ingest::event::Event;
 use crate::ppi::Ppi;
 use crate::sweep::Sweep;
 use display::Display;

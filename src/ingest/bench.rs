@@ -5,8 +5,8 @@
 
 use super::capture::CaptureReader;
 use super::decoder::Decoder;
-use super::event::Event;
 use super::nmea::AttitudeSigns;
+use crate::event::Event;
 use crate::sweep::SourceId;
 use std::io::Read;
 use std::path::Path;

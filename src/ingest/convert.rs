@@ -7,10 +7,10 @@
 //! `$PFEC,GPatt`, own-ship velocity as `$GPVTG`.
 
 use super::asterix::{encode_summary, encode_video, video_from_sweep};
-use super::event::Event;
 use super::nmea::{event_sentence, sentence};
 use super::pcap;
 use super::recording;
+use crate::event::Event;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};

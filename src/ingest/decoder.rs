@@ -4,10 +4,10 @@
 
 use super::asterix::{self, AsterixStats, Message};
 use super::capture::PcapStats;
-use super::event::Event;
 use super::navico;
 use super::nmea::{self, AttitudeSigns, NmeaStats};
 use super::recording::RecordingStats;
+use crate::event::Event;
 use crate::sweep::{SourceId, Sweep};
 
 /// What one input's parsers read and skipped.

@@ -10,10 +10,11 @@
 use super::asterix;
 use super::capture::{self, CaptureReader};
 use super::decoder::{Decoder, IngestStats};
-use super::event::Event;
 use super::nmea::{AttitudeSigns, LogParser};
 use super::recording;
 use super::udp::Listener;
+use crate::event::Event;
+#[cfg(feature = "sim")]
 use crate::sim::{ScenarioEvents, Simulator};
 use crate::sweep::{SourceId, Sweep};
 use std::collections::VecDeque;
@@ -63,11 +64,26 @@ pub enum Poll {
 type Bytes = BufReader<Box<dyn Read + Send>>;
 
 enum Stream {
-    Capture { reader: Box<CaptureReader>, decoder: Box<Decoder> },
+    Capture {
+        reader: Box<CaptureReader>,
+        decoder: Box<Decoder>,
+    },
     Recording(Box<recording::Reader<Bytes>>),
-    Asterix { bytes: Bytes, decoder: asterix::Decoder, done: bool },
-    NmeaLog { lines: Bytes, parser: LogParser, done: bool },
-    Udp { listener: Listener, decoder: Box<Decoder> },
+    Asterix {
+        bytes: Bytes,
+        decoder: asterix::Decoder,
+        done: bool,
+    },
+    NmeaLog {
+        lines: Bytes,
+        parser: LogParser,
+        done: bool,
+    },
+    Udp {
+        listener: Listener,
+        decoder: Box<Decoder>,
+    },
+    #[cfg(feature = "sim")]
     Scenario(Box<ScenarioEvents>),
 }
 
@@ -155,11 +171,13 @@ impl Input {
     }
 
     /// A simulated scenario's events (see `ScenarioEvents`).
+    #[cfg(feature = "sim")]
     pub fn scenario(events: ScenarioEvents) -> Input {
         Input::new(InputKind::Scenario, Stream::Scenario(Box::new(events)))
     }
 
     /// The simulator, for a scenario input.
+    #[cfg(feature = "sim")]
     pub fn simulator(&self) -> Option<&Simulator> {
         match &self.stream {
             Stream::Scenario(s) => Some(s.simulator()),
@@ -264,6 +282,7 @@ impl Input {
                 }
                 None => Fill::Idle,
             },
+            #[cfg(feature = "sim")]
             Stream::Scenario(s) => match s.next() {
                 Some(e) => {
                     queue.push_back(e);
@@ -284,6 +303,7 @@ impl Input {
             Stream::Udp { decoder, listener } => {
                 IngestStats { udp_dropped: listener.dropped(), ..decoder.stats.clone() }
             }
+            #[cfg(feature = "sim")]
             Stream::Scenario(_) => IngestStats::default(),
         };
         if let Some((log, _)) = &self.log {

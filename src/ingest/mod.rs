@@ -4,12 +4,13 @@
 //! Each becomes the same time-ordered `event::Event` stream: `decoder` turns datagrams into
 //! events, `input` opens any file by its content.
 
+/// The event stream every input becomes (it lives in the core, `crate::event`).
+pub use crate::event;
 pub mod asterix;
 pub mod bench;
 pub mod capture;
 pub mod convert;
 pub mod decoder;
-pub mod event;
 pub mod input;
 pub mod mat;
 pub mod navico;

@@ -16,7 +16,7 @@
 //!
 //! `AttitudeSigns` overrides the table for a sensor installed or configured otherwise.
 
-use super::event::Event;
+use crate::event::Event;
 use crate::motion::Attitude;
 
 /// One reading from a sentence.

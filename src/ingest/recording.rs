@@ -21,7 +21,7 @@
 //! payload does not match its kind, or whose values are not finite, is counted and skipped;
 //! the length prefix lets reading go on at the next record.
 
-use super::event::{Event, RadarInfo};
+use crate::event::{Event, RadarInfo};
 use crate::motion::Attitude;
 use crate::sweep::{DopplerMark, Motion, SourceId, Sweep};
 use std::io::{self, Read, Write};

@@ -9,7 +9,7 @@
 
 pub mod rng;
 
-use crate::ingest::event::{Event, RadarInfo};
+use crate::event::{Event, RadarInfo};
 use crate::motion::{Attitude, antenna_position};
 use crate::scenario::{Oscillation, Scenario};
 use crate::sweep::Sweep;
