@@ -78,7 +78,7 @@ fn main() -> Result<(), String> {
 
     // One whole rotation of the capture, read as it streams. The engine draws full batches
     // as they fill; the rest is recorded into the plotter's own frame below.
-    let input = Input::open(&capture, &AttitudeSigns::default())?;
+    let input = Input::open(&capture, &AttitudeSigns::default()).map_err(|e| e.to_string())?;
     for event in input {
         let step = engine.push(event).map_err(|e| e.to_string())?;
         if step.bow.is_some_and(|b| b.rotations >= 1) {

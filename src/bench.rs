@@ -104,10 +104,14 @@ fn config(samples: u32) -> PpiConfig {
 /// (a): spokes per second, fed as fast as possible.
 /// Three fresh displays, each warmed up on the first rotation (first-touch page faults, driver
 /// caches) and then timed on the rest; the median.
-fn sustained(make: impl Fn() -> Result<Ppi, String>, sweeps: &[Sweep], per_rotation: usize) -> Result<f64, String> {
+fn sustained(
+    make: impl Fn() -> Result<Ppi, crate::PpiError>,
+    sweeps: &[Sweep],
+    per_rotation: usize,
+) -> Result<f64, String> {
     let mut rates = Vec::new();
     for _ in 0..3 {
-        let mut ppi = make()?;
+        let mut ppi = make().map_err(|e| e.to_string())?;
         ppi.push(&sweeps[..per_rotation]);
         ppi.finish().map_err(|e| e.to_string())?;
         let timed = &sweeps[per_rotation..];
@@ -199,7 +203,7 @@ pub fn run(seconds: f64) -> Result<Report, String> {
     match GpuContext::new() {
         Ok(ctx) => {
             let a = sustained(|| Ppi::new_gpu(config(samples), &ctx), &stream, per_rotation)?;
-            let mut ppi = Ppi::new_gpu(config(samples), &ctx)?;
+            let mut ppi = Ppi::new_gpu(config(samples), &ctx).map_err(|e| e.to_string())?;
             let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
             drop(ppi);
             let c = baseline(&stream[..realtime_n], rate, Some(&ctx))?;
@@ -215,7 +219,7 @@ pub fn run(seconds: f64) -> Result<Report, String> {
     }
 
     let a = sustained(|| Ppi::new_cpu(config(samples)), &stream, per_rotation)?;
-    let mut ppi = Ppi::new_cpu(config(samples))?;
+    let mut ppi = Ppi::new_cpu(config(samples)).map_err(|e| e.to_string())?;
     let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
     drop(ppi);
     let c = baseline(&stream[..realtime_n], rate, None)?;

@@ -3,7 +3,7 @@
 //! an `Input` the engine reads.
 
 use crate::engine::SourceChoice;
-use crate::ingest::input::Input;
+use crate::ingest::input::{Input, InputError};
 use crate::ingest::nmea::AttitudeSigns;
 use crate::scenario::Scenario;
 use crate::sim::{ScenarioEvents, Simulator};
@@ -69,14 +69,16 @@ impl InputArgs {
         if let Some(scenario) = self.load_scenario()? {
             return Ok(scenario_input(scenario, run));
         }
+        let text = |e: InputError| e.to_string();
         let input = match (&self.input, &self.udp) {
-            (Some(path), _) => Input::open(path, &signs)?,
-            (None, Some(endpoints)) => Input::listen(&endpoints.0, self.interface, &signs)?,
+            (Some(path), _) => Input::open(path, &signs).map_err(text)?,
+            (None, Some(endpoints)) => Input::listen(&endpoints.0, self.interface, &signs).map_err(text)?,
             (None, None) => return Err("--scenario, --input or --udp is required".into()),
         };
         match &self.nmea {
             Some(log) => {
-                input.with_log(Input::open(log, &signs)?).map_err(|e| format!("--nmea {}: {e}", log.display()))
+                let log_input = Input::open(log, &signs).map_err(text)?;
+                input.with_log(log_input).map_err(|e| format!("--nmea {}: {e}", log.display()))
             }
             None => Ok(input),
         }

@@ -93,7 +93,7 @@ pub mod ship;
 pub mod sim;
 
 pub use config::{DespeckleConfig, Interpolation, Orientation, PaletteKind, PpiConfig};
-pub use ppi::Ppi;
+pub use ppi::{Ppi, PpiError};
 #[cfg(feature = "sim")]
 pub use scenario::Scenario;
 #[cfg(feature = "sim")]

@@ -13,6 +13,17 @@ use crate::raster::{PixelTable, RasterGeometry};
 use crate::sweep::Sweep;
 use image::RgbaImage;
 
+/// Why a display could not be built or changed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PpiError {
+    /// A setting out of range; the message names it.
+    #[error("{0}")]
+    Config(String),
+    /// The GPU refused (beyond its limits, out of memory, a validation error).
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+}
+
 /// Which backend a display runs on.
 pub enum Backend {
     Cpu(Box<CpuBackend>),
@@ -46,8 +57,8 @@ pub fn params(config: &PpiConfig) -> Params {
 
 impl Ppi {
     /// A display on the CPU reference backend.
-    pub fn new_cpu(config: PpiConfig) -> Result<Self, String> {
-        config.validate()?;
+    pub fn new_cpu(config: PpiConfig) -> Result<Self, PpiError> {
+        config.validate().map_err(PpiError::Config)?;
         let table = PixelTable::new(&geometry(&config));
         let backend = Backend::Cpu(Box::new(CpuBackend::new(
             params(&config),
@@ -58,8 +69,8 @@ impl Ppi {
     }
 
     /// A display on the GPU.
-    pub fn new_gpu(config: PpiConfig, ctx: &GpuContext) -> Result<Self, String> {
-        config.validate()?;
+    pub fn new_gpu(config: PpiConfig, ctx: &GpuContext) -> Result<Self, PpiError> {
+        config.validate().map_err(PpiError::Config)?;
         let table = PixelTable::new(&geometry(&config));
         let backend = GpuBackend::new(
             ctx,
@@ -68,8 +79,7 @@ impl Ppi {
             config.max_batch,
             &table,
             &palette_with_gain(config.palette, config.gain_threshold),
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         Ok(Self::with_backend(config, table, Backend::Gpu(Box::new(backend))))
     }
 
@@ -98,9 +108,9 @@ impl Ppi {
     /// `push`, recorded into the caller's command encoder instead of submitted: the caller
     /// orders the drawing with its own passes (a plotter's frame) and submits the encoder
     /// before its next call on this display. GPU displays only.
-    pub fn push_encoded(&mut self, encoder: &mut wgpu::CommandEncoder, sweeps: &[Sweep]) -> Result<(), String> {
+    pub fn push_encoded(&mut self, encoder: &mut wgpu::CommandEncoder, sweeps: &[Sweep]) -> Result<(), PpiError> {
         let Backend::Gpu(gpu) = &mut self.backend else {
-            return Err("the CPU reference records into no encoder: use push".into());
+            return Err(PpiError::Config("the CPU reference records into no encoder: use push".into()));
         };
         gpu.begin_encoding();
         let mut rest = sweeps;
@@ -158,10 +168,10 @@ impl Ppi {
     /// Turns trails on (persistence in (0, 1): the share of a level kept each rotation) or
     /// off (0). Takes effect from the next sweep drawn; trails already drawn stay until their
     /// pixels are rewritten.
-    pub fn set_trails(&mut self, persistence: f32) -> Result<(), String> {
+    pub fn set_trails(&mut self, persistence: f32) -> Result<(), PpiError> {
         let mut config = self.config.clone();
         config.trail_persistence = persistence;
-        config.validate()?;
+        config.validate().map_err(PpiError::Config)?;
         self.config = config;
         let p = params(&self.config);
         match &mut self.backend {

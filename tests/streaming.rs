@@ -195,3 +195,18 @@ fn a_dual_range_capture_draws_each_range_apart() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("none is source C"), "{err}");
 }
+
+#[test]
+fn errors_are_typed_so_a_caller_can_tell_them_apart() {
+    use radar_ppi::ingest::input::{Input, InputError};
+    use radar_ppi::ingest::nmea::AttitudeSigns;
+    let signs = AttitudeSigns::default();
+    assert!(matches!(Input::open(Path::new("/nonexistent.pcap"), &signs), Err(InputError::Io { .. })));
+    let toml = common::repo("assets/scenarios/harbour.toml");
+    assert!(matches!(Input::open(&toml, &signs), Err(InputError::Unrecognised(p)) if p == toml));
+    let cut = temp("cut.rppi");
+    std::fs::write(&cut, b"RPPIREC\n\x07").unwrap();
+    assert!(matches!(Input::open(&cut, &signs), Err(InputError::Header { .. })));
+    let small = radar_ppi::PpiConfig::new(8, 1000.0, 64);
+    assert!(matches!(radar_ppi::Ppi::new_cpu(small), Err(radar_ppi::PpiError::Config(m)) if m.contains("size")));
+}

@@ -4,7 +4,8 @@
 
 use crate::config::PpiConfig;
 use crate::gpu::GpuContext;
-use crate::ppi::Ppi;
+use crate::gpu::GpuError;
+use crate::ppi::{Ppi, PpiError};
 use crate::sweep::Sweep;
 use std::collections::VecDeque;
 
@@ -77,7 +78,7 @@ impl Display {
     }
 
     /// One sweep of the display's source (without its I/Q).
-    pub(crate) fn push(&mut self, sweep: Sweep) -> Result<(), String> {
+    pub(crate) fn push(&mut self, sweep: Sweep) -> Result<(), PpiError> {
         if self.ppi.is_none() {
             let mut config = self.setup.config.clone();
             config.samples = sweep.amplitude.len() as u32;
@@ -92,12 +93,12 @@ impl Display {
         self.pending.push(sweep);
         let batch = self.ppi.as_ref().map_or(256, |p| p.config().max_batch as usize);
         if self.pending.len() >= batch {
-            self.flush().map_err(|e| e.to_string())?;
+            self.flush()?;
         }
         Ok(())
     }
 
-    fn build(&self, config: PpiConfig) -> Result<Ppi, String> {
+    fn build(&self, config: PpiConfig) -> Result<Ppi, PpiError> {
         match &self.setup.backend {
             DisplayBackend::Cpu => Ppi::new_cpu(config),
             DisplayBackend::Gpu(ctx) => Ppi::new_gpu(config, ctx),
@@ -105,7 +106,7 @@ impl Display {
     }
 
     /// Draws the sweeps waiting; an error the GPU reported doing so.
-    pub(crate) fn flush(&mut self) -> Result<(), crate::gpu::GpuError> {
+    pub(crate) fn flush(&mut self) -> Result<(), GpuError> {
         let mut error = None;
         if let Some(ppi) = &mut self.ppi {
             push_turned(ppi, &self.pending, self.up_deg);
@@ -116,7 +117,7 @@ impl Display {
     }
 
     /// Records the sweeps waiting into the caller's encoder (see `Ppi::push_encoded`).
-    pub(crate) fn encode(&mut self, encoder: &mut wgpu::CommandEncoder) -> Result<(), String> {
+    pub(crate) fn encode(&mut self, encoder: &mut wgpu::CommandEncoder) -> Result<(), PpiError> {
         if let Some(ppi) = &mut self.ppi {
             if self.up_deg == 0.0 {
                 ppi.push_encoded(encoder, &self.pending)?;
@@ -142,7 +143,7 @@ impl Display {
     }
 
     /// The antenna passed the bow: the rotation's marks become the last rotation's.
-    pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) -> Result<(), crate::gpu::GpuError> {
+    pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) -> Result<(), GpuError> {
         self.flush()?;
         self.last_marks = std::mem::take(&mut self.marks);
         if let Some(n) = sweeps_per_rotation {
@@ -159,8 +160,8 @@ impl Display {
 
     /// Builds the display again with `config` (its sample count kept), turned by `up_deg`,
     /// and redraws what the history holds.
-    pub(crate) fn reconfigure(&mut self, mut config: PpiConfig, up_deg: f64) -> Result<(), String> {
-        self.flush().map_err(|e| e.to_string())?;
+    pub(crate) fn reconfigure(&mut self, mut config: PpiConfig, up_deg: f64) -> Result<(), PpiError> {
+        self.flush()?;
         self.up_deg = up_deg;
         let Some(old) = &self.ppi else {
             self.setup.config = config;
@@ -172,7 +173,7 @@ impl Display {
         push_turned(&mut ppi, self.history.make_contiguous(), self.up_deg);
         let error = ppi.take_error();
         self.ppi = Some(ppi);
-        error.map_or(Ok(()), |e| Err(e.to_string()))
+        error.map_or(Ok(()), |e| Err(e.into()))
     }
 }
 

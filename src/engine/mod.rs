@@ -55,7 +55,7 @@ use crate::config::PpiConfig;
 use crate::doppler::processor::TargetRow;
 use crate::event::Event;
 use crate::gpu::{GpuContext, GpuError};
-use crate::ppi::Ppi;
+use crate::ppi::{Ppi, PpiError};
 use crate::sweep::Sweep;
 use display::Display;
 use doppler::DopplerStage;
@@ -77,10 +77,16 @@ pub struct EngineConfig {
 /// Why the engine could not go on.
 #[derive(Debug, thiserror::Error)]
 pub enum EngineError {
+    /// The display could not be built or changed (a setting, or the GPU).
     #[error("display: {0}")]
-    Display(String),
+    Display(#[from] PpiError),
+    /// This engine was built without a display.
+    #[error("this engine has no display")]
+    NoDisplay,
+    /// The Doppler processor failed (its GPU pass).
     #[error("doppler: {0}")]
     Doppler(String),
+    /// The GPU reported an error while drawing.
     #[error(transparent)]
     Gpu(#[from] GpuError),
 }
@@ -187,7 +193,7 @@ impl Engine {
         let rows = self.doppler.sweep(&sweep).map_err(EngineError::Doppler)?;
         if let Some(d) = &mut self.display {
             sweep.iq = None;
-            d.push(sweep).map_err(EngineError::Display)?;
+            d.push(sweep)?;
         }
         Ok(Step { admitted: true, bow, rows })
     }
@@ -237,7 +243,7 @@ impl Engine {
     /// caller submits the encoder before its next call on this engine.
     pub fn encode_display(&mut self, encoder: &mut wgpu::CommandEncoder) -> Result<(), EngineError> {
         match &mut self.display {
-            Some(d) => d.encode(encoder).map_err(EngineError::Display),
+            Some(d) => Ok(d.encode(encoder)?),
             None => Ok(()),
         }
     }
@@ -266,8 +272,8 @@ impl Engine {
     /// sweeps it keeps (`DisplaySetup::keep_history`).
     pub fn reconfigure_display(&mut self, config: PpiConfig, up_deg: f64) -> Result<(), EngineError> {
         match &mut self.display {
-            Some(d) => d.reconfigure(config, up_deg).map_err(EngineError::Display),
-            None => Err(EngineError::Display("this engine has no display".into())),
+            Some(d) => Ok(d.reconfigure(config, up_deg)?),
+            None => Err(EngineError::NoDisplay),
         }
     }
 

@@ -20,7 +20,7 @@ use crate::sweep::{SourceId, Sweep};
 use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Read};
 use std::net::{Ipv4Addr, SocketAddrV4};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
@@ -49,6 +49,33 @@ impl InputKind {
             InputKind::Scenario => "scenario",
         }
     }
+}
+
+/// Why an input could not be opened.
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    /// The file could not be opened or read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not a kind of input radar-ppi reads.
+    #[error(
+        "{}: not a recognised input (a pcap or pcapng capture, a radar-ppi recording, ASTERIX CAT240 or an NMEA log)",
+        .0.display()
+    )]
+    Unrecognised(PathBuf),
+    /// It starts as one, but its header cannot be read (cut short, a newer recording version).
+    #[error("{}: {reason}", path.display())]
+    Header { path: PathBuf, reason: String },
+    /// A live listener could not be opened (an address, a group, the interface).
+    #[error("{0}")]
+    Listen(String),
+    /// A log merged into an input that cannot take it.
+    #[error("{0}")]
+    Merge(String),
 }
 
 /// What `poll` found.
@@ -124,32 +151,27 @@ impl Input {
     }
 
     /// Opens a file of any kind radar-ppi reads (gzip-compressed or not), told by its content.
-    pub fn open(path: &Path, signs: &AttitudeSigns) -> Result<Input, String> {
-        let name = path.display();
-        let file = std::fs::File::open(path).map_err(|e| format!("{name}: {e}"))?;
+    pub fn open(path: &Path, signs: &AttitudeSigns) -> Result<Input, InputError> {
+        let io = |source| InputError::Io { path: path.to_path_buf(), source };
+        let header = |reason| InputError::Header { path: path.to_path_buf(), reason };
+        let file = std::fs::File::open(path).map_err(io)?;
         let length = file.metadata().map_or(0, |m| m.len());
         let read = Arc::new(AtomicU64::new(0));
         let counted = Counted { inner: file, read: read.clone() };
         let mut bytes: Bytes = BufReader::with_capacity(1 << 16, Box::new(counted));
-        let head = bytes.fill_buf().map_err(|e| format!("{name}: {e}"))?;
+        let head = bytes.fill_buf().map_err(io)?;
         if head.starts_with(&[0x1f, 0x8b]) {
             let gz = flate2::read::MultiGzDecoder::new(bytes);
             bytes = BufReader::with_capacity(1 << 16, Box::new(gz));
         }
-        let head = bytes.fill_buf().map_err(|e| format!("{name}: {e}"))?;
-        let kind = detect(head).ok_or_else(|| {
-            format!(
-                "{name}: not a recognised input (a pcap or pcapng capture, a radar-ppi recording, ASTERIX CAT240 or an NMEA log)"
-            )
-        })?;
+        let head = bytes.fill_buf().map_err(io)?;
+        let kind = detect(head).ok_or_else(|| InputError::Unrecognised(path.to_path_buf()))?;
         let stream = match kind {
             InputKind::Capture => Stream::Capture {
-                reader: Box::new(CaptureReader::new(bytes).map_err(|e| format!("{name}: {e}"))?),
+                reader: Box::new(CaptureReader::new(bytes).map_err(header)?),
                 decoder: Box::new(Decoder::new(*signs)),
             },
-            InputKind::Recording => {
-                Stream::Recording(Box::new(recording::Reader::new(bytes).map_err(|e| format!("{name}: {e}"))?))
-            }
+            InputKind::Recording => Stream::Recording(Box::new(recording::Reader::new(bytes).map_err(header)?)),
             InputKind::Asterix => Stream::Asterix { bytes, decoder: asterix::Decoder::new(), done: false },
             InputKind::NmeaLog => Stream::NmeaLog { lines: bytes, parser: LogParser::new(*signs), done: false },
             InputKind::Udp | InputKind::Scenario => unreachable!("detect tells files only"),
@@ -165,8 +187,8 @@ impl Input {
 
     /// Listens on UDP endpoints (multicast groups joined on `interface`) until dropped;
     /// what arrives is decoded as a capture of it would be.
-    pub fn listen(endpoints: &[SocketAddrV4], interface: Ipv4Addr, signs: &AttitudeSigns) -> Result<Input, String> {
-        let listener = Listener::open(endpoints, interface)?;
+    pub fn listen(endpoints: &[SocketAddrV4], interface: Ipv4Addr, signs: &AttitudeSigns) -> Result<Input, InputError> {
+        let listener = Listener::open(endpoints, interface).map_err(InputError::Listen)?;
         Ok(Input::new(InputKind::Udp, Stream::Udp { listener, decoder: Box::new(Decoder::new(*signs)) }))
     }
 
@@ -186,12 +208,12 @@ impl Input {
     }
 
     /// This input with an NMEA log's heading, velocity and attitude merged in by time.
-    pub fn with_log(mut self, log: Input) -> Result<Input, String> {
+    pub fn with_log(mut self, log: Input) -> Result<Input, InputError> {
         if log.kind != InputKind::NmeaLog {
-            return Err(format!("a {}, not an NMEA log", log.kind.name()));
+            return Err(InputError::Merge(format!("a {}, not an NMEA log", log.kind.name())));
         }
         if self.kind == InputKind::Udp {
-            return Err("a log cannot be merged into a live stream".into());
+            return Err(InputError::Merge("a log cannot be merged into a live stream".into()));
         }
         self.log = Some((Box::new(log), None));
         Ok(self)
@@ -463,7 +485,7 @@ fn keep(line: &mut Vec<u8>, part: &[u8], too_long: &mut bool) {
 
 /// Every sweep of a file input, read whole: for tests and tools that look at a capture as a
 /// set (the commands stream).
-pub fn sweeps_of(path: &Path, signs: &AttitudeSigns) -> Result<(Vec<Sweep>, IngestStats), String> {
+pub fn sweeps_of(path: &Path, signs: &AttitudeSigns) -> Result<(Vec<Sweep>, IngestStats), InputError> {
     let mut input = Input::open(path, signs)?;
     let sweeps = input.by_ref().filter_map(|e| if let Event::Sweep(s) = e { Some(s) } else { None }).collect();
     Ok((sweeps, input.stats()))

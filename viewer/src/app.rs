@@ -539,7 +539,7 @@ impl ViewerApp {
             ppi.set_gain(gain);
         }
         if (c.trail_persistence - trails).abs() > 1e-6 {
-            ppi.set_trails(trails)?;
+            ppi.set_trails(trails).map_err(|e| e.to_string())?;
         }
         let texture = ppi.texture().ok_or("the PPI has no texture")?.clone();
         drop(engine);
