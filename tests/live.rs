@@ -92,3 +92,43 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
     assert_eq!(recorded, expected, "{err}");
     assert!(err.contains(&format!("navico: {expected} spokes")), "{err}");
 }
+
+#[cfg(unix)]
+#[test]
+fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
+    let (datagrams, _) = capture::parse(&std::fs::read(&path).unwrap()).unwrap();
+    let frames: Vec<&[u8]> =
+        datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(80).collect();
+    let port = 46_000 + (std::process::id() % 1000) as u16;
+    let group = format!("239.254.51.11:{port}");
+    let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.png", std::process::id()));
+    // A minute to listen: it is Ctrl-C that ends it.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
+        .args(["render", "--udp", &group, "--interface", "127.0.0.1", "--seconds", "60", "--backend", "cpu"])
+        .args(["--size", "256", "--orientation", "head-up", "--out"])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1000));
+    let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
+    for f in &frames {
+        sender.send_to(f, group.parse::<std::net::SocketAddrV4>().unwrap()).unwrap();
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    let started = std::time::Instant::now();
+    // SAFETY: a signal to our own child.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert!(status.success(), "{err}");
+    assert!(started.elapsed() < Duration::from_secs(5), "Ctrl-C ends the listening at once");
+    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0).0.len()).sum();
+    assert!(err.contains(&format!("{expected} sweeps: {expected} drawn")), "every spoke sent is drawn: {err}");
+    let image = image::open(&out).unwrap().to_rgba8();
+    let _ = std::fs::remove_file(&out);
+    assert!(image.pixels().filter(|p| p.0[3] == 255).count() > 256 * 256 / 2, "the picture is written");
+}

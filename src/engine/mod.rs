@@ -122,7 +122,6 @@ pub struct Engine {
     compass: Option<(f64, f64)>,
     doppler: DopplerStage,
     display: Option<Display>,
-    last_time_s: Option<f64>,
 }
 
 impl Engine {
@@ -134,7 +133,6 @@ impl Engine {
             compass: None,
             doppler: DopplerStage::new(config.doppler, config.doppler_gpu),
             display: None,
-            last_time_s: None,
         }
     }
 
@@ -146,7 +144,6 @@ impl Engine {
 
     /// One event, in the order the input gives them.
     pub fn push(&mut self, event: Event) -> Result<Step, EngineError> {
-        self.last_time_s = Some(event.time_s());
         match event {
             Event::Sweep(sweep) => return self.sweep(sweep),
             Event::Heading { t_s, degrees } => {
@@ -303,11 +300,6 @@ impl Engine {
 
     pub fn doppler(&self) -> &doppler::DopplerStage {
         &self.doppler
-    }
-
-    /// Time of the last event pushed.
-    pub fn time_s(&self) -> Option<f64> {
-        self.last_time_s
     }
 
     /// One line: the sources seen (when there was more than one) and what the display did

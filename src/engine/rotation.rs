@@ -78,11 +78,6 @@ impl RotationTracker {
         self.rotations
     }
 
-    /// Passes of the bow seen.
-    pub fn passes(&self) -> u64 {
-        self.passes
-    }
-
     /// Sweeps the radar sends a rotation: a turn over the median azimuth step of recent
     /// sweeps (sweeps lost on the way do not change it). None before two sweeps.
     pub fn sweeps_per_rotation(&self) -> Option<usize> {

@@ -15,8 +15,8 @@ use super::recording;
 use super::udp::Listener;
 use crate::event::Event;
 #[cfg(feature = "sim")]
-use crate::sim::{ScenarioEvents, Simulator};
-use crate::sweep::{SourceId, Sweep};
+use crate::sim::ScenarioEvents;
+use crate::sweep::SourceId;
 use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Read};
 use std::net::{Ipv4Addr, SocketAddrV4};
@@ -196,15 +196,6 @@ impl Input {
     #[cfg(feature = "sim")]
     pub fn scenario(events: ScenarioEvents) -> Input {
         Input::new(InputKind::Scenario, Stream::Scenario(Box::new(events)))
-    }
-
-    /// The simulator, for a scenario input.
-    #[cfg(feature = "sim")]
-    pub fn simulator(&self) -> Option<&Simulator> {
-        match &self.stream {
-            Stream::Scenario(s) => Some(s.simulator()),
-            _ => None,
-        }
     }
 
     /// This input with an NMEA log's heading, velocity and attitude merged in by time.
@@ -481,12 +472,4 @@ fn keep(line: &mut Vec<u8>, part: &[u8], too_long: &mut bool) {
     } else if !*too_long {
         line.extend_from_slice(part);
     }
-}
-
-/// Every sweep of a file input, read whole: for tests and tools that look at a capture as a
-/// set (the commands stream).
-pub fn sweeps_of(path: &Path, signs: &AttitudeSigns) -> Result<(Vec<Sweep>, IngestStats), InputError> {
-    let mut input = Input::open(path, signs)?;
-    let sweeps = input.by_ref().filter_map(|e| if let Event::Sweep(s) = e { Some(s) } else { None }).collect();
-    Ok((sweeps, input.stats()))
 }

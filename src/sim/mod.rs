@@ -397,19 +397,6 @@ impl ScenarioEvents {
         &self.sim
     }
 
-    /// Time of the next event, None at the end.
-    pub fn peek_time(&self) -> Option<f64> {
-        if !self.radar_sent {
-            return Some(0.0);
-        }
-        let sweep = self.sweep_due().map(|k| k as f64 / self.sim.scenario.radar.prf_hz);
-        let sensor = Some(self.sensors.next_time()).filter(|&t| self.sensors_until.is_none_or(|u| t <= u));
-        match (sweep, sensor) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        }
-    }
-
     fn sweep_due(&self) -> Option<u64> {
         Some(self.next_sweep).filter(|&k| self.sweeps.is_none_or(|n| k < n))
     }
