@@ -25,7 +25,7 @@ pub enum PpiError {
 }
 
 /// Which backend a display runs on.
-pub enum Backend {
+pub(crate) enum Backend {
     Cpu(Box<CpuBackend>),
     Gpu(Box<GpuBackend>),
 }

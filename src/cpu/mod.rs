@@ -6,7 +6,7 @@
 pub mod chunk;
 pub mod colorize;
 pub mod despeckle;
-pub mod full_redraw;
+pub(crate) mod full_redraw;
 pub mod pulse_pair;
 pub mod scan_convert;
 
@@ -16,7 +16,7 @@ use crate::raster::PixelTable;
 use image::RgbaImage;
 
 /// The CPU backend's buffers: the same ones the GPU backend allocates.
-pub struct CpuBackend {
+pub(crate) struct CpuBackend {
     params: Params,
     raw: Vec<u32>,
     despeckled: Vec<u32>,
