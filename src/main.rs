@@ -291,12 +291,15 @@ fn spinner(what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// Set by Ctrl-C: a live command stops listening and writes what it has.
-fn interrupted() -> Arc<AtomicBool> {
+/// Set by Ctrl-C while listening live: the command stops listening and writes what it has.
+/// Reading a file, Ctrl-C ends the process as usual (an output not finished is not put in
+/// place, so an old one survives).
+fn interrupted(live: bool) -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let f = flag.clone();
-    // Without a handler Ctrl-C simply ends the process, as before.
-    let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));
+    if live {
+        let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));
+    }
     flag
 }
 
@@ -456,7 +459,7 @@ fn draw(
     rotations: Option<u32>,
     deadline: Option<Instant>,
 ) -> Result<Vec<doppler::processor::TargetRow>, Failure> {
-    let stop = interrupted();
+    let stop = interrupted(input.is_live());
     let doppler = engine.doppler().unavailable().is_none();
     let mut rows = Vec::new();
     let mut drawn_until: Option<f64> = None;
@@ -576,7 +579,7 @@ fn write_out(
     }
     let mut writer = Converter::create(out, format, compress).map_err(run_err)?;
     let mut engine = Engine::new(EngineConfig { source: args.radar, ..Default::default() });
-    let stop = interrupted();
+    let stop = interrupted(live);
     let started = Instant::now();
     let bar = progress_for(&input, live.then_some(seconds));
     let mut events = 0u64;

@@ -39,7 +39,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
     let mut decoder = Decoder::new(AttitudeSigns::default());
     let mut events = Vec::new();
     let mut received = 0;
-    while let Some(d) = listener.next(Duration::from_millis(500)) {
+    while let Ok(Some(d)) = listener.next(Duration::from_millis(500)) {
         decoder.datagram(d.time_s, SourceId(Some(d.endpoint)), &d.payload, &mut events);
         received += 1;
     }

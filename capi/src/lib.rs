@@ -7,7 +7,7 @@
 //! error on the calling thread is `rpp_last_error`. No panic crosses the boundary: each entry
 //! point catches unwinding and returns `RPP_ERROR_INTERNAL`. Not covered: Doppler rows, the
 //! GPU texture handle (a C caller has no wgpu to use it with), and several displays sharing
-//! one engine.
+//! one engine. A display is used from one thread at a time (it is not synchronised).
 
 use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
 use radar_ppi::event::Event;
@@ -199,6 +199,11 @@ pub unsafe extern "C" fn rpp_push_spoke(
         let d = unsafe { display_of(display) }?;
         if samples.is_null() || len == 0 || len > 65_536 {
             return Err(argument(format!("samples: expected 1..=65536 of them, got {len}")));
+        }
+        if !(azimuth_deg.is_finite() && range_m.is_finite() && range_m > 0.0 && time_s.is_finite()) {
+            return Err(argument(format!(
+                "spoke: azimuth {azimuth_deg}, range {range_m} and time {time_s} must be finite, the range positive"
+            )));
         }
         // SAFETY: `samples` points to `len` bytes (the caller's contract), checked non-null.
         let amplitude = unsafe { std::slice::from_raw_parts(samples, len) }.to_vec();

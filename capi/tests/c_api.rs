@@ -119,3 +119,35 @@ fn a_c_program_draws_the_halo_capture_as_the_rust_engine_does() {
     assert!(c == *rust.as_raw(), "{same} of {} bytes the same", c.len());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_setting_changed_before_the_first_spoke_keeps_the_range_from_the_spokes() {
+    use radar_ppi_capi::*;
+    let config = RppConfig { size: 64, range_m: 0.0, orientation: RPP_NORTH_UP, palette: RPP_PALETTE_DAY, use_gpu: 0 };
+    let mut display = std::ptr::null_mut();
+    // SAFETY: the pointers are to locals that outlive the calls; the display is freed once.
+    unsafe {
+        assert_eq!(rpp_display_new(&config, &mut display), RPP_OK);
+        assert_eq!(rpp_set_orientation(display, RPP_HEAD_UP), RPP_OK);
+        let samples = [255u8; 32];
+        for k in 0..=512 {
+            let azimuth = (k % 512) as f32 * 360.0 / 512.0;
+            let code = rpp_push_spoke(display, k as f64 * 1e-3, azimuth, f32::NAN, 1000.0, samples.as_ptr(), 32);
+            assert_eq!(code, RPP_OK);
+        }
+        assert_eq!(rpp_push_spoke(display, 1.0, f32::NAN, 0.0, 1000.0, samples.as_ptr(), 32), RPP_ERROR_ARGUMENT);
+        let mut rgba = vec![0u8; 64 * 64 * 4];
+        assert_eq!(rpp_read_rgba(display, rgba.as_mut_ptr(), rgba.len()), RPP_OK);
+        let mut counters = RppCounters::default();
+        assert_eq!(rpp_counters(display, &mut counters), RPP_OK);
+        rpp_display_free(display);
+        // Every spoke drawn, head-up without a heading, at the spokes' own 1000 m: an echo of
+        // full strength fills the circle (not a 1 m display with everything beyond its edge).
+        assert_eq!((counters.received, counters.drawn, counters.skipped), (513, 513, 0));
+        let centre_row: Vec<&[u8]> = rgba[32 * 64 * 4..33 * 64 * 4].chunks(4).collect();
+        let echo = centre_row[8];
+        assert!(centre_row[4..60].iter().all(|p| *p == echo) && echo[3] == 255, "{centre_row:?}");
+        let mut message = [0 as std::ffi::c_char; 256];
+        assert!(rpp_last_error(message.as_mut_ptr(), message.len()) > 0, "the NaN spoke's reason");
+    }
+}

@@ -6,6 +6,7 @@
 pub mod chunk;
 pub mod colorize;
 pub mod despeckle;
+#[cfg(feature = "sim")]
 pub(crate) mod full_redraw;
 pub mod pulse_pair;
 pub mod scan_convert;

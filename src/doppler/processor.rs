@@ -228,6 +228,11 @@ impl DopplerProcessor {
         self.ownship = (speed_mps, course_deg);
     }
 
+    /// Sweeps in the scan in progress.
+    pub fn scan_sweeps(&self) -> usize {
+        self.scan.len()
+    }
+
     /// Ends the scan in progress: the engine's rotation tracker calls this as the antenna
     /// passes the bow, before the sweep that passed it.
     pub fn end_scan(&mut self) {

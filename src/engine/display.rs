@@ -53,6 +53,8 @@ pub(crate) struct Display {
     last_marks: Vec<Sweep>,
     /// Degrees subtracted from each heading as it is drawn: course-up turns north-up this way.
     up_deg: f64,
+    /// Sweeps before the display existed that no display could be built from.
+    pub(crate) unusable: u64,
 }
 
 impl Display {
@@ -66,6 +68,7 @@ impl Display {
             marks: Vec::new(),
             last_marks: Vec::new(),
             up_deg: 0.0,
+            unusable: 0,
         }
     }
 
@@ -85,9 +88,20 @@ impl Display {
             if self.setup.range_from_input {
                 config.display_range_m = sweep.range_m;
             }
-            self.ppi = Some(self.build(config)?);
+            match self.build(config) {
+                Ok(ppi) => self.ppi = Some(ppi),
+                // A sweep whose own sample count or range no display can take (0 samples, a
+                // range of 0): counted and skipped; the next good one builds the display.
+                Err(PpiError::Config(_)) if self.setup_valid() => {
+                    self.unusable += 1;
+                    return Ok(());
+                }
+                Err(e) => return Err(e),
+            }
         }
-        if !sweep.doppler.is_empty() {
+        // At most a long rotation's worth: an antenna that never passes the bow (a sector
+        // scan) does not grow the list.
+        if !sweep.doppler.is_empty() && self.marks.len() < HISTORY_MAX {
             self.marks.push(sweep.clone());
         }
         self.pending.push(sweep);
@@ -96,6 +110,16 @@ impl Display {
             self.flush()?;
         }
         Ok(())
+    }
+
+    /// True when the setup's own settings are good (so a failed build is the sweep's fault).
+    fn setup_valid(&self) -> bool {
+        let mut c = self.setup.config.clone();
+        c.samples = 1;
+        if self.setup.range_from_input {
+            c.display_range_m = 1.0;
+        }
+        c.validate().is_ok()
     }
 
     fn build(&self, config: PpiConfig) -> Result<Ppi, PpiError> {
@@ -124,6 +148,9 @@ impl Display {
             } else {
                 let copies: Vec<Sweep> = self.pending.iter().map(|s| turned(s, self.up_deg)).collect();
                 ppi.push_encoded(encoder, &copies)?;
+            }
+            if let Some(e) = ppi.take_error() {
+                return Err(e.into());
             }
         }
         self.keep_drawn();
@@ -164,8 +191,9 @@ impl Display {
         self.flush()?;
         self.up_deg = up_deg;
         let Some(old) = &self.ppi else {
+            // Before the first sweep: a range given now stands; otherwise the first sweep's.
+            self.setup.range_from_input &= config.display_range_m == self.setup.config.display_range_m;
             self.setup.config = config;
-            self.setup.range_from_input = false;
             return Ok(());
         };
         config.samples = old.config().samples;

@@ -39,6 +39,14 @@ pub const DEFAULT_LEVER_ARM: DVec3 = DVec3::new(0.0, 0.0, -6.0);
 /// Sweeps with I/Q whose levels set the noise estimate of a recorded input.
 pub const CALIBRATION_SWEEPS: usize = 4096;
 
+/// Items held while calibrating at most (sweeps and readings): a stream of readings between
+/// few sweeps starts the processor early instead of growing without bound.
+const MAX_HELD: usize = 4 * CALIBRATION_SWEEPS + 65_536;
+
+/// Sweeps a scan may hold before it is ended anyway: an antenna that never passes the bow
+/// (a sector scan, a fixed beam) is processed in pieces instead of held whole.
+const MAX_SCAN: usize = 16_384;
+
 const NO_IQ: &str = "no I/Q in its sweeps: per-target Doppler needs coherent samples";
 
 /// What reaches the processor, held while it is being set up.
@@ -109,7 +117,12 @@ impl DopplerStage {
     /// completes.
     pub fn sweep(&mut self, s: &Sweep) -> Result<Vec<TargetRow>, String> {
         match &mut self.state {
-            State::Running(p) => Ok(p.push(s)?.unwrap_or_default()),
+            State::Running(p) => {
+                if p.scan_sweeps() >= MAX_SCAN {
+                    p.end_scan();
+                }
+                Ok(p.push(s)?.unwrap_or_default())
+            }
             State::Calibrating { .. } if s.iq.is_none() => {
                 self.refused_early += 1;
                 Ok(Vec::new())
@@ -131,7 +144,7 @@ impl DopplerStage {
                     held.pop_front();
                 }
                 let ready = *iq_sweeps >= CALIBRATION_SWEEPS
-                    || (*iq_sweeps > 0 && matches!(self.setup, DopplerSetup::Given(_)));
+                    || (*iq_sweeps > 0 && (matches!(self.setup, DopplerSetup::Given(_)) || held.len() > MAX_HELD));
                 if ready { self.start() } else { Ok(Vec::new()) }
             }
             State::Off | State::Unavailable(_) => Ok(Vec::new()),

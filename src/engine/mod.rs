@@ -310,8 +310,16 @@ impl Engine {
         if !sources.is_empty() {
             parts.push(sources);
         }
-        if let Some(p) = self.display() {
-            parts.push(p.counters().summary());
+        if let Some(d) = &self.display {
+            if d.unusable > 0 {
+                parts.push(format!(
+                    "{} sweeps no display could be built from (no samples, or no range) skipped",
+                    d.unusable
+                ));
+            }
+            if let Some(p) = d.ppi() {
+                parts.push(p.counters().summary());
+            }
         }
         parts.join("; ")
     }

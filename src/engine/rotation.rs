@@ -46,6 +46,11 @@ impl RotationTracker {
     /// One sweep's antenna azimuth (degrees from the bow) at its time; the pass of the bow
     /// it makes, if it makes one.
     pub fn observe(&mut self, azimuth_deg: f32, time_s: f64) -> Option<BowPass> {
+        // A sweep with no azimuth says nothing about the rotation (the display refuses it).
+        if !azimuth_deg.is_finite() {
+            return None;
+        }
+        let azimuth_deg = azimuth_deg.rem_euclid(360.0);
         let last = self.last_azimuth.replace(azimuth_deg);
         let last = last?;
         let step = (azimuth_deg - last).rem_euclid(360.0);
@@ -114,6 +119,18 @@ mod tests {
         assert_eq!(t.rotations(), 2);
         assert_eq!(t.sweeps_per_rotation(), Some(2048));
         assert_eq!(passes[1].period_s, Some(2048.0));
+    }
+
+    #[test]
+    fn a_sweep_without_an_azimuth_makes_no_pass_of_the_bow() {
+        let mut t = RotationTracker::new();
+        let passes: Vec<_> = [10.0, 20.0, f32::NAN, 30.0, 370.0 + 5.0, 40.0]
+            .iter()
+            .enumerate()
+            .filter_map(|(k, &a)| t.observe(a, k as f64))
+            .collect();
+        // 375° is 15°: one step back, not a turn; the NaN is passed over.
+        assert!(passes.is_empty(), "{passes:?}");
     }
 
     #[test]

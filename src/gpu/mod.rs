@@ -6,6 +6,7 @@
 
 pub(crate) mod backend;
 pub mod context;
+#[cfg(feature = "sim")]
 pub(crate) mod full_redraw;
 pub mod pulse_pair;
 pub mod readback;

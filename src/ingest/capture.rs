@@ -75,6 +75,11 @@ const BUFFER: usize = 1 << 20;
 
 /// Fragmented datagrams reassembled at once at most; the oldest gives way to a new one.
 const MAX_REASSEMBLING: usize = 64;
+/// Capture seconds a datagram's fragments may take to arrive; older ones are dropped (so a
+/// lost fragment's datagram cannot meet a new one that reuses its IPv4 id).
+const REASSEMBLY_S: f64 = 30.0;
+/// Largest IPv4 datagram.
+const MAX_DATAGRAM: usize = 65_535;
 
 /// A capture's datagrams, read as they are needed.
 pub struct CaptureReader {
@@ -154,7 +159,7 @@ impl CaptureReader {
                 Some(d)
             }
             Ok(None) => {
-                self.bound_fragments();
+                self.bound_fragments(time_s);
                 None
             }
             Err(skip) => {
@@ -172,8 +177,11 @@ impl CaptureReader {
     }
 
     /// Keeps the reassembly table bounded: a flood of fragments that never complete cannot
-    /// grow it.
-    fn bound_fragments(&mut self) {
+    /// grow it, and a datagram whose fragments stopped coming is given up.
+    fn bound_fragments(&mut self, now_s: f64) {
+        let before = self.fragments.len();
+        self.fragments.retain(|_, f| now_s - f.time_s <= REASSEMBLY_S);
+        self.stats.incomplete += (before - self.fragments.len()) as u64;
         while self.fragments.len() > MAX_REASSEMBLING {
             let oldest = self.fragments.iter().min_by(|a, b| a.1.time_s.total_cmp(&b.1.time_s)).map(|(k, _)| *k);
             if let Some(k) = oldest {
@@ -319,22 +327,31 @@ fn ipv4(
     udp(&whole, time_s, src, dst).map(Some)
 }
 
-/// Adds a fragment; the whole payload once every part is in.
+/// Adds a fragment; the whole payload once the parts cover it from its start to its end. A
+/// fragment at an offset already held (a duplicate) is dropped; one that would make the
+/// datagram longer than IPv4 allows is damage, and the datagram with it.
 fn reassemble(
     fragments: &mut HashMap<([u8; 4], [u8; 4], u16), Fragments>,
     key: ([u8; 4], [u8; 4], u16),
     (offset, body, more): (usize, &[u8], bool),
     time_s: f64,
 ) -> Result<Option<Vec<u8>>, Skip> {
+    if offset + body.len() > MAX_DATAGRAM {
+        fragments.remove(&key);
+        return Err(Skip::Malformed);
+    }
     let f = fragments.entry(key).or_default();
     f.time_s = if f.parts.is_empty() { time_s } else { f.time_s };
-    f.parts.push((offset, body.to_vec()));
+    if f.parts.iter().all(|(o, _)| *o != offset) {
+        f.parts.push((offset, body.to_vec()));
+    }
     if !more {
         f.total = Some(offset + body.len());
     }
     let Some(len) = f.total else { return Ok(None) };
-    let have: usize = f.parts.iter().map(|(_, p)| p.len()).sum();
-    if have < len {
+    f.parts.sort_by_key(|(o, _)| *o);
+    let covered = f.parts.iter().try_fold(0, |end, (o, p)| (*o <= end).then_some(end.max(o + p.len())));
+    if covered.is_none_or(|end| end < len) {
         return Ok(None);
     }
     let Some(f) = fragments.remove(&key) else { return Ok(None) };
@@ -371,4 +388,60 @@ pub fn parse(bytes: &[u8]) -> Result<(Vec<Datagram>, PcapStats), String> {
     let mut reader = CaptureReader::new(std::io::Cursor::new(bytes.to_vec()))?;
     let datagrams: Vec<Datagram> = reader.by_ref().collect();
     Ok((datagrams, reader.stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An IPv4 fragment of datagram `id` (UDP, 10.0.0.1 → 10.0.0.2) at `offset` bytes.
+    fn fragment(id: u16, offset: usize, body: &[u8], more: bool) -> Vec<u8> {
+        let mut ip = vec![0x45, 0, 0, 0, 0, 0, 0, 0, 64, 17, 0, 0, 10, 0, 0, 1, 10, 0, 0, 2];
+        ip[2..4].copy_from_slice(&((20 + body.len()) as u16).to_be_bytes());
+        ip[4..6].copy_from_slice(&id.to_be_bytes());
+        let flags = (offset / 8) as u16 | if more { 0x2000 } else { 0 };
+        ip[6..8].copy_from_slice(&flags.to_be_bytes());
+        ip.extend_from_slice(body);
+        ip
+    }
+
+    /// A UDP datagram of `n` payload bytes, its three 8-byte-aligned parts.
+    fn parts(n: usize) -> (Vec<u8>, [Vec<u8>; 3]) {
+        let mut udp = vec![0x9c, 0x40, 0x1b, 0x93];
+        udp.extend_from_slice(&((8 + n) as u16).to_be_bytes());
+        udp.extend_from_slice(&[0, 0]);
+        udp.extend((0..n).map(|k| (k % 251) as u8));
+        let third = udp.len() / 3 / 8 * 8;
+        let p = [udp[..third].to_vec(), udp[third..2 * third].to_vec(), udp[2 * third..].to_vec()];
+        (udp[8..].to_vec(), p)
+    }
+
+    fn feed(frames: &[Vec<u8>]) -> (Vec<Datagram>, u64) {
+        let mut table = HashMap::new();
+        let mut out = Vec::new();
+        let mut malformed = 0;
+        for (k, f) in frames.iter().enumerate() {
+            match ipv4(f, k as f64, &mut table) {
+                Ok(Some(d)) => out.push(d),
+                Ok(None) => {}
+                Err(_) => malformed += 1,
+            }
+        }
+        (out, malformed)
+    }
+
+    #[test]
+    fn fragments_out_of_order_make_the_datagram_and_a_duplicate_does_not_stand_in_for_a_lost_one() {
+        let (payload, [a, b, c]) = parts(3000);
+        let (third, two) = (a.len(), a.len() + b.len());
+        let (whole, _) = feed(&[fragment(7, two, &c, false), fragment(7, 0, &a, true), fragment(7, third, &b, true)]);
+        assert_eq!(whole.len(), 1);
+        assert_eq!(whole[0].payload, payload);
+        // The first part twice and the middle lost: no datagram glued over a hole.
+        let (none, _) = feed(&[fragment(8, 0, &a, true), fragment(8, 0, &a, true), fragment(8, two, &c, false)]);
+        assert!(none.is_empty());
+        // A fragment reaching past 64 KiB is damage.
+        let (_, malformed) = feed(&[fragment(9, 65_528, &c, false)]);
+        assert_eq!(malformed, 1);
+    }
 }

@@ -105,10 +105,14 @@ impl Converter {
         let io = |e: std::io::Error| format!("{}: {e}", path.display());
         let file = BufWriter::new(File::create(&partial).map_err(io)?);
         let sink = match format {
-            Format::Recording => Sink::Recording(recording::Writer::new(file).map_err(io)?),
-            Format::Pcap => Sink::Pcap(pcap::Writer::new(file).map_err(io)?),
-            Format::Asterix => Sink::Asterix(file),
+            Format::Recording => recording::Writer::new(file).map(Sink::Recording),
+            Format::Pcap => pcap::Writer::new(file).map(Sink::Pcap),
+            Format::Asterix => Ok(Sink::Asterix(file)),
         };
+        let sink = sink.map_err(|e| {
+            let _ = std::fs::remove_file(&partial);
+            io(e)
+        })?;
         Ok(Converter {
             sink: Some(sink),
             compress,

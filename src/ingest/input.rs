@@ -287,13 +287,14 @@ impl Input {
             Stream::Asterix { bytes, decoder, done } => asterix_block(bytes, decoder, done, queue),
             Stream::NmeaLog { lines, parser, done } => log_line(lines, parser, done, queue),
             Stream::Udp { listener, decoder } => match listener.next(wait) {
-                Some(d) => {
+                Ok(Some(d)) => {
                     let mut out = Vec::new();
                     decoder.datagram(d.time_s, SourceId(Some(d.endpoint)), &d.payload, &mut out);
                     queue.extend(out);
                     Fill::More
                 }
-                None => Fill::Idle,
+                Ok(None) => Fill::Idle,
+                Err(super::udp::Closed) => Fill::End,
             },
             #[cfg(feature = "sim")]
             Stream::Scenario(s) => match s.next() {

@@ -24,6 +24,10 @@ pub struct Received {
     pub payload: Vec<u8>,
 }
 
+/// Every endpoint's socket failed: nothing more can arrive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Closed;
+
 /// Listens on some endpoints until dropped.
 pub struct Listener {
     rx: Receiver<Received>,
@@ -52,7 +56,14 @@ impl Listener {
         let stop = Arc::new(AtomicBool::new(false));
         let dropped = Arc::new(AtomicU64::new(0));
         for &endpoint in endpoints {
-            let socket = bind_shared(endpoint, interface)?;
+            let socket = match bind_shared(endpoint, interface) {
+                Ok(s) => s,
+                Err(e) => {
+                    // The endpoints opened before this one stop listening too.
+                    stop.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+            };
             socket.set_read_timeout(Some(Duration::from_millis(100))).map_err(|e| e.to_string())?;
             let tx: SyncSender<Received> = tx.clone();
             let (stop, dropped) = (stop.clone(), dropped.clone());
@@ -86,9 +97,14 @@ impl Listener {
         self.dropped.load(Ordering::Relaxed)
     }
 
-    /// The next datagram, waiting at most `timeout`.
-    pub fn next(&self, timeout: Duration) -> Option<Received> {
-        self.rx.recv_timeout(timeout).ok()
+    /// The next datagram, waiting at most `timeout`; `Err` once every endpoint's socket has
+    /// failed (nothing more can arrive).
+    pub fn next(&self, timeout: Duration) -> Result<Option<Received>, Closed> {
+        match self.rx.recv_timeout(timeout) {
+            Ok(r) => Ok(Some(r)),
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => Ok(None),
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => Err(Closed),
+        }
     }
 }
 

@@ -73,6 +73,8 @@ pub struct Feed {
     /// The next event, read but not yet pushed.
     next: Option<Event>,
     ended: bool,
+    /// The engine was told the input ended.
+    finished_engine: bool,
     /// Source time pushed up to.
     pub time_s: f64,
 }
@@ -83,7 +85,15 @@ impl Feed {
     pub fn new(input: Input, engine: Engine, first: Vec<Event>) -> Self {
         let live = input.is_live();
         let engine = Arc::new(Mutex::new(engine));
-        let mut feed = Feed { input, first: first.into(), engine, next: None, ended: false, time_s: now_s() };
+        let mut feed = Feed {
+            input,
+            first: first.into(),
+            engine,
+            next: None,
+            ended: false,
+            finished_engine: false,
+            time_s: now_s(),
+        };
         if !live && let Some(t) = feed.peek_time() {
             feed.time_s = t;
         }
@@ -124,13 +134,15 @@ impl Feed {
         self.next.as_ref().map(Event::time_s)
     }
 
-    /// Pushes one event; true when it was a sweep that passed the bow.
-    fn emit(&mut self, engine: &mut Engine, event: Event, out: &mut Batch) -> Result<bool, String> {
+    /// Pushes one event (the engine locked for it alone, so the window never waits on the
+    /// input); true when it was a sweep that passed the bow.
+    fn emit(&mut self, event: Event, out: &mut Batch) -> Result<bool, String> {
         self.time_s = self.time_s.max(event.time_s());
         if let Event::Attitude(a) = &event {
             out.attitude.push(*a);
         }
         let (t, sweep) = (event.time_s(), matches!(event, Event::Sweep(_)));
+        let mut engine = lock(&self.engine);
         let step = engine.push(event).map_err(|e| e.to_string())?;
         if sweep && step.admitted {
             out.sweeps += 1;
@@ -145,15 +157,24 @@ impl Feed {
         Ok(step.bow.is_some())
     }
 
+    /// At the end of a replay: what the engine still holds is drawn, and the Doppler scans
+    /// waiting for attitude give their rows.
+    fn settle(&mut self, out: &mut Batch) -> Result<(), String> {
+        let mut engine = lock(&self.engine);
+        if self.ended && !self.finished_engine {
+            self.finished_engine = true;
+            out.rows.extend(engine.finish().map_err(|e| e.to_string())?);
+        }
+        engine.flush_display().map_err(|e| e.to_string())
+    }
+
     /// Everything up to source time `t_s`.
     pub fn advance_to(&mut self, t_s: f64, out: &mut Batch) -> Result<(), String> {
-        let engine = self.engine.clone();
-        let mut engine = lock(&engine);
         while self.peek_time().is_some_and(|t| t <= t_s) {
             let Some(e) = self.next.take() else { break };
-            self.emit(&mut engine, e, out)?;
+            self.emit(e, out)?;
         }
-        engine.flush_display().map_err(|e| e.to_string())?;
+        self.settle(out)?;
         if !self.ended {
             self.time_s = self.time_s.max(t_s);
         }
@@ -163,8 +184,6 @@ impl Feed {
     /// Up to and including the sweep that next passes the bow: one rotation. A live radar
     /// gets `FIRST_ROTATION_WAIT` for it, then whatever has arrived is taken.
     pub fn advance_rotation(&mut self, out: &mut Batch) -> Result<(), String> {
-        let engine = self.engine.clone();
-        let mut engine = lock(&engine);
         let deadline = Instant::now() + FIRST_ROTATION_WAIT;
         loop {
             if self.next.is_none() && !self.ended {
@@ -176,12 +195,11 @@ impl Feed {
                 }
             }
             let Some(e) = self.next.take() else { break };
-            if self.emit(&mut engine, e, out)? {
+            if self.emit(e, out)? {
                 break;
             }
         }
-        engine.flush_display().map_err(|e| e.to_string())?;
-        Ok(())
+        self.settle(out)
     }
 }
 
