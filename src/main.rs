@@ -630,8 +630,16 @@ fn doppler(a: DopplerArgs) -> Result<(), Failure> {
         None => {
             let mut input = a.input.open(ScenarioRun::default()).map_err(run_err)?;
             let kind = input.kind.name();
-            let replay = doppler::replay::from_input(&mut input, a.lag, lever_arm, a.threshold, ctx.as_ref())
-                .map_err(|e| run_err(format!("the {kind}: {e}")))?;
+            let (bar, started, mut events) = (progress_for(&input, None), Instant::now(), 0u64);
+            let ticking = std::iter::from_fn(|| {
+                let event = input.next()?;
+                events += 1;
+                tick(&bar, &input, events, started);
+                Some(event)
+            });
+            let replay = doppler::replay::from_input(ticking, a.lag, lever_arm, a.threshold, ctx.as_ref());
+            bar.finish_and_clear();
+            let replay = replay.map_err(|e| run_err(format!("the {kind}: {e}")))?;
             eprintln!(
                 "{}; {} sweeps without I/Q refused, {} attitude readings refused",
                 input.stats().summary(),
