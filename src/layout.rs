@@ -1,7 +1,7 @@
 //! The data both backends consume, laid out exactly as the WGSL in shaders/common.wgsl sees it.
 //!
 //! The planner fills these; the GPU backend uploads them byte for byte and the CPU reference
-//! reads the very same values. `tests/shaders.rs` checks every offset and size against naga's
+//! reads the very same values. `src/tests/shaders.rs` checks every offset and size against naga's
 //! layout of the WGSL structs, so a field added on one side only fails a test.
 
 use bytemuck::{Pod, Zeroable};

@@ -12,22 +12,22 @@
 //!    takes the events one at a time: it draws one source (range A or B, one radar), gives a
 //!    sweep without its own heading the compass's for north-up, tracks the rotations, runs
 //!    the Doppler processor, and feeds the display below in batches (docs/ARCHITECTURE.md).
-//! 2. **Planning** ([`plan::Planner`], on the CPU, shared by both backends). Each accepted sweep
+//! 2. **Planning** (`plan::Planner`, on the CPU, shared by both backends). Each accepted sweep
 //!    gets a slot in a ring buffer, a despeckle job, and the *sectors* it rewrites: the pixels
 //!    whose own angle lies between the previous real sweep's display azimuth β and this one's α
 //!    (north-up: antenna azimuth + heading; head-up: antenna azimuth). Every pixel inside the
-//!    range circle sits in an angle-sorted table ([`raster::PixelTable`]), so a sector is one
+//!    range circle sits in an angle-sorted table (`raster::PixelTable`), so a sector is one
 //!    contiguous run of it and costs exactly its area. Heading jumps wider than the maximum gap
 //!    become no-data; backward swings draw only the sweep itself; bad sweeps are counted and
 //!    skipped. Sectors are grouped so that no two in a group overlap.
-//! 3. **despeckle** (`shaders/despeckle.wgsl` ↔ [`cpu::despeckle`]): a sample at or above the
+//! 3. **despeckle** (`shaders/despeckle.wgsl` ↔ `cpu::despeckle`): a sample at or above the
 //!    threshold whose neighbours within (n1, n2) along range (optionally also the same cell of
 //!    the neighbouring sweeps) are all below it becomes the smaller adjacent sample.
-//! 4. **scan_convert** (`shaders/scan_convert.wgsl` ↔ [`cpu::scan_convert`]): each pixel of a
+//! 4. **scan_convert** (`shaders/scan_convert.wgsl` ↔ `cpu::scan_convert`): each pixel of a
 //!    sector quantises its angle to the δ grid from β (δ = one pixel of arc at the display
 //!    edge), i = round((θ−β)/δ) of N = ⌈(α−β)/δ⌉, and takes b + i·(a−b)/N of the two despeckled
 //!    sweeps (or the conventional hold, or the average), in integer arithmetic.
-//! 5. **colorize** (`shaders/colorize.wgsl` ↔ [`cpu::colorize`]): the same pixels, raster word
+//! 5. **colorize** (`shaders/colorize.wgsl` ↔ `cpu::colorize`): the same pixels, raster word
 //!    to palette colour, into an Rgba8Unorm texture (gamma-encoded values) the caller samples
 //!    or reads back.
 //!
@@ -40,7 +40,7 @@
 //!
 //! [`doppler::processor::DopplerProcessor`] takes sweeps with I/Q and attitude readings, and
 //! per rotation extracts targets from the despeckled video, autocorrelates each target's dwell
-//! (`shaders/pulse_pair.wgsl` ↔ [`cpu::pulse_pair`]), and turns that into raw, antenna,
+//! (`shaders/pulse_pair.wgsl` ↔ `cpu::pulse_pair`), and turns that into raw, antenna,
 //! compensated and ground radial velocities with a validity verdict ([`doppler::validity`]).
 //! The antenna's velocity comes from the attitude interpolated to each sweep ([`motion`]) and
 //! the lever arm (scenario, config, ship model in [`ship`], or [`doppler::lever_arm`]
@@ -65,16 +65,16 @@
 //! positive = receding. Body axes x forward, y starboard, z down.
 
 pub mod config;
-pub mod cpu;
+pub(crate) mod cpu;
 pub mod doppler;
 pub mod engine;
 pub mod event;
 pub mod gpu;
-pub mod layout;
+pub(crate) mod layout;
 pub mod motion;
 pub mod overlay;
 pub mod palette;
-pub mod plan;
+pub(crate) mod plan;
 pub mod ppi;
 pub mod raster;
 pub mod sweep;
@@ -91,6 +91,12 @@ pub mod scenario;
 pub mod ship;
 #[cfg(feature = "sim")]
 pub mod sim;
+
+// The tests of internals inside the crate name it as the integration tests do.
+#[cfg(test)]
+extern crate self as radar_ppi;
+#[cfg(all(test, feature = "cli"))]
+mod tests;
 
 pub use config::{DespeckleConfig, Interpolation, Orientation, PaletteKind, PpiConfig};
 pub use ppi::{Ppi, PpiError};

@@ -6,20 +6,20 @@
 use crate::config::PaletteKind;
 
 /// Entries in a palette buffer: 256 amplitude colours, no-data, 256 trail colours.
-pub const PALETTE_LEN: usize = 513;
+pub(crate) const PALETTE_LEN: usize = 513;
 /// Index of the no-data colour.
-pub const NO_DATA: usize = 256;
+pub(crate) const NO_DATA: usize = 256;
 /// Index of the first trail colour.
 pub const TRAILS: usize = 257;
 
-pub fn pack(rgba: [u8; 4]) -> u32 {
+pub(crate) fn pack(rgba: [u8; 4]) -> u32 {
     u32::from_le_bytes(rgba)
 }
 
 /// The palette table for `kind`, with echoes below `gain_threshold` shown as the screen's
 /// background (the operator's gain: weak returns and noise drop out of sight, the raster
 /// keeps them).
-pub fn palette_with_gain(kind: PaletteKind, gain_threshold: u8) -> Vec<u32> {
+pub(crate) fn palette_with_gain(kind: PaletteKind, gain_threshold: u8) -> Vec<u32> {
     let mut p = palette(kind);
     let background = p[0];
     for colour in p.iter_mut().take(gain_threshold as usize) {

@@ -38,7 +38,7 @@ pub struct Ppi {
 }
 
 /// The shader constants for a configuration.
-pub fn params(config: &PpiConfig) -> Params {
+pub(crate) fn params(config: &PpiConfig) -> Params {
     Params {
         samples: config.samples,
         sweep_words: config.samples.div_ceil(4),

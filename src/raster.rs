@@ -12,16 +12,17 @@
 use crate::layout::TableEntry;
 
 /// Fixed-point units per turn.
-pub const TURN: f64 = 4_294_967_296.0;
+pub(crate) const TURN: f64 = 4_294_967_296.0;
 
 /// Degrees (any value) to fixed-point turns.
-pub fn deg_to_fixed(deg: f64) -> u32 {
+pub(crate) fn deg_to_fixed(deg: f64) -> u32 {
     let turns = (deg / 360.0).rem_euclid(1.0);
     ((turns * TURN) as u64 & 0xFFFF_FFFF) as u32
 }
 
-/// Fixed-point turns to degrees in [0, 360).
-pub fn fixed_to_deg(a: u32) -> f64 {
+/// Fixed-point turns to degrees in [0, 360) (the tests read the δ grid with it).
+#[cfg(test)]
+pub(crate) fn fixed_to_deg(a: u32) -> f64 {
     a as f64 / TURN * 360.0
 }
 
@@ -80,7 +81,7 @@ impl RasterGeometry {
 }
 
 /// Every pixel inside the range circle, sorted by angle (ties by position).
-pub struct PixelTable {
+pub(crate) struct PixelTable {
     pub entries: Vec<TableEntry>,
     /// `bins[b]`: the first entry whose angle's top 16 bits are ≥ b (65 537 of them), so a
     /// lookup searches one bin of ~R/10 entries instead of the whole table.

@@ -8,9 +8,9 @@ pub(crate) mod backend;
 pub mod context;
 #[cfg(feature = "sim")]
 pub(crate) mod full_redraw;
-pub mod pulse_pair;
+pub(crate) mod pulse_pair;
 pub mod readback;
-pub mod shaders;
+pub(crate) mod shaders;
 
 pub(crate) use backend::GpuBackend;
 pub use context::{GpuContext, GpuError};

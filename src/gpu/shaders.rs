@@ -1,9 +1,10 @@
 //! The shader table: every WGSL stage by name, assembled with its `//#import`s.
 //!
 //! A line `//#import NAME` is replaced by shaders/NAME.wgsl (once per module). The runtime and
-//! `tests/shaders.rs` both go through `assemble`, so what naga validates in plain `cargo test`
+//! `src/tests/shaders.rs` both go through `assemble`, so what naga validates in plain `cargo test`
 //! is exactly what the GPU compiles.
 
+#[cfg(test)]
 use wgpu::naga;
 
 /// The compute stages, by name (each has its CPU twin in src/cpu/NAME.rs).
@@ -49,7 +50,9 @@ fn expand<'a>(source: &'a str, out: &mut String, seen: &mut Vec<&'a str>) -> Res
     Ok(())
 }
 
-/// Parses and validates a stage with naga; the error carries source spans.
+/// Parses and validates a stage with naga; the error carries source spans. (The tests call it
+/// for every stage; at run time wgpu validates as it builds the pipelines.)
+#[cfg(test)]
 pub fn validate(stage: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
     let source = assemble(stage)?;
     let module = naga::front::wgsl::parse_str(&source).map_err(|e| e.emit_to_string_with_path(&source, stage))?;

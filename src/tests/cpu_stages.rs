@@ -3,7 +3,7 @@
 //! seam, heading jumps and backward swings leaving nothing stale or unwritten, bad sweeps
 //! counted and skipped.
 
-mod common;
+use super::common;
 
 use common::{flat, small_config};
 use radar_ppi::cpu::despeckle::despeckle;

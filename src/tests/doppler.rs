@@ -1,7 +1,7 @@
 //! The pulse-pair estimator against theory and against real receiver noise, GPU against CPU,
 //! and the antenna-motion model against closed forms.
 
-mod common;
+use super::common;
 
 use glam::DVec3;
 use radar_ppi::cpu::pulse_pair::pulse_pair;
