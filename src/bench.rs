@@ -28,16 +28,25 @@ const SCENE: &str = include_str!("../assets/scenarios/bench.toml");
 const SIZE: u32 = 2048;
 const FPS: f64 = 20.0;
 
+/// One backend's figures.
 pub struct Row {
+    /// Which backend ("gpu: adapter" or "cpu reference").
     pub backend: String,
+    /// (a) Sustained spokes per second.
     pub spokes_per_s: f64,
+    /// (b) CPU seconds per second of radar at real time.
     pub cpu_per_radar_s: f64,
+    /// (c) The full-redraw baseline's CPU seconds per second of radar.
     pub baseline_cpu_per_radar_s: f64,
+    /// (d) Peak resident memory, MiB.
     pub peak_rss_mib: f64,
 }
 
+/// The benchmark's figures on this machine.
 pub struct Report {
+    /// The CPU the figures were taken on.
     pub machine: String,
+    /// One row per backend.
     pub rows: Vec<Row>,
 }
 
@@ -234,6 +243,7 @@ pub fn run(seconds: f64) -> Result<Report, String> {
 }
 
 impl Report {
+    /// The figures as a Markdown table.
     pub fn to_table(&self) -> String {
         let mut s = format!(
             "radar-ppi bench: 2048 spokes × 1024 samples, 24 rpm, {SIZE}² raster; {}\n\
@@ -256,6 +266,7 @@ impl Report {
         s
     }
 
+    /// The figures as JSON.
     pub fn to_json(&self) -> String {
         let rows: Vec<String> = self
             .rows

@@ -92,11 +92,15 @@ pub struct PpiConfig {
     pub display_range_m: f32,
     /// Samples per sweep the pipeline is built for; sweeps with another count are skipped.
     pub samples: u32,
+    /// North-up (heading added to each azimuth) or head-up.
     pub orientation: Orientation,
+    /// How pixels between two real sweeps are filled.
     pub interpolation: Interpolation,
+    /// Solitary-data removal before scan conversion.
     pub despeckle: DespeckleConfig,
     /// Widest display-azimuth gap still interpolated; a wider one is drawn as no-data.
     pub max_gap_deg: f32,
+    /// The colours levels are painted in.
     pub palette: PaletteKind,
     /// Most sweeps processed in one batch (sizes the GPU ring buffer).
     pub max_batch: u32,

@@ -8,18 +8,24 @@ use crate::sweep::Sweep;
 /// One thing an input says, at its time.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Event {
+    /// A sweep (spoke) of radar video.
     Sweep(Sweep),
     /// Roll and pitch in this project's signs (roll + = starboard down, pitch + = bow up).
     Attitude(Attitude),
     /// Heading in degrees true.
     Heading {
+        /// Time, seconds.
         t_s: f64,
+        /// Degrees true.
         degrees: f64,
     },
     /// Own ship's velocity over ground: speed in m/s, course in degrees true.
     Velocity {
+        /// Time, seconds.
         t_s: f64,
+        /// Speed over ground, m/s.
         speed_mps: f64,
+        /// Course over ground, degrees true.
         course_deg: f64,
     },
     /// The radar's settings from this time on, which the Doppler estimator needs.
@@ -29,6 +35,7 @@ pub enum Event {
 /// What a recording says about its radar.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RadarInfo {
+    /// From when they hold, seconds.
     pub t_s: f64,
     /// Carrier frequency f0, Hz.
     pub frequency_hz: f64,
@@ -39,6 +46,7 @@ pub struct RadarInfo {
 }
 
 impl Event {
+    /// When it happened, seconds (the clock of its input).
     pub fn time_s(&self) -> f64 {
         match self {
             Event::Sweep(s) => s.time_s,

@@ -64,6 +64,7 @@
 //! angle θ at x = xc + r·sin θ, y = yc − r·cos θ (pixels, y down). Radial velocity in m/s,
 //! positive = receding. Body axes x forward, y starboard, z down.
 
+#![warn(missing_docs)]
 pub mod config;
 pub(crate) mod cpu;
 pub mod doppler;

@@ -10,8 +10,11 @@ use glam::{DMat3, DVec3};
 /// One inclination-sensor reading.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Attitude {
+    /// Time of the reading, seconds.
     pub t_s: f64,
+    /// Roll, degrees, + starboard down.
     pub roll_deg: f64,
+    /// Pitch, degrees, + bow up.
     pub pitch_deg: f64,
 }
 
@@ -58,6 +61,7 @@ fn sinc(x: f64) -> f64 {
 #[derive(Clone, Debug, Default)]
 pub struct AttitudeSeries {
     samples: Vec<Attitude>,
+    /// How readings are interpolated to a sweep's time.
     pub interpolation: AttitudeInterpolation,
     /// Readings refused as not finite.
     pub not_finite: u64,
@@ -66,10 +70,12 @@ pub struct AttitudeSeries {
 }
 
 impl AttitudeSeries {
+    /// An empty series, interpolated linearly.
     pub fn new() -> Self {
         Self::default()
     }
 
+    /// An empty series, interpolated as given.
     pub fn with_interpolation(interpolation: AttitudeInterpolation) -> Self {
         AttitudeSeries { interpolation, ..Self::default() }
     }
@@ -88,6 +94,7 @@ impl AttitudeSeries {
         Ok(())
     }
 
+    /// The readings accepted, in time order.
     pub fn samples(&self) -> &[Attitude] {
         &self.samples
     }

@@ -30,6 +30,7 @@ pub(crate) enum Backend {
     Gpu(Box<GpuBackend>),
 }
 
+/// One display: sweeps in, a raster and its picture out, on the GPU or the CPU reference.
 pub struct Ppi {
     config: PpiConfig,
     table: PixelTable,
@@ -87,10 +88,12 @@ impl Ppi {
         Ppi { planner: Planner::new(&config), config, table, backend }
     }
 
+    /// The settings it draws with.
     pub fn config(&self) -> &PpiConfig {
         &self.config
     }
 
+    /// Its size and scale (where a range and bearing fall on the picture).
     pub fn geometry(&self) -> RasterGeometry {
         geometry(&self.config)
     }
@@ -181,6 +184,7 @@ impl Ppi {
         Ok(())
     }
 
+    /// What happened to the sweeps pushed so far (drawn, and skipped with why).
     pub fn counters(&self) -> SweepCounters {
         self.planner.counters()
     }

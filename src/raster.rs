@@ -29,7 +29,9 @@ pub(crate) fn fixed_to_deg(a: u32) -> f64 {
 /// Size and scale of the raster.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RasterGeometry {
+    /// Width and height, pixels.
     pub size: u32,
+    /// Range on the inscribed circle, metres.
     pub display_range_m: f32,
 }
 

@@ -6,23 +6,30 @@
 use serde::Deserialize;
 use std::path::Path;
 
+/// A scenario file: the radar, own ship, targets, land and sea (assets/scenarios/).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Seed of every random draw: the same file gives the same sweeps, bit for bit.
     #[serde(default = "default_seed")]
     pub seed: u64,
+    /// The radar.
     pub radar: Radar,
+    /// Own ship: its track and its motion.
     #[serde(default)]
     pub ownship: Ownship,
+    /// The targets (`[[target]]` tables).
     #[serde(default, rename = "target")]
     pub targets: Vec<Target>,
+    /// Land masses.
     #[serde(default)]
     pub land: Vec<Land>,
+    /// Sea clutter.
     #[serde(default)]
     pub sea: Sea,
 }
 
+/// The radar of a scenario.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Radar {
@@ -30,6 +37,7 @@ pub struct Radar {
     pub frequency_hz: f64,
     /// Sweeps per second.
     pub prf_hz: f64,
+    /// Antenna rotations per minute.
     pub rpm: f64,
     /// Samples per sweep.
     pub samples: u32,
@@ -44,6 +52,7 @@ pub struct Radar {
     /// Probability per sample of a solitary impulse.
     #[serde(default)]
     pub speckle_rate: f64,
+    /// Amplitude of a solitary impulse, 0–255.
     #[serde(default = "default_speckle_amplitude")]
     pub speckle_amplitude: f64,
     /// Per-pulse SNR of a target of amplitude 255 (others scale with amplitude²). Without it
@@ -52,13 +61,17 @@ pub struct Radar {
     pub snr_db: Option<f64>,
 }
 
+/// Own ship of a scenario.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Ownship {
+    /// Heading at the start, degrees true.
     #[serde(default)]
     pub heading_deg: f64,
+    /// Speed over ground, knots (on `course_deg`).
     #[serde(default)]
     pub speed_kn: f64,
+    /// Course over ground, degrees true.
     #[serde(default)]
     pub course_deg: f64,
     /// Steady turn, degrees per second (heading and course turn together).
@@ -114,8 +127,11 @@ impl Default for Ownship {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Oscillation {
+    /// Amplitude, degrees.
     pub amplitude_deg: f64,
+    /// Period, seconds.
     pub period_s: f64,
+    /// Phase at t = 0, degrees.
     #[serde(default)]
     pub phase_deg: f64,
 }
@@ -131,13 +147,17 @@ impl Oscillation {
     }
 }
 
+/// A sudden change of heading (a yaw step).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct HeadingStep {
+    /// When, seconds.
     pub t_s: f64,
+    /// By how much, degrees (+ to starboard).
     pub delta_deg: f64,
 }
 
+/// A point target moving on a straight course.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Target {
@@ -145,8 +165,10 @@ pub struct Target {
     pub range_m: f64,
     /// Initial true bearing, degrees.
     pub bearing_deg: f64,
+    /// Speed, knots.
     #[serde(default)]
     pub speed_kn: f64,
+    /// Course, degrees true.
     #[serde(default)]
     pub course_deg: f64,
     /// Peak echo amplitude, 0–255.
@@ -161,6 +183,7 @@ pub struct Target {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Land {
+    /// The polygon's corners, metres east and north.
     pub points: Vec<[f64; 2]>,
     /// Echo amplitude at the coastline, 0–255; it falls off inland.
     #[serde(default = "default_land_amplitude")]
@@ -172,8 +195,10 @@ pub struct Land {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Sea {
+    /// Mean clutter amplitude near own ship, 0–255.
     #[serde(default)]
     pub clutter: f64,
+    /// Range out to which the clutter keeps its mean, metres.
     #[serde(default = "default_clutter_range")]
     pub clutter_range_m: f64,
 }

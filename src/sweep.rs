@@ -44,13 +44,17 @@ impl std::fmt::Display for SourceId {
 /// Which way the radar found a sample moving.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Motion {
+    /// Coming closer.
     Approaching,
+    /// Going away.
     Receding,
 }
 
 /// One sample the radar marked as moving.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DopplerMark {
+    /// The sample's index in the sweep.
     pub sample: u16,
+    /// Which way it moves.
     pub motion: Motion,
 }

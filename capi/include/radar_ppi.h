@@ -30,12 +30,16 @@
 // The bow at the top.
 #define RPP_HEAD_UP 1
 
+// Grey levels on black.
 #define RPP_PALETTE_GRAY 0
 
+// Daylight: bright echoes on a dark blue screen.
 #define RPP_PALETTE_DAY 1
 
+// Amber and green on dark slate, for twilight.
 #define RPP_PALETTE_DUSK 2
 
+// Dim red-amber on black, to keep night vision.
 #define RPP_PALETTE_NIGHT 3
 
 // A display (opaque to C).

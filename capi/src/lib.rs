@@ -9,6 +9,8 @@
 //! GPU texture handle (a C caller has no wgpu to use it with), and several displays sharing
 //! one engine. A display is used from one thread at a time (it is not synchronised).
 
+#![warn(missing_docs)]
+
 use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
 use radar_ppi::event::Event;
 use radar_ppi::gpu::GpuContext;
@@ -34,9 +36,13 @@ pub const RPP_NORTH_UP: u32 = 0;
 /// The bow at the top.
 pub const RPP_HEAD_UP: u32 = 1;
 
+/// Grey levels on black.
 pub const RPP_PALETTE_GRAY: u32 = 0;
+/// Daylight: bright echoes on a dark blue screen.
 pub const RPP_PALETTE_DAY: u32 = 1;
+/// Amber and green on dark slate, for twilight.
 pub const RPP_PALETTE_DUSK: u32 = 2;
+/// Dim red-amber on black, to keep night vision.
 pub const RPP_PALETTE_NIGHT: u32 = 3;
 
 /// What a display is built from.

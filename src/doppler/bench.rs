@@ -24,20 +24,29 @@ const ROLLING_SLOW: &str = include_str!("../../assets/scenarios/rolling_slow.tom
 const SCANS: u32 = 16;
 const WARM_UP: u32 = 6;
 
+/// One scene against its truth.
 pub struct SceneResult {
+    /// The scene.
     pub name: String,
+    /// Valid rows compared with the truth.
     pub rows: usize,
+    /// RMS error of the uncompensated velocity, m/s.
     pub rms_uncompensated: f64,
+    /// RMS error of the compensated velocity, m/s.
     pub rms_compensated: f64,
+    /// The estimator's theoretical RMS floor for those rows, m/s.
     pub floor: f64,
     /// Rows whose compensation was not applied (suspended, cancelled, improper).
     pub not_applied: usize,
 }
 
+/// The Doppler benchmark's figures.
 pub struct Report {
+    /// Each scene's figures.
     pub scenes: Vec<SceneResult>,
     /// Mast height error after auto-calibration from a 3 m nominal, 20 scans, 6 m mast.
     pub lever_arm_error_m: f64,
+    /// The lever arm auto-calibration chose (body axes, metres).
     pub lever_arm_chosen: DVec3,
 }
 
@@ -160,6 +169,7 @@ pub fn run_suite() -> Result<Report, String> {
 }
 
 impl Report {
+    /// The figures as a Markdown table.
     pub fn to_table(&self) -> String {
         let mut s = format!(
             "radar-ppi bench-doppler: {SCANS} scans per scene, errors over scans {WARM_UP}+, v_ground against truth (m/s)\n\
@@ -186,6 +196,7 @@ impl Report {
         s
     }
 
+    /// The figures as JSON.
     pub fn to_json(&self) -> String {
         let scenes: Vec<String> = self
             .scenes

@@ -13,7 +13,9 @@ use std::collections::BTreeMap;
 /// The candidates: the nominal offset ± `reach_m` on each axis in steps of `step_m`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Candidates {
+    /// How far from the nominal offset to search on each body axis (x, y, z), metres.
     pub reach_m: [f64; 3],
+    /// The grid step, metres.
     pub step_m: f64,
 }
 
@@ -30,9 +32,11 @@ impl Default for Candidates {
 /// The result of a calibration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Calibration {
+    /// The lever arm chosen (body axes, metres).
     pub lever_arm: DVec3,
     /// Summed spread (m/s) with the nominal lever arm and with the chosen one.
     pub spread_nominal: f64,
+    /// The summed spread with the chosen lever arm, m/s.
     pub spread_chosen: f64,
     /// Targets that took part (valid and compensated in at least `min_scans` scans).
     pub targets: usize,

@@ -39,12 +39,14 @@ pub struct VelocityEstimate {
     pub v_mps: f64,
     /// The unambiguous velocity λ/(4·T·Δm).
     pub v_max_mps: f64,
+    /// |R(Δm)|/R(0): near 1 for a steady echo, about 1/√L for noise alone.
     pub sqi: f64,
     /// None when valid; else why not.
     pub invalid: Option<&'static str>,
 }
 
 impl VelocityEstimate {
+    /// True when the estimate passed every check.
     pub fn valid(&self) -> bool {
         self.invalid.is_none()
     }

@@ -20,6 +20,7 @@ fn values(r: &TargetRow) -> [String; 13] {
     ]
 }
 
+/// The rows as CSV: a header of `FIELDS` (and `reason`), one line a row.
 pub fn csv(rows: &[TargetRow]) -> String {
     let mut s = FIELDS.join(",") + ",reason\n";
     for r in rows {
@@ -29,6 +30,7 @@ pub fn csv(rows: &[TargetRow]) -> String {
     s
 }
 
+/// The rows as a JSON array of objects named as `FIELDS` (and `reason`).
 pub fn json(rows: &[TargetRow]) -> String {
     let items: Vec<String> = rows
         .iter()

@@ -36,8 +36,11 @@ use std::collections::HashMap;
 /// Everything the processor needs to know about the radar and the ship.
 #[derive(Clone, Debug)]
 pub struct DopplerConfig {
+    /// Carrier frequency f0, Hz.
     pub frequency_hz: f64,
+    /// Sweeps per second (1/T).
     pub prf_hz: f64,
+    /// The estimator's lag and quality thresholds.
     pub pulse_pair: PulsePairConfig,
     /// Video level at which a sample belongs to a target.
     pub threshold: u8,
@@ -47,6 +50,7 @@ pub struct DopplerConfig {
     pub gate_m: f64,
     /// Antenna offset from the centre of gravity, body axes.
     pub lever_arm: DVec3,
+    /// When compensation is applied, suspended or cancelled.
     pub validity: ValidityConfig,
     /// Solitary-data removal applied to the video before extraction (along range).
     pub despeckle: DespeckleConfig,
@@ -83,26 +87,37 @@ impl DopplerConfig {
 /// One output row: a target in a scan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TargetRow {
+    /// The scan (rotation) the row is of, from 0.
     pub scan: u32,
+    /// The target's id, kept from scan to scan while it is associated.
     pub id: u32,
+    /// Time of the dwell's centre sweep, seconds.
     pub time_s: f64,
+    /// Range of the target, metres.
     pub range_m: f64,
     /// True bearing, degrees.
     pub bearing_deg: f64,
     /// Antenna azimuth from the bow, degrees.
     pub azimuth_deg: f64,
+    /// Pulse-pair estimate relative to the moving antenna, m/s, + receding.
     pub v_raw_mps: f64,
+    /// The antenna's own velocity towards the target, m/s.
     pub v_antenna_mps: f64,
+    /// Compensated: relative to own ship's centre of gravity, m/s, + receding.
     pub v_comp_mps: f64,
+    /// Over ground: own ship's motion added, m/s, + receding.
     pub v_ground_mps: f64,
     /// d v_antenna / dA, so the row can be recomputed for another lever arm.
     pub antenna_gradient: [f64; 3],
     /// Own ship's velocity along the line of sight, Vo·cos(αT − (θc − θh)).
     pub ownship_mps: f64,
+    /// The estimate's quality index |R(Δm)|/R(0).
     pub sqi: f64,
     /// Sweeps in the dwell (M).
     pub sweeps: u32,
+    /// Whether the estimate passed its checks (else `reason` says why).
     pub valid: bool,
+    /// Whether the antenna-motion compensation applies.
     pub compensation: Compensation,
     /// Why the estimate is invalid or compensation not applied, if so.
     pub reason: Option<String>,
@@ -148,6 +163,7 @@ struct ScanSweep {
     iq: Vec<[f32; 2]>,
 }
 
+/// Per-target Doppler over scans: sweeps with I/Q and attitude in, rows out (module docs).
 pub struct DopplerProcessor {
     config: DopplerConfig,
     /// The device, and the pulse-pair pass built on it for the longest scan so far.
@@ -210,6 +226,7 @@ impl DopplerProcessor {
         id
     }
 
+    /// The settings it runs with.
     pub fn config(&self) -> &DopplerConfig {
         &self.config
     }
@@ -219,6 +236,7 @@ impl DopplerProcessor {
         let _ = self.attitude.push(a);
     }
 
+    /// The attitude readings it has accepted (and the counts of those refused).
     pub fn attitude(&self) -> &AttitudeSeries {
         &self.attitude
     }

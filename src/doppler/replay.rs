@@ -12,6 +12,7 @@ pub use crate::engine::DEFAULT_LEVER_ARM;
 
 /// What a replay produced.
 pub struct Replay {
+    /// One row per target per completed scan.
     pub rows: Vec<TargetRow>,
     /// The antenna offset compensation used.
     pub lever_arm: DVec3,

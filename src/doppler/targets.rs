@@ -13,6 +13,7 @@ pub struct Detection {
     pub sweeps: usize,
     /// Sweep at the run's centre.
     pub centre_sweep: usize,
+    /// The strongest sample at the cell.
     pub peak: u8,
 }
 
@@ -77,8 +78,11 @@ pub fn extract(video: &[&[u8]], threshold: u8, min_samples: usize) -> Vec<Detect
 /// A target followed from scan to scan.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Track {
+    /// Kept from scan to scan while associated.
     pub id: u32,
+    /// Range, metres.
     pub range_m: f64,
+    /// True bearing, degrees.
     pub bearing_deg: f64,
 }
 

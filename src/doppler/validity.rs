@@ -15,12 +15,16 @@
 
 use crate::motion::AttitudeSeries;
 
+/// The thresholds of the attitude validity judgement (seed 000).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ValidityConfig {
     /// Rocking periods accepted, seconds.
     pub period_min_s: f64,
+    /// Longest rocking period accepted, seconds.
     pub period_max_s: f64,
+    /// Largest roll accepted, degrees.
     pub roll_limit_deg: f64,
+    /// Largest pitch accepted, degrees.
     pub pitch_limit_deg: f64,
     /// Longest gap since the last reading.
     pub stale_s: f64,
@@ -28,7 +32,9 @@ pub struct ValidityConfig {
     pub window_s: f64,
     /// Below this roll amplitude the ship is not rocking and no period is needed.
     pub still_deg: f64,
+    /// Scans in a row of invalid attitude before compensation is cancelled.
     pub cancel_after: u32,
+    /// Scans in a row of good attitude before a cancelled compensation resumes.
     pub resume_after: u32,
     /// Targets seen in two scans needed before the many-target check can call compensation
     /// improper.
@@ -55,13 +61,18 @@ impl Default for ValidityConfig {
 /// What the output says about compensation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Compensation {
+    /// Attitude valid and compensation steadies the targets: applied.
     Applied,
+    /// Attitude invalid this scan (stale, beyond a limit, a period out of the band): not applied.
     Suspended,
+    /// Attitude invalid for `cancel_after` scans in a row: off until valid for `resume_after`.
     Cancelled,
+    /// It increased the targets' scan-to-scan change this scan.
     Improper,
 }
 
 impl Compensation {
+    /// The word the output uses.
     pub fn name(self) -> &'static str {
         match self {
             Compensation::Applied => "applied",
@@ -71,6 +82,7 @@ impl Compensation {
         }
     }
 
+    /// True when the compensated velocity includes the antenna's motion.
     pub fn applies(self) -> bool {
         self == Compensation::Applied
     }

@@ -24,7 +24,9 @@ pub struct DisplaySetup {
     /// Its settings; `samples` comes from the first sweep drawn, and `display_range_m` too
     /// when `range_from_input` is set.
     pub config: PpiConfig,
+    /// Take the display range from the first sweep's own range.
     pub range_from_input: bool,
+    /// Where it draws.
     pub backend: DisplayBackend,
     /// Keep about a rotation of sweeps, to redraw after `reconfigure` (costs their memory).
     pub keep_history: bool,

@@ -82,6 +82,7 @@ pub struct DopplerStage {
 }
 
 impl DopplerStage {
+    /// A stage set up as `setup` says, its pulse-pair pass on `ctx` (the CPU when None).
     pub fn new(setup: DopplerSetup, ctx: Option<GpuContext>) -> Self {
         let state = match &setup {
             DopplerSetup::Off => State::Off,
@@ -90,6 +91,7 @@ impl DopplerStage {
         DopplerStage { setup, ctx, radar: None, state, operator: Vec::new(), refused_early: 0 }
     }
 
+    /// The radar's settings, as the input says them (the first are kept).
     pub fn radar(&mut self, info: RadarInfo) {
         self.radar.get_or_insert(info);
     }
@@ -105,10 +107,12 @@ impl DopplerStage {
         self.feed(Held::EndScan).ok();
     }
 
+    /// An attitude reading, for the antenna-motion compensation.
     pub fn attitude(&mut self, a: Attitude) {
         self.feed(Held::Attitude(a)).ok();
     }
 
+    /// Own ship's speed (m/s) and course (degrees true) over ground.
     pub fn ownship(&mut self, speed_mps: f64, course_deg: f64) {
         self.feed(Held::Ownship(speed_mps, course_deg)).ok();
     }
@@ -229,6 +233,7 @@ impl DopplerStage {
         }
     }
 
+    /// The processor, once it has been set up.
     pub fn processor(&self) -> Option<&DopplerProcessor> {
         match &self.state {
             State::Running(p) => Some(p),

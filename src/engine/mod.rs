@@ -69,6 +69,7 @@ pub const HEADING_STALE_S: f64 = 5.0;
 pub struct EngineConfig {
     /// The source its display draws and its Doppler processor reads.
     pub source: SourceChoice,
+    /// Whether, and how, the Doppler processor runs.
     pub doppler: DopplerSetup,
     /// The device the Doppler processor's pulse-pair pass runs on; the CPU when None.
     pub doppler_gpu: Option<GpuContext>,
@@ -125,6 +126,7 @@ pub struct Engine {
 }
 
 impl Engine {
+    /// An engine without a display (add one with `with_display`).
     pub fn new(config: EngineConfig) -> Self {
         Engine {
             sources: Sources::new(config.source),
@@ -286,18 +288,22 @@ impl Engine {
         self.doppler.add_operator_target(range_m, bearing_deg)
     }
 
+    /// The rotations of the chosen source's antenna so far.
     pub fn rotation(&self) -> &RotationTracker {
         &self.rotation
     }
 
+    /// The sources seen, and which is drawn.
     pub fn sources(&self) -> &Sources {
         &self.sources
     }
 
+    /// Own ship as the sensors last said.
     pub fn ownship(&self) -> Ownship {
         self.ownship
     }
 
+    /// The Doppler stage: whether it runs, why not, its processor.
     pub fn doppler(&self) -> &doppler::DopplerStage {
         &self.doppler
     }

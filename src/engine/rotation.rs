@@ -39,6 +39,7 @@ pub struct RotationTracker {
 }
 
 impl RotationTracker {
+    /// A tracker that has seen no sweep yet.
     pub fn new() -> Self {
         Self::default()
     }

@@ -53,8 +53,11 @@ impl std::fmt::Display for SourceChoice {
 /// A source seen, and its sweeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SeenSource {
+    /// Where its sweeps were sent.
     pub id: SourceId,
+    /// Sweeps seen from it.
     pub sweeps: u64,
+    /// Whether it is the source drawn.
     pub drawn: bool,
 }
 
@@ -69,6 +72,7 @@ pub struct Sources {
 const MAX_LISTED: usize = 32;
 
 impl Sources {
+    /// No source seen yet; `choice` is the one to draw.
     pub fn new(choice: SourceChoice) -> Self {
         Sources { choice, seen: Vec::new() }
     }
@@ -93,6 +97,7 @@ impl Sources {
         s.drawn && s.id == id
     }
 
+    /// Every source seen, in the order they appeared.
     pub fn seen(&self) -> &[SeenSource] {
         &self.seen
     }

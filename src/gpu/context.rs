@@ -17,8 +17,11 @@ pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
 /// pipelines built on it).
 #[derive(Clone, Debug)]
 pub struct GpuContext {
+    /// The device the pipelines run on.
     pub device: wgpu::Device,
+    /// Its queue.
     pub queue: wgpu::Queue,
+    /// What the adapter is (name, backend, driver).
     pub adapter_info: wgpu::AdapterInfo,
     pipelines: PipelineCache,
 }
@@ -35,10 +38,14 @@ impl std::fmt::Debug for PipelineCache {
     }
 }
 
+/// Why the GPU could not do what was asked.
 #[derive(Debug, Clone, PartialEq)]
 pub enum GpuError {
+    /// No adapter was found (the message says which backends were tried).
     NoAdapter(String),
+    /// The device refused or failed (validation, out of memory, lost).
     Device(String),
+    /// The device did not finish in time.
     Timeout(String),
     /// What was asked for exceeds a limit of the device (named in the message).
     Limit(String),

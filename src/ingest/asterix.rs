@@ -36,6 +36,7 @@ use flate2::read::ZlibDecoder;
 use flate2::write::ZlibEncoder;
 use std::io::{Read, Write};
 
+/// The ASTERIX category of radar video.
 pub const CATEGORY: u8 = 240;
 /// Speed of light, m/s: a cell of duration τ spans c·τ/2 of range.
 const C: f64 = 299_792_458.0;
@@ -45,11 +46,14 @@ const MAX_CELLS: usize = 65_536;
 /// Cell duration as sent: item 040 (ns) or 041 (fs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CellDuration {
+    /// Nanoseconds (item 040).
     Nano(u32),
+    /// Femtoseconds (item 041).
     Femto(u32),
 }
 
 impl CellDuration {
+    /// The duration in seconds.
     pub fn seconds(self) -> f64 {
         match self {
             CellDuration::Nano(n) => n as f64 * 1e-9,
@@ -73,18 +77,25 @@ impl CellDuration {
 /// One type-002 record.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Video {
+    /// System area code of the sender.
     pub sac: u8,
+    /// System identification code of the sender.
     pub sic: u8,
+    /// Message index, counting up (a gap is messages lost).
     pub index: u32,
     /// Start and end azimuth of the cells, 360/2¹⁶ degrees.
     pub start_az: u16,
+    /// End azimuth, 360/2¹⁶ degrees.
     pub end_az: u16,
     /// Index of the first cell, counted from the sensor.
     pub start_rg: u32,
+    /// How long a cell lasts (so how far it reaches).
     pub cell_duration: CellDuration,
     /// Bits per cell: 1, 2, 4, 8, 16 or 32.
     pub bits: u8,
+    /// The cells were zlib-compressed on the wire.
     pub compressed: bool,
+    /// The cells' values, one per cell.
     pub cells: Vec<u32>,
     /// Seconds since UTC midnight, 1/128 s resolution.
     pub time_of_day_s: Option<f64>,
@@ -93,15 +104,29 @@ pub struct Video {
 /// One record.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Message {
-    Summary { sac: u8, sic: u8, text: String, time_of_day_s: Option<f64> },
+    /// A video summary (message type 001).
+    Summary {
+        /// System area code of the sender.
+        sac: u8,
+        /// System identification code of the sender.
+        sic: u8,
+        /// The summary's text.
+        text: String,
+        /// Seconds since UTC midnight.
+        time_of_day_s: Option<f64>,
+    },
+    /// A video record (message type 002).
     Video(Video),
 }
 
 /// What decoding found wrong, by kind.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct AsterixStats {
+    /// Data blocks read.
     pub blocks: u64,
+    /// Video records read.
     pub video: u64,
+    /// Video summary records read.
     pub summaries: u64,
     /// Blocks of another category (passed over whole).
     pub other_category: u64,
@@ -113,6 +138,7 @@ pub struct AsterixStats {
 }
 
 impl AsterixStats {
+    /// What was read and skipped, on one line.
     pub fn summary(&self) -> String {
         format!(
             "{} ASTERIX blocks ({} video, {} summaries); skipped: {} malformed, {} other categories; {} video messages lost by index",
@@ -136,6 +162,7 @@ pub fn looks_like_cat240(payload: &[u8]) -> bool {
 
 /// Decodes every block of a datagram (or a file of concatenated blocks).
 pub struct Decoder {
+    /// What the blocks so far held and what was skipped.
     pub stats: AsterixStats,
     last_index: Option<u32>,
 }
@@ -147,10 +174,12 @@ impl Default for Decoder {
 }
 
 impl Decoder {
+    /// A decoder that has seen no block yet.
     pub fn new() -> Self {
         Decoder { stats: AsterixStats::default(), last_index: None }
     }
 
+    /// Decodes every block in `bytes` (a datagram, or a file's blocks) into `out`.
     pub fn decode(&mut self, bytes: &[u8], out: &mut Vec<Message>) {
         let mut at = 0;
         while at < bytes.len() {

@@ -12,19 +12,27 @@ use std::io::Read;
 use std::path::Path;
 use std::time::Instant;
 
+/// How fast a capture decodes.
 pub struct IngestReport {
+    /// The capture.
     pub file: String,
+    /// Seconds from its first datagram to its last.
     pub capture_s: f64,
+    /// Spokes it holds.
     pub spokes: usize,
+    /// Median decoding time, seconds.
     pub decode_s: f64,
+    /// Runs the median is of.
     pub runs: usize,
 }
 
 impl IngestReport {
+    /// Capture seconds decoded per second.
     pub fn times_real_time(&self) -> f64 {
         self.capture_s / self.decode_s
     }
 
+    /// The figures as a Markdown table.
     pub fn to_table(&self) -> String {
         format!(
             "radar-ppi bench-ingest: {}\n| capture s | spokes | decode s (median of {}) | spokes/s | × real time |\n|---|---|---|---|---|\n| {:.2} | {} | {:.4} | {:.0} | {:.0} |",
@@ -38,6 +46,7 @@ impl IngestReport {
         )
     }
 
+    /// The figures as JSON.
     pub fn to_json(&self) -> String {
         format!(
             "{{\"file\":{:?},\"capture_s\":{:.3},\"spokes\":{},\"decode_s\":{:.5},\"times_real_time\":{:.1}}}",

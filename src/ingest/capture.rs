@@ -19,10 +19,15 @@ use std::io::Read;
 pub struct Datagram {
     /// Capture time, seconds since the Unix epoch.
     pub time_s: f64,
+    /// Sender's IPv4 address.
     pub src: [u8; 4],
+    /// Destination IPv4 address (a multicast group for radar video).
     pub dst: [u8; 4],
+    /// Sender's UDP port.
     pub src_port: u16,
+    /// Destination UDP port.
     pub dst_port: u16,
+    /// The UDP payload.
     pub payload: Vec<u8>,
 }
 
@@ -36,7 +41,9 @@ impl Datagram {
 /// What was read and skipped, and why.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct PcapStats {
+    /// Packet records read.
     pub records: u64,
+    /// UDP datagrams made of them (after reassembly).
     pub datagrams: u64,
     /// Records cut short by the end of the file.
     pub truncated: u64,
@@ -49,6 +56,7 @@ pub struct PcapStats {
 }
 
 impl PcapStats {
+    /// What was read and skipped, on one line.
     pub fn summary(&self) -> String {
         format!(
             "{} records, {} UDP datagrams; skipped: {} truncated, {} not UDP, {} malformed, {} incomplete fragments",
@@ -87,6 +95,7 @@ pub struct CaptureReader {
     /// Per pcapng interface (or the one of a pcap file): link type, ticks per second, offset.
     interfaces: Vec<Interface>,
     fragments: HashMap<([u8; 4], [u8; 4], u16), Fragments>,
+    /// What has been read and skipped so far.
     pub stats: PcapStats,
     done: bool,
 }

@@ -18,12 +18,16 @@ use std::path::{Path, PathBuf};
 /// What to write, told by the output's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// A radar-ppi recording (`.rppi`).
     Recording,
+    /// A pcap capture of CAT240 video and NMEA sentences (`.pcap`).
     Pcap,
+    /// CAT240 blocks, one after another (`.ast`).
     Asterix,
 }
 
 impl Format {
+    /// The format `path`'s extension names.
     pub fn from_path(path: &Path) -> Result<Self, String> {
         match path.extension().and_then(|e| e.to_str()) {
             Some("rppi") => Ok(Format::Recording),
@@ -37,6 +41,7 @@ impl Format {
 /// Where a converted capture's datagrams go: CAT240 to port 8600 (registered for ASTERIX, so
 /// Wireshark dissects it as such), NMEA to 10110, as chart plotters broadcast it.
 pub const ASTERIX_GROUP: ([u8; 4], u16) = ([239, 255, 240, 1], 8600);
+/// Where a converted capture's NMEA sentences go (broadcast, port 10110).
 pub const NMEA_BROADCAST: ([u8; 4], u16) = ([255, 255, 255, 255], 10110);
 const SOURCE: ([u8; 4], u16) = ([10, 0, 0, 1], 40_000);
 /// A compass heading is sent at most this often, seconds (and whenever it changes).
@@ -45,8 +50,11 @@ const HEADING_INTERVAL_S: f64 = 0.1;
 /// What a conversion wrote and dropped.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ConvertReport {
+    /// Sweeps written.
     pub sweeps: u64,
+    /// NMEA sentences written.
     pub sentences: u64,
+    /// Records written to a recording.
     pub records: u64,
     /// Sweeps whose I/Q the output cannot carry.
     pub iq_dropped: u64,
@@ -126,6 +134,7 @@ impl Converter {
         })
     }
 
+    /// Writes one event.
     pub fn write(&mut self, event: &Event) -> Result<(), String> {
         let result = match &mut self.sink {
             Some(Sink::Recording(w)) => w.write(event),

@@ -13,14 +13,19 @@ use crate::sweep::{SourceId, Sweep};
 /// What one input's parsers read and skipped.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct IngestStats {
+    /// The capture reader's counts, for a capture.
     pub pcap: Option<PcapStats>,
+    /// The recording reader's counts, for a recording.
     pub recording: Option<RecordingStats>,
+    /// Navico spokes decoded.
     pub navico_spokes: u64,
     /// Navico spokes with a bad header, or frames of the wrong length.
     pub navico_bad: u64,
     /// Navico spokes whose heading is magnetic: drawn with it as it is (no variation known).
     pub navico_magnetic: u64,
+    /// ASTERIX CAT240 blocks and messages read and skipped.
     pub asterix: AsterixStats,
+    /// NMEA 0183 sentences read and skipped.
     pub nmea: NmeaStats,
     /// Datagrams of no kind this reader knows.
     pub unknown_datagrams: u64,
@@ -76,6 +81,7 @@ impl IngestStats {
 
 /// Turns datagrams into events.
 pub struct Decoder {
+    /// What the datagrams so far held and what was skipped.
     pub stats: IngestStats,
     asterix: asterix::Decoder,
     signs: AttitudeSigns,
@@ -83,6 +89,7 @@ pub struct Decoder {
 }
 
 impl Decoder {
+    /// A decoder reading attitude sentences with these sign factors.
     pub fn new(signs: AttitudeSigns) -> Self {
         Decoder { stats: IngestStats::default(), asterix: asterix::Decoder::new(), signs, messages: Vec::new() }
     }

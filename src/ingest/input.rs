@@ -28,9 +28,13 @@ use std::time::Duration;
 /// What kind of input it is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum InputKind {
+    /// A pcap or pcapng capture.
     Capture,
+    /// A radar-ppi recording (`.rppi`).
     Recording,
+    /// A file of ASTERIX CAT240 blocks.
     Asterix,
+    /// An NMEA 0183 log.
     NmeaLog,
     /// Received live.
     Udp,
@@ -39,6 +43,7 @@ pub enum InputKind {
 }
 
 impl InputKind {
+    /// What it is called in messages.
     pub fn name(self) -> &'static str {
         match self {
             InputKind::Capture => "pcap capture",
@@ -57,7 +62,9 @@ pub enum InputError {
     /// The file could not be opened or read.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// What the system said.
         #[source]
         source: std::io::Error,
     },
@@ -69,7 +76,12 @@ pub enum InputError {
     Unrecognised(PathBuf),
     /// It starts as one, but its header cannot be read (cut short, a newer recording version).
     #[error("{}: {reason}", path.display())]
-    Header { path: PathBuf, reason: String },
+    Header {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with its header.
+        reason: String,
+    },
     /// A live listener could not be opened (an address, a group, the interface).
     #[error("{0}")]
     Listen(String),
@@ -81,6 +93,7 @@ pub enum InputError {
 /// What `poll` found.
 #[derive(Debug, PartialEq)]
 pub enum Poll {
+    /// The next event.
     Event(Event),
     /// A live input has nothing yet.
     Idle,
@@ -116,6 +129,7 @@ enum Stream {
 
 /// An input, read as it goes (see the module docs).
 pub struct Input {
+    /// What kind of input it is.
     pub kind: InputKind,
     stream: Stream,
     /// A file's bytes read so far (shared with its reader) and its length.

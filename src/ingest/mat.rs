@@ -26,9 +26,13 @@ const COMPLEX: u32 = 0x0800;
 /// A matrix read from a MAT file, column-major as MATLAB stores it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Matrix {
+    /// Its name in the file.
     pub name: String,
+    /// Rows.
     pub rows: usize,
+    /// Columns.
     pub cols: usize,
+    /// Real parts, column-major.
     pub real: Vec<f64>,
     /// Empty for a real matrix.
     pub imag: Vec<f64>,

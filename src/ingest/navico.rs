@@ -20,6 +20,7 @@ pub const SAMPLES: usize = 1024;
 /// A decoded spoke.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spoke {
+    /// The spoke as a sweep.
     pub sweep: Sweep,
     /// Whether the heading field is true (not magnetic); None without a heading.
     pub heading_true: Option<bool>,

@@ -22,20 +22,40 @@ use crate::motion::Attitude;
 /// One reading from a sentence.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Reading {
-    /// Heading in degrees; `true_north` false for magnetic.
-    Heading { degrees: f64, true_north: bool },
-    /// Speed (knots) and course (degrees true) over ground.
-    Velocity { speed_kn: f64, course_deg: f64 },
-    /// Rate of turn, degrees per minute, positive = to starboard.
-    RateOfTurn { deg_per_min: f64 },
-    /// Roll and pitch in this project's signs; pitch None where the sentence has none.
-    Attitude { roll_deg: f64, pitch_deg: Option<f64> },
+    /// A heading.
+    Heading {
+        /// Degrees.
+        degrees: f64,
+        /// False for a magnetic heading.
+        true_north: bool,
+    },
+    /// Own ship's velocity over ground.
+    Velocity {
+        /// Speed, knots.
+        speed_kn: f64,
+        /// Course, degrees true.
+        course_deg: f64,
+    },
+    /// A rate of turn.
+    RateOfTurn {
+        /// Degrees per minute, positive = to starboard.
+        deg_per_min: f64,
+    },
+    /// Attitude in this project's signs.
+    Attitude {
+        /// Roll, degrees, + starboard down.
+        roll_deg: f64,
+        /// Pitch, degrees, + bow up; None where the sentence has none.
+        pitch_deg: Option<f64>,
+    },
 }
 
 /// Why a sentence was refused.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Refused {
+    /// The checksum does not match.
     Checksum,
+    /// A field is missing or out of range (which one is said).
     Malformed(String),
     /// A sentence this reader does not use (counted, not an error).
     Unused,
@@ -44,7 +64,9 @@ pub enum Refused {
 /// Sign factors for one attitude source (see the module table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AttitudeSigns {
+    /// Factor on the sensor's roll (1 or -1).
     pub roll: f64,
+    /// Factor on the sensor's pitch (1 or -1).
     pub pitch: f64,
 }
 
@@ -147,9 +169,13 @@ pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused>
 /// Counts over a stream of sentences.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct NmeaStats {
+    /// Sentences read.
     pub read: u64,
+    /// Sentences refused for their checksum.
     pub bad_checksum: u64,
+    /// Sentences refused as malformed.
     pub malformed: u64,
+    /// Sentences of kinds not used.
     pub unused: u64,
     /// Log lines with no time of their own and no RMC before them.
     pub untimed: u64,
@@ -173,6 +199,7 @@ impl NmeaStats {
         }
     }
 
+    /// What was read and skipped, on one line.
     pub fn summary(&self) -> String {
         format!(
             "{} NMEA sentences read; skipped: {} bad checksum, {} malformed, {} untimed ({} of kinds not used)",
@@ -235,12 +262,14 @@ pub fn log_events(text: &str, signs: &AttitudeSigns) -> (Vec<Event>, NmeaStats) 
 /// the last RMC before it. Sentences before any time is known are counted in `untimed` and
 /// skipped.
 pub struct LogParser {
+    /// What the lines so far held and what was skipped.
     pub stats: NmeaStats,
     signs: AttitudeSigns,
     clock: Option<f64>,
 }
 
 impl LogParser {
+    /// A parser reading attitude with these sign factors.
     pub fn new(signs: AttitudeSigns) -> Self {
         LogParser { stats: NmeaStats::default(), signs, clock: None }
     }

@@ -10,6 +10,7 @@ pub struct Writer<W: std::io::Write> {
 }
 
 impl<W: std::io::Write> Writer<W> {
+    /// Starts a capture (its file header) on `out`.
     pub fn new(mut out: W) -> std::io::Result<Self> {
         let mut head = Vec::with_capacity(24);
         head.extend_from_slice(&0xa1b2_c3d4u32.to_le_bytes());
@@ -75,6 +76,7 @@ impl<W: std::io::Write> Writer<W> {
         self.out.write_all(&frame)
     }
 
+    /// Flushes the capture; its writer back.
     pub fn finish(mut self) -> std::io::Result<W> {
         self.out.flush()?;
         Ok(self.out)

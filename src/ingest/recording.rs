@@ -26,7 +26,9 @@ use crate::motion::Attitude;
 use crate::sweep::{DopplerMark, Motion, SourceId, Sweep};
 use std::io::{self, Read, Write};
 
+/// The first bytes of every recording.
 pub const MAGIC: &[u8; 8] = b"RPPIREC\n";
+/// The format version this reader and writer speak.
 pub const VERSION: u16 = 1;
 
 const SWEEP: u8 = 1;
@@ -49,12 +51,14 @@ pub fn looks_like_recording(bytes: &[u8]) -> bool {
 pub struct Writer<W: Write> {
     out: W,
     buf: Vec<u8>,
+    /// Records written so far.
     pub records: u64,
     /// The source the last sweep written came from.
     source: SourceId,
 }
 
 impl<W: Write> Writer<W> {
+    /// Starts a recording (its header) on `out`.
     pub fn new(mut out: W) -> io::Result<Self> {
         out.write_all(MAGIC)?;
         out.write_all(&VERSION.to_le_bytes())?;
@@ -62,6 +66,7 @@ impl<W: Write> Writer<W> {
         Ok(Writer { out, buf: Vec::new(), records: 0, source: SourceId::default() })
     }
 
+    /// Writes one event (and, before a sweep from another stream, a source record).
     pub fn write(&mut self, event: &Event) -> io::Result<()> {
         if let Event::Sweep(s) = event
             && s.source != self.source
@@ -149,6 +154,7 @@ impl<W: Write> Writer<W> {
         Ok(())
     }
 
+    /// Flushes the recording; its writer back.
     pub fn finish(mut self) -> io::Result<W> {
         self.out.flush()?;
         Ok(self.out)
@@ -158,6 +164,7 @@ impl<W: Write> Writer<W> {
 /// What a reader skipped.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RecordingStats {
+    /// Records read.
     pub records: u64,
     /// Records of a kind this version does not know.
     pub unknown: u64,
@@ -168,6 +175,7 @@ pub struct RecordingStats {
 }
 
 impl RecordingStats {
+    /// What was read and skipped, on one line.
     pub fn summary(&self) -> String {
         format!(
             "{} records; skipped: {} unknown, {} malformed, {} truncated",
@@ -180,6 +188,7 @@ impl RecordingStats {
 pub struct Reader<R: Read> {
     input: R,
     payload: Vec<u8>,
+    /// What has been read and skipped so far.
     pub stats: RecordingStats,
     done: bool,
     /// The stream the sweeps read now came from.

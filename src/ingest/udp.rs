@@ -18,9 +18,11 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 /// A datagram as received.
 pub struct Received {
+    /// When it arrived, Unix seconds.
     pub time_s: f64,
     /// The endpoint it arrived on: the stream it belongs to.
     pub endpoint: SocketAddrV4,
+    /// The UDP payload.
     pub payload: Vec<u8>,
 }
 

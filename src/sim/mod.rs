@@ -22,6 +22,7 @@ const C: f64 = 299_792_458.0;
 /// Mean of a Rayleigh amplitude per unit component standard deviation: √(π/2).
 const RAYLEIGH_MEAN: f64 = 1.253_314_137_315_500_3;
 
+/// A deterministic radar looking at a scenario (module docs).
 #[derive(Clone)]
 pub struct Simulator {
     scenario: Scenario,
@@ -32,6 +33,7 @@ pub struct Simulator {
 /// What a target really does at a time, seen from own ship's centre of gravity.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TargetTruth {
+    /// Range from own ship's centre of gravity, metres.
     pub range_m: f64,
     /// True bearing, degrees.
     pub bearing_deg: f64,
@@ -46,10 +48,12 @@ pub struct TargetTruth {
 pub struct OwnshipState {
     /// Metres east and north of the start.
     pub position: [f64; 2],
+    /// Heading, degrees true.
     pub heading_deg: f64,
 }
 
 impl Simulator {
+    /// A simulator of `scenario`, amplitude only (see `with_iq`).
     pub fn new(scenario: Scenario) -> Self {
         Simulator { scenario, with_iq: false, next: 0 }
     }
@@ -60,6 +64,7 @@ impl Simulator {
         self
     }
 
+    /// The scenario it simulates.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }
@@ -76,6 +81,7 @@ impl Simulator {
         out
     }
 
+    /// Own ship's position and heading at time t.
     pub fn ownship(&self, t: f64) -> OwnshipState {
         let o = &self.scenario.ownship;
         let v = o.speed_kn * KNOT;
@@ -335,6 +341,7 @@ pub struct Sensors {
 }
 
 impl Sensors {
+    /// The sensors at the start of the scenario.
     pub fn new(sim: &Simulator) -> Self {
         Sensors {
             rng: Rng::new(sim.scenario.seed ^ 0xA771_7DE5),
@@ -393,6 +400,7 @@ impl ScenarioEvents {
         ScenarioEvents { sensors: Sensors::new(&sim), sim, next_sweep: 0, sweeps, sensors_until, radar_sent: false }
     }
 
+    /// The simulator the events come from.
     pub fn simulator(&self) -> &Simulator {
         &self.sim
     }

@@ -1,14 +1,17 @@
 //! A small deterministic generator (SplitMix64): the same seed gives the same sweeps on every
 //! platform and in every build, which the golden images rely on.
 
+/// SplitMix64 (module docs).
 #[derive(Clone)]
 pub struct Rng(u64);
 
 impl Rng {
+    /// A generator from `seed`.
     pub fn new(seed: u64) -> Self {
         Rng(seed)
     }
 
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
