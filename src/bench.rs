@@ -201,21 +201,28 @@ fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64
     }
 }
 
-/// Runs the whole benchmark; `seconds` of radar data for (b) and (c).
-pub fn run(seconds: f64) -> Result<Report, String> {
+/// Runs the whole benchmark; `seconds` of radar data for (b) and (c). `step(done, total)`
+/// is called as each measurement finishes (for a progress bar).
+pub fn run(seconds: f64, step: &mut dyn FnMut(u64, u64)) -> Result<Report, String> {
     let (stream, rate) = sweeps(9);
     let per_rotation = stream.len() / 9;
     let samples = stream[0].amplitude.len() as u32;
     let realtime_n = ((seconds * rate) as usize).clamp(1, stream.len());
     let mut rows = Vec::new();
 
-    match GpuContext::new() {
+    let gpu = GpuContext::new();
+    let total = if gpu.is_ok() { 6 } else { 3 };
+    step(0, total);
+    match gpu {
         Ok(ctx) => {
             let a = sustained(|| Ppi::new_gpu(config(samples), &ctx), &stream, per_rotation)?;
+            step(1, total);
             let mut ppi = Ppi::new_gpu(config(samples), &ctx).map_err(|e| e.to_string())?;
             let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
             drop(ppi);
+            step(2, total);
             let c = baseline(&stream[..realtime_n], rate, Some(&ctx))?;
+            step(3, total);
             rows.push(Row {
                 backend: format!("gpu ({})", ctx.adapter_info.name),
                 spokes_per_s: a,
@@ -228,10 +235,13 @@ pub fn run(seconds: f64) -> Result<Report, String> {
     }
 
     let a = sustained(|| Ppi::new_cpu(config(samples)), &stream, per_rotation)?;
+    step(total - 2, total);
     let mut ppi = Ppi::new_cpu(config(samples)).map_err(|e| e.to_string())?;
     let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
     drop(ppi);
+    step(total - 1, total);
     let c = baseline(&stream[..realtime_n], rate, None)?;
+    step(total, total);
     rows.push(Row {
         backend: "cpu reference".into(),
         spokes_per_s: a,

@@ -280,15 +280,22 @@ fn tick(bar: &indicatif::ProgressBar, input: &Input, events: u64, started: Insta
     }
 }
 
-/// A spinner with the time taken, for the benchmarks (hidden when stderr is no terminal).
-fn spinner(what: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new_spinner();
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}") {
+/// A bar of a benchmark's measurements done (hidden when stderr is no terminal), and the
+/// callback that moves it.
+fn steps(what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(0);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} {wide_bar} {pos}/{len} {elapsed} ({eta} left)") {
         bar.set_style(style);
     }
     bar.set_message(what.to_string());
-    bar.enable_steady_tick(Duration::from_millis(200));
     bar
+}
+
+fn advance(bar: &indicatif::ProgressBar) -> impl FnMut(u64, u64) + '_ {
+    move |done, total| {
+        bar.set_length(total);
+        bar.set_position(done);
+    }
 }
 
 /// Set by Ctrl-C while listening live: the command stops listening and writes what it has.
@@ -683,8 +690,8 @@ fn calibrated(rows: Vec<doppler::processor::TargetRow>, nominal: glam::DVec3) ->
 }
 
 fn bench_doppler(a: JsonArg) -> Result<(), Failure> {
-    let bar = spinner("bench-doppler: the scenes against their truth");
-    let report = doppler::bench::run_suite().map_err(run_err);
+    let bar = steps("bench-doppler: scenes against their truth");
+    let report = doppler::bench::run_suite(&mut advance(&bar)).map_err(run_err);
     bar.finish_and_clear();
     let report = report?;
     println!("{}", if a.json { report.to_json() } else { report.to_table() });
@@ -692,8 +699,8 @@ fn bench_doppler(a: JsonArg) -> Result<(), Failure> {
 }
 
 fn bench_ingest(a: BenchIngestArgs) -> Result<(), Failure> {
-    let bar = spinner("bench-ingest: decoding the capture 7 times");
-    let report = radar_ppi::ingest::bench::run(&a.input, 7).map_err(run_err);
+    let bar = steps("bench-ingest: decoding runs");
+    let report = radar_ppi::ingest::bench::run(&a.input, 7, &mut advance(&bar)).map_err(run_err);
     bar.finish_and_clear();
     let report = report?;
     println!("{}", if a.json { report.to_json() } else { report.to_table() });
@@ -704,8 +711,8 @@ fn bench_command(a: BenchArgs) -> Result<(), Failure> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 3600.0) {
         return Err(usage("--seconds must be in (0, 3600]"));
     }
-    let bar = spinner("bench: the pipeline against the baseline");
-    let report = bench::run(a.seconds).map_err(run_err);
+    let bar = steps("bench: measurements");
+    let report = bench::run(a.seconds, &mut advance(&bar)).map_err(run_err);
     bar.finish_and_clear();
     let report = report?;
     println!("{}", if a.json { report.to_json() } else { report.to_table() });

@@ -151,16 +151,21 @@ fn scene(name: &str, s: &Scenario, stop_attitude_at: Option<f64>) -> Result<Scen
 }
 
 /// Runs the suite.
-pub fn run_suite() -> Result<Report, String> {
+pub fn run_suite(step: &mut dyn FnMut(u64, u64)) -> Result<Report, String> {
     let mut results = Vec::new();
-    for (name, s) in scenes() {
+    let all = scenes();
+    let total = all.len() as u64 + 1;
+    step(0, total);
+    for (name, s) in all {
         let stop = name.starts_with("bad attitude").then_some(8.0);
         results.push(scene(name, &s, stop)?);
+        step(results.len() as u64, total);
     }
     let s = parse(ROLLING);
     let nominal = DVec3::new(0.0, 0.0, -3.0);
     let rows = run(&s, 20, config_for(&s, 1, Some(nominal)), None)?;
     let c = calibrate(&rows, nominal, 10, &Candidates::default()).ok_or("no steady target for the lever arm")?;
+    step(total, total);
     Ok(Report {
         scenes: results,
         lever_arm_error_m: (c.lever_arm.z - s.ownship.antenna_offset_m[2]).abs(),

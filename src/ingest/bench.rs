@@ -60,7 +60,8 @@ impl IngestReport {
 }
 
 /// Decodes the capture at `path` (already read into memory) `runs` times; the median time.
-pub fn run(path: &Path, runs: usize) -> Result<IngestReport, String> {
+/// `step(done, total)` is called after each run (for a progress bar).
+pub fn run(path: &Path, runs: usize, step: &mut dyn FnMut(u64, u64)) -> Result<IngestReport, String> {
     let bytes = load(path)?;
     let mut times = Vec::new();
     let (mut spokes, mut span) = (0, 0.0);
@@ -80,6 +81,7 @@ pub fn run(path: &Path, runs: usize) -> Result<IngestReport, String> {
             events.clear();
         }
         times.push(t.elapsed().as_secs_f64());
+        step(times.len() as u64, runs.max(1) as u64);
         span = last - first.unwrap_or(last);
     }
     times.sort_by(f64::total_cmp);
