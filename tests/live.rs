@@ -12,13 +12,27 @@ use radar_ppi::sweep::SourceId;
 use std::net::Ipv4Addr;
 use std::time::Duration;
 
-#[test]
-fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
+/// The first `n` spoke frames of the HALO capture.
+fn halo_frames(n: usize) -> Vec<Vec<u8>> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
     assert!(path.exists(), "the Navico capture is needed at {}", path.display());
     let (datagrams, _) = capture::parse(&std::fs::read(&path).unwrap()).unwrap();
-    let frames: Vec<&[u8]> =
-        datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(64).collect();
+    datagrams.into_iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| d.payload).take(n).collect()
+}
+
+/// Sends frames to a group on loopback, a millisecond apart (so the queue never overflows).
+fn send_paced(frames: &[Vec<u8>], group: &str) {
+    let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
+    let to: std::net::SocketAddrV4 = group.parse().unwrap();
+    for f in frames {
+        sender.send_to(f, to).unwrap();
+        std::thread::sleep(Duration::from_millis(1));
+    }
+}
+
+#[test]
+fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
+    let frames = halo_frames(64);
     // Ports of our own, so a radar on the test machine's network cannot interfere.
     let port = 47_000 + (std::process::id() % 1000) as u16;
     let endpoints = parse_endpoints(&format!("239.254.51.7:{port},239.254.51.8:{}", port + 1)).unwrap().0;
@@ -35,7 +49,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
     }
     sender.send_to(b"not a kind anyone sends", endpoints[1]).unwrap();
     // Sent to the port but not to the group: a listener bound to the group does not hear it.
-    sender.send_to(frames[0], ("127.0.0.1", port)).unwrap();
+    sender.send_to(&frames[0], ("127.0.0.1", port)).unwrap();
     let mut decoder = Decoder::new(AttitudeSigns::default());
     let mut events = Vec::new();
     let mut received = 0;
@@ -61,10 +75,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
 
 #[test]
 fn record_udp_keeps_what_arrives_in_a_recording() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
-    let (datagrams, _) = capture::parse(&std::fs::read(&path).unwrap()).unwrap();
-    let frames: Vec<&[u8]> =
-        datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(32).collect();
+    let frames = halo_frames(32);
     let port = 48_000 + (std::process::id() % 1000) as u16;
     let group = format!("239.254.51.9:{port}");
     let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.rppi", std::process::id()));
@@ -76,11 +87,7 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
         .unwrap();
     // Time to start and join the group, then a radar's worth of frames.
     std::thread::sleep(Duration::from_millis(1000));
-    let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
-    for f in &frames {
-        sender.send_to(f, group.parse::<std::net::SocketAddrV4>().unwrap()).unwrap();
-        std::thread::sleep(Duration::from_millis(1));
-    }
+    send_paced(&frames, &group);
     let status = child.wait().unwrap();
     let mut err = String::new();
     std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
@@ -96,10 +103,7 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
 #[cfg(unix)]
 #[test]
 fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/navico/halo_and_0183.pcap");
-    let (datagrams, _) = capture::parse(&std::fs::read(&path).unwrap()).unwrap();
-    let frames: Vec<&[u8]> =
-        datagrams.iter().filter(|d| navico::is_spoke_frame(&d.payload)).map(|d| &d.payload[..]).take(80).collect();
+    let frames = halo_frames(80);
     let port = 46_000 + (std::process::id() % 1000) as u16;
     let group = format!("239.254.51.11:{port}");
     let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.png", std::process::id()));
@@ -112,11 +116,7 @@ fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(1000));
-    let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
-    for f in &frames {
-        sender.send_to(f, group.parse::<std::net::SocketAddrV4>().unwrap()).unwrap();
-        std::thread::sleep(Duration::from_millis(1));
-    }
+    send_paced(&frames, &group);
     std::thread::sleep(Duration::from_millis(500));
     let started = std::time::Instant::now();
     // SAFETY: a signal to our own child.

@@ -9,7 +9,7 @@
 
 use std::num::NonZeroU64;
 
-use super::context::{GpuContext, GpuError, check_binding, scoped};
+use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
 use crate::layout::{Chunk, DespeckleJob, Group, Params, Sector, WORKGROUP};
@@ -181,19 +181,7 @@ impl GpuBackend {
         palette: &[u32],
     ) -> Result<Self, GpuError> {
         check_limits(&ctx.device, &params, ring_capacity, table)?;
-        scoped(&ctx.device, "creating the display", || {
-            Self::create(ctx, params, ring_capacity, max_batch, table, palette)
-        })
-    }
-
-    fn create(
-        ctx: &GpuContext,
-        params: Params,
-        ring_capacity: u32,
-        max_batch: u32,
-        table: &PixelTable,
-        palette: &[u32],
-    ) -> Self {
+        let scope = ErrorScope::push(&ctx.device);
         let device = &ctx.device;
         let size = params.size;
         let max_jobs = max_batch + 1;
@@ -298,7 +286,7 @@ impl GpuBackend {
                 wgpu::BindingResource::TextureView(&view),
             ],
         );
-        GpuBackend {
+        let backend = GpuBackend {
             device: ctx.device.clone(),
             queue: ctx.queue.clone(),
             adapter: ctx.adapter_info.name.clone(),
@@ -324,7 +312,9 @@ impl GpuBackend {
             colorize,
             error: None,
             recall_pending: false,
-        }
+        };
+        scope.pop("creating the display")?;
+        Ok(backend)
     }
 
     /// Uploads the batch's new data and encodes its passes; does not wait for the GPU. An

@@ -160,14 +160,31 @@ pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
 /// Runs `f` with the device's validation and out-of-memory errors captured: they come back
 /// as `Err` naming `what` instead of reaching wgpu's uncaptured-error handler, which panics.
 pub fn scoped<T>(device: &wgpu::Device, what: &str, f: impl FnOnce() -> T) -> Result<T, GpuError> {
-    let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let scope = ErrorScope::push(device);
     let value = f();
-    let invalid = pollster::block_on(validation.pop());
-    let out_of_memory = pollster::block_on(memory.pop());
-    match invalid.or(out_of_memory) {
-        Some(e) => Err(GpuError::Device(format!("{what}: {e}"))),
-        None => Ok(value),
+    scope.pop(what).map(|()| value)
+}
+
+/// The device's validation and out-of-memory errors, captured from `push` to `pop`.
+pub(crate) struct ErrorScope {
+    memory: wgpu::ErrorScopeGuard,
+    validation: wgpu::ErrorScopeGuard,
+}
+
+impl ErrorScope {
+    pub(crate) fn push(device: &wgpu::Device) -> Self {
+        let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        ErrorScope { memory, validation: device.push_error_scope(wgpu::ErrorFilter::Validation) }
+    }
+
+    /// The first error captured, as `Err` naming `what`.
+    pub(crate) fn pop(self, what: &str) -> Result<(), GpuError> {
+        let invalid = pollster::block_on(self.validation.pop());
+        let out_of_memory = pollster::block_on(self.memory.pop());
+        match invalid.or(out_of_memory) {
+            Some(e) => Err(GpuError::Device(format!("{what}: {e}"))),
+            None => Ok(()),
+        }
     }
 }
 
