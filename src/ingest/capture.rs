@@ -3,14 +3,14 @@
 //! `tcpdump -i any` writes) and raw IPv4 link types; IPv4 fragments reassembled; UDP
 //! datagrams out, one at a time, so memory does not grow with the capture's length.
 //!
-//! Bad input — a record cut short, a non-IPv4 or non-UDP packet, a fragment that never
+//! Bad input — a record cut short, a record header damaged (the reader finds the records
+//! again after it: `capture_records`), a non-IPv4 or non-UDP packet, a fragment that never
 //! completes — is counted in `PcapStats` and skipped; the datagrams around it are kept.
 //! (The small capture *writer* `convert` needs stays in `pcap`: no crate writes one as
 //! plainly.)
 
-use pcap_parser::pcapng::Block;
-use pcap_parser::traits::PcapReaderIterator;
-use pcap_parser::{Linktype, PcapBlockOwned, PcapError};
+use super::capture_records::Records;
+use pcap_parser::Linktype;
 use std::collections::HashMap;
 use std::io::Read;
 
@@ -45,11 +45,15 @@ pub struct PcapStats {
     pub records: u64,
     /// UDP datagrams made of them (after reassembly).
     pub datagrams: u64,
-    /// Records cut short by the end of the file.
+    /// Records cut short by the end of the file (or of a gzip stream).
     pub truncated: u64,
+    /// Times a damaged record header lost the records' framing and the reader found it again.
+    pub resynced: u64,
+    /// Bytes skipped doing so, and at a cut-short end.
+    pub skipped_bytes: u64,
     /// Not IPv4 UDP (ARP, IPv6, TCP, …), or a link type this reader does not know.
     pub not_udp: u64,
-    /// Malformed IPv4 or UDP headers.
+    /// Malformed IPv4 or UDP headers, or pcapng blocks.
     pub malformed: u64,
     /// Fragmented datagrams never completed (at the end, or pushed out by newer ones).
     pub incomplete: u64,
@@ -59,8 +63,15 @@ impl PcapStats {
     /// What was read and skipped, on one line.
     pub fn summary(&self) -> String {
         format!(
-            "{} records, {} UDP datagrams; skipped: {} truncated, {} not UDP, {} malformed, {} incomplete fragments",
-            self.records, self.datagrams, self.truncated, self.not_udp, self.malformed, self.incomplete
+            "{} records, {} UDP datagrams; skipped: {} truncated, {} not UDP, {} malformed, {} incomplete fragments, {} bytes of damage ({} resynchronisations)",
+            self.records,
+            self.datagrams,
+            self.truncated,
+            self.not_udp,
+            self.malformed,
+            self.incomplete,
+            self.skipped_bytes,
+            self.resynced
         )
     }
 }
@@ -78,9 +89,6 @@ pub fn looks_like_capture(bytes: &[u8]) -> bool {
         )
 }
 
-/// Bytes the reader buffers: more than the largest record (a 64 KiB snap length plus headers).
-const BUFFER: usize = 1 << 20;
-
 /// Fragmented datagrams reassembled at once at most; the oldest gives way to a new one.
 const MAX_REASSEMBLING: usize = 64;
 /// Capture seconds a datagram's fragments may take to arrive; older ones are dropped (so a
@@ -91,67 +99,36 @@ const MAX_DATAGRAM: usize = 65_535;
 
 /// A capture's datagrams, read as they are needed.
 pub struct CaptureReader {
-    reader: Box<dyn PcapReaderIterator + Send>,
-    /// Per pcapng interface (or the one of a pcap file): link type, ticks per second, offset.
-    interfaces: Vec<Interface>,
+    records: Records,
     fragments: HashMap<([u8; 4], [u8; 4], u16), Fragments>,
     /// What has been read and skipped so far.
     pub stats: PcapStats,
     done: bool,
 }
 
-#[derive(Clone, Copy)]
-struct Interface {
-    link: Linktype,
-    ticks_per_s: u64,
-    offset_s: i64,
-}
-
 impl CaptureReader {
     /// A reader of the capture `input` holds (pcap or pcapng, already gunzipped).
     pub fn new(input: impl Read + Send + 'static) -> Result<Self, String> {
-        let reader = pcap_parser::create_reader(BUFFER, input).map_err(|e| match e {
-            PcapError::Eof | PcapError::Incomplete(_) => "too short for a capture header".to_string(),
-            PcapError::HeaderNotRecognized => "not a pcap or pcapng file (bad magic)".to_string(),
-            other => format!("not a capture: {other}"),
-        })?;
         Ok(CaptureReader {
-            reader,
-            interfaces: Vec::new(),
+            records: Records::new(Box::new(input))?,
             fragments: HashMap::new(),
             stats: PcapStats::default(),
             done: false,
         })
     }
 
-    /// The next block's datagram, if it held one; None at the end. `Some(None)` for a block
-    /// that held none (a header, a fragment, a skipped packet).
-    fn next_block(&mut self) -> Option<Option<Datagram>> {
-        loop {
-            match self.reader.next() {
-                Ok((consumed, block)) => {
-                    let frame = frame_of(&block, &mut self.interfaces);
-                    let datagram = frame.map(|(t, link, bytes)| {
-                        self.stats.records += 1;
-                        self.packet(t, link, bytes)
-                    });
-                    self.reader.consume(consumed);
-                    return Some(datagram.flatten());
-                }
-                Err(PcapError::Eof) => return None,
-                Err(PcapError::Incomplete(_)) => {
-                    if self.reader.reader_exhausted() || self.reader.refill().is_err() {
-                        self.stats.truncated += 1;
-                        return None;
-                    }
-                }
-                Err(_) => {
-                    // A block the parser cannot read: everything after it is lost to it.
-                    self.stats.truncated += 1;
-                    return None;
-                }
-            }
-        }
+    /// The next record's datagram, if it held one; None at the end. `Some(None)` for a record
+    /// that held none (a fragment, a skipped packet).
+    fn next_record(&mut self) -> Option<Option<Datagram>> {
+        let packet = self.records.next_packet();
+        let framing = self.records.stats;
+        self.stats.records = framing.records;
+        self.stats.truncated = framing.truncated;
+        self.stats.resynced = framing.resynced;
+        self.stats.skipped_bytes = framing.skipped_bytes;
+        self.stats.malformed += std::mem::take(&mut self.records.stats.bad_blocks);
+        let p = packet?;
+        Some(self.packet(p.time_s, p.link, p.data))
     }
 
     fn packet(&mut self, time_s: f64, link: Linktype, frame: Vec<u8>) -> Option<Datagram> {
@@ -206,7 +183,7 @@ impl Iterator for CaptureReader {
 
     fn next(&mut self) -> Option<Datagram> {
         while !self.done {
-            match self.next_block() {
+            match self.next_record() {
                 Some(Some(d)) => return Some(d),
                 Some(None) => {}
                 None => {
@@ -217,46 +194,6 @@ impl Iterator for CaptureReader {
             }
         }
         None
-    }
-}
-
-/// The packet a block holds (time, link type, bytes), recording interfaces as they are
-/// described; None for blocks that hold no packet.
-fn frame_of(block: &PcapBlockOwned, interfaces: &mut Vec<Interface>) -> Option<(f64, Linktype, Vec<u8>)> {
-    match block {
-        PcapBlockOwned::LegacyHeader(h) => {
-            let ticks_per_s = if h.is_nanosecond_precision() { 1_000_000_000 } else { 1_000_000 };
-            interfaces.clear();
-            interfaces.push(Interface { link: h.network, ticks_per_s, offset_s: 0 });
-            None
-        }
-        PcapBlockOwned::Legacy(b) => {
-            let i = *interfaces.first()?;
-            let t = b.ts_sec as f64 + b.ts_usec as f64 / i.ticks_per_s as f64;
-            Some((t, i.link, b.data.to_vec()))
-        }
-        PcapBlockOwned::NG(Block::SectionHeader(_)) => {
-            interfaces.clear();
-            None
-        }
-        PcapBlockOwned::NG(Block::InterfaceDescription(idb)) => {
-            let ticks_per_s = idb.ts_resolution().unwrap_or(1_000_000).max(1);
-            interfaces.push(Interface { link: idb.linktype, ticks_per_s, offset_s: idb.ts_offset() });
-            None
-        }
-        PcapBlockOwned::NG(Block::EnhancedPacket(epb)) => {
-            let i = *interfaces.get(epb.if_id as usize)?;
-            let ticks = ((epb.ts_high as u64) << 32) | epb.ts_low as u64;
-            let t = i.offset_s as f64 + ticks as f64 / i.ticks_per_s as f64;
-            let len = (epb.caplen as usize).min(epb.data.len());
-            Some((t, i.link, epb.data[..len].to_vec()))
-        }
-        PcapBlockOwned::NG(Block::SimplePacket(spb)) => {
-            let i = *interfaces.first()?;
-            let len = (spb.origlen as usize).min(spb.data.len());
-            Some((0.0, i.link, spb.data[..len].to_vec()))
-        }
-        PcapBlockOwned::NG(_) => None,
     }
 }
 

@@ -68,7 +68,7 @@ impl IngestStats {
 
     /// Input items refused as bad (not counting unused NMEA kinds or unknown datagrams).
     pub fn bad(&self) -> u64 {
-        let pcap = self.pcap.map_or(0, |p| p.truncated + p.malformed + p.incomplete);
+        let pcap = self.pcap.map_or(0, |p| p.truncated + p.resynced + p.malformed + p.incomplete);
         let rec = self.recording.map_or(0, |r| r.malformed + r.truncated);
         pcap + rec
             + self.navico_bad

@@ -9,6 +9,7 @@ pub use crate::event;
 pub mod asterix;
 pub mod bench;
 pub mod capture;
+mod capture_records;
 pub mod convert;
 pub mod decoder;
 pub mod input;

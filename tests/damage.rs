@@ -1,0 +1,156 @@
+//! The attack suite: damaged inputs made here from the shared captures (a flipped bit in a
+//! record's length, a timestamp jump, a cut gzip stream, a bad recording record …), each read
+//! as a user would. For each: no panic, the exit status the README documents, and the good
+//! data around the damage kept — the bound is stated beside each test.
+
+mod common;
+
+use radar_ppi::event::Event;
+use radar_ppi::ingest::input::Input;
+use radar_ppi::ingest::nmea::AttitudeSigns;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn shared(path: &str) -> PathBuf {
+    let p = common::repo(path);
+    assert!(p.exists(), "the shared capture is needed at {}", p.display());
+    p
+}
+
+fn halo_bytes() -> Vec<u8> {
+    std::fs::read(shared("../shared/data/navico/halo_and_0183.pcap")).unwrap()
+}
+
+fn gunzip(path: &str) -> Vec<u8> {
+    let mut out = Vec::new();
+    let file = std::fs::File::open(shared(path)).unwrap();
+    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(file), &mut out).unwrap();
+    out
+}
+
+fn temp(name: &str, bytes: &[u8]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("radar-ppi-damage-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+fn gzip(bytes: &[u8]) -> Vec<u8> {
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    gz.write_all(bytes).unwrap();
+    gz.finish().unwrap()
+}
+
+/// Sweeps an input file yields, and its summary line.
+fn sweeps(path: &Path) -> (usize, String) {
+    let mut input = Input::open(path, &AttitudeSigns::default()).unwrap();
+    let n = input.by_ref().filter(|e| matches!(e, Event::Sweep(_))).count();
+    (n, input.stats().summary())
+}
+
+fn radar_ppi(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_radar-ppi")).args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    (out.status.code().unwrap_or(-1), err)
+}
+
+/// Byte offsets of the records of a little-endian pcap (after its 24-byte header).
+fn pcap_records(pcap: &[u8]) -> Vec<usize> {
+    let mut at = 24;
+    let mut out = Vec::new();
+    while at + 16 <= pcap.len() {
+        out.push(at);
+        at += 16 + u32::from_le_bytes(pcap[at + 8..at + 12].try_into().unwrap()) as usize;
+    }
+    out
+}
+
+/// Byte offsets of the blocks of a little-endian pcapng.
+fn pcapng_blocks(ng: &[u8]) -> Vec<usize> {
+    let mut at = 0;
+    let mut out = Vec::new();
+    while at + 12 <= ng.len() {
+        out.push(at);
+        at += u32::from_le_bytes(ng[at + 4..at + 8].try_into().unwrap()) as usize;
+    }
+    out
+}
+
+/// One flipped bit in a record's length loses that record's frame (32 spokes of a HALO) and
+/// no more: at least 95 % of the capture's spokes are still read, and the damage is counted.
+#[test]
+fn a_flipped_bit_in_one_pcap_record_length_loses_only_that_record() {
+    let good = halo_bytes();
+    let (all, _) = sweeps(&temp("halo.pcap", &good));
+    let records = pcap_records(&good);
+    for (bit, name) in [(16, "longer.pcap"), (3, "shorter.pcap"), (31, "huge.pcap")] {
+        let mut bad = good.clone();
+        let at = records[records.len() / 3] + 8;
+        let len = u32::from_le_bytes(bad[at..at + 4].try_into().unwrap()) ^ (1 << bit);
+        bad[at..at + 4].copy_from_slice(&len.to_le_bytes());
+        let (kept, summary) = sweeps(&temp(name, &bad));
+        assert!(kept * 100 >= all * 95, "bit {bit}: {kept} of {all} spokes kept; {summary}");
+        assert!(summary.contains("(1 resynchronisations)"), "bit {bit}: {summary}");
+    }
+}
+
+/// The same in a pcapng (the BR24 capture, as Wireshark writes it): one block's length
+/// damaged, at least 95 % of its spokes kept.
+#[test]
+fn a_flipped_bit_in_one_pcapng_block_length_loses_only_that_block() {
+    let good = gunzip("../shared/data/navico/br24_davy.pcapng.gz");
+    let (all, _) = sweeps(&temp("br24.pcapng", &good));
+    let blocks = pcapng_blocks(&good);
+    let mut bad = good.clone();
+    let at = blocks[blocks.len() / 2] + 4;
+    bad[at + 1] ^= 0x40;
+    let (kept, summary) = sweeps(&temp("br24-bad.pcapng", &bad));
+    assert!(all > 3000, "{all}");
+    assert!(kept * 100 >= all * 95, "{kept} of {all} spokes kept; {summary}");
+    assert!(summary.contains("(1 resynchronisations)"), "{summary}");
+}
+
+/// A stretch of garbage in the middle of a capture (a damaged disk block): the records after
+/// it are found again; what was before and after is kept.
+#[test]
+fn garbage_inside_a_capture_is_skipped_and_the_records_after_it_found() {
+    let good = halo_bytes();
+    let (all, _) = sweeps(&temp("halo2.pcap", &good));
+    let mut bad = good.clone();
+    let from = bad.len() / 2;
+    for (k, b) in bad[from..from + 20_000].iter_mut().enumerate() {
+        *b = (k * 7919 % 251) as u8;
+    }
+    let (kept, summary) = sweeps(&temp("garbage.pcap", &bad));
+    // 20 kB of damage is at most two spoke frames of 17 kB each (64 spokes) lost.
+    assert!(kept + 64 >= all, "{kept} of {all}; {summary}");
+}
+
+/// A gzip capture cut in the middle keeps everything decoded before the cut: at least the
+/// spokes of the capture's first 45 % (the cut is at half its compressed length).
+#[test]
+fn a_cut_gzip_capture_keeps_what_came_before_the_cut() {
+    let good = halo_bytes();
+    let (all, _) = sweeps(&temp("halo3.pcap", &good));
+    let gz = gzip(&good);
+    let path = temp("cut.pcap.gz", &gz[..gz.len() / 2]);
+    let (kept, summary) = sweeps(&path);
+    assert!(kept * 100 >= all * 45 && kept < all, "{kept} of {all}; {summary}");
+    assert!(summary.contains("1 truncated"), "{summary}");
+    let out = temp("cut.png", b"");
+    let (code, err) = radar_ppi(&[
+        "render",
+        "--input",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "128",
+        "--backend",
+        "cpu",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
