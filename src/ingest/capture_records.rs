@@ -268,7 +268,7 @@ impl Records {
         let kind = self.buffer.u32_at(at, big_endian);
         let len = self.buffer.u32_at(at + 4, big_endian) as usize;
         let known = matches!(kind, 1..=6 | 0x0A | 0xBAD | 0x4000_0BAD | 0x0A0D_0D0A);
-        if !known || len < 12 || len % 4 != 0 || len > MAX_BLOCK || !self.buffer.have(at, len) {
+        if !known || len < 12 || !len.is_multiple_of(4) || len > MAX_BLOCK || !self.buffer.have(at, len) {
             return None;
         }
         if self.buffer.u32_at(at + len - 4, big_endian) as usize != len {
