@@ -12,7 +12,8 @@
 //!   the antenna is about to rewrite that arc anyway;
 //! * the very first sweep: its own δ-wide sector.
 //!
-//! Sectors of one dispatch group never overlap, so their pixels can be written in parallel in
+//! A sweep's time is judged against a clock that one damaged timestamp cannot move
+//! (`Planner::clock`). Sectors of one dispatch group never overlap, so their pixels can be written in parallel in
 //! any order; a sector that overlaps one already in the group starts the next group, which the
 //! backends run after it: a later sweep always wins. Bad sweeps are counted and skipped here,
 //! before any backend sees them.
@@ -35,8 +36,11 @@ pub struct SweepCounters {
     pub bad_values: u64,
     /// Skipped: north-up without any heading seen yet.
     pub no_heading: u64,
-    /// Skipped: time earlier than the previous sweep's.
+    /// Skipped: time earlier than the clock (the last believed sweep's time).
     pub time_backwards: u64,
+    /// Drawn, but their time was not believed: far ahead of the clock, and the next sweep
+    /// did not agree (one damaged timestamp).
+    pub time_outliers: u64,
     /// Accepted sweeps whose display azimuth went backwards (drawn without interpolation).
     pub backward_swings: u64,
     /// Gaps wider than the maximum that were drawn as no-data.
@@ -52,7 +56,7 @@ impl SweepCounters {
     /// One line for the end of a run.
     pub fn summary(&self) -> String {
         format!(
-            "{} sweeps: {} drawn, {} skipped (wrong sample count {}, bad values {}, no heading {}, time backwards {}); {} backward swings, {} gaps drawn as no-data",
+            "{} sweeps: {} drawn, {} skipped (wrong sample count {}, bad values {}, no heading {}, time backwards {}); {} with a time off the clock drawn; {} backward swings, {} gaps drawn as no-data",
             self.received,
             self.accepted,
             self.skipped(),
@@ -60,6 +64,7 @@ impl SweepCounters {
             self.bad_values,
             self.no_heading,
             self.time_backwards,
+            self.time_outliers,
             self.backward_swings,
             self.gaps_no_data
         )
@@ -127,6 +132,16 @@ struct Placed {
     prev_slot: u32,
 }
 
+/// Seconds a sweep may be ahead of the last one and still be believed at once: several
+/// rotations of the slowest antenna, far more than spokes lost in a burst.
+const TIME_JUMP_S: f64 = 10.0;
+
+enum Clock {
+    Believed,
+    Ahead,
+    Behind,
+}
+
 /// Stateful planner for one display.
 pub struct Planner {
     config: PpiConfig,
@@ -135,7 +150,10 @@ pub struct Planner {
     shift: u32,
     capacity: u32,
     next_slot: u32,
+    /// The clock: the time of the last sweep believed.
     last_time: Option<f64>,
+    /// A time off the clock, believed if the next sweep agrees with it.
+    candidate_time: Option<f64>,
     last_heading: Option<f64>,
     /// Along-azimuth mode: the newest sweep, waiting for its successor.
     pending: Option<Placed>,
@@ -156,6 +174,7 @@ impl Planner {
             capacity: Self::ring_capacity(config),
             next_slot: 0,
             last_time: None,
+            candidate_time: None,
             last_heading: None,
             pending: None,
             drawn: None,
@@ -276,10 +295,14 @@ impl Planner {
             self.counters.bad_values += 1;
             return None;
         }
-        if self.last_time.is_some_and(|t| sweep.time_s < t) {
-            self.counters.time_backwards += 1;
-            return None;
-        }
+        let believed = match self.clock(sweep.time_s) {
+            Clock::Believed => true,
+            Clock::Ahead => false,
+            Clock::Behind => {
+                self.counters.time_backwards += 1;
+                return None;
+            }
+        };
         if let Some(h) = sweep.heading_deg.filter(|h| h.is_finite()) {
             self.last_heading = Some(h as f64);
         }
@@ -293,7 +316,11 @@ impl Planner {
                 }
             },
         };
-        self.last_time = Some(sweep.time_s);
+        if believed {
+            self.last_time = Some(sweep.time_s);
+        } else {
+            self.counters.time_outliers += 1;
+        }
         self.counters.accepted += 1;
         let slot = self.next_slot;
         self.next_slot = (self.next_slot + 1) % self.capacity;
@@ -308,6 +335,24 @@ impl Planner {
         };
         self.last_slot = slot;
         Some(placed)
+    }
+
+    /// Judges a sweep's time against the clock. One damaged timestamp must not become the
+    /// clock (every sweep after it would then be "backwards"), yet a real jump — a recording
+    /// resumed, a clock reset — must be followed: a time off the clock (behind it, or more
+    /// than `TIME_JUMP_S` ahead) is believed when a later sweep agrees with it.
+    fn clock(&mut self, t: f64) -> Clock {
+        let Some(clock) = self.last_time else { return Clock::Believed };
+        // The sweeps of one datagram share its time: only a later one confirms a candidate.
+        let confirms = self.candidate_time.is_some_and(|k| t > k && t - k <= TIME_JUMP_S);
+        if (t >= clock && t - clock <= TIME_JUMP_S) || confirms {
+            self.candidate_time = None;
+            return Clock::Believed;
+        }
+        if self.candidate_time != Some(t) {
+            self.candidate_time = Some(t);
+        }
+        if t < clock { Clock::Behind } else { Clock::Ahead }
     }
 
     fn draw(&mut self, table: &PixelTable, plan: &mut BatchPlan, a: Placed) {

@@ -154,3 +154,51 @@ fn a_cut_gzip_capture_keeps_what_came_before_the_cut() {
     ]);
     assert_eq!(code, 0, "{err}");
 }
+
+/// What the engine's display did with every sweep of an input (CPU reference, head-up so
+/// that a missing heading does not count).
+fn drawn(path: &Path) -> radar_ppi::ppi::SweepCounters {
+    use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+    let mut setup = DisplaySetup::new(128, DisplayBackend::Cpu);
+    setup.config.orientation = radar_ppi::config::Orientation::HeadUp;
+    let mut engine = Engine::new(EngineConfig::default()).with_display(setup);
+    for event in Input::open(path, &AttitudeSigns::default()).unwrap() {
+        engine.push(event).unwrap();
+    }
+    engine.finish().unwrap();
+    engine.display().expect("a sweep was drawn").counters()
+}
+
+/// One record's timestamp an hour ahead (a flipped bit in its seconds) — in the capture, and
+/// in the recording and the CAT240 file converted from it: its spokes are drawn, not taken
+/// as the new clock, so no later spoke is "time backwards". Every spoke is drawn.
+#[test]
+fn one_timestamp_jumping_forward_does_not_make_later_sweeps_backwards() {
+    use radar_ppi::ingest::convert::{Converter, Format};
+    let mut bad = halo_bytes();
+    // The last fragment of the 20th spoke frame (its time is the datagram's): Ethernet, then
+    // IPv4 flags with "more fragments" clear at a non-zero offset.
+    let last_fragments: Vec<usize> = pcap_records(&bad)
+        .into_iter()
+        .filter(|&r| bad[r + 16 + 20] & 0x20 == 0 && (bad[r + 16 + 20] & 0x1F, bad[r + 16 + 21]) != (0, 0))
+        .collect();
+    let at = last_fragments[20];
+    let seconds = u32::from_le_bytes(bad[at..at + 4].try_into().unwrap()) ^ (1 << 12);
+    bad[at..at + 4].copy_from_slice(&seconds.to_le_bytes());
+    let pcap = temp("jump.pcap", &bad);
+    for name in ["jump.pcap", "jump.rppi", "jump.ast"] {
+        let path = pcap.with_file_name(name);
+        if name != "jump.pcap" {
+            let mut converter = Converter::create(&path, Format::from_path(&path).unwrap(), false).unwrap();
+            for event in Input::open(&pcap, &AttitudeSigns::default()).unwrap() {
+                converter.write(&event).unwrap();
+            }
+            converter.finish().unwrap();
+        }
+        let c = drawn(&path);
+        assert!(c.received > 6000, "{name}: {}", c.summary());
+        assert_eq!(c.time_backwards, 0, "{name}: {}", c.summary());
+        assert_eq!(c.accepted, c.received, "{name}: {}", c.summary());
+        assert!(c.time_outliers > 0, "{name}: {}", c.summary());
+    }
+}

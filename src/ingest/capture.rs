@@ -91,9 +91,10 @@ pub fn looks_like_capture(bytes: &[u8]) -> bool {
 
 /// Fragmented datagrams reassembled at once at most; the oldest gives way to a new one.
 const MAX_REASSEMBLING: usize = 64;
-/// Capture seconds a datagram's fragments may take to arrive; older ones are dropped (so a
-/// lost fragment's datagram cannot meet a new one that reuses its IPv4 id).
-const REASSEMBLY_S: f64 = 30.0;
+/// Records a datagram's fragments may take to arrive; older ones are dropped (so a lost
+/// fragment's datagram cannot meet a new one that reuses its IPv4 id). Counted in records,
+/// not capture seconds, so that one damaged timestamp cannot expire them all.
+const REASSEMBLY_RECORDS: u64 = 4096;
 /// Largest IPv4 datagram.
 const MAX_DATAGRAM: usize = 65_535;
 
@@ -139,13 +140,13 @@ impl CaptureReader {
                 return None;
             }
         };
-        match ipv4(ip, time_s, &mut self.fragments) {
+        match ipv4(ip, time_s, self.stats.records, &mut self.fragments) {
             Ok(Some(d)) => {
                 self.stats.datagrams += 1;
                 Some(d)
             }
             Ok(None) => {
-                self.bound_fragments(time_s);
+                self.bound_fragments();
                 None
             }
             Err(skip) => {
@@ -164,12 +165,12 @@ impl CaptureReader {
 
     /// Keeps the reassembly table bounded: a flood of fragments that never complete cannot
     /// grow it, and a datagram whose fragments stopped coming is given up.
-    fn bound_fragments(&mut self, now_s: f64) {
-        let before = self.fragments.len();
-        self.fragments.retain(|_, f| now_s - f.time_s <= REASSEMBLY_S);
+    fn bound_fragments(&mut self) {
+        let (before, now) = (self.fragments.len(), self.stats.records);
+        self.fragments.retain(|_, f| now - f.first_record <= REASSEMBLY_RECORDS);
         self.stats.incomplete += (before - self.fragments.len()) as u64;
         while self.fragments.len() > MAX_REASSEMBLING {
-            let oldest = self.fragments.iter().min_by(|a, b| a.1.time_s.total_cmp(&b.1.time_s)).map(|(k, _)| *k);
+            let oldest = self.fragments.iter().min_by_key(|(_, f)| f.first_record).map(|(k, _)| *k);
             if let Some(k) = oldest {
                 self.fragments.remove(&k);
                 self.stats.incomplete += 1;
@@ -228,13 +229,15 @@ struct Fragments {
     parts: Vec<(usize, Vec<u8>)>,
     /// Length of the whole payload, once the last fragment (MF clear) has been seen.
     total: Option<usize>,
-    time_s: f64,
+    /// The record its first fragment came in.
+    first_record: u64,
 }
 
 /// One IPv4 packet: a whole UDP datagram, None while its fragments are incomplete.
 fn ipv4(
     packet: &[u8],
     time_s: f64,
+    record: u64,
     fragments: &mut HashMap<([u8; 4], [u8; 4], u16), Fragments>,
 ) -> Result<Option<Datagram>, Skip> {
     let be16 = |k: usize| -> Result<u16, Skip> {
@@ -265,7 +268,7 @@ fn ipv4(
     let whole = if !more && offset == 0 {
         body.to_vec()
     } else {
-        match reassemble(fragments, (src, dst, id), (offset, body, more), time_s)? {
+        match reassemble(fragments, (src, dst, id), (offset, body, more), record)? {
             Some(whole) => whole,
             None => return Ok(None),
         }
@@ -280,14 +283,14 @@ fn reassemble(
     fragments: &mut HashMap<([u8; 4], [u8; 4], u16), Fragments>,
     key: ([u8; 4], [u8; 4], u16),
     (offset, body, more): (usize, &[u8], bool),
-    time_s: f64,
+    record: u64,
 ) -> Result<Option<Vec<u8>>, Skip> {
     if offset + body.len() > MAX_DATAGRAM {
         fragments.remove(&key);
         return Err(Skip::Malformed);
     }
     let f = fragments.entry(key).or_default();
-    f.time_s = if f.parts.is_empty() { time_s } else { f.time_s };
+    f.first_record = if f.parts.is_empty() { record } else { f.first_record };
     if f.parts.iter().all(|(o, _)| *o != offset) {
         f.parts.push((offset, body.to_vec()));
     }
@@ -367,7 +370,7 @@ mod tests {
         let mut out = Vec::new();
         let mut malformed = 0;
         for (k, f) in frames.iter().enumerate() {
-            match ipv4(f, k as f64, &mut table) {
+            match ipv4(f, k as f64, k as u64, &mut table) {
                 Ok(Some(d)) => out.push(d),
                 Ok(None) => {}
                 Err(_) => malformed += 1,

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Runs one fuzz target for SECONDS (default 900) from a seed corpus made here from the shared
+# data (made once, in fuzz/corpus/TARGET), and prints libFuzzer's last status line.
+# Usage: fuzz/run.sh TARGET [SECONDS]   (needs `cargo install cargo-fuzz`)
+set -euo pipefail
+cd "$(dirname "$0")"
+target=$1
+seconds=${2:-900}
+shared=../../shared/data
+corpus=corpus/$target
+bin=../target/release/radar-ppi
+seed() {
+    mkdir -p "$corpus"
+    [ -n "$(ls -A "$corpus")" ] && return
+    local tmp
+    tmp=$(mktemp -d)
+    case $target in
+        pcap) head -c 60000 $shared/navico/halo_and_0183.pcap >"$corpus/halo"
+              gunzip -c $shared/navico/br24_davy.pcapng.gz | head -c 60000 >"$corpus/br24" ;;
+        navico) head -c 17300 $shared/navico/halo_and_0183.pcap | tail -c 17168 >"$corpus/frame" ;;
+        asterix) $bin convert --input $shared/navico/halo_and_0183.pcap --out "$tmp/h.ast" >/dev/null 2>&1
+                 head -c 20000 "$tmp/h.ast" >"$corpus/halo" ;;
+        recording) $bin record --input $shared/navico/halo_and_0183.pcap --out "$tmp/h.rppi" >/dev/null 2>&1
+                   head -c 40000 "$tmp/h.rppi" >"$corpus/halo" ;;
+        nmea) printf '$GPHDT,296.0,T*32\r\n$GPVTG,12.0,T,,M,5.2,N,9.6,K,A*2F\r\n$PRDID,1.2,-0.5,296.0*55\r\n' >"$corpus/lines" ;;
+        mat) head -c 30000 $shared/ipix/ipix_19980205_185421.mat >"$corpus/ipix" ;;
+        scenario) cp ../assets/scenarios/*.toml "$corpus/" ;;
+        cli) printf 'render\0--scenario\0x.toml\0--out\0x.png\0--size\x00512' >"$corpus/render"
+             printf 'doppler\0--scans\x003\0--format\0json' >"$corpus/doppler" ;;
+    esac
+    rm -rf "$tmp"
+}
+seed
+RUSTC_BOOTSTRAP=1 cargo fuzz run -O "$target" "$corpus" -- -max_total_time="$seconds" -print_final_stats=1 2>&1 |
+    grep -E "^#[0-9]+ *(DONE|pulse)|stat::number_of_executed_units|cov:|ERROR|panicked" | tail -4
