@@ -83,6 +83,12 @@ pub enum PaletteKind {
     Night,
 }
 
+/// Most samples a sweep may hold (a display's ring grows to this; a sweep with more is skipped).
+pub const MAX_SAMPLES: u32 = 65_536;
+/// Longest range a sweep or a display may have, metres: 1,000 km, beyond any surface radar's
+/// horizon (a sweep claiming more is damage, skipped).
+pub const MAX_RANGE_M: f32 = 1.0e6;
+
 /// Everything that fixes the display: the raster, the radar's sample count and the processing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PpiConfig {
@@ -90,7 +96,9 @@ pub struct PpiConfig {
     pub size: u32,
     /// Range on the inscribed circle, metres.
     pub display_range_m: f32,
-    /// Samples per sweep the pipeline is built for; sweeps with another count are skipped.
+    /// Samples per sweep the ring holds: a sweep with fewer is drawn at its own scale (its
+    /// sample n at n·L/N of its own N), one with more is skipped (the engine's display
+    /// rebuilds wider first, up to `MAX_SAMPLES`).
     pub samples: u32,
     /// North-up (heading added to each azimuth) or head-up.
     pub orientation: Orientation,
@@ -139,11 +147,14 @@ impl PpiConfig {
         if !(16..=4096).contains(&self.size) {
             return Err(format!("size must be 16..=4096 pixels, got {}", self.size));
         }
-        if !(self.display_range_m.is_finite() && self.display_range_m > 0.0) {
-            return Err(format!("display range must be a positive number of metres, got {}", self.display_range_m));
+        if !(self.display_range_m > 0.0 && self.display_range_m <= MAX_RANGE_M) {
+            return Err(format!(
+                "display range must be a positive number of metres up to {MAX_RANGE_M}, got {}",
+                self.display_range_m
+            ));
         }
-        if !(1..=65536).contains(&self.samples) {
-            return Err(format!("samples per sweep must be 1..=65536, got {}", self.samples));
+        if !(1..=MAX_SAMPLES).contains(&self.samples) {
+            return Err(format!("samples per sweep must be 1..={MAX_SAMPLES}, got {}", self.samples));
         }
         if self.despeckle.n1 > DespeckleConfig::MAX_WINDOW || self.despeckle.n2 > DespeckleConfig::MAX_WINDOW {
             return Err(format!("despeckle n1 and n2 must be at most {}", DespeckleConfig::MAX_WINDOW));

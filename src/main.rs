@@ -410,7 +410,7 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     let mut input = a.input.open(run).map_err(run_err)?;
     let gpu = gpu_or_cpu(a.backend, a.verbose, "rendering with the CPU backend");
     let backend = gpu.map_or(DisplayBackend::Cpu, |g| DisplayBackend::Gpu(Box::new(g)));
-    let setup = DisplaySetup { config, range_from_input: a.range.is_none(), backend, keep_history: false };
+    let setup = DisplaySetup { config, range_from_input: a.range.is_none(), backend };
     let engine_config = EngineConfig { source: a.input.radar, doppler: doppler_setup, doppler_gpu: None };
     let mut engine = Engine::new(engine_config).with_display(setup);
     if live {

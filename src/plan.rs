@@ -18,7 +18,7 @@
 //! backends run after it: a later sweep always wins. Bad sweeps are counted and skipped here,
 //! before any backend sees them.
 
-use crate::config::{Orientation, PpiConfig};
+use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
 use crate::layout::{Chunk, DespeckleJob, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector, WORKGROUP};
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
@@ -30,9 +30,9 @@ pub struct SweepCounters {
     pub received: u64,
     /// Sweeps accepted and drawn (or waiting for their successor in along-azimuth mode).
     pub accepted: u64,
-    /// Skipped: sample count differs from the pipeline's.
+    /// Skipped: no samples, or more than the display's ring holds.
     pub wrong_samples: u64,
-    /// Skipped: NaN or infinite time, azimuth or range, or range ≤ 0.
+    /// Skipped: NaN or infinite time, azimuth or range, or a range ≤ 0 or beyond `MAX_RANGE_M`.
     pub bad_values: u64,
     /// Skipped: north-up without any heading seen yet.
     pub no_heading: u64,
@@ -219,12 +219,12 @@ impl Planner {
             let Some(placed) = self.accept(sweep) else {
                 continue;
             };
+            let width = self.config.samples.div_ceil(4) as usize;
             match plan.uploads.last_mut() {
-                Some(run) if placed.slot > 0 => pack_into(&mut run.words, &sweep.amplitude),
+                Some(run) if placed.slot > 0 => pack_slot(&mut run.words, &sweep.amplitude, width),
                 _ => {
-                    let mut words =
-                        Vec::with_capacity(self.config.max_batch as usize * sweep.amplitude.len().div_ceil(4));
-                    pack_into(&mut words, &sweep.amplitude);
+                    let mut words = Vec::with_capacity(self.config.max_batch as usize * width);
+                    pack_slot(&mut words, &sweep.amplitude, width);
                     plan.uploads.push(Upload { slot: placed.slot, words });
                 }
             }
@@ -283,14 +283,14 @@ impl Planner {
     }
 
     fn accept(&mut self, sweep: &Sweep) -> Option<Placed> {
-        if sweep.amplitude.len() != self.config.samples as usize {
+        if sweep.amplitude.is_empty() || sweep.amplitude.len() > self.config.samples as usize {
             self.counters.wrong_samples += 1;
             return None;
         }
         if !(sweep.time_s.is_finite()
             && sweep.azimuth_deg.is_finite()
-            && sweep.range_m.is_finite()
-            && sweep.range_m > 0.0)
+            && sweep.range_m > 0.0
+            && sweep.range_m <= MAX_RANGE_M)
         {
             self.counters.bad_values += 1;
             return None;
@@ -330,7 +330,8 @@ impl Planner {
             display: deg_to_fixed(antenna_deg + heading_deg),
             antenna_deg,
             heading_deg,
-            scale: self.geometry.sample_scale(self.config.samples, sweep.range_m),
+            // Its own scale: sample n of its N at n·L/N of its own L (the ring pads the rest).
+            scale: self.geometry.sample_scale(sweep.amplitude.len() as u32, sweep.range_m),
             prev_slot: self.last_slot,
         };
         self.last_slot = slot;
@@ -443,6 +444,13 @@ pub fn pack_samples(samples: &[u8]) -> Vec<u32> {
     let mut words = Vec::with_capacity(samples.len().div_ceil(4));
     pack_into(&mut words, samples);
     words
+}
+
+/// Packs a sweep into a ring slot of `width` words, zeros after its own samples.
+fn pack_slot(words: &mut Vec<u32>, samples: &[u8], width: usize) {
+    let end = words.len() + width;
+    pack_into(words, samples);
+    words.resize(end, 0);
 }
 
 fn pack_into(words: &mut Vec<u32>, samples: &[u8]) {

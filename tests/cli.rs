@@ -253,8 +253,10 @@ fn record_then_doppler_input_gives_the_rows_of_the_scenario() {
 fn velocitytrack_doppler_marks_are_drawn_as_their_own_layer() {
     let vt = navico("halo-velocitytrack-away.pcap.gz");
     let png = temp_png("vt.png");
-    let (code, _, err) =
-        radar_ppi(&["render", "--input", &vt, "--out", &png, "--size", "512", "--backend", "cpu", "--doppler"]);
+    // Its first report naming a HALO (so that levels 14 and 15 are Doppler codes) comes 1.6 s
+    // in, during the first rotation: the second is the first with every mark.
+    let args = ["--size", "512", "--backend", "cpu", "--doppler", "--rotations", "2"];
+    let (code, _, err) = radar_ppi(&[&["render", "--input", &vt, "--out", &png], &args[..]].concat());
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("radar-marked samples drawn"), "{err}");
     let img = image::open(&png).unwrap().to_rgba8();

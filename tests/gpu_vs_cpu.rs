@@ -191,8 +191,7 @@ fn a_display_built_again_reuses_the_devices_pipelines_and_redraws_its_history() 
     use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
     let scenario = Scenario::load(&common::repo("assets/scenarios/harbour.toml")).unwrap();
     let input = scenario_input(scenario, ScenarioRun { rotations: Some(1), iq: false });
-    let setup =
-        DisplaySetup { keep_history: true, ..DisplaySetup::new(256, DisplayBackend::Gpu(Box::new(ctx.clone()))) };
+    let setup = DisplaySetup::new(256, DisplayBackend::Gpu(Box::new(ctx.clone())));
     let mut engine = Engine::new(EngineConfig::default()).with_display(setup);
     for event in input {
         engine.push(event).unwrap();

@@ -58,7 +58,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
         received += 1;
     }
     assert_eq!(received, frames.len() + frames.len().div_ceil(8) + 1, "every datagram arrived");
-    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0).0.len()).sum();
+    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum();
     assert_eq!(decoder.stats.navico_spokes as usize, expected);
     assert_eq!(decoder.stats.unknown_datagrams, 1);
     let headings = events
@@ -95,7 +95,7 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
     let input = Input::open(&out, &AttitudeSigns::default()).unwrap();
     let recorded = input.filter(|e| matches!(e, Event::Sweep(_))).count();
     let _ = std::fs::remove_file(&out);
-    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0).0.len()).sum();
+    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum();
     assert_eq!(recorded, expected, "{err}");
     assert!(err.contains(&format!("navico: {expected} spokes")), "{err}");
 }
@@ -126,7 +126,7 @@ fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
     std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
     assert!(status.success(), "{err}");
     assert!(started.elapsed() < Duration::from_secs(5), "Ctrl-C ends the listening at once");
-    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0).0.len()).sum();
+    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum();
     assert!(err.contains(&format!("{expected} sweeps: {expected} drawn")), "every spoke sent is drawn: {err}");
     let image = image::open(&out).unwrap().to_rgba8();
     let _ = std::fs::remove_file(&out);

@@ -90,6 +90,21 @@ fn navico_4g_capture_turns_at_24_rpm_for_21_rotations() {
     assert!(c.stats.summary().contains("magnetic heading drawn as given"));
 }
 
+/// Levels 14 and 15 are Doppler codes only from a HALO: the 4G capture's reports name a 4G,
+/// and its strong echoes (114,346 samples at those levels) are not read as marks; the
+/// VelocityTrack capture's name a HALO.
+#[test]
+fn doppler_marks_are_read_only_from_a_radar_that_reports_itself_a_halo() {
+    use radar_ppi::ingest::navico::Model;
+    let (g4, sweeps) = capture("4g-heading.pcap.gz");
+    assert_eq!(g4.stats.navico_model, Some(Model::FourG));
+    let strong = sweeps.iter().flat_map(|s| &s.amplitude).filter(|&&a| a >= 14 * 17).count();
+    assert!(strong > 100_000, "{strong} samples at levels 14 and 15");
+    assert_eq!(sweeps.iter().map(|s| s.doppler.len()).sum::<usize>(), 0);
+    let (vt, _) = capture("halo-velocitytrack-away.pcap.gz");
+    assert_eq!(vt.stats.navico_model, Some(Model::Halo));
+}
+
 #[test]
 fn velocitytrack_capture_has_doppler_coded_samples_mostly_receding() {
     let (_, sweeps) = capture("halo-velocitytrack-away.pcap.gz");
@@ -162,7 +177,7 @@ fn random_bytes_never_panic_the_parsers() {
             b[..24].copy_from_slice(&real[..24]); // a valid header, garbage after it
         }
         let _ = capture::parse(&b);
-        let _ = decode_frame(&b, 0.0);
+        let _ = decode_frame(&b, 0.0, true);
         // A real capture with bytes flipped.
         let mut m = real[..real.len().min(200_000)].to_vec();
         for _ in 0..20 {

@@ -87,11 +87,46 @@ fn a_cut_recording_keeps_every_whole_record_before_the_cut() {
     }
 }
 
+/// CRC-32 (IEEE, reflected, polynomial 0xEDB88320), written out here as docs/RECORDING.md
+/// states it, so the test checks the format and not the crate the writer uses.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= b as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+        }
+    }
+    !crc
+}
+
+/// A version 2 record as docs/RECORDING.md lays it out.
+fn record_v2(kind: u8, payload: &[u8]) -> Vec<u8> {
+    let mut head = vec![kind];
+    head.extend((payload.len() as u32).to_le_bytes());
+    head.extend(payload);
+    let mut out = vec![0xA5, b'R', b'P', b'R'];
+    out.extend(&head);
+    out.extend(crc32(&head).to_le_bytes());
+    out
+}
+
+/// Byte offsets of a version 2 recording's records (after its 12-byte header).
+fn record_offsets(bytes: &[u8]) -> Vec<usize> {
+    let mut at = 12;
+    let mut out = Vec::new();
+    while at + 9 <= bytes.len() {
+        out.push(at);
+        at += 13 + u32::from_le_bytes(bytes[at + 5..at + 9].try_into().unwrap()) as usize;
+    }
+    out
+}
+
 #[test]
 fn unknown_kinds_are_skipped_and_newer_versions_refused() {
     let events = events();
     let mut bytes = write(&events[..3]);
-    bytes.extend([99, 4, 0, 0, 0, 1, 2, 3, 4]); // a record of a kind from a later minor version
+    bytes.extend(record_v2(99, &[1, 2, 3, 4])); // a record of a kind from a later minor version
     bytes.extend(&write(&events[3..5])[12..]);
     let mut r = Reader::new(&bytes[..]).unwrap();
     let back: Vec<Event> = r.by_ref().map(Result::unwrap).collect();
@@ -99,9 +134,9 @@ fn unknown_kinds_are_skipped_and_newer_versions_refused() {
     assert_eq!(r.stats.unknown, 1);
 
     let mut newer = write(&events[..1]);
-    newer[8] = 2;
+    newer[8] = 3;
     let err = Reader::new(&newer[..]).err().unwrap();
-    assert!(err.contains("version 2"), "{err}");
+    assert!(err.contains("version 3"), "{err}");
     assert!(Reader::new(&b"RIFF0000WAVEfmt "[..]).is_err());
 }
 
@@ -131,5 +166,55 @@ fn bad_values_are_counted_and_random_bytes_never_panic() {
         for e in Reader::new(&junk[..]).unwrap() {
             assert!(e.is_ok());
         }
+    }
+}
+
+/// Version 1 files (no sync word, no CRC) are still read: a heading and an attitude record
+/// laid out by hand as version 1 wrote them.
+#[test]
+fn version_1_recordings_are_still_read() {
+    let mut v1 = b"RPPIREC\n".to_vec();
+    v1.extend([1, 0, 0, 0]);
+    let mut record = |kind: u8, values: &[f64]| {
+        v1.push(kind);
+        v1.extend(((values.len() * 8) as u32).to_le_bytes());
+        values.iter().for_each(|v| v1.extend(v.to_le_bytes()));
+    };
+    record(3, &[1.5, 271.0]);
+    record(2, &[2.0, 3.5, -1.25]);
+    let back: Vec<Event> = Reader::new(&v1[..]).unwrap().map(Result::unwrap).collect();
+    assert_eq!(
+        back,
+        [
+            Event::Heading { t_s: 1.5, degrees: 271.0 },
+            Event::Attitude(Attitude { t_s: 2.0, roll_deg: 3.5, pitch_deg: -1.25 })
+        ]
+    );
+}
+
+/// One flipped bit in a record's payload, or a wrong length in its header, costs that record
+/// and no more: the CRC finds the damage and reading resumes at the next sync word. (In
+/// version 1 a wrong length lost the rest of the file.)
+#[test]
+fn a_damaged_record_costs_that_record_only() {
+    let events = events();
+    let good = write(&events);
+    let offsets = record_offsets(&good);
+    // A sweep record (kind 1) in the middle.
+    let at = *offsets[offsets.len() / 2..].iter().find(|&&o| good[o + 4] == 1).unwrap();
+    let damages: [(&str, Box<dyn Fn(&mut Vec<u8>)>); 4] = [
+        ("a damaged sync word", Box::new(move |b: &mut Vec<u8>| b[at + 1] ^= 0x01)),
+        ("a flipped payload bit", Box::new(move |b: &mut Vec<u8>| b[at + 20] ^= 0x10)),
+        ("a length one too long", Box::new(move |b: &mut Vec<u8>| b[at + 5] = b[at + 5].wrapping_add(1))),
+        ("a length of 4 GB", Box::new(move |b: &mut Vec<u8>| b[at + 8] = 0xFF)),
+    ];
+    for (what, damage) in damages {
+        let mut bad = good.clone();
+        damage(&mut bad);
+        let mut r = Reader::new(&bad[..]).unwrap();
+        let back: Vec<Event> = r.by_ref().map(Result::unwrap).collect();
+        assert_eq!(back.len(), events.len() - 1, "{what}: {}", r.stats.summary());
+        assert_eq!(r.stats.damaged, 1, "{what}: {}", r.stats.summary());
+        assert!(back.iter().all(|e| events.contains(e)), "{what}: only good events");
     }
 }

@@ -155,7 +155,7 @@ pub unsafe extern "C" fn rpp_display_new(config: *const RppConfig, out: *mut *mu
             _ => DisplayBackend::Gpu(Box::new(GpuContext::new().map_err(|e| (RPP_ERROR_GPU, e.to_string()))?)),
         };
         let range_from_input = c.range_m <= 0.0;
-        let setup = DisplaySetup { config: ppi.clone(), range_from_input, backend, keep_history: true };
+        let setup = DisplaySetup { config: ppi.clone(), range_from_input, backend };
         let engine = Engine::new(EngineConfig::default()).with_display(setup);
         *out = Box::into_raw(Box::new(RppDisplay { engine, config: ppi, range_from_input }));
         Ok(())

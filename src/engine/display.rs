@@ -1,8 +1,10 @@
 //! The engine's display: a `Ppi` built when the first sweep of its source says how many
 //! samples a sweep holds (and, unless given, the range), fed in batches, with the last
-//! rotation or so kept so that a change of settings redraws the picture at once.
+//! rotation or so kept so that a change of settings redraws the picture at once. Sweeps of
+//! other counts and ranges are each drawn at their own scale: the ring grows for a longer
+//! sweep, and the display range follows the radar's at the bow unless the user fixed it.
 
-use crate::config::PpiConfig;
+use crate::config::{MAX_RANGE_M, MAX_SAMPLES, PpiConfig};
 use crate::gpu::GpuContext;
 use crate::gpu::GpuError;
 use crate::ppi::{Ppi, PpiError};
@@ -28,20 +30,20 @@ pub struct DisplaySetup {
     pub range_from_input: bool,
     /// Where it draws.
     pub backend: DisplayBackend,
-    /// Keep about a rotation of sweeps, to redraw after `reconfigure` (costs their memory).
-    pub keep_history: bool,
 }
 
 impl DisplaySetup {
     /// A display of `size` pixels at the radar's own range, on `backend`.
     pub fn new(size: u32, backend: DisplayBackend) -> Self {
-        DisplaySetup { config: PpiConfig::new(size, 1.0, 1), range_from_input: true, backend, keep_history: false }
+        DisplaySetup { config: PpiConfig::new(size, 1.0, 1), range_from_input: true, backend }
     }
 }
 
 /// Sweeps kept for a redraw before a rotation's length is known, and at most.
 const HISTORY_DEFAULT: usize = 4096;
 const HISTORY_MAX: usize = 16_384;
+/// Samples the history holds at most (a rotation of very long sweeps is cut to this).
+const HISTORY_BYTES: usize = 64 << 20;
 
 pub(crate) struct Display {
     setup: DisplaySetup,
@@ -50,6 +52,8 @@ pub(crate) struct Display {
     pending: Vec<Sweep>,
     history: VecDeque<Sweep>,
     history_len: usize,
+    /// Samples in `history`.
+    history_bytes: usize,
     /// Sweeps of this rotation that carry the radar's own Doppler marks, and of the last.
     marks: Vec<Sweep>,
     last_marks: Vec<Sweep>,
@@ -57,6 +61,8 @@ pub(crate) struct Display {
     up_deg: f64,
     /// Sweeps before the display existed that no display could be built from.
     pub(crate) unusable: u64,
+    /// The range of the last sweep with a sound one, metres.
+    radar_range_m: Option<f32>,
 }
 
 impl Display {
@@ -67,10 +73,12 @@ impl Display {
             pending: Vec::new(),
             history: VecDeque::new(),
             history_len: HISTORY_DEFAULT,
+            history_bytes: 0,
             marks: Vec::new(),
             last_marks: Vec::new(),
             up_deg: 0.0,
             unusable: 0,
+            radar_range_m: None,
         }
     }
 
@@ -84,22 +92,11 @@ impl Display {
 
     /// One sweep of the display's source (without its I/Q).
     pub(crate) fn push(&mut self, sweep: Sweep) -> Result<(), PpiError> {
-        if self.ppi.is_none() {
-            let mut config = self.setup.config.clone();
-            config.samples = sweep.amplitude.len() as u32;
-            if self.setup.range_from_input {
-                config.display_range_m = sweep.range_m;
-            }
-            match self.build(config) {
-                Ok(ppi) => self.ppi = Some(ppi),
-                // A sweep whose own sample count or range no display can take (0 samples, a
-                // range of 0): counted and skipped; the next good one builds the display.
-                Err(PpiError::Config(_)) if self.setup_valid() => {
-                    self.unusable += 1;
-                    return Ok(());
-                }
-                Err(e) => return Err(e),
-            }
+        if !self.fit(&sweep)? {
+            return Ok(());
+        }
+        if sweep.range_m > 0.0 && sweep.range_m <= MAX_RANGE_M {
+            self.radar_range_m = Some(sweep.range_m);
         }
         // At most a long rotation's worth: an antenna that never passes the bow (a sector
         // scan) does not grow the list.
@@ -112,6 +109,50 @@ impl Display {
             self.flush()?;
         }
         Ok(())
+    }
+
+    /// Builds the display at the first sweep it can be built from, and again wider when a
+    /// sweep holds more samples than its ring (doubling, up to `MAX_SAMPLES`, so a stream
+    /// of ever longer sweeps rebuilds it a few times at most). False when the sweep can build
+    /// none (no samples, no range or an absurd one: counted as unusable).
+    fn fit(&mut self, sweep: &Sweep) -> Result<bool, PpiError> {
+        let n = sweep.amplitude.len() as u32;
+        let Some(ppi) = &self.ppi else {
+            let mut config = self.setup.config.clone();
+            config.samples = n;
+            if self.setup.range_from_input {
+                config.display_range_m = sweep.range_m;
+            }
+            return match self.build(config) {
+                Ok(ppi) => {
+                    self.ppi = Some(ppi);
+                    Ok(true)
+                }
+                // The sweep's fault, not the setup's: the next good one builds the display.
+                Err(PpiError::Config(_)) if self.setup_valid() => {
+                    self.unusable += 1;
+                    Ok(false)
+                }
+                Err(e) => Err(e),
+            };
+        };
+        let width = ppi.config().samples;
+        if n > width && n <= MAX_SAMPLES {
+            let mut config = ppi.config().clone();
+            config.samples = n.max(width.saturating_mul(2)).min(MAX_SAMPLES);
+            self.rebuild(config)?;
+        }
+        Ok(true)
+    }
+
+    /// The display built again with `config`, the sweeps kept redrawn on it.
+    fn rebuild(&mut self, config: PpiConfig) -> Result<(), PpiError> {
+        self.flush()?;
+        let mut ppi = self.build(config)?;
+        push_turned(&mut ppi, self.history.make_contiguous(), self.up_deg);
+        let error = ppi.take_error();
+        self.ppi = Some(ppi);
+        error.map_or(Ok(()), |e| Err(e.into()))
     }
 
     /// True when the setup's own settings are good (so a failed build is the sweep's fault).
@@ -159,24 +200,31 @@ impl Display {
         Ok(())
     }
 
-    /// Moves the sweeps just drawn into the history (when one is kept).
+    /// Moves the sweeps just drawn into the history: about the last rotation.
     fn keep_drawn(&mut self) {
-        if self.setup.keep_history {
-            self.history.extend(self.pending.drain(..));
-            while self.history.len() > self.history_len {
-                self.history.pop_front();
-            }
-        } else {
-            self.pending.clear();
+        self.history_bytes += self.pending.iter().map(|s| s.amplitude.len()).sum::<usize>();
+        self.history.extend(self.pending.drain(..));
+        while self.history.len() > self.history_len || self.history_bytes > HISTORY_BYTES {
+            let Some(old) = self.history.pop_front() else { break };
+            self.history_bytes -= old.amplitude.len();
         }
     }
 
-    /// The antenna passed the bow: the rotation's marks become the last rotation's.
-    pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) -> Result<(), GpuError> {
+    /// The antenna passed the bow: the rotation's marks become the last rotation's, and the
+    /// display range follows the radar's when the user has not fixed one (a radar changes
+    /// range mid-stream; following at the bow redraws at most once a rotation).
+    pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) -> Result<(), PpiError> {
         self.flush()?;
         self.last_marks = std::mem::take(&mut self.marks);
         if let Some(n) = sweeps_per_rotation {
             self.history_len = (n + n / 8 + 2).min(HISTORY_MAX);
+        }
+        let radar = self.radar_range_m.filter(|_| self.setup.range_from_input);
+        if let (Some(range), Some(ppi)) = (radar, &self.ppi)
+            && range != ppi.config().display_range_m
+        {
+            let config = PpiConfig { display_range_m: range, ..ppi.config().clone() };
+            self.rebuild(config)?;
         }
         Ok(())
     }
@@ -199,11 +247,11 @@ impl Display {
             return Ok(());
         };
         config.samples = old.config().samples;
-        let mut ppi = self.build(config)?;
-        push_turned(&mut ppi, self.history.make_contiguous(), self.up_deg);
-        let error = ppi.take_error();
-        self.ppi = Some(ppi);
-        error.map_or(Ok(()), |e| Err(e.into()))
+        if config.display_range_m != old.config().display_range_m {
+            // The user chose a range: it no longer follows the radar's.
+            self.setup.range_from_input = false;
+        }
+        self.rebuild(config)
     }
 }
 

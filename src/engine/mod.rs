@@ -268,7 +268,7 @@ impl Engine {
 
     /// Builds the display again with other settings (its sample count kept), turned so that
     /// true bearing `up_deg` is up in north-up (course-up; 0 otherwise), and redraws the
-    /// sweeps it keeps (`DisplaySetup::keep_history`).
+    /// sweeps it keeps (about the last rotation).
     pub fn reconfigure_display(&mut self, config: PpiConfig, up_deg: f64) -> Result<(), EngineError> {
         match &mut self.display {
             Some(d) => Ok(d.reconfigure(config, up_deg)?),

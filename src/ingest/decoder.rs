@@ -1,6 +1,7 @@
 //! Datagrams to events, the same for a capture and for live UDP: each payload is told by
 //! its shape — a Navico spoke frame, ASTERIX CAT240 blocks, or NMEA text — and decoded;
-//! anything else is counted. `IngestStats` gathers what every parser skipped into one line.
+//! anything else is counted. A Navico 03 C4 report names the radar's model, which says
+//! whether its spokes carry Doppler codes (`navico`). `IngestStats` gathers what every parser skipped into one line.
 
 use super::asterix::{self, AsterixStats, Message};
 use super::capture::PcapStats;
@@ -23,6 +24,8 @@ pub struct IngestStats {
     pub navico_bad: u64,
     /// Navico spokes whose heading is magnetic: drawn with it as it is (no variation known).
     pub navico_magnetic: u64,
+    /// The Navico model the last 03 C4 report named (Doppler marks are read from a HALO only).
+    pub navico_model: Option<navico::Model>,
     /// ASTERIX CAT240 blocks and messages read and skipped.
     pub asterix: AsterixStats,
     /// NMEA 0183 sentences read and skipped.
@@ -49,7 +52,14 @@ impl IngestStats {
             } else {
                 String::new()
             };
-            parts.push(format!("navico: {} spokes, {} bad skipped{magnetic}", self.navico_spokes, self.navico_bad));
+            let model = match self.navico_model {
+                Some(m) => format!(", from a {m:?}"),
+                None => ", model not reported (levels 14 and 15 read as echoes, not Doppler)".into(),
+            };
+            parts.push(format!(
+                "navico: {} spokes, {} bad skipped{magnetic}{model}",
+                self.navico_spokes, self.navico_bad
+            ));
         }
         if self.asterix.blocks + self.asterix.malformed > 0 {
             parts.push(format!("asterix: {}", self.asterix.summary()));
@@ -69,7 +79,7 @@ impl IngestStats {
     /// Input items refused as bad (not counting unused NMEA kinds or unknown datagrams).
     pub fn bad(&self) -> u64 {
         let pcap = self.pcap.map_or(0, |p| p.truncated + p.resynced + p.malformed + p.incomplete);
-        let rec = self.recording.map_or(0, |r| r.malformed + r.truncated);
+        let rec = self.recording.map_or(0, |r| r.malformed + r.truncated + r.damaged);
         pcap + rec
             + self.navico_bad
             + self.asterix.malformed
@@ -97,7 +107,8 @@ impl Decoder {
     /// One datagram received at `time_s`, sent to `source` (its sweeps carry it).
     pub fn datagram(&mut self, time_s: f64, source: SourceId, payload: &[u8], out: &mut Vec<Event>) {
         if navico::is_spoke_frame(payload) {
-            let (spokes, bad) = navico::decode_frame(payload, time_s);
+            let halo = self.stats.navico_model == Some(navico::Model::Halo);
+            let (spokes, bad) = navico::decode_frame(payload, time_s, halo);
             self.stats.navico_spokes += spokes.len() as u64;
             self.stats.navico_magnetic += spokes.iter().filter(|s| s.heading_true == Some(false)).count() as u64;
             self.stats.navico_bad += bad as u64;
@@ -114,6 +125,8 @@ impl Decoder {
                 }
             }
             self.stats.asterix = self.asterix.stats;
+        } else if let Some(model) = navico::model_report(payload) {
+            self.stats.navico_model = Some(model);
         } else if matches!(payload.first(), Some(b'$' | b'!')) {
             nmea::datagram_events(&String::from_utf8_lossy(payload), time_s, &self.signs, &mut self.stats.nmea, out);
         } else {

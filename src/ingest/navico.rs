@@ -7,7 +7,11 @@
 //! 0x4000 = true rather than magnetic; low 12 bits of a turn), 12–13 small range. Range of the
 //! last sample: `large == 0x80 ? small / 4 : large · small / 512` metres.
 //! HALO VelocityTrack marks Doppler samples with codes 0x0E (receding) and 0x0F (approaching):
-//! they become the sweep's Doppler marks (and stay in the video at their level).
+//! they become the sweep's Doppler marks (and stay in the video at their level) — but only
+//! from a radar known to be a HALO. To any other Navico radar levels 14 and 15 are just
+//! strong echoes, so the model must be known first: the radar's 03 C4 report (129 bytes, on
+//! its report group) names it in byte 2 (0 HALO, 1 4G, 8 3G, 0x0F BR24, as radar_pi and
+//! mayara read it). Until a report says HALO, no marks are made.
 
 use crate::sweep::{DopplerMark, Motion, Sweep};
 
@@ -26,6 +30,33 @@ pub struct Spoke {
     pub heading_true: Option<bool>,
 }
 
+/// A Navico radar model, as its 03 C4 report names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// HALO (sends VelocityTrack Doppler codes when it is on).
+    Halo,
+    /// Broadband 4G.
+    FourG,
+    /// Broadband 3G.
+    ThreeG,
+    /// BR24.
+    Br24,
+}
+
+/// The model a datagram names, when it is a 03 C4 report.
+pub fn model_report(payload: &[u8]) -> Option<Model> {
+    if payload.len() != 129 || payload[..2] != [0x03, 0xC4] {
+        return None;
+    }
+    match payload[2] {
+        0x00 => Some(Model::Halo),
+        0x01 => Some(Model::FourG),
+        0x08 => Some(Model::ThreeG),
+        0x0F => Some(Model::Br24),
+        _ => None,
+    }
+}
+
 /// True when a UDP payload has the shape of a spoke frame.
 pub fn is_spoke_frame(payload: &[u8]) -> bool {
     payload.len() >= FRAME_HEADER + SPOKE
@@ -33,9 +64,10 @@ pub fn is_spoke_frame(payload: &[u8]) -> bool {
         && payload[FRAME_HEADER] as usize == SPOKE_HEADER
 }
 
-/// Decodes every spoke of a frame received at `time_s`. Spokes with a bad header length are
-/// skipped and counted in the second value.
-pub fn decode_frame(payload: &[u8], time_s: f64) -> (Vec<Spoke>, u32) {
+/// Decodes every spoke of a frame received at `time_s`; `velocity_track`: the radar is a HALO,
+/// so levels 14 and 15 are Doppler codes too. Spokes with a bad header length are skipped and
+/// counted in the second value.
+pub fn decode_frame(payload: &[u8], time_s: f64, velocity_track: bool) -> (Vec<Spoke>, u32) {
     let mut spokes = Vec::new();
     let mut bad = 0;
     if payload.len() < FRAME_HEADER {
@@ -55,8 +87,8 @@ pub fn decode_frame(payload: &[u8], time_s: f64) -> (Vec<Spoke>, u32) {
         for &b in &s[SPOKE_HEADER..] {
             for nibble in [b & 0x0F, b >> 4] {
                 let motion = match nibble {
-                    0x0E => Some(Motion::Receding),
-                    0x0F => Some(Motion::Approaching),
+                    0x0E if velocity_track => Some(Motion::Receding),
+                    0x0F if velocity_track => Some(Motion::Approaching),
                     _ => None,
                 };
                 if let Some(motion) = motion {

@@ -1,10 +1,13 @@
 //! radar-ppi's own recording format (`.rppi`, docs/RECORDING.md): everything the pipeline
 //! uses — sweeps with amplitude, optional I/Q and Doppler marks, attitude, heading, own-ship
-//! velocity — as a stream of length-prefixed records, written and read one at a time.
+//! velocity — as a stream of records, each framed by a sync word and checked by a CRC-32,
+//! written and read one at a time.
 //!
 //! ```text
-//! file    = magic "RPPIREC\n" · u16 version (1) · u16 reserved (0) · record*
-//! record  = u8 kind · u32 length · payload[length]          (all little-endian)
+//! file    = magic "RPPIREC\n" · u16 version (2) · u16 reserved (0) · record*
+//! record  = sync A5 52 50 52 · u8 kind · u32 length · payload[length] ·
+//!           u32 CRC-32 (IEEE) of kind, length and payload      (all little-endian)
+//! v1      = the same records without sync word and CRC (still read)
 //! kind 1  sweep:    f64 time · f32 azimuth · f32 heading (NaN = none) · f32 range · u32 n ·
 //!                   u8 flags (1 = I/Q, 2 = Doppler marks) · u8 amplitude[n] ·
 //!                   [f32 i, f32 q][n] if I/Q · u32 m · (u16 sample, u8 motion)[m] if marks
@@ -17,9 +20,11 @@
 //! ```
 //!
 //! A reader skips (and counts) record kinds it does not know, so later minor additions stay
-//! readable; a file of a newer major version is refused with a message. A record whose
-//! payload does not match its kind, or whose values are not finite, is counted and skipped;
-//! the length prefix lets reading go on at the next record.
+//! readable; a file of a newer version is refused with a message. A record whose payload does
+//! not match its kind, or whose values are not finite, is counted and skipped. A damaged
+//! record — its CRC wrong, its length impossible — is counted and skipped too, and reading
+//! resumes at the next sync word, so one bad byte loses one record, not the rest of the file.
+//! (Version 1 has no sync word: there, an impossible length still ends the reading.)
 
 use crate::event::{Event, RadarInfo};
 use crate::motion::Attitude;
@@ -28,8 +33,12 @@ use std::io::{self, Read, Write};
 
 /// The first bytes of every recording.
 pub const MAGIC: &[u8; 8] = b"RPPIREC\n";
-/// The format version this reader and writer speak.
-pub const VERSION: u16 = 1;
+/// The format version this writer writes (the reader also reads version 1).
+pub const VERSION: u16 = 2;
+/// The start of every version 2 record.
+const SYNC: [u8; 4] = [0xA5, b'R', b'P', b'R'];
+/// Bytes read from the input at a time.
+const CHUNK: usize = 65_536;
 
 const SWEEP: u8 = 1;
 const ATTITUDE: u8 = 2;
@@ -147,9 +156,11 @@ impl<W: Write> Writer<W> {
         if b.len() > MAX_RECORD {
             return Err(io::Error::new(io::ErrorKind::InvalidInput, "sweep too large for a recording record"));
         }
-        self.out.write_all(&[kind])?;
-        self.out.write_all(&(b.len() as u32).to_le_bytes())?;
+        let head = record_head(kind, b.len());
+        self.out.write_all(&SYNC)?;
+        self.out.write_all(&head)?;
         self.out.write_all(b)?;
+        self.out.write_all(&crc(&head, b).to_le_bytes())?;
         self.records += 1;
         Ok(())
     }
@@ -172,14 +183,18 @@ pub struct RecordingStats {
     pub malformed: u64,
     /// A record cut short by the end of the stream.
     pub truncated: u64,
+    /// Damaged records (a wrong CRC, an impossible length) skipped to the next sync word.
+    pub damaged: u64,
+    /// Bytes skipped doing so.
+    pub skipped_bytes: u64,
 }
 
 impl RecordingStats {
     /// What was read and skipped, on one line.
     pub fn summary(&self) -> String {
         format!(
-            "{} records; skipped: {} unknown, {} malformed, {} truncated",
-            self.records, self.unknown, self.malformed, self.truncated
+            "{} records; skipped: {} unknown, {} malformed, {} truncated, {} damaged ({} bytes)",
+            self.records, self.unknown, self.malformed, self.truncated, self.damaged, self.skipped_bytes
         )
     }
 }
@@ -187,60 +202,184 @@ impl RecordingStats {
 /// Reads records one at a time from any byte stream.
 pub struct Reader<R: Read> {
     input: R,
-    payload: Vec<u8>,
+    /// Bytes read and not yet consumed: a record at most, and a read ahead.
+    buf: Vec<u8>,
+    ended: bool,
+    version: u16,
+    /// Skipping a damaged record: the bytes up to the next sync word are part of it.
+    resyncing: bool,
     /// What has been read and skipped so far.
     pub stats: RecordingStats,
-    done: bool,
     /// The stream the sweeps read now came from.
     source: SourceId,
 }
 
 impl<R: Read> Reader<R> {
-    /// Checks the header; refuses other files and newer major versions.
-    pub fn new(mut input: R) -> Result<Self, String> {
-        let mut head = [0u8; 12];
-        input.read_exact(&mut head).map_err(|_| "too short for a radar-ppi recording".to_string())?;
-        if &head[..8] != MAGIC {
+    /// Checks the header; refuses other files and newer versions.
+    pub fn new(input: R) -> Result<Self, String> {
+        let mut reader = Reader {
+            input,
+            buf: Vec::new(),
+            ended: false,
+            version: VERSION,
+            resyncing: false,
+            stats: RecordingStats::default(),
+            source: SourceId::default(),
+        };
+        if !reader.have(12) {
+            return Err("too short for a radar-ppi recording".into());
+        }
+        if &reader.buf[..8] != MAGIC {
             return Err("not a radar-ppi recording (bad magic)".into());
         }
-        let version = u16::from_le_bytes([head[8], head[9]]);
-        if version != VERSION {
-            return Err(format!("recording format version {version}; this radar-ppi reads version {VERSION}"));
+        reader.version = u16::from_le_bytes([reader.buf[8], reader.buf[9]]);
+        if !(1..=VERSION).contains(&reader.version) {
+            return Err(format!(
+                "recording format version {}; this radar-ppi reads versions 1 to {VERSION}",
+                reader.version
+            ));
         }
-        Ok(Reader {
-            input,
-            payload: Vec::new(),
-            stats: RecordingStats::default(),
-            done: false,
-            source: SourceId::default(),
-        })
+        reader.consume(12);
+        Ok(reader)
     }
 
-    /// Reads `len` bytes into the payload buffer; false at the end of the stream, counted as
-    /// truncated when it ends part-way through a record.
-    fn fill(&mut self, len: usize, started: bool) -> Result<bool, String> {
-        self.payload.resize(len, 0);
-        let mut got = 0;
-        while got < len {
-            match self.input.read(&mut self.payload[got..]) {
-                Ok(0) => {
-                    if started || got > 0 {
-                        self.stats.truncated += 1;
-                    }
-                    return Ok(false);
-                }
-                Ok(n) => got += n,
+    /// True when `n` bytes are buffered (reading more as needed). A read error — a
+    /// compressed stream cut short — ends the input as a cut does: what came before is kept.
+    fn have(&mut self, n: usize) -> bool {
+        let mut chunk = [0u8; CHUNK];
+        while self.buf.len() < n && !self.ended {
+            match self.input.read(&mut chunk) {
+                Ok(0) => self.ended = true,
+                Ok(k) => self.buf.extend_from_slice(&chunk[..k]),
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
-                // A compressed stream cut short fails to read: the rest is lost, as with
-                // a cut, and everything before it is kept.
-                Err(_) => {
-                    self.stats.truncated += 1;
-                    return Ok(false);
-                }
+                Err(_) => self.ended = true,
             }
         }
-        Ok(true)
+        self.buf.len() >= n
     }
+
+    fn consume(&mut self, n: usize) {
+        self.buf.drain(..n.min(self.buf.len()));
+    }
+
+    /// The input ended with bytes left: a record cut short.
+    fn end(&mut self) -> Option<(u8, Vec<u8>)> {
+        if !self.buf.is_empty() {
+            self.stats.truncated += 1;
+            self.stats.skipped_bytes += self.buf.len() as u64;
+            self.buf.clear();
+        }
+        None
+    }
+
+    /// The next record's kind and payload, framing and CRC checked; None at the end.
+    fn next_record(&mut self) -> Option<(u8, Vec<u8>)> {
+        if self.version == 1 {
+            return self.next_v1();
+        }
+        loop {
+            if !self.seek_sync() || !self.have(9) {
+                return self.end();
+            }
+            let len = u32::from_le_bytes(self.buf[5..9].try_into().expect("four bytes")) as usize;
+            if len > MAX_RECORD || !self.have(13 + len) {
+                if len <= MAX_RECORD && !self.sync_after(4) {
+                    return self.end();
+                }
+                self.damaged();
+                continue;
+            }
+            let (head, payload) = (&self.buf[4..9], &self.buf[9..9 + len]);
+            let stored = u32::from_le_bytes(self.buf[9 + len..13 + len].try_into().expect("four bytes"));
+            if crc(head, payload) != stored {
+                self.damaged();
+                continue;
+            }
+            let record = (self.buf[4], payload.to_vec());
+            self.consume(13 + len);
+            self.resyncing = false;
+            return Some(record);
+        }
+    }
+
+    /// A damaged record at the front: skipped from the byte after its sync word.
+    fn damaged(&mut self) {
+        if !self.resyncing {
+            self.stats.damaged += 1;
+            self.resyncing = true;
+        }
+        self.stats.skipped_bytes += 1;
+        self.consume(1);
+    }
+
+    /// Brings the next sync word to the front, skipping (and counting) bytes before it — a
+    /// damaged record, if it is not known to be one already; false when the input ends first.
+    fn seek_sync(&mut self) -> bool {
+        loop {
+            if !self.have(4) {
+                return false;
+            }
+            let found = self.buf.windows(4).position(|w| w == SYNC);
+            if found != Some(0) && !self.resyncing {
+                self.stats.damaged += 1;
+                self.resyncing = true;
+            }
+            if let Some(at) = found {
+                self.stats.skipped_bytes += at as u64;
+                self.consume(at);
+                return true;
+            }
+            // Keep the last three bytes: a sync word may straddle the next read.
+            let drop = self.buf.len() - 3;
+            self.stats.skipped_bytes += drop as u64;
+            self.consume(drop);
+            if self.ended {
+                return false;
+            }
+            self.have(CHUNK);
+        }
+    }
+
+    /// True when a sync word follows somewhere after the first `from` buffered bytes.
+    fn sync_after(&self, from: usize) -> bool {
+        self.buf.get(from..).is_some_and(|b| b.windows(4).any(|w| w == SYNC))
+    }
+
+    /// Version 1: length-prefixed records, no sync word to resume at.
+    fn next_v1(&mut self) -> Option<(u8, Vec<u8>)> {
+        if !self.have(5) {
+            return self.end();
+        }
+        let len = u32::from_le_bytes(self.buf[1..5].try_into().expect("four bytes")) as usize;
+        if len > MAX_RECORD {
+            // A length this large is damage, not data: nothing after it can be framed.
+            self.stats.damaged += 1;
+            self.stats.skipped_bytes += self.buf.len() as u64;
+            self.buf.clear();
+            self.ended = true;
+            return None;
+        }
+        if !self.have(5 + len) {
+            return self.end();
+        }
+        let record = (self.buf[0], self.buf[5..5 + len].to_vec());
+        self.consume(5 + len);
+        Some(record)
+    }
+}
+
+/// A version 2 record's kind and length, as they are written and checked.
+fn record_head(kind: u8, len: usize) -> [u8; 5] {
+    let l = (len as u32).to_le_bytes();
+    [kind, l[0], l[1], l[2], l[3]]
+}
+
+/// The CRC-32 a version 2 record carries: of its kind, length and payload.
+fn crc(head: &[u8], payload: &[u8]) -> u32 {
+    let mut h = crc32fast::Hasher::new();
+    h.update(head);
+    h.update(payload);
+    h.finalize()
 }
 
 impl<R: Read> Iterator for Reader<R> {
@@ -248,25 +387,10 @@ impl<R: Read> Iterator for Reader<R> {
 
     /// The next good event; bad records are counted in `stats` and passed over.
     fn next(&mut self) -> Option<Self::Item> {
-        while !self.done {
-            let head = match self.fill(5, false) {
-                Ok(true) => [self.payload[0], self.payload[1], self.payload[2], self.payload[3], self.payload[4]],
-                Ok(false) => break,
-                Err(e) => return Some(Err(e)),
-            };
-            let (kind, len) = (head[0], u32::from_le_bytes([head[1], head[2], head[3], head[4]]) as usize);
-            if len > MAX_RECORD {
-                // A length this large is damage, not data: nothing after it can be framed.
-                self.stats.malformed += 1;
-                break;
-            }
-            match self.fill(len, true) {
-                Ok(true) => {}
-                Ok(false) => break,
-                Err(e) => return Some(Err(e)),
-            }
+        loop {
+            let (kind, payload) = self.next_record()?;
             self.stats.records += 1;
-            match decode(kind, &self.payload) {
+            match decode(kind, &payload) {
                 Decoded::Event(Event::Sweep(s)) => return Some(Ok(Event::Sweep(Sweep { source: self.source, ..s }))),
                 Decoded::Event(e) => return Some(Ok(e)),
                 Decoded::Source(source) => self.source = source,
@@ -274,8 +398,6 @@ impl<R: Read> Iterator for Reader<R> {
                 Decoded::Malformed => self.stats.malformed += 1,
             }
         }
-        self.done = true;
-        None
     }
 }
 

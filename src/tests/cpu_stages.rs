@@ -412,7 +412,9 @@ fn backward_heading_swing_neither_smears_nor_leaves_holes() {
 fn bad_sweeps_are_counted_and_skipped_and_good_ones_kept() {
     let mut ppi = Ppi::new_cpu(north_up(128)).unwrap();
     let mut sweeps = north_up_stream(0, 721, 120, |_| 0.0);
-    sweeps[100].amplitude.truncate(10); // wrong sample count
+    let ring = sweeps[100].amplitude.len();
+    sweeps[100].amplitude.resize(ring + 1, 0); // more samples than the ring holds
+    sweeps[150].amplitude.truncate(10); // fewer: drawn at its own scale
     sweeps[200].azimuth_deg = f32::NAN;
     sweeps[300].time_s = -1.0; // time going backwards
     sweeps[400].range_m = 0.0;

@@ -200,12 +200,7 @@ pub fn viewer_of(
     let adapter = gpu.describe();
     let mut config = PpiConfig::new(512, 1.0, 1);
     config.palette = options.palette();
-    let setup = DisplaySetup {
-        config,
-        range_from_input: true,
-        backend: DisplayBackend::Gpu(Box::new(gpu)),
-        keep_history: true,
-    };
+    let setup = DisplaySetup { config, range_from_input: true, backend: DisplayBackend::Gpu(Box::new(gpu)) };
     let engine = Engine::new(EngineConfig { source: options.input.radar, doppler, doppler_gpu: None });
     let mut feed = Feed::new(input, engine.with_display(setup), first);
     let mut batch = Batch::default();
