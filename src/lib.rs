@@ -70,6 +70,7 @@ pub(crate) mod cpu;
 pub mod doppler;
 pub mod engine;
 pub mod event;
+pub mod files;
 pub mod gpu;
 pub(crate) mod layout;
 pub mod motion;

@@ -20,6 +20,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+/// Most scans `doppler` simulates: the rows of every scan are held (≈ 200 bytes a target a
+/// scan), so this bounds the table's memory; 10,000 scans are hours of radar time.
+const MAX_SCANS: u32 = 10_000;
+
 #[derive(Parser)]
 #[command(
     name = "radar-ppi",
@@ -87,7 +91,7 @@ struct RenderArgs {
     #[arg(long, default_value = "gray", value_parser = ["gray", "day", "dusk", "night"])]
     palette: String,
     /// Whole rotations to draw (default 1; live: until --seconds or Ctrl-C).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     rotations: Option<u32>,
     /// Live: how long to listen, seconds.
     #[arg(long, default_value_t = 10.0)]
@@ -128,7 +132,7 @@ struct RecordArgs {
     #[arg(long, value_name = "FILE.rppi")]
     out: PathBuf,
     /// Scenario: whole rotations to record.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     rotations: u32,
     /// Scenario: record coherent I/Q samples too.
     #[arg(long)]
@@ -169,8 +173,9 @@ enum TableFormat {
 struct DopplerArgs {
     #[command(flatten)]
     input: InputArgs,
-    /// Scenario: scans to simulate.
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Scenario: scans to simulate (at most 10,000: every scan's rows are kept, for the
+    /// lever-arm fit and the table).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=MAX_SCANS as i64))]
     scans: u32,
     /// Pulse-pair lag Δm, sweeps.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
@@ -398,9 +403,6 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     let live = a.input.udp.is_some();
     let deadline = if live { Some(Instant::now() + listen_for(a.seconds)?) } else { None };
     let rotations = a.rotations.or((!live).then_some(1));
-    if rotations == Some(0) {
-        return Err(usage("--rotations must be at least 1"));
-    }
     let scenario = a.input.load_scenario().map_err(run_err)?;
     let (doppler_setup, v_max) = match (&scenario, a.doppler) {
         (Some(s), true) => scenario_doppler(s)?,
@@ -425,10 +427,10 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     eprintln!("{}", input.stats().summary());
     let kind = input.kind.name();
     let Some(mut image) = engine.image().map_err(run_err)? else {
-        let sources = engine.sources().summary();
+        let summary = engine.summary();
         return Err(run_err(format!(
             "the {kind} holds no sweeps to draw{}",
-            if sources.is_empty() { String::new() } else { format!(" ({sources})") }
+            if summary.is_empty() { String::new() } else { format!(" ({summary})") }
         )));
     };
     let Some(ppi) = engine.display() else { return Err(run_err("no display")) };

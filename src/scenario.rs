@@ -240,16 +240,33 @@ fn default_antenna_offset() -> [f64; 3] {
     [0.0, 0.0, -6.0]
 }
 
+/// Largest scenario file read, bytes: far more than any scene needs; a larger file (or an
+/// endless one, `/dev/zero`) is refused before it fills memory.
+pub const MAX_FILE: u64 = 1 << 20;
+/// Longest error message passed on, characters (a deeply nested line would print it all).
+const MAX_MESSAGE: usize = 400;
+
+/// Limits on the radar's timing, so that a scenario cannot ask for more sweeps, readings or
+/// memory than a real radar would (the key is named when one is out of range). Ship radars
+/// turn at 12–60 rpm and fire at up to a few kHz; sensors report at up to a few hundred Hz.
+const PRF_HZ: (f64, f64) = (1.0, 100_000.0);
+const RPM: (f64, f64) = (1.0, 120.0);
+const ATTITUDE_RATE_HZ: (f64, f64) = (0.01, 1000.0);
+/// Most sweeps in one rotation (prf · 60 / rpm): what one scan's Doppler buffers hold.
+const MAX_SWEEPS_PER_ROTATION: f64 = 1.0e6;
+/// Shortest roll or pitch period, seconds (faster than any hull moves).
+const MIN_PERIOD_S: f64 = 0.1;
+
 impl Scenario {
-    /// Reads and checks a scenario file.
+    /// Reads and checks a scenario file (at most `MAX_FILE` bytes).
     pub fn load(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = crate::files::read_capped(path, MAX_FILE)?;
         Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
     /// Parses and checks scenario text; the error names the key.
     pub fn parse(text: &str) -> Result<Self, String> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| e.to_string().trim_end().to_string())?;
+        let scenario: Scenario = toml::from_str(text).map_err(|e| shorten(e.to_string().trim_end()))?;
         scenario.check()?;
         Ok(scenario)
     }
@@ -257,9 +274,17 @@ impl Scenario {
     fn check(&self) -> Result<(), String> {
         let r = &self.radar;
         positive("radar.frequency_hz", r.frequency_hz)?;
-        positive("radar.prf_hz", r.prf_hz)?;
-        positive("radar.rpm", r.rpm)?;
-        positive("radar.range_m", r.range_m)?;
+        within("radar.prf_hz", r.prf_hz, PRF_HZ.0, PRF_HZ.1)?;
+        within("radar.rpm", r.rpm, RPM.0, RPM.1)?;
+        if r.prf_hz * 60.0 / r.rpm > MAX_SWEEPS_PER_ROTATION {
+            return Err(format!(
+                "radar.prf_hz: {} Hz at {} rpm is {:.0} sweeps a rotation; at most {MAX_SWEEPS_PER_ROTATION}",
+                r.prf_hz,
+                r.rpm,
+                r.prf_hz * 60.0 / r.rpm
+            ));
+        }
+        within("radar.range_m", r.range_m, f64::MIN_POSITIVE, crate::config::MAX_RANGE_M as f64)?;
         positive("radar.beamwidth_deg", r.beamwidth_deg)?;
         non_negative("radar.noise", r.noise)?;
         within("radar.speckle_rate", r.speckle_rate, 0.0, 1.0)?;
@@ -275,11 +300,11 @@ impl Scenario {
         for (key, list) in [("roll", &o.roll), ("pitch", &o.pitch)] {
             for (i, c) in list.iter().enumerate() {
                 within(&format!("ownship.{key}[{i}].amplitude_deg"), c.amplitude_deg, 0.0, 45.0)?;
-                positive(&format!("ownship.{key}[{i}].period_s"), c.period_s)?;
+                within(&format!("ownship.{key}[{i}].period_s"), c.period_s, MIN_PERIOD_S, 1.0e6)?;
                 finite(&format!("ownship.{key}[{i}].phase_deg"), c.phase_deg)?;
             }
         }
-        positive("ownship.attitude_rate_hz", o.attitude_rate_hz)?;
+        within("ownship.attitude_rate_hz", o.attitude_rate_hz, ATTITUDE_RATE_HZ.0, ATTITUDE_RATE_HZ.1)?;
         non_negative("ownship.attitude_delay_s", o.attitude_delay_s)?;
         non_negative("ownship.attitude_noise_deg", o.attitude_noise_deg)?;
         for (i, v) in o.antenna_offset_m.iter().enumerate() {
@@ -313,6 +338,14 @@ impl Scenario {
         non_negative("sea.clutter", self.sea.clutter)?;
         positive("sea.clutter_range_m", self.sea.clutter_range_m)?;
         Ok(())
+    }
+}
+
+/// A message cut to `MAX_MESSAGE` characters.
+fn shorten(message: &str) -> String {
+    match message.char_indices().nth(MAX_MESSAGE) {
+        Some((at, _)) => format!("{} …", &message[..at]),
+        None => message.to_string(),
     }
 }
 

@@ -29,11 +29,13 @@ pub fn lever_arm(path: &Path) -> Result<DVec3, String> {
     Ok(load(path)?.lever_arm)
 }
 
-/// Reads a ship model file.
+/// Largest ship model read, bytes (a detailed hull is a few MB; `/dev/zero` is refused).
+pub const MAX_FILE: u64 = 64 << 20;
+
+/// Reads a ship model file (at most `MAX_FILE` bytes).
 pub fn load(path: &Path) -> Result<ShipModel, String> {
-    let name = path.display().to_string();
-    let (models, _) = tobj::load_obj(path, &LOAD).map_err(|e| format!("{name}: {e}"))?;
-    model(&models, &name)
+    let text = crate::files::read_capped(path, MAX_FILE)?;
+    parse(&text, &path.display().to_string())
 }
 
 /// A ship model from OBJ text (materials are not read).

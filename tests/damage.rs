@@ -202,3 +202,66 @@ fn one_timestamp_jumping_forward_does_not_make_later_sweeps_backwards() {
         assert!(c.time_outliers > 0, "{name}: {}", c.summary());
     }
 }
+
+/// A scenario: the harbour scene with `edit` applied to its text.
+fn scenario(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(common::repo("assets/scenarios/harbour.toml")).unwrap();
+    temp(name, edit(text).as_bytes())
+}
+
+/// Absurd scenario timing used to wrap an integer (an empty picture, exit 0) or precompute
+/// gigabytes of sensor readings; an endless file filled memory. Each is now refused at once
+/// as bad input (exit 1), the key or the file named, on one short line.
+#[test]
+fn absurd_scenarios_are_refused_naming_the_key() {
+    let cases = [
+        ("prf_hz = 1000.0", "prf_hz = 1e300", "radar.prf_hz"),
+        ("prf_hz = 1000.0", "prf_hz = 1e-9", "radar.prf_hz"),
+        ("rpm = 24.0", "rpm = 1e-300", "radar.rpm"),
+        ("rpm = 24.0", "rpm = 1e-6", "radar.rpm"),
+        ("prf_hz = 1000.0\nrpm = 24.0", "prf_hz = 100000.0\nrpm = 2.0", "sweeps a rotation"),
+        ("[ownship]", "[ownship]\nattitude_rate_hz = 1e9", "ownship.attitude_rate_hz"),
+        ("[ownship]", "[ownship]\nship_model = \"/dev/zero\"", "/dev/zero"),
+    ];
+    let out = temp("absurd.png", b"");
+    for (k, (from, to, named)) in cases.iter().enumerate() {
+        let path = scenario(&format!("absurd{k}.toml"), |t| {
+            assert!(t.contains(from), "{from}");
+            t.replacen(from, to, 1)
+        });
+        let start = std::time::Instant::now();
+        let (code, err) =
+            radar_ppi(&["render", "--scenario", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--doppler"]);
+        assert_eq!(code, 1, "{to}: {err}");
+        assert!(err.contains(named), "{to}: {err}");
+        assert!(err.lines().count() <= 2 && start.elapsed().as_secs() < 20, "{to}: {err}");
+    }
+    // An endless file, and a TOML nested 50,000 deep (100 KB of stderr before).
+    let nested = temp("nested.toml", format!("a = {}{}", "[".repeat(50_000), "]".repeat(50_000)).as_bytes());
+    for path in [Path::new("/dev/zero"), &nested] {
+        let (code, err) = radar_ppi(&["render", "--scenario", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.len() < 1000, "{} bytes of stderr", err.len());
+    }
+}
+
+/// Counts no run could use are bad arguments (exit 2) before any work: `record --rotations 0`
+/// (which used to write a recording and exit 0) and `doppler --scans 4000000000` (whose rows
+/// would outgrow memory; at most 10,000).
+#[test]
+fn counts_no_run_can_use_are_bad_arguments() {
+    let harbour = common::repo("assets/scenarios/harbour.toml");
+    let harbour = harbour.to_str().unwrap();
+    let out = temp("zero.rppi", b"an existing file");
+    let out = out.to_str().unwrap();
+    for args in [
+        vec!["record", "--scenario", harbour, "--out", out, "--rotations", "0"],
+        vec!["render", "--scenario", harbour, "--out", "/tmp/x.png", "--rotations", "0"],
+        vec!["doppler", "--scenario", harbour, "--scans", "4000000000"],
+        vec!["doppler", "--scenario", harbour, "--scans", "10001"],
+    ] {
+        let (code, err) = radar_ppi(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+    }
+    assert_eq!(std::fs::read(out).unwrap(), b"an existing file", "the old output is intact");
+}

@@ -202,7 +202,8 @@ fn a_damaged_record_costs_that_record_only() {
     let offsets = record_offsets(&good);
     // A sweep record (kind 1) in the middle.
     let at = *offsets[offsets.len() / 2..].iter().find(|&&o| good[o + 4] == 1).unwrap();
-    let damages: [(&str, Box<dyn Fn(&mut Vec<u8>)>); 4] = [
+    type Damage = Box<dyn Fn(&mut Vec<u8>)>;
+    let damages: [(&str, Damage); 4] = [
         ("a damaged sync word", Box::new(move |b: &mut Vec<u8>| b[at + 1] ^= 0x01)),
         ("a flipped payload bit", Box::new(move |b: &mut Vec<u8>| b[at + 20] ^= 0x10)),
         ("a length one too long", Box::new(move |b: &mut Vec<u8>| b[at + 5] = b[at + 5].wrapping_add(1))),

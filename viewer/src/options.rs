@@ -71,8 +71,9 @@ pub struct WindowSize(pub [f32; 2]);
 fn parse_window(text: &str) -> Result<WindowSize, String> {
     let (w, h) = text.split_once('x').ok_or("expected WxH")?;
     match (w.parse::<f32>(), h.parse::<f32>()) {
-        (Ok(w), Ok(h)) if w >= 320.0 && h >= 240.0 => Ok(WindowSize([w, h])),
-        _ => Err("expected WxH of at least 320x240".into()),
+        // Beyond 16384 points no GPU has a surface that large.
+        (Ok(w), Ok(h)) if (320.0..=16384.0).contains(&w) && (240.0..=16384.0).contains(&h) => Ok(WindowSize([w, h])),
+        _ => Err("expected WxH from 320x240 to 16384x16384".into()),
     }
 }
 
