@@ -34,6 +34,8 @@ pub struct IngestStats {
     pub unknown_datagrams: u64,
     /// Live: datagrams lost because the reader fell behind.
     pub udp_dropped: u64,
+    /// Live: datagrams the kernel dropped, its receive buffer full (Linux).
+    pub udp_kernel_dropped: u64,
 }
 
 impl IngestStats {
@@ -73,6 +75,9 @@ impl IngestStats {
         if self.udp_dropped > 0 {
             parts.push(format!("{} datagrams lost while the display fell behind", self.udp_dropped));
         }
+        if self.udp_kernel_dropped > 0 {
+            parts.push(format!("{} datagrams dropped by the kernel (receive buffer full)", self.udp_kernel_dropped));
+        }
         if parts.is_empty() { "input: nothing read".into() } else { format!("input: {}", parts.join("; ")) }
     }
 
@@ -86,6 +91,7 @@ impl IngestStats {
             + self.nmea.bad_checksum
             + self.nmea.malformed
             + self.udp_dropped
+            + self.udp_kernel_dropped
     }
 }
 

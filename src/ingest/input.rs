@@ -328,9 +328,11 @@ impl Input {
             Stream::Recording(r) => IngestStats { recording: Some(r.stats), ..Default::default() },
             Stream::Asterix { decoder, .. } => IngestStats { asterix: decoder.stats, ..Default::default() },
             Stream::NmeaLog { parser, .. } => IngestStats { nmea: parser.stats, ..Default::default() },
-            Stream::Udp { decoder, listener } => {
-                IngestStats { udp_dropped: listener.dropped(), ..decoder.stats.clone() }
-            }
+            Stream::Udp { decoder, listener } => IngestStats {
+                udp_dropped: listener.dropped(),
+                udp_kernel_dropped: listener.kernel_dropped(),
+                ..decoder.stats.clone()
+            },
             #[cfg(feature = "sim")]
             Stream::Scenario(_) => IngestStats::default(),
         };

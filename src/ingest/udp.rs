@@ -7,7 +7,13 @@
 //! is sent to that group arrives — not unicast to the same port, nor other groups. A unicast
 //! endpoint is bound to its own address. Sockets are opened (through `socket2`, so this
 //! builds on Linux, macOS and Windows alike) with SO_REUSEADDR, so radar-ppi can listen
-//! beside another chart plotter on the same group and port.
+//! beside another chart plotter on the same group and port; a unicast endpoint of address
+//! 0.0.0.0 is bound to the interface's address, so `--interface` restricts it too.
+//!
+//! Two losses are counted: datagrams the reader fell behind on (the queue was full), and —
+//! on Linux — datagrams the kernel dropped because the socket's receive buffer was full,
+//! read from the socket's own line in /proc/net/udp (its `drops` column: what SO_RXQ_OVFL
+//! reports, without raw `recvmsg` control messages). Elsewhere that count stays 0.
 
 use socket2::{Domain, Protocol, SockAddr, Socket, Type};
 use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
@@ -35,6 +41,7 @@ pub struct Listener {
     rx: Receiver<Received>,
     stop: Arc<AtomicBool>,
     dropped: Arc<AtomicU64>,
+    kernel_dropped: Arc<AtomicU64>,
 }
 
 impl Drop for Listener {
@@ -57,6 +64,7 @@ impl Listener {
         let (tx, rx) = sync_channel(QUEUED);
         let stop = Arc::new(AtomicBool::new(false));
         let dropped = Arc::new(AtomicU64::new(0));
+        let kernel_dropped = Arc::new(AtomicU64::new(0));
         for &endpoint in endpoints {
             let socket = match bind_shared(endpoint, interface) {
                 Ok(s) => s,
@@ -68,11 +76,13 @@ impl Listener {
             };
             socket.set_read_timeout(Some(Duration::from_millis(100))).map_err(|e| e.to_string())?;
             let tx: SyncSender<Received> = tx.clone();
-            let (stop, dropped) = (stop.clone(), dropped.clone());
+            let (stop, dropped, kernel) = (stop.clone(), dropped.clone(), kernel_dropped.clone());
             std::thread::spawn(move || {
                 let mut buf = vec![0u8; MAX_DATAGRAM];
+                let mut drops = KernelDrops::new(&socket);
                 // The read timeout lets the thread notice that the listener is gone.
                 while !stop.load(Ordering::Relaxed) {
+                    drops.update(&kernel);
                     match socket.recv_from(&mut buf) {
                         Ok((n, _)) => {
                             let received = Received { time_s: now_s(), endpoint, payload: buf[..n].to_vec() };
@@ -91,12 +101,17 @@ impl Listener {
                 }
             });
         }
-        Ok(Listener { rx, stop, dropped })
+        Ok(Listener { rx, stop, dropped, kernel_dropped })
     }
 
     /// Datagrams lost because the reader fell behind.
     pub fn dropped(&self) -> u64 {
         self.dropped.load(Ordering::Relaxed)
+    }
+
+    /// Datagrams the kernel dropped, all endpoints together (Linux; 0 elsewhere).
+    pub fn kernel_dropped(&self) -> u64 {
+        self.kernel_dropped.load(Ordering::Relaxed)
     }
 
     /// The next datagram, waiting at most `timeout`; `Err` once every endpoint's socket has
@@ -126,6 +141,7 @@ fn bind_shared(endpoint: SocketAddrV4, interface: Ipv4Addr) -> Result<UdpSocket,
     // Windows cannot bind a group's address; there the interface's stands in.
     let bind_ip = match (group, cfg!(windows)) {
         (true, true) => interface,
+        (false, _) if endpoint.ip().is_unspecified() => interface,
         _ => *endpoint.ip(),
     };
     let address = SockAddr::from(SocketAddrV4::new(bind_ip, endpoint.port()));
@@ -146,4 +162,101 @@ pub fn multicast_sender(interface: Ipv4Addr) -> std::io::Result<UdpSocket> {
     socket.set_multicast_loop_v4(true)?;
     socket.set_multicast_if_v4(&interface)?;
     Ok(socket.into())
+}
+
+/// The kernel's count of datagrams it dropped for one socket, read about once a second.
+struct KernelDrops {
+    /// The socket's inode, which names its line in /proc/net/udp.
+    inode: Option<u64>,
+    /// What this socket has added to the shared total so far.
+    counted: u64,
+    next_read: std::time::Instant,
+}
+
+impl KernelDrops {
+    fn new(socket: &UdpSocket) -> Self {
+        KernelDrops { inode: socket_inode(socket), counted: 0, next_read: std::time::Instant::now() }
+    }
+
+    /// Adds what the kernel dropped since the last reading to `total`.
+    fn update(&mut self, total: &AtomicU64) {
+        let now = std::time::Instant::now();
+        if now < self.next_read {
+            return;
+        }
+        self.next_read = now + Duration::from_secs(1);
+        let Some(drops) = self.inode.and_then(|inode| proc_net_udp_drops(inode, &read_proc_net_udp())) else {
+            return;
+        };
+        if drops > self.counted {
+            total.fetch_add(drops - self.counted, Ordering::Relaxed);
+            self.counted = drops;
+        }
+    }
+}
+
+#[cfg(target_os = "linux")]
+fn socket_inode(socket: &UdpSocket) -> Option<u64> {
+    use std::os::unix::fs::MetadataExt;
+    use std::os::unix::io::AsRawFd;
+    std::fs::metadata(format!("/proc/self/fd/{}", socket.as_raw_fd())).ok().map(|m| m.ino())
+}
+
+#[cfg(not(target_os = "linux"))]
+fn socket_inode(_: &UdpSocket) -> Option<u64> {
+    None
+}
+
+fn read_proc_net_udp() -> String {
+    std::fs::read_to_string("/proc/net/udp").unwrap_or_default()
+}
+
+/// The `drops` column of the /proc/net/udp line whose inode (column 10) is `inode`.
+fn proc_net_udp_drops(inode: u64, table: &str) -> Option<u64> {
+    table.lines().skip(1).find_map(|line| {
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        (fields.get(9)?.parse::<u64>().ok()? == inode).then(|| fields.last()?.parse().ok())?
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_drops_column_of_this_sockets_line_is_read() {
+        let table = "  sl  local_address rem_address   st tx_queue rx_queue tr tm->when retrnsmt   uid  timeout inode ref pointer drops\n\
+            \x20 1: 0100007F:0035 00000000:0000 07 00000000:00000000 00:00000000 00000000   101        0 18826 2 0000000000000000 0\n\
+            \x20 2: 340706EC:1A16 00000000:0000 07 00000000:00000000 00:00000000 00000000     0        0 77123 2 0000000000000000 42\n";
+        assert_eq!(proc_net_udp_drops(77123, table), Some(42));
+        assert_eq!(proc_net_udp_drops(18826, table), Some(0));
+        assert_eq!(proc_net_udp_drops(5, table), None);
+    }
+
+    /// A socket whose small receive buffer overflows (nobody reads it): the kernel's drops
+    /// are counted, as the listener's summary reports them.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn datagrams_the_kernel_dropped_are_counted() {
+        let socket = bind_shared("127.0.0.1:0".parse().unwrap(), Ipv4Addr::LOCALHOST).unwrap();
+        socket2::SockRef::from(&socket).set_recv_buffer_size(4096).unwrap();
+        let inode = socket_inode(&socket).expect("the socket's inode");
+        assert_eq!(proc_net_udp_drops(inode, &read_proc_net_udp()), Some(0));
+        let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
+        for _ in 0..200 {
+            sender.send_to(&[0u8; 1000], socket.local_addr().unwrap()).unwrap();
+        }
+        let mut drops = KernelDrops::new(&socket);
+        let total = AtomicU64::new(0);
+        drops.update(&total);
+        // The buffer holds a few datagrams; the rest were dropped.
+        assert!(total.load(Ordering::Relaxed) > 150, "{}", total.load(Ordering::Relaxed));
+    }
+
+    /// A unicast endpoint on 0.0.0.0 listens on the interface given, not on every address.
+    #[test]
+    fn an_unspecified_unicast_endpoint_is_bound_to_the_interface() {
+        let socket = bind_shared("0.0.0.0:0".parse().unwrap(), Ipv4Addr::LOCALHOST).unwrap();
+        assert_eq!(socket.local_addr().unwrap().ip(), std::net::IpAddr::V4(Ipv4Addr::LOCALHOST));
+    }
 }
