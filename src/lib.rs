@@ -93,6 +93,8 @@ pub mod scenario;
 pub mod ship;
 #[cfg(feature = "sim")]
 pub mod sim;
+#[cfg(feature = "sim")]
+pub mod soak;
 
 // The tests of internals inside the crate name it as the integration tests do.
 #[cfg(test)]

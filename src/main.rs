@@ -51,6 +51,8 @@ enum Command {
     BenchDoppler(JsonArg),
     /// Benchmark decoding a capture, as a multiple of real time.
     BenchIngest(BenchIngestArgs),
+    /// Run hours of simulated radar time through the engine and display: memory and counters.
+    Soak(SoakArgs),
     /// Print the GPU adapter the other commands would use.
     Adapter,
     /// The operator's window (runs radar-ppi-view; `radar-ppi view --help`).
@@ -202,6 +204,32 @@ struct BenchArgs {
 }
 
 #[derive(Args)]
+struct SoakArgs {
+    /// The scene (its antenna turned at --rpm).
+    #[arg(long, value_name = "FILE", default_value = "assets/scenarios/harbour.toml")]
+    scenario: PathBuf,
+    /// Radar minutes to run.
+    #[arg(long, default_value_t = 60.0, value_parser = minutes)]
+    minutes: f64,
+    /// Antenna rotations per minute.
+    #[arg(long, default_value_t = 48.0)]
+    rpm: f64,
+    /// Raster width and height in pixels.
+    #[arg(long, default_value_t = 512)]
+    size: u32,
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: BackendArg,
+}
+
+/// Radar minutes for `soak`: more than one (the first minute is its reference), at most a day.
+fn minutes(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(m) if (1.0..=1440.0).contains(&m) => Ok(m),
+        _ => Err(format!("expected minutes from 1 to 1440, got {text}")),
+    }
+}
+
+#[derive(Args)]
 struct JsonArg {
     #[arg(long)]
     json: bool,
@@ -242,6 +270,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench_command(a),
         Command::BenchDoppler(a) => bench_doppler(a),
         Command::BenchIngest(a) => bench_ingest(a),
+        Command::Soak(a) => soak(a),
         Command::Adapter => adapter(),
         Command::View { args } => return view(&args),
     };
@@ -697,6 +726,24 @@ fn bench_doppler(a: JsonArg) -> Result<(), Failure> {
     bar.finish_and_clear();
     let report = report?;
     println!("{}", if a.json { report.to_json() } else { report.to_table() });
+    Ok(())
+}
+
+fn soak(a: SoakArgs) -> Result<(), Failure> {
+    let mut scenario = Scenario::load(&a.scenario).map_err(run_err)?;
+    scenario.radar.rpm = a.rpm;
+    scenario.validate().map_err(|e| usage(format!("--rpm: {e}")))?;
+    let config = PpiConfig::new(a.size, 1.0, 1);
+    config.validate().map_err(|e| usage(format!("--size: {e}")))?;
+    let gpu = gpu_or_cpu(a.backend, true, "soaking the CPU backend");
+    let backend = gpu.map_or(DisplayBackend::Cpu, |g| DisplayBackend::Gpu(Box::new(g)));
+    let sweep_s = 1.0 / scenario.radar.prf_hz;
+    let report = radar_ppi::soak::run(scenario, a.minutes * 60.0, a.size, backend, |t| {
+        eprintln!("{:.0} radar minutes, peak memory {:.1} MiB", t / 60.0, bench::peak_rss_mib())
+    })
+    .map_err(run_err)?;
+    println!("{}", report.lines());
+    println!("counters steady: {}", if report.counters_steady(sweep_s) { "yes" } else { "NO" });
     Ok(())
 }
 

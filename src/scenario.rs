@@ -267,11 +267,13 @@ impl Scenario {
     /// Parses and checks scenario text; the error names the key.
     pub fn parse(text: &str) -> Result<Self, String> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| shorten(e.to_string().trim_end()))?;
-        scenario.check()?;
+        scenario.validate()?;
         Ok(scenario)
     }
 
-    fn check(&self) -> Result<(), String> {
+    /// Checks every value against its range (after changing one in code); the error names
+    /// the key.
+    pub fn validate(&self) -> Result<(), String> {
         let r = &self.radar;
         positive("radar.frequency_hz", r.frequency_hz)?;
         within("radar.prf_hz", r.prf_hz, PRF_HZ.0, PRF_HZ.1)?;
