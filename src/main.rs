@@ -5,7 +5,8 @@
 //! Exit status: 0 done, 1 bad input or I/O, 2 bad arguments (clap's own usage errors
 //! included), with a one-line reason on stderr.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::Parser;
+use radar_ppi::cli::args::*;
 use radar_ppi::cli::{InputArgs, ScenarioRun, parse_lever_arm};
 use radar_ppi::doppler;
 use radar_ppi::engine::{DisplayBackend, DisplaySetup, DopplerSetup, Engine, EngineConfig};
@@ -13,235 +14,12 @@ use radar_ppi::gpu::GpuContext;
 use radar_ppi::ingest::convert::{Converter, Format};
 use radar_ppi::ingest::event::Event;
 use radar_ppi::ingest::input::{Input, Poll};
-use radar_ppi::{Interpolation, Orientation, PaletteKind, PpiConfig, Scenario, bench};
-use std::path::{Path, PathBuf};
+use radar_ppi::{Orientation, PpiConfig, Scenario, bench};
+use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-
-/// Most scans `doppler` simulates: the rows of every scan are held (≈ 200 bytes a target a
-/// scan), so this bounds the table's memory; 10,000 scans are hours of radar time.
-const MAX_SCANS: u32 = 10_000;
-
-#[derive(Parser)]
-#[command(
-    name = "radar-ppi",
-    version,
-    about = "Ship-radar PPI display engine: render, record, convert, Doppler, benchmarks"
-)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Draw an input (scenario, file or live UDP) to a PNG.
-    Render(RenderArgs),
-    /// Write an input as a radar-ppi recording (.rppi).
-    Record(RecordArgs),
-    /// Write an input as a recording (.rppi), a CAT240 capture (.pcap) or CAT240 blocks (.ast).
-    Convert(ConvertArgs),
-    /// Per-target radial velocities of a scenario or a recording with I/Q, as CSV or JSON.
-    Doppler(DopplerArgs),
-    /// Benchmark the display pipeline against the naive baseline.
-    Bench(BenchArgs),
-    /// Benchmark the Doppler estimator against simulated truth.
-    BenchDoppler(JsonArg),
-    /// Benchmark decoding a capture, as a multiple of real time.
-    BenchIngest(BenchIngestArgs),
-    /// Run hours of simulated radar time through the engine and display: memory and counters.
-    Soak(SoakArgs),
-    /// Print the GPU adapter the other commands would use.
-    Adapter,
-    /// The operator's window (runs radar-ppi-view; `radar-ppi view --help`).
-    #[command(disable_help_flag = true)]
-    View {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
-        args: Vec<String>,
-    },
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum BackendArg {
-    Gpu,
-    Cpu,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum OnOff {
-    On,
-    Off,
-}
-
-#[derive(Args)]
-struct RenderArgs {
-    #[command(flatten)]
-    input: InputArgs,
-    /// The PNG to write.
-    #[arg(long, value_name = "FILE.png")]
-    out: PathBuf,
-    /// Raster width and height in pixels.
-    #[arg(long, default_value_t = 1024)]
-    size: u32,
-    /// Display range in metres (default: the radar's own).
-    #[arg(long, value_name = "METRES")]
-    range: Option<f32>,
-    #[arg(long, default_value = "north-up", value_parser = ["north-up", "head-up"])]
-    orientation: String,
-    #[arg(long, default_value = "gray", value_parser = ["gray", "day", "dusk", "night"])]
-    palette: String,
-    /// Whole rotations to draw (default 1; live: until --seconds or Ctrl-C).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
-    rotations: Option<u32>,
-    /// Live: how long to listen, seconds.
-    #[arg(long, default_value_t = 10.0)]
-    seconds: f64,
-    #[arg(long, default_value = "linear", value_parser = ["linear", "hold", "average"])]
-    interp: String,
-    #[arg(long, value_enum, default_value_t = OnOff::On)]
-    despeckle: OnOff,
-    #[arg(long, default_value_t = 32)]
-    despeckle_threshold: u8,
-    #[arg(long, default_value_t = 1)]
-    n1: u32,
-    #[arg(long, default_value_t = 1)]
-    n2: u32,
-    #[arg(long, value_enum, default_value_t = OnOff::Off)]
-    despeckle_azimuth: OnOff,
-    /// Widest azimuth gap still interpolated, degrees.
-    #[arg(long, value_name = "DEG")]
-    max_gap: Option<f32>,
-    /// Trail persistence, 0..1 (0 = no trails).
-    #[arg(long, default_value_t = 0.0)]
-    trails: f32,
-    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
-    backend: BackendArg,
-    /// Draw Doppler: targets by compensated radial velocity (scenario), or the radar's own
-    /// VelocityTrack marks (capture).
-    #[arg(long)]
-    doppler: bool,
-    /// Say which adapter draws.
-    #[arg(long)]
-    verbose: bool,
-}
-
-#[derive(Args)]
-struct RecordArgs {
-    #[command(flatten)]
-    input: InputArgs,
-    #[arg(long, value_name = "FILE.rppi")]
-    out: PathBuf,
-    /// Scenario: whole rotations to record.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
-    rotations: u32,
-    /// Scenario: record coherent I/Q samples too.
-    #[arg(long)]
-    iq: bool,
-    /// Live: how long to listen, seconds.
-    #[arg(long, default_value_t = 10.0)]
-    seconds: f64,
-    /// Say the peak memory used.
-    #[arg(long)]
-    verbose: bool,
-}
-
-#[derive(Args)]
-struct ConvertArgs {
-    #[command(flatten)]
-    input: InputArgs,
-    /// The output; its extension says the format: .rppi, .pcap or .ast.
-    #[arg(long, value_name = "FILE")]
-    out: PathBuf,
-    /// zlib-compress CAT240 video.
-    #[arg(long)]
-    compress: bool,
-    /// Live: how long to listen, seconds.
-    #[arg(long, default_value_t = 10.0)]
-    seconds: f64,
-    /// Say the peak memory used.
-    #[arg(long)]
-    verbose: bool,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum TableFormat {
-    Csv,
-    Json,
-}
-
-#[derive(Args)]
-struct DopplerArgs {
-    #[command(flatten)]
-    input: InputArgs,
-    /// Scenario: scans to simulate (at most 10,000: every scan's rows are kept, for the
-    /// lever-arm fit and the table).
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=MAX_SCANS as i64))]
-    scans: u32,
-    /// Pulse-pair lag Δm, sweeps.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
-    lag: u32,
-    #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
-    format: TableFormat,
-    /// Antenna offset from the centre of gravity (body axes, metres), or auto to calibrate.
-    #[arg(long, value_name = "auto|X,Y,Z", allow_hyphen_values = true)]
-    lever_arm: Option<String>,
-    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
-    backend: BackendArg,
-    /// Video level at which a sample belongs to a target.
-    #[arg(long, value_name = "LEVEL")]
-    threshold: Option<u8>,
-}
-
-#[derive(Args)]
-struct BenchArgs {
-    #[arg(long)]
-    json: bool,
-    /// Seconds each measurement runs.
-    #[arg(long, default_value_t = 2.0)]
-    seconds: f64,
-}
-
-#[derive(Args)]
-struct SoakArgs {
-    /// The scene (its antenna turned at --rpm).
-    #[arg(long, value_name = "FILE", default_value = "assets/scenarios/harbour.toml")]
-    scenario: PathBuf,
-    /// Radar minutes to run.
-    #[arg(long, default_value_t = 60.0, value_parser = minutes)]
-    minutes: f64,
-    /// Antenna rotations per minute.
-    #[arg(long, default_value_t = 48.0)]
-    rpm: f64,
-    /// Raster width and height in pixels.
-    #[arg(long, default_value_t = 512)]
-    size: u32,
-    #[arg(long, value_enum, default_value = "cpu")]
-    backend: BackendArg,
-}
-
-/// Radar minutes for `soak`: more than one (the first minute is its reference), at most a day.
-fn minutes(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(m) if (1.0..=1440.0).contains(&m) => Ok(m),
-        _ => Err(format!("expected minutes from 1 to 1440, got {text}")),
-    }
-}
-
-#[derive(Args)]
-struct JsonArg {
-    #[arg(long)]
-    json: bool,
-}
-
-#[derive(Args)]
-struct BenchIngestArgs {
-    #[arg(long, value_name = "CAPTURE", default_value = "../shared/data/navico/halo_and_0183.pcap")]
-    input: PathBuf,
-    #[arg(long)]
-    json: bool,
-}
 
 /// Why a command failed: bad arguments (exit 2) or bad input, I/O or the device (exit 1).
 enum Failure {
@@ -344,14 +122,6 @@ fn interrupted(live: bool) -> Arc<AtomicBool> {
     flag
 }
 
-/// `--seconds` as a duration, refusing what is not a positive, representable time.
-fn listen_for(seconds: f64) -> Result<Duration, Failure> {
-    Duration::try_from_secs_f64(seconds)
-        .ok()
-        .filter(|d| !d.is_zero())
-        .ok_or_else(|| usage(format!("--seconds {seconds:?}: expected a positive number of seconds")))
-}
-
 /// The PNG path, checked before any work: its extension, and that its folder exists.
 fn png_out(out: &Path) -> Result<(), Failure> {
     if out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
@@ -376,23 +146,6 @@ fn save_png(image: &image::RgbaImage, out: &Path) -> Result<(), Failure> {
         let _ = std::fs::remove_file(&partial);
         run_err(format!("{}: {e}", out.display()))
     })
-}
-
-fn render_config(a: &RenderArgs) -> Result<PpiConfig, Failure> {
-    let mut config = PpiConfig::new(a.size, a.range.unwrap_or(1.0), 1);
-    config.orientation = a.orientation.parse::<Orientation>().map_err(usage)?;
-    config.palette = a.palette.parse::<PaletteKind>().map_err(usage)?;
-    config.interpolation = a.interp.parse::<Interpolation>().map_err(usage)?;
-    config.despeckle.enabled = a.despeckle == OnOff::On;
-    config.despeckle.threshold = a.despeckle_threshold;
-    config.despeckle.n1 = a.n1;
-    config.despeckle.n2 = a.n2;
-    config.despeckle.along_azimuth = a.despeckle_azimuth == OnOff::On;
-    config.max_gap_deg = a.max_gap.unwrap_or(config.max_gap_deg);
-    config.trail_persistence = a.trails;
-    // The sample count comes from the first sweep; everything else is checked now.
-    config.validate().map_err(usage)?;
-    Ok(config)
 }
 
 /// The GPU asked for, or the CPU reference when there is none (said on stderr, with what
@@ -428,9 +181,9 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
         return Err(usage("--scenario, --input or --udp is required"));
     }
     png_out(&a.out)?;
-    let config = render_config(&a)?;
+    let config = render_config(&a).map_err(usage)?;
     let live = a.input.udp.is_some();
-    let deadline = if live { Some(Instant::now() + listen_for(a.seconds)?) } else { None };
+    let deadline = if live { Some(Instant::now() + listen_for(a.seconds).map_err(usage)?) } else { None };
     let rotations = a.rotations.or((!live).then_some(1));
     let scenario = a.input.load_scenario().map_err(run_err)?;
     let (doppler_setup, v_max) = match (&scenario, a.doppler) {
@@ -605,7 +358,7 @@ fn write_out(
     seconds: f64,
 ) -> Result<(), Failure> {
     let live = args.udp.is_some();
-    let deadline = if live { Some(Instant::now() + listen_for(seconds)?) } else { None };
+    let deadline = if live { Some(Instant::now() + listen_for(seconds).map_err(usage)?) } else { None };
     if !args.given() {
         return Err(usage("--scenario, --input or --udp is required"));
     }

@@ -2,6 +2,8 @@
 //! argument group, and what they open: a scenario, a file, or a radar live on UDP, always as
 //! an `Input` the engine reads.
 
+pub mod args;
+
 use crate::engine::SourceChoice;
 use crate::ingest::input::{Input, InputError};
 use crate::ingest::nmea::AttitudeSigns;

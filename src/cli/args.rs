@@ -1,0 +1,302 @@
+//! The command line of `radar-ppi` as clap types, and the checks of its arguments that need
+//! no input (run before any work, so a bad argument is exit 2 at once). The binary
+//! (`src/main.rs`) runs the commands; these types live in the library so that the fuzz
+//! target `cli` can drive the same parser and checks.
+
+use super::InputArgs;
+use crate::{Interpolation, Orientation, PaletteKind, PpiConfig};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Most scans `doppler` simulates: the rows of every scan are held (≈ 200 bytes a target a
+/// scan), so this bounds the table's memory; 10,000 scans are hours of radar time.
+pub const MAX_SCANS: u32 = 10_000;
+
+/// The command line of `radar-ppi`.
+#[derive(Parser)]
+#[command(
+    name = "radar-ppi",
+    version,
+    about = "Ship-radar PPI display engine: render, record, convert, Doppler, benchmarks"
+)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Subcommand)]
+pub enum Command {
+    /// Draw an input (scenario, file or live UDP) to a PNG.
+    Render(RenderArgs),
+    /// Write an input as a radar-ppi recording (.rppi).
+    Record(RecordArgs),
+    /// Write an input as a recording (.rppi), a CAT240 capture (.pcap) or CAT240 blocks (.ast).
+    Convert(ConvertArgs),
+    /// Per-target radial velocities of a scenario or a recording with I/Q, as CSV or JSON.
+    Doppler(DopplerArgs),
+    /// Benchmark the display pipeline against the naive baseline.
+    Bench(BenchArgs),
+    /// Benchmark the Doppler estimator against simulated truth.
+    BenchDoppler(JsonArg),
+    /// Benchmark decoding a capture, as a multiple of real time.
+    BenchIngest(BenchIngestArgs),
+    /// Run hours of simulated radar time through the engine and display: memory and counters.
+    Soak(SoakArgs),
+    /// Print the GPU adapter the other commands would use.
+    Adapter,
+    /// The operator's window (runs radar-ppi-view; `radar-ppi view --help`).
+    #[command(disable_help_flag = true)]
+    View {
+        /// The viewer's own arguments.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
+}
+
+/// Where a command's GPU work runs.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BackendArg {
+    /// The GPU (the CPU reference when there is none).
+    Gpu,
+    /// The CPU reference.
+    Cpu,
+}
+
+/// A switch.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OnOff {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+/// `render`'s arguments.
+#[derive(Args)]
+pub struct RenderArgs {
+    /// What to read.
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The PNG to write.
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+    /// Raster width and height in pixels.
+    #[arg(long, default_value_t = 1024)]
+    pub size: u32,
+    /// Display range in metres (default: the radar's own).
+    #[arg(long, value_name = "METRES")]
+    pub range: Option<f32>,
+    /// North-up (from the heading) or head-up.
+    #[arg(long, default_value = "north-up", value_parser = ["north-up", "head-up"])]
+    pub orientation: String,
+    /// The colours levels are painted in.
+    #[arg(long, default_value = "gray", value_parser = ["gray", "day", "dusk", "night"])]
+    pub palette: String,
+    /// Whole rotations to draw (default 1; live: until --seconds or Ctrl-C).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub rotations: Option<u32>,
+    /// Live: how long to listen, seconds.
+    #[arg(long, default_value_t = 10.0)]
+    pub seconds: f64,
+    /// How pixels between two real sweeps are filled.
+    #[arg(long, default_value = "linear", value_parser = ["linear", "hold", "average"])]
+    pub interp: String,
+    /// Solitary-data removal along range.
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    pub despeckle: OnOff,
+    /// The level at and above which a sample counts as data, for despeckle.
+    #[arg(long, default_value_t = 32)]
+    pub despeckle_threshold: u8,
+    /// Despeckle window before a sample, samples.
+    #[arg(long, default_value_t = 1)]
+    pub n1: u32,
+    /// Despeckle window after a sample, samples.
+    #[arg(long, default_value_t = 1)]
+    pub n2: u32,
+    /// Solitary-data removal along azimuth too.
+    #[arg(long, value_enum, default_value_t = OnOff::Off)]
+    pub despeckle_azimuth: OnOff,
+    /// Widest azimuth gap still interpolated, degrees.
+    #[arg(long, value_name = "DEG")]
+    pub max_gap: Option<f32>,
+    /// Trail persistence, 0..1 (0 = no trails).
+    #[arg(long, default_value_t = 0.0)]
+    pub trails: f32,
+    /// Where the work runs.
+    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
+    pub backend: BackendArg,
+    /// Draw Doppler: targets by compensated radial velocity (scenario), or the radar's own
+    /// VelocityTrack marks (capture).
+    #[arg(long)]
+    pub doppler: bool,
+    /// Say which adapter draws.
+    #[arg(long)]
+    pub verbose: bool,
+}
+
+/// `record`'s arguments.
+#[derive(Args)]
+pub struct RecordArgs {
+    /// What to read.
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The file to write.
+    #[arg(long, value_name = "FILE.rppi")]
+    pub out: PathBuf,
+    /// Scenario: whole rotations to record.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub rotations: u32,
+    /// Scenario: record coherent I/Q samples too.
+    #[arg(long)]
+    pub iq: bool,
+    /// Live: how long to listen, seconds.
+    #[arg(long, default_value_t = 10.0)]
+    pub seconds: f64,
+    /// Say the peak memory used.
+    #[arg(long)]
+    pub verbose: bool,
+}
+
+/// `convert`'s arguments.
+#[derive(Args)]
+pub struct ConvertArgs {
+    /// What to read.
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The output; its extension says the format: .rppi, .pcap or .ast.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// zlib-compress CAT240 video.
+    #[arg(long)]
+    pub compress: bool,
+    /// Live: how long to listen, seconds.
+    #[arg(long, default_value_t = 10.0)]
+    pub seconds: f64,
+    /// Say the peak memory used.
+    #[arg(long)]
+    pub verbose: bool,
+}
+
+/// How `doppler` writes its table.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TableFormat {
+    /// Comma-separated values, a header line first.
+    Csv,
+    /// A JSON array of rows.
+    Json,
+}
+
+/// `doppler`'s arguments.
+#[derive(Args)]
+pub struct DopplerArgs {
+    /// What to read.
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Scenario: scans to simulate (at most 10,000: every scan's rows are kept, for the
+    /// lever-arm fit and the table).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=MAX_SCANS as i64))]
+    pub scans: u32,
+    /// Pulse-pair lag Δm, sweeps.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub lag: u32,
+    /// The table format.
+    #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
+    pub format: TableFormat,
+    /// Antenna offset from the centre of gravity (body axes, metres), or auto to calibrate.
+    #[arg(long, value_name = "auto|X,Y,Z", allow_hyphen_values = true)]
+    pub lever_arm: Option<String>,
+    /// Where the work runs.
+    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
+    pub backend: BackendArg,
+    /// Video level at which a sample belongs to a target.
+    #[arg(long, value_name = "LEVEL")]
+    pub threshold: Option<u8>,
+}
+
+/// `bench`'s arguments.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Seconds each measurement runs.
+    #[arg(long, default_value_t = 2.0)]
+    pub seconds: f64,
+}
+
+/// `soak`'s arguments.
+#[derive(Args)]
+pub struct SoakArgs {
+    /// The scene (its antenna turned at --rpm).
+    #[arg(long, value_name = "FILE", default_value = "assets/scenarios/harbour.toml")]
+    pub scenario: PathBuf,
+    /// Radar minutes to run.
+    #[arg(long, default_value_t = 60.0, value_parser = minutes)]
+    pub minutes: f64,
+    /// Antenna rotations per minute.
+    #[arg(long, default_value_t = 48.0)]
+    pub rpm: f64,
+    /// Raster width and height in pixels.
+    #[arg(long, default_value_t = 512)]
+    pub size: u32,
+    /// Where the work runs.
+    #[arg(long, value_enum, default_value = "cpu")]
+    pub backend: BackendArg,
+}
+
+/// Radar minutes for `soak`: more than one (the first minute is its reference), at most a day.
+pub fn minutes(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(m) if (1.0..=1440.0).contains(&m) => Ok(m),
+        _ => Err(format!("expected minutes from 1 to 1440, got {text}")),
+    }
+}
+
+/// Arguments of a command whose only choice is JSON output.
+#[derive(Args)]
+pub struct JsonArg {
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `bench-ingest`'s arguments.
+#[derive(Args)]
+pub struct BenchIngestArgs {
+    /// The capture to decode.
+    #[arg(long, value_name = "CAPTURE", default_value = "../shared/data/navico/halo_and_0183.pcap")]
+    pub input: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `--seconds` as a duration, refusing what is not a positive, representable time.
+pub fn listen_for(seconds: f64) -> Result<Duration, String> {
+    Duration::try_from_secs_f64(seconds)
+        .ok()
+        .filter(|d| !d.is_zero())
+        .ok_or_else(|| format!("--seconds {seconds:?}: expected a positive number of seconds"))
+}
+
+/// The display settings `render`'s arguments give, checked (the sample count comes later,
+/// from the first sweep).
+pub fn render_config(a: &RenderArgs) -> Result<PpiConfig, String> {
+    let mut config = PpiConfig::new(a.size, a.range.unwrap_or(1.0), 1);
+    config.orientation = a.orientation.parse::<Orientation>()?;
+    config.palette = a.palette.parse::<PaletteKind>()?;
+    config.interpolation = a.interp.parse::<Interpolation>()?;
+    config.despeckle.enabled = a.despeckle == OnOff::On;
+    config.despeckle.threshold = a.despeckle_threshold;
+    config.despeckle.n1 = a.n1;
+    config.despeckle.n2 = a.n2;
+    config.despeckle.along_azimuth = a.despeckle_azimuth == OnOff::On;
+    config.max_gap_deg = a.max_gap.unwrap_or(config.max_gap_deg);
+    config.trail_persistence = a.trails;
+    // The sample count comes from the first sweep; everything else is checked now.
+    config.validate()?;
+    Ok(config)
+}
