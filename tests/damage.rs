@@ -129,8 +129,8 @@ fn garbage_inside_a_capture_is_skipped_and_the_records_after_it_found() {
     assert!(kept + 64 >= all, "{kept} of {all}; {summary}");
 }
 
-/// A gzip capture cut in the middle keeps everything decoded before the cut: at least the
-/// spokes of the capture's first 45 % (the cut is at half its compressed length).
+/// A gzip capture (or recording) cut in the middle keeps everything decoded before the cut:
+/// at least the spokes of its first 45 % (the cut is at half its compressed length).
 #[test]
 fn a_cut_gzip_capture_keeps_what_came_before_the_cut() {
     let good = halo_bytes();
@@ -264,4 +264,66 @@ fn counts_no_run_can_use_are_bad_arguments() {
         assert_eq!(code, 2, "{args:?}: {err}");
     }
     assert_eq!(std::fs::read(out).unwrap(), b"an existing file", "the old output is intact");
+}
+
+/// The capture's first spoke with a range of 0 used to stop `render` as bad *arguments*
+/// (exit 2, with the usage). It is bad input, and one spoke of it: counted, skipped, and the
+/// picture drawn from the rest (exit 0).
+#[test]
+fn a_first_spoke_of_range_zero_is_skipped_not_reported_as_bad_arguments() {
+    let mut bad = halo_bytes();
+    let first_spoke_frame = pcap_records(&bad)
+        .into_iter()
+        .find(|&r| bad[r + 16 + 20..r + 16 + 22] == [0x20, 0] && bad[r + 16 + 42 + 8] == 24)
+        .expect("a spoke frame's first fragment");
+    // Ethernet 14 + IPv4 20 + UDP 8, the frame's 8-byte header; large range at 6, small at 12.
+    let spoke = first_spoke_frame + 16 + 42 + 8;
+    bad[spoke + 6..spoke + 8].fill(0);
+    bad[spoke + 12..spoke + 14].fill(0);
+    let path = temp("range0.pcap", &bad);
+    let out = temp("range0.png", b"");
+    let (code, err) = radar_ppi(&[
+        "render",
+        "--input",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "128",
+        "--backend",
+        "cpu",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("1 sweeps no display could be built from"), "{err}");
+    assert!(image::open(&out).unwrap().to_rgba8().pixels().filter(|p| p.0[0] > 0).count() > 1000, "a picture");
+}
+
+/// A corpus made here: 40 single bit flips at random places in the HALO capture and in its
+/// recording (headers and payloads alike). Each keeps at least 95 % of the spokes (a flip
+/// costs at most the record it hits: one frame of 32 spokes is 0.5 %), and reading them all
+/// keeps this process under 200 MiB: memory is a record, not a file.
+#[test]
+fn random_bit_flips_cost_at_most_the_record_they_hit() {
+    use radar_ppi::ingest::convert::{Converter, Format};
+    let capture = halo_bytes();
+    let pcap = temp("flip-source.pcap", &capture);
+    let rppi = pcap.with_file_name("flip-source.rppi");
+    let mut converter = Converter::create(&rppi, Format::Recording, false).unwrap();
+    for event in Input::open(&pcap, &AttitudeSigns::default()).unwrap() {
+        converter.write(&event).unwrap();
+    }
+    converter.finish().unwrap();
+    let mut rng = radar_ppi::sim::rng::Rng::new(10);
+    for (name, good) in [("pcap", capture), ("rppi", std::fs::read(&rppi).unwrap())] {
+        let (all, _) = sweeps(&temp(&format!("flip-good.{name}"), &good));
+        for k in 0..40 {
+            let mut bad = good.clone();
+            let at = 24 + (rng.uniform() * (bad.len() - 24) as f64) as usize;
+            bad[at] ^= 1 << (rng.next_u64() % 8);
+            let (kept, summary) = sweeps(&temp(&format!("flip{k}.{name}"), &bad));
+            assert!(kept * 100 >= all * 95, "{name}, bit flip at byte {at}: {kept} of {all}; {summary}");
+        }
+    }
+    let peak = radar_ppi::bench::peak_rss_mib();
+    assert!(peak < 200.0, "peak memory {peak} MiB");
 }
