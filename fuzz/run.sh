@@ -32,4 +32,4 @@ seed() {
 }
 seed
 RUSTC_BOOTSTRAP=1 cargo fuzz run -O "$target" "$corpus" -- -max_total_time="$seconds" -print_final_stats=1 2>&1 |
-    grep -E "^#[0-9]+ *(DONE|pulse)|stat::number_of_executed_units|cov:|ERROR|panicked" | tail -4
+    grep -E "^#[0-9]+ *(DONE|pulse)|^Done [0-9]+ runs|stat::number_of_executed_units|ERROR|panicked|error" | tail -5
