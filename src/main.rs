@@ -362,12 +362,12 @@ fn write_out(
     if !args.given() {
         return Err(usage("--scenario, --input or --udp is required"));
     }
-    let mut input = args.open(run).map_err(run_err)?;
     if let Some(i) = &args.input
         && std::fs::canonicalize(i).ok() == std::fs::canonicalize(out).ok()
     {
         return Err(usage(format!("--out {} is the input: write to another file", out.display())));
     }
+    let mut input = args.open(run).map_err(run_err)?;
     let mut writer = Converter::create(out, format, compress).map_err(run_err)?;
     let mut engine = Engine::new(EngineConfig { source: args.radar, ..Default::default() });
     let stop = interrupted(live);

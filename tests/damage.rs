@@ -327,3 +327,27 @@ fn random_bit_flips_cost_at_most_the_record_they_hit() {
     let peak = radar_ppi::bench::peak_rss_mib();
     assert!(peak < 200.0, "peak memory {peak} MiB");
 }
+
+/// Outputs are never destroyed: `--out` is checked before any work (its extension, its
+/// folder, that it is not the input), and written to a temporary file renamed on success.
+/// `record` used to truncate its `--out` before finding that the scenario did not exist
+/// (12 bytes left of 23 MB), and to destroy its own input.
+#[test]
+fn a_failed_run_leaves_the_old_output_intact() {
+    let old = b"RPPIREC\n an old recording the user wants to keep".to_vec();
+    let out = temp("keep.rppi", &old);
+    let out_s = out.to_str().unwrap();
+    let cases: [(&[&str], i32); 4] = [
+        (&["record", "--scenario", "/nonexistent.toml", "--out", out_s], 1),
+        (&["record", "--input", out_s, "--out", out_s], 2),
+        (&["render", "--scenario", "/nonexistent.toml", "--out", "/nonexistent-dir/x.png"], 1),
+        (&["render", "--input", out_s, "--out", "x.jpeg"], 2),
+    ];
+    for (args, expected) in cases {
+        let started = std::time::Instant::now();
+        let (code, err) = radar_ppi(args);
+        assert_eq!(code, expected, "{args:?}: {err}");
+        assert!(started.elapsed().as_secs() < 5, "{args:?}: refused before any work");
+        assert_eq!(std::fs::read(&out).unwrap(), old, "{args:?}: the old output is intact");
+    }
+}

@@ -263,3 +263,14 @@ fn a_live_radar_on_udp_multicast_is_drawn_as_it_arrives() {
     assert_eq!(app.dropped_sweeps(), 0);
     assert_eq!(app.ownship.heading_deg.map(|h| h.round()), Some(296.0), "north-up from the spokes' heading");
 }
+
+/// A window no surface can have (`--window 100000x100000` was accepted, and the device then
+/// refused it) is a bad argument, said before any window opens; 16384 points still are.
+#[test]
+fn an_impossible_window_size_is_a_bad_argument() {
+    let args = |w: &str| vec!["--window".to_string(), w.to_string()];
+    let err = ViewOptions::parse(&args("100000x100000")).err().expect("refused");
+    assert_eq!(err.exit_code(), 2);
+    assert!(err.to_string().contains("16384x16384"), "{err}");
+    assert!(ViewOptions::parse(&args("16384x800")).is_ok());
+}
