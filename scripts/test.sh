@@ -9,3 +9,7 @@ cargo build --release --locked --workspace
 # Which adapter the GPU tests will get (their own output is captured when they pass).
 ./target/release/radar-ppi adapter || echo "no GPU adapter: GPU tests will skip (or fail under RADAR_PPI_REQUIRE_GPU=1)"
 cargo test --release --locked --workspace "$@"
+# The parsers' tests again in the dev profile, where integer overflow panics instead of
+# wrapping: a count taken from input that could wrap fails here.
+cargo test --locked -p radar-ppi --test damage --test recording --test navico --test asterix --test nmea \
+    --test streaming --test geometry
