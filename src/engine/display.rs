@@ -128,8 +128,9 @@ impl Display {
                     self.ppi = Some(ppi);
                     Ok(true)
                 }
-                // The sweep's fault, not the setup's: the next good one builds the display.
-                Err(PpiError::Config(_)) if self.setup_valid() => {
+                // The sweep's fault, not the setup's (a count or range no display, or not this
+                // device, can take): the next good one builds the display.
+                Err(PpiError::Config(_) | PpiError::Gpu(GpuError::Limit(_))) if self.setup_valid() => {
                     self.unusable += 1;
                     Ok(false)
                 }
@@ -140,7 +141,12 @@ impl Display {
         if n > width && n <= MAX_SAMPLES {
             let mut config = ppi.config().clone();
             config.samples = n.max(width.saturating_mul(2)).min(MAX_SAMPLES);
-            self.rebuild(config)?;
+            match self.rebuild(config) {
+                // Wider than this device's limits: the display stays as it is, and the sweep
+                // is skipped as too long (counted by the planner).
+                Ok(()) | Err(PpiError::Gpu(GpuError::Limit(_))) => {}
+                Err(e) => return Err(e),
+            }
         }
         Ok(true)
     }
