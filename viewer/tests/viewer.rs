@@ -269,7 +269,7 @@ fn a_live_radar_on_udp_multicast_is_drawn_as_it_arrives() {
 #[test]
 fn an_impossible_window_size_is_a_bad_argument() {
     let args = |w: &str| vec!["--window".to_string(), w.to_string()];
-    let err = ViewOptions::parse(&args("100000x100000")).err().expect("refused");
+    let err = ViewOptions::parse(&args("100000x100000")).expect_err("refused");
     assert_eq!(err.exit_code(), 2);
     assert!(err.to_string().contains("16384x16384"), "{err}");
     assert!(ViewOptions::parse(&args("16384x800")).is_ok());
