@@ -16,7 +16,8 @@ seed() {
     tmp=$(mktemp -d)
     case $target in
         pcap) head -c 60000 $shared/navico/halo_and_0183.pcap >"$corpus/halo"
-              gunzip -c $shared/navico/br24_davy.pcapng.gz | head -c 60000 >"$corpus/br24" ;;
+              gunzip -c $shared/navico/br24_davy.pcapng.gz >"$tmp/br24"
+              head -c 60000 "$tmp/br24" >"$corpus/br24" ;;
         navico) head -c 17300 $shared/navico/halo_and_0183.pcap | tail -c 17168 >"$corpus/frame" ;;
         asterix) $bin convert --input $shared/navico/halo_and_0183.pcap --out "$tmp/h.ast" >/dev/null 2>&1
                  head -c 20000 "$tmp/h.ast" >"$corpus/halo" ;;
