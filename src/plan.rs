@@ -38,8 +38,9 @@ pub struct SweepCounters {
     pub no_heading: u64,
     /// Skipped: time earlier than the clock (the last believed sweep's time).
     pub time_backwards: u64,
-    /// Drawn, but their time was not believed: far ahead of the clock, and the next sweep
-    /// did not agree (one damaged timestamp).
+    /// Drawn while their time was off the clock: more than 10 s ahead of it, before a later
+    /// sweep agreed (one damaged timestamp; or the first sweeps of a real jump). A time less
+    /// than 10 s ahead is believed at once.
     pub time_outliers: u64,
     /// Accepted sweeps whose display azimuth went backwards (drawn without interpolation).
     pub backward_swings: u64,
@@ -190,6 +191,10 @@ impl Planner {
 
     pub fn counters(&self) -> SweepCounters {
         self.counters
+    }
+
+    pub fn set_counters(&mut self, counters: SweepCounters) {
+        self.counters = counters;
     }
 
     /// Chunks a batch may reach before it is closed: one rotation's worth of pixels.

@@ -190,6 +190,11 @@ impl Ppi {
         self.planner.counters()
     }
 
+    /// Continues the counts of the display this one replaces (the engine's rebuilds).
+    pub(crate) fn carry_counters(&mut self, counters: SweepCounters) {
+        self.planner.set_counters(counters)
+    }
+
     /// The first error the GPU reported while drawing since the last call (a device lost, out
     /// of memory); the picture may be incomplete from then on.
     pub fn take_error(&mut self) -> Option<GpuError> {

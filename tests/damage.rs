@@ -125,8 +125,15 @@ fn garbage_inside_a_capture_is_skipped_and_the_records_after_it_found() {
         *b = (k * 7919 % 251) as u8;
     }
     let (kept, summary) = sweeps(&temp("garbage.pcap", &bad));
-    // 20 kB of damage is at most two spoke frames of 17 kB each (64 spokes) lost.
-    assert!(kept + 64 >= all, "{kept} of {all}; {summary}");
+    // 20 kB of damage is at most two spoke frames of 17 kB each (64 spokes) lost — and one
+    // more on either side when the damage cuts into a record header (96 in all).
+    assert!(kept + 96 >= all, "{kept} of {all}; {summary}");
+    // Zeros (a block the disk lost) look like empty records at time 0: they are not records,
+    // and do not become the time the records after them are judged by.
+    let mut zeroed = good.clone();
+    zeroed[from + 3..from + 20_003].fill(0);
+    let (kept, summary) = sweeps(&temp("zeroed.pcap", &zeroed));
+    assert!(kept + 96 >= all, "zeroed: {kept} of {all}; {summary}");
 }
 
 /// A gzip capture (or recording) cut in the middle keeps everything decoded before the cut:

@@ -141,6 +141,8 @@ fn the_display_range_follows_the_radar_unless_the_user_fixed_it() {
         }
         e.finish().unwrap();
         assert_eq!(e.display().unwrap().config().display_range_m, expected, "fixed {fixed:?}");
+        // The rebuilt display carries on counting: every sweep pushed, once.
+        assert_eq!(e.display().unwrap().counters().received, 2 * 2048 + 10, "fixed {fixed:?}");
         let picture = e.image().unwrap().unwrap();
         let radius = (1000.0 / expected * 128.0) as u32;
         assert!(lit(&picture, 128 + radius, 128), "fixed {fixed:?}: echo at {radius} px");

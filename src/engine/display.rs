@@ -23,10 +23,11 @@ pub enum DisplayBackend {
 /// How to build a display.
 #[derive(Clone, Debug)]
 pub struct DisplaySetup {
-    /// Its settings; `samples` comes from the first sweep drawn, and `display_range_m` too
-    /// when `range_from_input` is set.
+    /// Its settings; `samples` comes from the first sweep drawn (the ring grows for longer
+    /// ones), and `display_range_m` too when `range_from_input` is set.
     pub config: PpiConfig,
-    /// Take the display range from the first sweep's own range.
+    /// Take the display range from the radar: the first sweep's range, then the range the
+    /// radar has changed to, at the next pass of the bow (off once the user sets a range).
     pub range_from_input: bool,
     /// Where it draws.
     pub backend: DisplayBackend,
@@ -42,8 +43,11 @@ impl DisplaySetup {
 /// Sweeps kept for a redraw before a rotation's length is known, and at most.
 const HISTORY_DEFAULT: usize = 4096;
 const HISTORY_MAX: usize = 16_384;
-/// Samples the history holds at most (a rotation of very long sweeps is cut to this).
+/// Samples the history holds at most (a rotation of very long sweeps is cut to this), and
+/// the radar's Doppler marks of a rotation too.
 const HISTORY_BYTES: usize = 64 << 20;
+/// Sweeps in a row that must share a new range before the display follows it.
+const RANGE_AGREE: u32 = 16;
 
 pub(crate) struct Display {
     setup: DisplaySetup,
@@ -61,8 +65,13 @@ pub(crate) struct Display {
     up_deg: f64,
     /// Sweeps before the display existed that no display could be built from.
     pub(crate) unusable: u64,
-    /// The range of the last sweep with a sound one, metres.
-    radar_range_m: Option<f32>,
+    /// The radar's range now: the last sound sweep's, metres, and how many sweeps in a row
+    /// have had it.
+    radar_range: Option<(f32, u32)>,
+    /// Samples in `marks`.
+    marks_bytes: usize,
+    /// The widest ring this device could not build, less one (growth stops there).
+    width_ceiling: u32,
 }
 
 impl Display {
@@ -78,7 +87,9 @@ impl Display {
             last_marks: Vec::new(),
             up_deg: 0.0,
             unusable: 0,
-            radar_range_m: None,
+            radar_range: None,
+            marks_bytes: 0,
+            width_ceiling: MAX_SAMPLES,
         }
     }
 
@@ -95,12 +106,16 @@ impl Display {
         if !self.fit(&sweep)? {
             return Ok(());
         }
-        if sweep.range_m > 0.0 && sweep.range_m <= MAX_RANGE_M {
-            self.radar_range_m = Some(sweep.range_m);
+        if sound(&sweep) {
+            self.radar_range = match self.radar_range {
+                Some((r, n)) if r == sweep.range_m => Some((r, n.saturating_add(1))),
+                _ => Some((sweep.range_m, 1)),
+            };
         }
         // At most a long rotation's worth: an antenna that never passes the bow (a sector
         // scan) does not grow the list.
-        if !sweep.doppler.is_empty() && self.marks.len() < HISTORY_MAX {
+        if !sweep.doppler.is_empty() && self.marks.len() < HISTORY_MAX && self.marks_bytes < HISTORY_BYTES {
+            self.marks_bytes += sweep.amplitude.len() + sweep.doppler.len() * 4;
             self.marks.push(sweep.clone());
         }
         self.pending.push(sweep);
@@ -130,7 +145,11 @@ impl Display {
                 }
                 // The sweep's fault, not the setup's (a count or range no display, or not this
                 // device, can take): the next good one builds the display.
-                Err(PpiError::Config(_) | PpiError::Gpu(GpuError::Limit(_))) if self.setup_valid() => {
+                Err(PpiError::Config(_)) if self.setup_valid() => {
+                    self.unusable += 1;
+                    Ok(false)
+                }
+                Err(PpiError::Gpu(GpuError::Limit(_))) if self.setup_builds() => {
                     self.unusable += 1;
                     Ok(false)
                 }
@@ -138,24 +157,41 @@ impl Display {
             };
         };
         let width = ppi.config().samples;
-        if n > width && n <= MAX_SAMPLES {
+        // Only a sound sweep widens the ring: a damaged one is skipped by the planner anyway.
+        if n > width && n <= self.width_ceiling && sound(sweep) {
             let mut config = ppi.config().clone();
-            config.samples = n.max(width.saturating_mul(2)).min(MAX_SAMPLES);
-            match self.rebuild(config) {
-                // Wider than this device's limits: the display stays as it is, and the sweep
-                // is skipped as too long (counted by the planner).
-                Ok(()) | Err(PpiError::Gpu(GpuError::Limit(_))) => {}
+            config.samples = n.max(width.saturating_mul(2)).min(self.width_ceiling);
+            match self.rebuild(config.clone()) {
+                Ok(()) => {}
+                // Wider than this device can take: the display stays as it is, never tries
+                // that width again, and the sweep is skipped as too long (by the planner).
+                Err(PpiError::Gpu(GpuError::Limit(_))) => self.width_ceiling = config.samples - 1,
                 Err(e) => return Err(e),
             }
         }
         Ok(true)
     }
 
-    /// The display built again with `config`, the sweeps kept redrawn on it.
+    /// True when the setup's own settings build on this device (with one sample of a 1 m
+    /// range), so a device limit met at the first sweep is the sweep's fault.
+    fn setup_builds(&self) -> bool {
+        let mut c = self.setup.config.clone();
+        c.samples = 1;
+        if self.setup.range_from_input {
+            c.display_range_m = 1.0;
+        }
+        self.build(c).is_ok()
+    }
+
+    /// The display built again with `config`, the sweeps kept redrawn on it; its counters
+    /// carry on from the old one's (the redrawn sweeps were counted once already).
     fn rebuild(&mut self, config: PpiConfig) -> Result<(), PpiError> {
         self.flush()?;
         let mut ppi = self.build(config)?;
         push_turned(&mut ppi, self.history.make_contiguous(), self.up_deg);
+        if let Some(old) = &self.ppi {
+            ppi.carry_counters(old.counters());
+        }
         let error = ppi.take_error();
         self.ppi = Some(ppi);
         error.map_or(Ok(()), |e| Err(e.into()))
@@ -222,11 +258,13 @@ impl Display {
     pub(crate) fn bow_pass(&mut self, sweeps_per_rotation: Option<usize>) -> Result<(), PpiError> {
         self.flush()?;
         self.last_marks = std::mem::take(&mut self.marks);
+        self.marks_bytes = 0;
         if let Some(n) = sweeps_per_rotation {
             self.history_len = (n + n / 8 + 2).min(HISTORY_MAX);
         }
-        let radar = self.radar_range_m.filter(|_| self.setup.range_from_input);
-        if let (Some(range), Some(ppi)) = (radar, &self.ppi)
+        // A range the last RANGE_AGREE sweeps agree on: one damaged sweep does not move it.
+        let radar = self.radar_range.filter(|&(_, n)| n >= RANGE_AGREE && self.setup.range_from_input);
+        if let (Some((range, _)), Some(ppi)) = (radar, &self.ppi)
             && range != ppi.config().display_range_m
         {
             let config = PpiConfig { display_range_m: range, ..ppi.config().clone() };
@@ -259,6 +297,11 @@ impl Display {
         }
         self.rebuild(config)
     }
+}
+
+/// True when a sweep's time, azimuth and range are usable (the planner's own test).
+fn sound(s: &Sweep) -> bool {
+    s.time_s.is_finite() && s.azimuth_deg.is_finite() && s.range_m > 0.0 && s.range_m <= MAX_RANGE_M
 }
 
 /// Draws sweeps, their headings turned by `up_deg` (copies only when it is not zero).

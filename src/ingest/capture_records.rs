@@ -22,7 +22,7 @@ const MAX_RECORD: usize = 262_144;
 /// Largest pcapng block: a packet of `MAX_RECORD` with its header and options.
 const MAX_BLOCK: usize = MAX_RECORD + 65_536;
 /// A record found while resynchronising must be this close in time to the last good one (s).
-const RESYNC_WINDOW_S: i64 = 86_400;
+const RESYNC_WINDOW_S: u64 = 86_400;
 /// Bytes read from the input at a time.
 const CHUNK: usize = 65_536;
 
@@ -44,7 +44,8 @@ pub(crate) struct FramingStats {
     pub resynced: u64,
     /// Bytes skipped doing so.
     pub skipped_bytes: u64,
-    /// pcapng blocks whose framing was sound but whose content `pcap-parser` refused.
+    /// pcapng blocks whose framing was sound but whose content `pcap-parser` refused, or
+    /// packets of an interface never described.
     pub bad_blocks: u64,
 }
 
@@ -84,11 +85,13 @@ impl Buffer {
     /// True when `n` bytes from `at` are buffered (reading more as needed); false when the
     /// input ends (or fails) first.
     fn have(&mut self, at: usize, n: usize) -> bool {
-        let mut chunk = [0u8; CHUNK];
         while self.bytes.len() < at + n && !self.ended {
-            match self.input.read(&mut chunk) {
-                Ok(0) | Err(_) => self.ended = true,
-                Ok(k) => self.bytes.extend_from_slice(&chunk[..k]),
+            let old = self.bytes.len();
+            self.bytes.resize(old + CHUNK, 0);
+            let read = self.input.read(&mut self.bytes[old..]);
+            self.bytes.truncate(old + *read.as_ref().unwrap_or(&0));
+            if matches!(read, Ok(0) | Err(_)) {
+                self.ended = true;
             }
         }
         self.bytes.len() >= at + n
@@ -108,8 +111,8 @@ impl Buffer {
 pub(crate) struct Records {
     buffer: Buffer,
     format: Format,
-    /// Seconds of the last good record, for judging a record found while resynchronising.
-    last_s: Option<i64>,
+    /// The time records are judged by while resynchronising.
+    clock: RecordClock,
     last_time_s: f64,
     pub stats: FramingStats,
 }
@@ -140,6 +143,9 @@ impl Records {
                 }
                 other => format!("not a capture: {other:?}"),
             })?;
+            if header.is_modified_format() {
+                return Err("a \"modified\" libpcap capture (magic 0xa1b2cd34), which this reader does not read".into());
+            }
             let snaplen = match header.snaplen as usize {
                 0 => MAX_RECORD,
                 s => s.min(MAX_RECORD),
@@ -152,7 +158,7 @@ impl Records {
                 snaplen,
             })
         };
-        Ok(Records { buffer, format, last_s: None, last_time_s: 0.0, stats: FramingStats::default() })
+        Ok(Records { buffer, format, clock: RecordClock::default(), last_time_s: 0.0, stats: FramingStats::default() })
     }
 
     /// The next packet; None at the end of the input.
@@ -188,7 +194,7 @@ impl Records {
         }
         let data = self.buffer.bytes[16..16 + h.captured].to_vec();
         self.buffer.consume(16 + h.captured);
-        self.last_s = Some(h.seconds as i64);
+        self.clock.observe(h.seconds as i64);
         let time_s = h.seconds as f64 + h.fraction as f64 / f.ticks_per_s as f64;
         Step::Packet(Packet { time_s, link: f.link, data })
     }
@@ -220,7 +226,7 @@ impl Records {
             let h = self.legacy_header(at, f.big_endian);
             if f.plausible(h)
                 && h.original >= h.captured
-                && close(h.seconds as i64, self.last_s)
+                && close(h.seconds as i64, self.clock.seconds)
                 && self.legacy_followed(at, h, f, true)
             {
                 self.skipped(at);
@@ -235,14 +241,14 @@ impl Records {
         if !self.buffer.have(0, 12) {
             return self.end_of_input();
         }
-        let Some(len) = self.block_len(0) else {
+        let Some(len) = self.block_len(0, false) else {
             return self.resync_block();
         };
         let big_endian = self.big_endian();
         let block = &self.buffer.bytes[..len];
         let parsed = if big_endian { pcap_parser::parse_block_be(block) } else { pcap_parser::parse_block_le(block) };
         let packet = match parsed {
-            Ok((_, block)) => take_block(&mut self.format, &mut self.last_s, self.last_time_s, block),
+            Ok((_, block)) => take_block(&mut self.format, &mut self.clock, &mut self.stats, self.last_time_s, block),
             Err(_) => {
                 self.stats.bad_blocks += 1;
                 None
@@ -256,10 +262,10 @@ impl Records {
         matches!(self.format, Format::Ng { big_endian: true, .. })
     }
 
-    /// The length of a sound block at `at` (its type known, its length plausible, whole in
-    /// the input, and repeated at its end); None otherwise. A section header sets the byte
+    /// The length of a sound block at `at` (its length plausible, whole in the input, and
+    /// repeated at its end; while `scanning`, its type known too); None otherwise. A section header sets the byte
     /// order for what follows.
-    fn block_len(&mut self, at: usize) -> Option<usize> {
+    fn block_len(&mut self, at: usize, scanning: bool) -> Option<usize> {
         if !self.buffer.have(at, 12) {
             return None;
         }
@@ -267,8 +273,10 @@ impl Records {
         let big_endian = if is_section { section_big_endian(&self.buffer.bytes, at) } else { self.big_endian() };
         let kind = self.buffer.u32_at(at, big_endian);
         let len = self.buffer.u32_at(at + 4, big_endian) as usize;
-        let known = matches!(kind, 1..=6 | 0x0A | 0xBAD | 0x4000_0BAD | 0x0A0D_0D0A);
-        if !known || len < 12 || !len.is_multiple_of(4) || len > MAX_BLOCK || !self.buffer.have(at, len) {
+        // A block of a kind not listed here is skipped by its length; but a candidate found
+        // while scanning must be of a known kind, since any bytes may look like a header.
+        let known = matches!(kind, 1..=10 | 0xBAD | 0x4000_0BAD | 0x0A0D_0D0A);
+        if (scanning && !known) || len < 12 || !len.is_multiple_of(4) || len > MAX_BLOCK || !self.buffer.have(at, len) {
             return None;
         }
         if self.buffer.u32_at(at + len - 4, big_endian) as usize != len {
@@ -287,7 +295,7 @@ impl Records {
             if !self.buffer.have(at, 12) {
                 return self.end_of_input();
             }
-            if self.block_len(at).is_some() {
+            if self.block_len(at, true).is_some() {
                 self.skipped(at);
                 return Step::Other;
             }
@@ -326,8 +334,10 @@ impl Records {
 }
 
 impl Legacy {
+    /// A packet of at least one byte (no tool records an empty one: zeros are not records),
+    /// within the snapshot length, its fraction below a second.
     fn plausible(&self, h: LegacyHeader) -> bool {
-        h.captured <= self.snaplen && h.fraction < self.ticks_per_s
+        (1..=self.snaplen).contains(&h.captured) && h.fraction < self.ticks_per_s
     }
 }
 
@@ -338,7 +348,13 @@ enum Step {
 }
 
 /// The packet a block holds; interfaces and sections recorded as they are described.
-fn take_block(format: &mut Format, last_s: &mut Option<i64>, last_time_s: f64, block: Block) -> Option<Packet> {
+fn take_block(
+    format: &mut Format,
+    clock: &mut RecordClock,
+    stats: &mut FramingStats,
+    last_time_s: f64,
+    block: Block,
+) -> Option<Packet> {
     let Format::Ng { interfaces, .. } = format else { return None };
     match block {
         Block::SectionHeader(_) => {
@@ -351,11 +367,15 @@ fn take_block(format: &mut Format, last_s: &mut Option<i64>, last_time_s: f64, b
             None
         }
         Block::EnhancedPacket(epb) => {
-            let i = *interfaces.get(epb.if_id as usize)?;
+            // A packet of an interface never described cannot be read (its link type).
+            let Some(&i) = interfaces.get(epb.if_id as usize) else {
+                stats.bad_blocks += 1;
+                return None;
+            };
             let ticks = ((epb.ts_high as u64) << 32) | epb.ts_low as u64;
             let time_s = i.offset_s as f64 + ticks as f64 / i.ticks_per_s as f64;
             let len = (epb.caplen as usize).min(epb.data.len());
-            *last_s = Some(time_s as i64);
+            clock.observe(time_s as i64);
             Some(Packet { time_s, link: i.link, data: epb.data[..len].to_vec() })
         }
         Block::SimplePacket(spb) => {
@@ -368,6 +388,27 @@ fn take_block(format: &mut Format, last_s: &mut Option<i64>, last_time_s: f64, b
     }
 }
 
+/// The seconds of the last good record, moved only by records close to it — or by two in a
+/// row that agree (a real jump) — so that a zero-filled stretch or one wild timestamp cannot
+/// make every later record look too far off to resynchronise on.
+#[derive(Default)]
+struct RecordClock {
+    seconds: Option<i64>,
+    candidate: Option<i64>,
+}
+
+impl RecordClock {
+    fn observe(&mut self, seconds: i64) {
+        let agrees = |c: Option<i64>| c.is_some_and(|c| close(seconds, Some(c)));
+        if self.seconds.is_none() || agrees(self.seconds) || agrees(self.candidate) {
+            self.seconds = Some(seconds);
+            self.candidate = None;
+        } else {
+            self.candidate = Some(seconds);
+        }
+    }
+}
+
 /// The byte order of the pcapng section header at `at` (its byte-order magic).
 fn section_big_endian(bytes: &[u8], at: usize) -> bool {
     bytes.get(at + 8..at + 12) == Some(&[0x1a, 0x2b, 0x3c, 0x4d])
@@ -375,5 +416,5 @@ fn section_big_endian(bytes: &[u8], at: usize) -> bool {
 
 /// True when `seconds` is within a day of the last good record's (or nothing is known yet).
 fn close(seconds: i64, last: Option<i64>) -> bool {
-    last.is_none_or(|l| (seconds - l).abs() <= RESYNC_WINDOW_S)
+    last.is_none_or(|l| seconds.abs_diff(l) <= RESYNC_WINDOW_S)
 }

@@ -7,13 +7,13 @@
 //! is sent to that group arrives — not unicast to the same port, nor other groups. A unicast
 //! endpoint is bound to its own address. Sockets are opened (through `socket2`, so this
 //! builds on Linux, macOS and Windows alike) with SO_REUSEADDR, so radar-ppi can listen
-//! beside another chart plotter on the same group and port; a unicast endpoint of address
-//! 0.0.0.0 is bound to the interface's address, so `--interface` restricts it too.
+//! beside another chart plotter on the same group and port. (A unicast endpoint of address
+//! 0.0.0.0 stays bound to every address: NMEA broadcast reaches only such a socket.)
 //!
 //! Two losses are counted: datagrams the reader fell behind on (the queue was full), and —
-//! on Linux — datagrams the kernel dropped because the socket's receive buffer was full,
-//! read from the socket's own line in /proc/net/udp (its `drops` column: what SO_RXQ_OVFL
-//! reports, without raw `recvmsg` control messages). Elsewhere that count stays 0.
+//! on Linux — datagrams the kernel dropped because a socket's receive buffer was full, read
+//! when asked from each socket's own line in /proc/net/udp (its `drops` column: what
+//! SO_RXQ_OVFL reports, without raw `recvmsg` control messages). Elsewhere that count is 0.
 
 use socket2::{Domain, Protocol, SockAddr, Socket, Type};
 use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
@@ -41,7 +41,8 @@ pub struct Listener {
     rx: Receiver<Received>,
     stop: Arc<AtomicBool>,
     dropped: Arc<AtomicU64>,
-    kernel_dropped: Arc<AtomicU64>,
+    /// The sockets' inodes, naming their lines in /proc/net/udp (Linux).
+    inodes: Vec<u64>,
 }
 
 impl Drop for Listener {
@@ -64,7 +65,7 @@ impl Listener {
         let (tx, rx) = sync_channel(QUEUED);
         let stop = Arc::new(AtomicBool::new(false));
         let dropped = Arc::new(AtomicU64::new(0));
-        let kernel_dropped = Arc::new(AtomicU64::new(0));
+        let mut inodes = Vec::new();
         for &endpoint in endpoints {
             let socket = match bind_shared(endpoint, interface) {
                 Ok(s) => s,
@@ -75,14 +76,13 @@ impl Listener {
                 }
             };
             socket.set_read_timeout(Some(Duration::from_millis(100))).map_err(|e| e.to_string())?;
+            inodes.extend(socket_inode(&socket));
             let tx: SyncSender<Received> = tx.clone();
-            let (stop, dropped, kernel) = (stop.clone(), dropped.clone(), kernel_dropped.clone());
+            let (stop, dropped) = (stop.clone(), dropped.clone());
             std::thread::spawn(move || {
                 let mut buf = vec![0u8; MAX_DATAGRAM];
-                let mut drops = KernelDrops::new(&socket);
                 // The read timeout lets the thread notice that the listener is gone.
                 while !stop.load(Ordering::Relaxed) {
-                    drops.update(&kernel);
                     match socket.recv_from(&mut buf) {
                         Ok((n, _)) => {
                             let received = Received { time_s: now_s(), endpoint, payload: buf[..n].to_vec() };
@@ -101,7 +101,7 @@ impl Listener {
                 }
             });
         }
-        Ok(Listener { rx, stop, dropped, kernel_dropped })
+        Ok(Listener { rx, stop, dropped, inodes })
     }
 
     /// Datagrams lost because the reader fell behind.
@@ -109,9 +109,13 @@ impl Listener {
         self.dropped.load(Ordering::Relaxed)
     }
 
-    /// Datagrams the kernel dropped, all endpoints together (Linux; 0 elsewhere).
+    /// Datagrams the kernel dropped so far, all endpoints together (Linux; 0 elsewhere).
     pub fn kernel_dropped(&self) -> u64 {
-        self.kernel_dropped.load(Ordering::Relaxed)
+        if self.inodes.is_empty() {
+            return 0;
+        }
+        let table = read_proc_net_udp();
+        self.inodes.iter().filter_map(|&inode| proc_net_udp_drops(inode, &table)).sum()
     }
 
     /// The next datagram, waiting at most `timeout`; `Err` once every endpoint's socket has
@@ -141,7 +145,6 @@ fn bind_shared(endpoint: SocketAddrV4, interface: Ipv4Addr) -> Result<UdpSocket,
     // Windows cannot bind a group's address; there the interface's stands in.
     let bind_ip = match (group, cfg!(windows)) {
         (true, true) => interface,
-        (false, _) if endpoint.ip().is_unspecified() => interface,
         _ => *endpoint.ip(),
     };
     let address = SockAddr::from(SocketAddrV4::new(bind_ip, endpoint.port()));
@@ -162,37 +165,6 @@ pub fn multicast_sender(interface: Ipv4Addr) -> std::io::Result<UdpSocket> {
     socket.set_multicast_loop_v4(true)?;
     socket.set_multicast_if_v4(&interface)?;
     Ok(socket.into())
-}
-
-/// The kernel's count of datagrams it dropped for one socket, read about once a second.
-struct KernelDrops {
-    /// The socket's inode, which names its line in /proc/net/udp.
-    inode: Option<u64>,
-    /// What this socket has added to the shared total so far.
-    counted: u64,
-    next_read: std::time::Instant,
-}
-
-impl KernelDrops {
-    fn new(socket: &UdpSocket) -> Self {
-        KernelDrops { inode: socket_inode(socket), counted: 0, next_read: std::time::Instant::now() }
-    }
-
-    /// Adds what the kernel dropped since the last reading to `total`.
-    fn update(&mut self, total: &AtomicU64) {
-        let now = std::time::Instant::now();
-        if now < self.next_read {
-            return;
-        }
-        self.next_read = now + Duration::from_secs(1);
-        let Some(drops) = self.inode.and_then(|inode| proc_net_udp_drops(inode, &read_proc_net_udp())) else {
-            return;
-        };
-        if drops > self.counted {
-            total.fetch_add(drops - self.counted, Ordering::Relaxed);
-            self.counted = drops;
-        }
-    }
 }
 
 #[cfg(target_os = "linux")]
@@ -246,17 +218,8 @@ mod tests {
         for _ in 0..200 {
             sender.send_to(&[0u8; 1000], socket.local_addr().unwrap()).unwrap();
         }
-        let mut drops = KernelDrops::new(&socket);
-        let total = AtomicU64::new(0);
-        drops.update(&total);
         // The buffer holds a few datagrams; the rest were dropped.
-        assert!(total.load(Ordering::Relaxed) > 150, "{}", total.load(Ordering::Relaxed));
-    }
-
-    /// A unicast endpoint on 0.0.0.0 listens on the interface given, not on every address.
-    #[test]
-    fn an_unspecified_unicast_endpoint_is_bound_to_the_interface() {
-        let socket = bind_shared("0.0.0.0:0".parse().unwrap(), Ipv4Addr::LOCALHOST).unwrap();
-        assert_eq!(socket.local_addr().unwrap().ip(), std::net::IpAddr::V4(Ipv4Addr::LOCALHOST));
+        let drops = proc_net_udp_drops(inode, &read_proc_net_udp()).unwrap();
+        assert!(drops > 150, "{drops}");
     }
 }
