@@ -358,3 +358,42 @@ fn a_failed_run_leaves_the_old_output_intact() {
         assert_eq!(std::fs::read(&out).unwrap(), old, "{args:?}: the old output is intact");
     }
 }
+
+/// Endless or enormous inputs: `/dev/zero` as the input or the NMEA log (the viewer reached
+/// 24 GB on it), and a gzip bomb — a capture header and 256 MiB of zeros, 250 kB compressed
+/// — are read as streams: refused or read through in bounded memory (under 100 MiB, from
+/// `--verbose`), as bad input (exit 1) that says what it read.
+#[test]
+fn endless_and_enormous_inputs_are_read_in_bounded_memory() {
+    let harbour = common::repo("assets/scenarios/harbour.toml");
+    let out = temp("endless.rppi", b"");
+    let out = out.to_str().unwrap();
+    let (code, err) = radar_ppi(&["convert", "--input", "/dev/zero", "--out", out]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("not a recognised input"), "{err}");
+    let halo = shared("../shared/data/navico/halo_and_0183.pcap");
+    let (code, err) = radar_ppi(&["convert", "--input", halo.to_str().unwrap(), "--nmea", "/dev/zero", "--out", out]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("/dev/zero: not a recognised input"), "{err}");
+    // A scenario has its own sensors: a log merged into one (silently ignored before) is a
+    // bad argument.
+    let (code, err) =
+        radar_ppi(&["record", "--scenario", harbour.to_str().unwrap(), "--nmea", "/dev/zero", "--out", out]);
+    assert_eq!(code, 2, "{err}");
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    gz.write_all(&halo_bytes()[..24]).unwrap();
+    let zeros = vec![0u8; 1 << 20];
+    for _ in 0..256 {
+        gz.write_all(&zeros).unwrap();
+    }
+    let bomb = temp("bomb.pcap.gz", &gz.finish().unwrap());
+    let (code, err) = radar_ppi(&["convert", "--input", bomb.to_str().unwrap(), "--out", out, "--verbose"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("268435456 bytes of damage"), "the zeros counted: {err}");
+    let peak: f64 = err.split("peak memory ").nth(1).and_then(|t| t.split(' ').next()?.parse().ok()).expect(&err);
+    assert!(peak < 100.0, "{peak} MiB");
+    let png = temp("bomb.png", b"");
+    let (code, err) = radar_ppi(&["render", "--input", bomb.to_str().unwrap(), "--out", png.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("holds no sweeps") && err.contains("input: pcap:"), "says what it read: {err}");
+}

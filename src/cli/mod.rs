@@ -28,8 +28,9 @@ pub struct InputArgs {
     /// The interface (its IPv4 address) to join multicast groups on.
     #[arg(long, value_name = "IP", default_value = "127.0.0.1")]
     pub interface: Ipv4Addr,
-    /// An NMEA log whose heading, velocity and attitude are merged in by time.
-    #[arg(long, value_name = "LOG", requires = "input")]
+    /// An NMEA log whose heading, velocity and attitude are merged in by time (into a file
+    /// or a live input; a scenario has its own sensors).
+    #[arg(long, value_name = "LOG", conflicts_with = "scenario")]
     pub nmea: Option<PathBuf>,
     /// Sign factors for an attitude sensor mounted the other way (each 1 or -1).
     #[arg(long, value_name = "R,P", value_parser = parse_signs, allow_hyphen_values = true)]

@@ -251,6 +251,11 @@ impl DopplerProcessor {
         self.scan.len()
     }
 
+    /// Bytes the scan in progress holds: each sweep's I/Q (8 bytes a sample) and video.
+    pub fn scan_bytes(&self) -> usize {
+        self.scan.len() * self.samples * 9
+    }
+
     /// Ends the scan in progress: the engine's rotation tracker calls this as the antenna
     /// passes the bow, before the sweep that passed it.
     pub fn end_scan(&mut self) {

@@ -46,6 +46,10 @@ const MAX_HELD: usize = 4 * CALIBRATION_SWEEPS + 65_536;
 /// Sweeps a scan may hold before it is ended anyway: an antenna that never passes the bow
 /// (a sector scan, a fixed beam) is processed in pieces instead of held whole.
 const MAX_SCAN: usize = 16_384;
+/// Bytes a scan may hold before it is ended anyway (3× a rotation of 2048 sweeps of 1024
+/// samples): very long sweeps are processed in pieces, so the processor's memory — this scan,
+/// the few waiting for attitude, and the ring — stays bounded whatever the input's sweeps.
+const MAX_SCAN_BYTES: usize = 64 << 20;
 
 const NO_IQ: &str = "no I/Q in its sweeps: per-target Doppler needs coherent samples";
 
@@ -122,7 +126,7 @@ impl DopplerStage {
     pub fn sweep(&mut self, s: &Sweep) -> Result<Vec<TargetRow>, String> {
         match &mut self.state {
             State::Running(p) => {
-                if p.scan_sweeps() >= MAX_SCAN {
+                if p.scan_sweeps() >= MAX_SCAN || p.scan_bytes() >= MAX_SCAN_BYTES {
                     p.end_scan();
                 }
                 Ok(p.push(s)?.unwrap_or_default())
