@@ -48,7 +48,8 @@ const MAX_HELD: usize = 4 * CALIBRATION_SWEEPS + 65_536;
 const MAX_SCAN: usize = 16_384;
 /// Bytes a scan may hold before it is ended anyway (3× a rotation of 2048 sweeps of 1024
 /// samples): very long sweeps are processed in pieces, so the processor's memory — this scan,
-/// the few waiting for attitude, and the ring — stays bounded whatever the input's sweeps.
+/// the few waiting for attitude, and the ring — stays bounded whatever the input's sweeps,
+/// and the ring (a scan's I/Q, 8 of every 9 bytes) under the 128 MiB any device binds.
 const MAX_SCAN_BYTES: usize = 64 << 20;
 
 const NO_IQ: &str = "no I/Q in its sweeps: per-target Doppler needs coherent samples";
