@@ -33,4 +33,4 @@ seed() {
 }
 seed
 RUSTC_BOOTSTRAP=1 cargo fuzz run -O "$target" "$corpus" -- -max_total_time="$seconds" -print_final_stats=1 2>&1 |
-    grep -E "^#[0-9]+ *(DONE|pulse)|^Done [0-9]+ runs|stat::number_of_executed_units|ERROR|panicked|error" | tail -5
+    grep -E "^#[0-9]+ *(INITED|DONE)|^Done [0-9]+ runs|stat::number_of_executed_units|ERROR|panicked" | tail -5
