@@ -157,7 +157,20 @@ pub struct HeadingStep {
     pub delta_deg: f64,
 }
 
-/// A point target moving on a straight course.
+/// A target's manoeuvre: from `t_s` on it steers `course_deg` at `speed_kn` (a step change,
+/// the hardest case for a tracker: a real turn takes some seconds).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Manoeuvre {
+    /// When, seconds.
+    pub t_s: f64,
+    /// The new course, degrees true.
+    pub course_deg: f64,
+    /// The new speed, knots.
+    pub speed_kn: f64,
+}
+
+/// A point target moving on straight legs: its course and speed, then its manoeuvres.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Target {
@@ -177,6 +190,9 @@ pub struct Target {
     /// Radial extent, metres.
     #[serde(default = "default_target_size")]
     pub size_m: f64,
+    /// Changes of course and speed, in time order (`[[target.manoeuvre]]`).
+    #[serde(default, rename = "manoeuvre")]
+    pub manoeuvres: Vec<Manoeuvre>,
 }
 
 /// A land mass: a closed polygon in metres east and north of own ship's starting position.
@@ -326,6 +342,14 @@ impl Scenario {
             finite(&format!("target[{i}].course_deg"), t.course_deg)?;
             within(&format!("target[{i}].amplitude"), t.amplitude, 0.0, 255.0)?;
             positive(&format!("target[{i}].size_m"), t.size_m)?;
+            let mut after = 0.0;
+            for (j, m) in t.manoeuvres.iter().enumerate() {
+                let key = |k: &str| format!("target[{i}].manoeuvre[{j}].{k}");
+                within(&key("t_s"), m.t_s, after, 1.0e7)?;
+                finite(&key("course_deg"), m.course_deg)?;
+                non_negative(&key("speed_kn"), m.speed_kn)?;
+                after = m.t_s;
+            }
         }
         for (i, l) in self.land.iter().enumerate() {
             if l.points.len() < 3 {

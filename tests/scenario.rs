@@ -122,3 +122,39 @@ fn iq_and_amplitude_come_from_one_scene() {
     let want = -4.0 * std::f64::consts::PI * v * 1e-3 / lambda;
     assert!((dphi - want).abs() < 1e-3, "phase step {dphi}, expected {want}");
 }
+
+/// A target that manoeuvres (`[[target.manoeuvre]]`): 10 kn north, then at 60 s 20 kn east.
+/// Its position after is the two legs end to end, its velocity the new leg's, and its echo
+/// is where the truth says — at the antenna's pass of its bearing, in the range cell of its
+/// range (1 cell = 3000/1024 m; the target is 30 m deep).
+#[test]
+fn a_target_manoeuvre_changes_its_course_and_speed_at_its_time() {
+    let text = format!(
+        "{MINIMAL}noise = 0.0\n[ownship]\nantenna_offset_m = [0.0, 0.0, 0.0]\n\
+         [[target]]\nrange_m = 1500.0\nbearing_deg = 0.0\nspeed_kn = 10.0\ncourse_deg = 0.0\nsize_m = 30.0\n\
+         [[target.manoeuvre]]\nt_s = 60.0\ncourse_deg = 90.0\nspeed_kn = 20.0\n"
+    );
+    let sim = Simulator::new(Scenario::parse(&text).unwrap());
+    let knot = 1852.0 / 3600.0;
+    let p = sim.target_position(0, 90.0);
+    let expected = [20.0 * knot * 30.0, 1500.0 + 10.0 * knot * 60.0];
+    assert!((p[0] - expected[0]).abs() < 1e-9 && (p[1] - expected[1]).abs() < 1e-9, "{p:?} vs {expected:?}");
+    let v = sim.target_velocity(0, 90.0);
+    assert!((v[0] - 20.0 * knot).abs() < 1e-12 && v[1].abs() < 1e-9, "{v:?}");
+    assert_eq!(sim.target_velocity(0, 59.0), [0.0, 10.0 * knot]);
+    // The echo: the first sweep at 90 s or later whose antenna looks at the target's bearing.
+    let truth = sim.truth(0, 90.0);
+    let sweeps_per_s = 1000.0;
+    let k0 = (90.0 * sweeps_per_s) as u64;
+    let k = (k0..k0 + 2600).find(|&k| {
+        let az = (24.0 * 6.0 * k as f64 / sweeps_per_s).rem_euclid(360.0);
+        (az - truth.bearing_deg).abs() < 0.1
+    });
+    let sweep = sim.sweep(k.expect("the antenna passes the bearing within a rotation"));
+    let peak = sweep.amplitude.iter().enumerate().max_by_key(|(_, a)| **a).map(|(n, _)| n).unwrap();
+    let peak_m = peak as f64 * 3000.0 / 1024.0;
+    assert!((peak_m - truth.range_m).abs() <= 15.0 + 3000.0 / 1024.0, "echo at {peak_m} m, truth {} m", truth.range_m);
+    // Out of order, or before the start: refused, naming the key.
+    let bad = text.replace("t_s = 60.0", "t_s = -1.0");
+    assert!(error_of(&bad).contains("target[0].manoeuvre[0].t_s"), "{}", error_of(&bad));
+}

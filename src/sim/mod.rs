@@ -160,9 +160,7 @@ impl Simulator {
         let (dx, dy) = (p[0] - own.position[0], p[1] - own.position[1]);
         let range = dx.hypot(dy);
         let u = [dx / range, dy / range];
-        let tg = &self.scenario.targets[i];
-        let c = tg.course_deg.to_radians();
-        let vt = [tg.speed_kn * KNOT * c.sin(), tg.speed_kn * KNOT * c.cos()];
+        let vt = self.target_velocity(i, t);
         let vo = self.ownship_velocity(t);
         TargetTruth {
             range_m: range,
@@ -176,9 +174,33 @@ impl Simulator {
     pub fn target_position(&self, i: usize, t: f64) -> [f64; 2] {
         let tg = &self.scenario.targets[i];
         let b = tg.bearing_deg.to_radians();
-        let c = tg.course_deg.to_radians();
-        let v = tg.speed_kn * KNOT;
-        [tg.range_m * b.sin() + v * t * c.sin(), tg.range_m * b.cos() + v * t * c.cos()]
+        let mut p = [tg.range_m * b.sin(), tg.range_m * b.cos()];
+        let advance = |p: &mut [f64; 2], (course_deg, speed_kn): (f64, f64), dt: f64| {
+            let (c, v) = (course_deg.to_radians(), speed_kn * KNOT);
+            p[0] += v * dt * c.sin();
+            p[1] += v * dt * c.cos();
+        };
+        // Leg by leg up to t: the legs before each manoeuvre, then the one t falls in.
+        let (mut from, mut leg) = (0.0, (tg.course_deg, tg.speed_kn));
+        for m in tg.manoeuvres.iter().take_while(|m| m.t_s < t) {
+            advance(&mut p, leg, m.t_s - from);
+            (from, leg) = (m.t_s, (m.course_deg, m.speed_kn));
+        }
+        advance(&mut p, leg, t - from);
+        p
+    }
+
+    /// Velocity of target `i` at time t over ground, m/s east and north.
+    pub fn target_velocity(&self, i: usize, t: f64) -> [f64; 2] {
+        let tg = &self.scenario.targets[i];
+        let (course_deg, speed_kn) = tg
+            .manoeuvres
+            .iter()
+            .take_while(|m| m.t_s <= t)
+            .last()
+            .map_or((tg.course_deg, tg.speed_kn), |m| (m.course_deg, m.speed_kn));
+        let c = course_deg.to_radians();
+        [speed_kn * KNOT * c.sin(), speed_kn * KNOT * c.cos()]
     }
 
     /// Sweep number k, computed on its own (its noise is seeded by k).
