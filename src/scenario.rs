@@ -80,6 +80,10 @@ pub struct Ownship {
     /// Sudden heading changes (the seed's foul-weather case): the compass jumps, the track does not.
     #[serde(default)]
     pub heading_steps: Vec<HeadingStep>,
+    /// Changes of course and speed, in time order (`[[ownship.manoeuvre]]`): the heading turns
+    /// with the course. Not with a steady `turn_rate_deg_s`.
+    #[serde(default, rename = "manoeuvre")]
+    pub manoeuvres: Vec<Manoeuvre>,
     /// Roll, a sum of sinusoids (positive = starboard down).
     #[serde(default)]
     pub roll: Vec<Oscillation>,
@@ -112,6 +116,7 @@ impl Default for Ownship {
             course_deg: 0.0,
             turn_rate_deg_s: 0.0,
             heading_steps: Vec::new(),
+            manoeuvres: Vec::new(),
             roll: Vec::new(),
             pitch: Vec::new(),
             attitude_rate_hz: default_attitude_rate(),
@@ -331,6 +336,10 @@ impl Scenario {
         if let Some(snr) = r.snr_db {
             finite("radar.snr_db", snr)?;
         }
+        check_manoeuvres("ownship", &o.manoeuvres)?;
+        if !o.manoeuvres.is_empty() && o.turn_rate_deg_s != 0.0 {
+            return Err("ownship.manoeuvre: not together with a steady ownship.turn_rate_deg_s".into());
+        }
         for (i, s) in o.heading_steps.iter().enumerate() {
             non_negative(&format!("ownship.heading_steps[{i}].t_s"), s.t_s)?;
             finite(&format!("ownship.heading_steps[{i}].delta_deg"), s.delta_deg)?;
@@ -342,14 +351,7 @@ impl Scenario {
             finite(&format!("target[{i}].course_deg"), t.course_deg)?;
             within(&format!("target[{i}].amplitude"), t.amplitude, 0.0, 255.0)?;
             positive(&format!("target[{i}].size_m"), t.size_m)?;
-            let mut after = 0.0;
-            for (j, m) in t.manoeuvres.iter().enumerate() {
-                let key = |k: &str| format!("target[{i}].manoeuvre[{j}].{k}");
-                within(&key("t_s"), m.t_s, after, 1.0e7)?;
-                finite(&key("course_deg"), m.course_deg)?;
-                non_negative(&key("speed_kn"), m.speed_kn)?;
-                after = m.t_s;
-            }
+            check_manoeuvres(&format!("target[{i}]"), &t.manoeuvres)?;
         }
         for (i, l) in self.land.iter().enumerate() {
             if l.points.len() < 3 {
@@ -373,6 +375,19 @@ fn shorten(message: &str) -> String {
         Some((at, _)) => format!("{} …", &message[..at]),
         None => message.to_string(),
     }
+}
+
+/// Manoeuvres in time order from 0, each course finite and speed not negative.
+fn check_manoeuvres(owner: &str, manoeuvres: &[Manoeuvre]) -> Result<(), String> {
+    let mut after = 0.0;
+    for (j, m) in manoeuvres.iter().enumerate() {
+        let key = |k: &str| format!("{owner}.manoeuvre[{j}].{k}");
+        within(&key("t_s"), m.t_s, after, 1.0e7)?;
+        finite(&key("course_deg"), m.course_deg)?;
+        non_negative(&key("speed_kn"), m.speed_kn)?;
+        after = m.t_s;
+    }
+    Ok(())
 }
 
 fn finite(key: &str, v: f64) -> Result<(), String> {

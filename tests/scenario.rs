@@ -158,3 +158,34 @@ fn a_target_manoeuvre_changes_its_course_and_speed_at_its_time() {
     let bad = text.replace("t_s = 60.0", "t_s = -1.0");
     assert!(error_of(&bad).contains("target[0].manoeuvre[0].t_s"), "{}", error_of(&bad));
 }
+
+/// Own ship manoeuvres (`[[ownship.manoeuvre]]`): 10 kn north, at 30 s 10 kn east. Its
+/// position is the two legs end to end, its heading turns with its course (000° → 090°), its
+/// velocity is the new leg's — and the target's relative velocity follows. A steady turn rate
+/// as well is refused.
+#[test]
+fn an_ownship_manoeuvre_turns_course_heading_and_relative_motion() {
+    let text = format!(
+        "{MINIMAL}[ownship]\nspeed_kn = 10.0\n\
+         [[ownship.manoeuvre]]\nt_s = 30.0\ncourse_deg = 90.0\nspeed_kn = 10.0\n\
+         [[target]]\nrange_m = 1000.0\nbearing_deg = 90.0\n"
+    );
+    let sim = Simulator::new(Scenario::parse(&text).unwrap());
+    let v = 10.0 * 1852.0 / 3600.0;
+    let own = sim.ownship(60.0);
+    assert!(
+        (own.position[0] - v * 30.0).abs() < 1e-9 && (own.position[1] - v * 30.0).abs() < 1e-9,
+        "{:?}",
+        own.position
+    );
+    assert_eq!((sim.ownship(29.9).heading_deg, own.heading_deg), (0.0, 90.0));
+    let vel = sim.ownship_velocity(60.0);
+    assert!((vel[0] - v).abs() < 1e-12 && vel[1].abs() < 1e-9, "{vel:?}");
+    // The buoy 1 km due east: before the turn own ship passes it (closing speed v·sin of the
+    // small angle off the beam, under 0.3 m/s); after it, heads for it (−v·cos of the angle
+    // off the bow, within 2 % of −v at 40 s).
+    assert!(sim.truth(0, 10.0).v_relative_mps.abs() < 0.3, "{}", sim.truth(0, 10.0).v_relative_mps);
+    assert!((sim.truth(0, 40.0).v_relative_mps + v).abs() < 0.02 * v, "{}", sim.truth(0, 40.0).v_relative_mps);
+    let turning = text.replace("speed_kn = 10.0\n[[ownship", "speed_kn = 10.0\nturn_rate_deg_s = 1.0\n[[ownship");
+    assert!(error_of(&turning).contains("ownship.manoeuvre"), "{}", error_of(&turning));
+}

@@ -11,7 +11,7 @@ pub mod rng;
 
 use crate::event::{Event, RadarInfo};
 use crate::motion::{Attitude, antenna_position};
-use crate::scenario::{Oscillation, Scenario};
+use crate::scenario::{Manoeuvre, Oscillation, Scenario};
 use crate::sweep::Sweep;
 use glam::DVec3;
 use rng::Rng;
@@ -87,21 +87,29 @@ impl Simulator {
         let v = o.speed_kn * KNOT;
         let c0 = o.course_deg.to_radians();
         let w = o.turn_rate_deg_s.to_radians();
-        let position = if w.abs() < 1e-12 {
+        let position = if !o.manoeuvres.is_empty() {
+            along_legs([0.0, 0.0], (o.course_deg, o.speed_kn), &o.manoeuvres, t)
+        } else if w.abs() < 1e-12 {
             [v * t * c0.sin(), v * t * c0.cos()]
         } else {
             [v / w * (c0.cos() - (c0 + w * t).cos()), v / w * ((c0 + w * t).sin() - c0.sin())]
         };
         let steps: f64 = o.heading_steps.iter().filter(|s| s.t_s <= t).map(|s| s.delta_deg).sum();
-        let heading_deg = (o.heading_deg + o.turn_rate_deg_s * t + steps).rem_euclid(360.0);
+        // A manoeuvre turns the heading with the course (the crab angle stays).
+        let turned = leg_at(&o.manoeuvres, t).map_or(0.0, |m| m.course_deg - o.course_deg);
+        let heading_deg = (o.heading_deg + o.turn_rate_deg_s * t + steps + turned).rem_euclid(360.0);
         OwnshipState { position, heading_deg }
     }
 
     /// Own ship's velocity over ground, m/s east and north.
     pub fn ownship_velocity(&self, t: f64) -> [f64; 2] {
         let o = &self.scenario.ownship;
-        let c = (o.course_deg + o.turn_rate_deg_s * t).to_radians();
-        [o.speed_kn * KNOT * c.sin(), o.speed_kn * KNOT * c.cos()]
+        let (course_deg, speed_kn) = match leg_at(&o.manoeuvres, t) {
+            Some(m) => (m.course_deg, m.speed_kn),
+            None => (o.course_deg + o.turn_rate_deg_s * t, o.speed_kn),
+        };
+        let c = course_deg.to_radians();
+        [speed_kn * KNOT * c.sin(), speed_kn * KNOT * c.cos()]
     }
 
     /// The true attitude at time t.
@@ -174,31 +182,14 @@ impl Simulator {
     pub fn target_position(&self, i: usize, t: f64) -> [f64; 2] {
         let tg = &self.scenario.targets[i];
         let b = tg.bearing_deg.to_radians();
-        let mut p = [tg.range_m * b.sin(), tg.range_m * b.cos()];
-        let advance = |p: &mut [f64; 2], (course_deg, speed_kn): (f64, f64), dt: f64| {
-            let (c, v) = (course_deg.to_radians(), speed_kn * KNOT);
-            p[0] += v * dt * c.sin();
-            p[1] += v * dt * c.cos();
-        };
-        // Leg by leg up to t: the legs before each manoeuvre, then the one t falls in.
-        let (mut from, mut leg) = (0.0, (tg.course_deg, tg.speed_kn));
-        for m in tg.manoeuvres.iter().take_while(|m| m.t_s < t) {
-            advance(&mut p, leg, m.t_s - from);
-            (from, leg) = (m.t_s, (m.course_deg, m.speed_kn));
-        }
-        advance(&mut p, leg, t - from);
-        p
+        along_legs([tg.range_m * b.sin(), tg.range_m * b.cos()], (tg.course_deg, tg.speed_kn), &tg.manoeuvres, t)
     }
 
     /// Velocity of target `i` at time t over ground, m/s east and north.
     pub fn target_velocity(&self, i: usize, t: f64) -> [f64; 2] {
         let tg = &self.scenario.targets[i];
-        let (course_deg, speed_kn) = tg
-            .manoeuvres
-            .iter()
-            .take_while(|m| m.t_s <= t)
-            .last()
-            .map_or((tg.course_deg, tg.speed_kn), |m| (m.course_deg, m.speed_kn));
+        let (course_deg, speed_kn) =
+            leg_at(&tg.manoeuvres, t).map_or((tg.course_deg, tg.speed_kn), |m| (m.course_deg, m.speed_kn));
         let c = course_deg.to_radians();
         [speed_kn * KNOT * c.sin(), speed_kn * KNOT * c.cos()]
     }
@@ -318,6 +309,29 @@ fn terrain(p: [f64; 2], scale_m: f64, seed: u64) -> f64 {
     let top = corner(0.0, 0.0) + (corner(1.0, 0.0) - corner(0.0, 0.0)) * sx;
     let bottom = corner(0.0, 1.0) + (corner(1.0, 1.0) - corner(0.0, 1.0)) * sx;
     top + (bottom - top) * sy
+}
+
+/// Where something starting at `start` (metres east and north) is at time t, moving at
+/// (course °, speed kn) and then as each manoeuvre says from its time on: leg by leg.
+fn along_legs(start: [f64; 2], first: (f64, f64), manoeuvres: &[Manoeuvre], t: f64) -> [f64; 2] {
+    let mut p = start;
+    let advance = |p: &mut [f64; 2], (course_deg, speed_kn): (f64, f64), dt: f64| {
+        let (c, v) = (course_deg.to_radians(), speed_kn * KNOT);
+        p[0] += v * dt * c.sin();
+        p[1] += v * dt * c.cos();
+    };
+    let (mut from, mut leg) = (0.0, first);
+    for m in manoeuvres.iter().take_while(|m| m.t_s < t) {
+        advance(&mut p, leg, m.t_s - from);
+        (from, leg) = (m.t_s, (m.course_deg, m.speed_kn));
+    }
+    advance(&mut p, leg, t - from);
+    p
+}
+
+/// The manoeuvre in force at time t, if one has begun.
+fn leg_at(manoeuvres: &[Manoeuvre], t: f64) -> Option<&Manoeuvre> {
+    manoeuvres.iter().take_while(|m| m.t_s <= t).last()
 }
 
 /// Degrees wrapped into (−180, 180].
