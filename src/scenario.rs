@@ -59,6 +59,10 @@ pub struct Radar {
     /// target amplitudes are used as they are against `noise`.
     #[serde(default)]
     pub snr_db: Option<f64>,
+    /// The antenna's bearing encoder, steps a turn: each sweep reports its azimuth rounded
+    /// down to a step (Navico: 4096). Without it the azimuth is exact.
+    #[serde(default)]
+    pub bearing_steps: Option<u32>,
 }
 
 /// Own ship of a scenario.
@@ -99,6 +103,15 @@ pub struct Ownship {
     /// Standard deviation of the sensor's noise.
     #[serde(default)]
     pub attitude_noise_deg: f64,
+    /// The gyro compass's constant error: every heading it reports is this much off, degrees.
+    #[serde(default)]
+    pub gyro_bias_deg: f64,
+    /// Standard deviation of the gyro's noise on each heading it reports, degrees.
+    #[serde(default)]
+    pub gyro_noise_deg: f64,
+    /// The speed log's constant error: every speed it reports is this much off, knots.
+    #[serde(default)]
+    pub log_error_kn: f64,
     /// Antenna offset from the centre of gravity, body axes (x forward, y starboard, z down).
     #[serde(default = "default_antenna_offset")]
     pub antenna_offset_m: [f64; 3],
@@ -122,6 +135,9 @@ impl Default for Ownship {
             attitude_rate_hz: default_attitude_rate(),
             attitude_delay_s: 0.0,
             attitude_noise_deg: 0.0,
+            gyro_bias_deg: 0.0,
+            gyro_noise_deg: 0.0,
+            log_error_kn: 0.0,
             antenna_offset_m: default_antenna_offset(),
             ship_model: None,
         }
@@ -195,6 +211,10 @@ pub struct Target {
     /// Radial extent, metres.
     #[serde(default = "default_target_size")]
     pub size_m: f64,
+    /// Glint: standard deviation of the echo's centre along the target's length (its course),
+    /// drawn afresh each sweep, metres.
+    #[serde(default)]
+    pub glint_m: f64,
     /// Changes of course and speed, in time order (`[[target.manoeuvre]]`).
     #[serde(default, rename = "manoeuvre")]
     pub manoeuvres: Vec<Manoeuvre>,
@@ -330,11 +350,17 @@ impl Scenario {
         within("ownship.attitude_rate_hz", o.attitude_rate_hz, ATTITUDE_RATE_HZ.0, ATTITUDE_RATE_HZ.1)?;
         non_negative("ownship.attitude_delay_s", o.attitude_delay_s)?;
         non_negative("ownship.attitude_noise_deg", o.attitude_noise_deg)?;
+        within("ownship.gyro_bias_deg", o.gyro_bias_deg, -180.0, 180.0)?;
+        within("ownship.gyro_noise_deg", o.gyro_noise_deg, 0.0, 45.0)?;
+        within("ownship.log_error_kn", o.log_error_kn, -100.0, 100.0)?;
         for (i, v) in o.antenna_offset_m.iter().enumerate() {
             finite(&format!("ownship.antenna_offset_m[{i}]"), *v)?;
         }
         if let Some(snr) = r.snr_db {
             finite("radar.snr_db", snr)?;
+        }
+        if r.bearing_steps.is_some_and(|n| !(4..=1 << 20).contains(&n)) {
+            return Err(format!("radar.bearing_steps: must be 4..=1048576, got {:?}", r.bearing_steps));
         }
         check_manoeuvres("ownship", &o.manoeuvres)?;
         if !o.manoeuvres.is_empty() && o.turn_rate_deg_s != 0.0 {
@@ -351,6 +377,7 @@ impl Scenario {
             finite(&format!("target[{i}].course_deg"), t.course_deg)?;
             within(&format!("target[{i}].amplitude"), t.amplitude, 0.0, 255.0)?;
             positive(&format!("target[{i}].size_m"), t.size_m)?;
+            within(&format!("target[{i}].glint_m"), t.glint_m, 0.0, 1000.0)?;
             check_manoeuvres(&format!("target[{i}]"), &t.manoeuvres)?;
         }
         for (i, l) in self.land.iter().enumerate() {

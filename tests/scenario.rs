@@ -189,3 +189,46 @@ fn an_ownship_manoeuvre_turns_course_heading_and_relative_motion() {
     let turning = text.replace("speed_kn = 10.0\n[[ownship", "speed_kn = 10.0\nturn_rate_deg_s = 1.0\n[[ownship");
     assert!(error_of(&turning).contains("ownship.manoeuvre"), "{}", error_of(&turning));
 }
+
+/// Sensor errors for the tracker's tests: a gyro 2° off (with 0.5° of noise) reports headings
+/// about 2° off; a speed log 1 kn fast reports 1 kn more; a 4096-step encoder reports azimuths
+/// on its steps; glint moves a target's echo along its course by about its σ. Without them the
+/// scene is what it was (the same sweeps, bit for bit).
+#[test]
+fn sensor_errors_are_in_what_the_sensors_report() {
+    let base = format!(
+        "{MINIMAL}noise = 0.0\n[ownship]\nspeed_kn = 10.0\nheading_deg = 30.0\n\
+         [[target]]\nrange_m = 1500.0\nbearing_deg = 0.0\nspeed_kn = 10.0\ncourse_deg = 90.0\nsize_m = 30.0\n"
+    );
+    let plain = Simulator::new(Scenario::parse(&base).unwrap());
+    let with = |key: &str, table: &str| {
+        let text = base.replacen(table, &format!("{table}\n{key}"), 1);
+        Simulator::new(Scenario::parse(&text).unwrap())
+    };
+    let gyro = with("gyro_bias_deg = 2.0\ngyro_noise_deg = 0.5", "[ownship]");
+    let mean: f64 = (0..400).map(|k| gyro.sweep(k).heading_deg.unwrap() as f64 - 30.0).sum::<f64>() / 400.0;
+    // The mean of 400 draws of σ 0.5° is within 4σ/√400 = 0.1° of the bias.
+    assert!((mean - 2.0).abs() < 0.1, "mean heading error {mean}");
+    let log = with("log_error_kn = 1.0", "[ownship]");
+    let speed =
+        |sim: &Simulator| match sim.events(1, 1.0).find(|e| matches!(e, radar_ppi::event::Event::Velocity { .. })) {
+            Some(radar_ppi::event::Event::Velocity { speed_mps, .. }) => speed_mps,
+            _ => panic!("no velocity reading"),
+        };
+    assert!((speed(&log) - speed(&plain) - 1852.0 / 3600.0).abs() < 1e-9);
+    let encoder = with("bearing_steps = 4096", "[radar]");
+    for k in [1, 77, 1234] {
+        let steps = encoder.sweep(k).azimuth_deg as f64 * 4096.0 / 360.0;
+        assert!((steps - steps.round()).abs() < 1e-3, "sweep {k}: {steps} steps");
+        assert!(plain.sweep(k).azimuth_deg as f64 - encoder.sweep(k).azimuth_deg as f64 <= 360.0 / 4096.0 + 1e-4);
+    }
+    // Glint of σ 10 m along the target's course (east, across the beam at bearing 000°):
+    // the echo's bearing moves (by about atan(10/1500) = 0.38°) from sweep to sweep.
+    let glint = with("glint_m = 10.0", "size_m = 30.0");
+    assert_eq!(plain.sweep(5).amplitude, Simulator::new(Scenario::parse(&base).unwrap()).sweep(5).amplitude);
+    // The beam (heading 030° + antenna) is on the target at antenna 330°: sweep ≈ 2292.
+    let on_target = 2270..2315;
+    assert!(on_target.clone().any(|k| plain.sweep(k).amplitude.iter().any(|&a| a > 0)), "the echo is there");
+    let differs = on_target.filter(|&k| glint.sweep(k).amplitude != plain.sweep(k).amplitude).count();
+    assert!(differs > 0, "glint moves the echo");
+}

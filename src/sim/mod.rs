@@ -194,6 +194,44 @@ impl Simulator {
         [speed_kn * KNOT * c.sin(), speed_kn * KNOT * c.cos()]
     }
 
+    /// The heading the gyro reports with sweep k: the truth, its bias and its noise (drawn
+    /// from a generator of its own, so a scene without gyro noise is unchanged).
+    pub fn gyro(&self, heading_deg: f64, k: u64) -> f64 {
+        let o = &self.scenario.ownship;
+        let noise = if o.gyro_noise_deg > 0.0 {
+            Rng::new(self.scenario.seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x6779)
+                .complex_normal(o.gyro_noise_deg)[0]
+        } else {
+            0.0
+        };
+        (heading_deg + o.gyro_bias_deg + noise).rem_euclid(360.0)
+    }
+
+    /// The azimuth the bearing encoder reports: rounded down to its step, if it has one.
+    pub fn encoded(&self, antenna_deg: f64) -> f64 {
+        match self.scenario.radar.bearing_steps {
+            Some(n) => (antenna_deg * n as f64 / 360.0).floor() * 360.0 / n as f64,
+            None => antenna_deg,
+        }
+    }
+
+    /// Target `i`'s echo centre for sweep k: its position, moved along its course by its glint.
+    fn glinted(&self, i: usize, t: f64, k: u64) -> [f64; 2] {
+        let p = self.target_position(i, t);
+        let glint = self.scenario.targets[i].glint_m;
+        if glint <= 0.0 {
+            return p;
+        }
+        let seed =
+            self.scenario.seed ^ k.wrapping_mul(0xA24B_AED4_963E_E407) ^ (i as u64 + 1).wrapping_mul(0x9FB2_1C65);
+        let d = Rng::new(seed).complex_normal(glint)[0];
+        let [e, n] = self.target_velocity(i, t);
+        let speed = e.hypot(n);
+        // Along its course; a target at rest along north.
+        let (ue, un) = if speed > 0.0 { (e / speed, n / speed) } else { (0.0, 1.0) };
+        [p[0] + d * ue, p[1] + d * un]
+    }
+
     /// Sweep number k, computed on its own (its noise is seeded by k).
     pub fn sweep(&self, k: u64) -> Sweep {
         let s = &self.scenario;
@@ -218,7 +256,7 @@ impl Simulator {
         };
         for i in 0..s.targets.len() {
             let tg = &s.targets[i];
-            let p = self.target_position(i, t);
+            let p = self.glinted(i, t, k);
             let (dx, dy) = (p[0] - antenna[0], p[1] - antenna[1]);
             let range = (dx * dx + dy * dy).sqrt();
             let off = wrap180(dx.atan2(dy).to_degrees() - beam_deg);
@@ -283,8 +321,8 @@ impl Simulator {
         let iq = self.with_iq.then(|| z.iter().map(|c| [c[0] as f32, c[1] as f32]).collect());
         Sweep {
             time_s: t,
-            azimuth_deg: antenna_deg as f32,
-            heading_deg: Some(own.heading_deg as f32),
+            azimuth_deg: self.encoded(antenna_deg) as f32,
+            heading_deg: Some(self.gyro(own.heading_deg, k) as f32),
             range_m: r.range_m as f32,
             amplitude,
             iq,
@@ -404,7 +442,9 @@ impl Sensors {
         let t = self.next_velocity_s;
         self.next_velocity_s += 1.0;
         let [e, n] = sim.ownship_velocity(t);
-        Event::Velocity { t_s: t, speed_mps: e.hypot(n), course_deg: e.atan2(n).to_degrees().rem_euclid(360.0) }
+        // The log's error is on the speed it reports (never below zero).
+        let speed_mps = (e.hypot(n) + sim.scenario.ownship.log_error_kn * KNOT).max(0.0);
+        Event::Velocity { t_s: t, speed_mps, course_deg: e.atan2(n).to_degrees().rem_euclid(360.0) }
     }
 
     fn attitude(&mut self, sim: &Simulator) -> Attitude {
