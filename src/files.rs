@@ -7,7 +7,7 @@ use std::io::Read;
 use std::path::Path;
 
 /// A text file of at most `limit` bytes; a longer one is refused, naming the file.
-pub fn read_capped(path: &Path, limit: u64) -> Result<String, String> {
+pub(crate) fn read_capped(path: &Path, limit: u64) -> Result<String, String> {
     let name = path.display();
     let file = std::fs::File::open(path).map_err(|e| format!("{name}: {e}"))?;
     let mut bytes = Vec::new();

@@ -70,7 +70,8 @@ pub(crate) mod cpu;
 pub mod doppler;
 pub mod engine;
 pub mod event;
-pub mod files;
+#[cfg(feature = "ship")]
+pub(crate) mod files;
 pub mod gpu;
 pub(crate) mod layout;
 pub mod motion;

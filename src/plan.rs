@@ -292,11 +292,7 @@ impl Planner {
             self.counters.wrong_samples += 1;
             return None;
         }
-        if !(sweep.time_s.is_finite()
-            && sweep.azimuth_deg.is_finite()
-            && sweep.range_m > 0.0
-            && sweep.range_m <= MAX_RANGE_M)
-        {
+        if !sound(sweep) {
             self.counters.bad_values += 1;
             return None;
         }
@@ -436,6 +432,12 @@ fn sector(
         slot_a: a.slot,
         slot_b: b.slot,
     }
+}
+
+/// True when a sweep's time, azimuth and range are usable: finite, and a range in
+/// (0, `MAX_RANGE_M`] (the engine's display asks the same before it grows for a sweep).
+pub(crate) fn sound(s: &Sweep) -> bool {
+    s.time_s.is_finite() && s.azimuth_deg.is_finite() && s.range_m > 0.0 && s.range_m <= MAX_RANGE_M
 }
 
 /// Degrees wrapped into (−180, 180].

@@ -160,6 +160,23 @@ fn a_cut_gzip_capture_keeps_what_came_before_the_cut() {
         "cpu",
     ]);
     assert_eq!(code, 0, "{err}");
+    // The same for a gzipped recording of it.
+    let rppi = path.with_file_name("halo3.rppi");
+    converted(&path.with_file_name("halo3.pcap"), &rppi);
+    let gz = gzip(&std::fs::read(&rppi).unwrap());
+    let (kept, summary) = sweeps(&temp("cut.rppi.gz", &gz[..gz.len() / 2]));
+    assert!(kept * 100 >= all * 45 && kept < all, "recording: {kept} of {all}; {summary}");
+    assert!(summary.contains("1 truncated"), "recording: {summary}");
+}
+
+/// `input` converted to `to` (its extension names the format) by the library's converter.
+fn converted(input: &Path, to: &Path) {
+    use radar_ppi::ingest::convert::{Converter, Format};
+    let mut converter = Converter::create(to, Format::from_path(to).unwrap(), false).unwrap();
+    for event in Input::open(input, &AttitudeSigns::default()).unwrap() {
+        converter.write(&event).unwrap();
+    }
+    converter.finish().unwrap();
 }
 
 /// What the engine's display did with every sweep of an input (CPU reference, head-up so
@@ -181,7 +198,6 @@ fn drawn(path: &Path) -> radar_ppi::ppi::SweepCounters {
 /// as the new clock, so no later spoke is "time backwards". Every spoke is drawn.
 #[test]
 fn one_timestamp_jumping_forward_does_not_make_later_sweeps_backwards() {
-    use radar_ppi::ingest::convert::{Converter, Format};
     let mut bad = halo_bytes();
     // The last fragment of the 20th spoke frame (its time is the datagram's): Ethernet, then
     // IPv4 flags with "more fragments" clear at a non-zero offset.
@@ -196,11 +212,7 @@ fn one_timestamp_jumping_forward_does_not_make_later_sweeps_backwards() {
     for name in ["jump.pcap", "jump.rppi", "jump.ast"] {
         let path = pcap.with_file_name(name);
         if name != "jump.pcap" {
-            let mut converter = Converter::create(&path, Format::from_path(&path).unwrap(), false).unwrap();
-            for event in Input::open(&pcap, &AttitudeSigns::default()).unwrap() {
-                converter.write(&event).unwrap();
-            }
-            converter.finish().unwrap();
+            converted(&pcap, &path);
         }
         let c = drawn(&path);
         assert!(c.received > 6000, "{name}: {}", c.summary());
@@ -311,15 +323,10 @@ fn a_first_spoke_of_range_zero_is_skipped_not_reported_as_bad_arguments() {
 /// keeps this process under 200 MiB: memory is a record, not a file.
 #[test]
 fn random_bit_flips_cost_at_most_the_record_they_hit() {
-    use radar_ppi::ingest::convert::{Converter, Format};
     let capture = halo_bytes();
     let pcap = temp("flip-source.pcap", &capture);
     let rppi = pcap.with_file_name("flip-source.rppi");
-    let mut converter = Converter::create(&rppi, Format::Recording, false).unwrap();
-    for event in Input::open(&pcap, &AttitudeSigns::default()).unwrap() {
-        converter.write(&event).unwrap();
-    }
-    converter.finish().unwrap();
+    converted(&pcap, &rppi);
     let mut rng = radar_ppi::sim::rng::Rng::new(10);
     for (name, good) in [("pcap", capture), ("rppi", std::fs::read(&rppi).unwrap())] {
         let (all, _) = sweeps(&temp(&format!("flip-good.{name}"), &good));

@@ -58,7 +58,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
         received += 1;
     }
     assert_eq!(received, frames.len() + frames.len().div_ceil(8) + 1, "every datagram arrived");
-    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum();
+    let expected = spokes_in(&frames);
     assert_eq!(decoder.stats.navico_spokes as usize, expected);
     assert_eq!(decoder.stats.unknown_datagrams, 1);
     let headings = events
@@ -79,7 +79,7 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
     let port = 48_000 + (std::process::id() % 1000) as u16;
     let group = format!("239.254.51.9:{port}");
     let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.rppi", std::process::id()));
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
         .args(["record", "--udp", &group, "--interface", "127.0.0.1", "--seconds", "3", "--out"])
         .arg(&out)
         .stderr(std::process::Stdio::piped())
@@ -88,14 +88,11 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
     // Time to start and join the group, then a radar's worth of frames.
     std::thread::sleep(Duration::from_millis(1000));
     send_paced(&frames, &group);
-    let status = child.wait().unwrap();
-    let mut err = String::new();
-    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
-    assert!(status.success(), "{err}");
+    let err = finished(child);
     let input = Input::open(&out, &AttitudeSigns::default()).unwrap();
     let recorded = input.filter(|e| matches!(e, Event::Sweep(_))).count();
     let _ = std::fs::remove_file(&out);
-    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum();
+    let expected = spokes_in(&frames);
     assert_eq!(recorded, expected, "{err}");
     assert!(err.contains(&format!("navico: {expected} spokes")), "{err}");
 }
@@ -108,7 +105,7 @@ fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
     let group = format!("239.254.51.11:{port}");
     let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.png", std::process::id()));
     // A minute to listen: it is Ctrl-C that ends it.
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
         .args(["render", "--udp", &group, "--interface", "127.0.0.1", "--seconds", "60", "--backend", "cpu"])
         .args(["--size", "256", "--orientation", "head-up", "--out"])
         .arg(&out)
@@ -121,14 +118,25 @@ fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
     let started = std::time::Instant::now();
     // SAFETY: a signal to our own child.
     unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    let status = child.wait().unwrap();
-    let mut err = String::new();
-    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
-    assert!(status.success(), "{err}");
+    let err = finished(child);
     assert!(started.elapsed() < Duration::from_secs(5), "Ctrl-C ends the listening at once");
-    let expected: usize = frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum();
+    let expected = spokes_in(&frames);
     assert!(err.contains(&format!("{expected} sweeps: {expected} drawn")), "every spoke sent is drawn: {err}");
     let image = image::open(&out).unwrap().to_rgba8();
     let _ = std::fs::remove_file(&out);
     assert!(image.pixels().filter(|p| p.0[3] == 255).count() > 256 * 256 / 2, "the picture is written");
+}
+
+/// Spokes in these spoke frames, as the decoder reads them.
+fn spokes_in(frames: &[Vec<u8>]) -> usize {
+    frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum()
+}
+
+/// Waits for a command that was to succeed; its stderr.
+fn finished(mut child: std::process::Child) -> String {
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert!(status.success(), "{err}");
+    err
 }

@@ -248,7 +248,7 @@ pub struct SoakArgs {
 }
 
 /// Radar minutes for `soak`: more than one (the first minute is its reference), at most a day.
-pub fn minutes(text: &str) -> Result<f64, String> {
+fn minutes(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(m) if (1.0..=1440.0).contains(&m) => Ok(m),
         _ => Err(format!("expected minutes from 1 to 1440, got {text}")),

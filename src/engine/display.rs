@@ -4,9 +4,10 @@
 //! other counts and ranges are each drawn at their own scale: the ring grows for a longer
 //! sweep, and the display range follows the radar's at the bow unless the user fixed it.
 
-use crate::config::{MAX_RANGE_M, MAX_SAMPLES, PpiConfig};
+use crate::config::{MAX_SAMPLES, PpiConfig};
 use crate::gpu::GpuContext;
 use crate::gpu::GpuError;
+use crate::plan::sound;
 use crate::ppi::{Ppi, PpiError};
 use crate::sweep::Sweep;
 use std::collections::VecDeque;
@@ -297,11 +298,6 @@ impl Display {
         }
         self.rebuild(config)
     }
-}
-
-/// True when a sweep's time, azimuth and range are usable (the planner's own test).
-fn sound(s: &Sweep) -> bool {
-    s.time_s.is_finite() && s.azimuth_deg.is_finite() && s.range_m > 0.0 && s.range_m <= MAX_RANGE_M
 }
 
 /// Draws sweeps, their headings turned by `up_deg` (copies only when it is not zero).

@@ -196,7 +196,7 @@ impl Simulator {
 
     /// The heading the gyro reports with sweep k: the truth, its bias and its noise (drawn
     /// from a generator of its own, so a scene without gyro noise is unchanged).
-    pub fn gyro(&self, heading_deg: f64, k: u64) -> f64 {
+    fn gyro(&self, heading_deg: f64, k: u64) -> f64 {
         let o = &self.scenario.ownship;
         let noise = if o.gyro_noise_deg > 0.0 {
             Rng::new(self.scenario.seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x6779)
@@ -208,7 +208,7 @@ impl Simulator {
     }
 
     /// The azimuth the bearing encoder reports: rounded down to its step, if it has one.
-    pub fn encoded(&self, antenna_deg: f64) -> f64 {
+    fn encoded(&self, antenna_deg: f64) -> f64 {
         match self.scenario.radar.bearing_steps {
             Some(n) => (antenna_deg * n as f64 / 360.0).floor() * 360.0 / n as f64,
             None => antenna_deg,
