@@ -1,5 +1,5 @@
 //! What every input turns into: a time-ordered stream of events — sweeps, attitude,
-//! heading, own-ship velocity, the radar's settings — whatever it came from (a capture, UDP,
+//! heading, own-ship velocity and position, the radar's settings — whatever it came from (a capture, UDP,
 //! a recording, the simulator). The engine (`crate::engine`) consumes this stream.
 
 use crate::motion::Attitude;
@@ -30,6 +30,15 @@ pub enum Event {
     },
     /// The radar's settings from this time on, which the Doppler estimator needs.
     Radar(RadarInfo),
+    /// Own ship's position fix (GNSS): latitude and longitude, degrees.
+    Position {
+        /// Time, seconds.
+        t_s: f64,
+        /// Latitude, degrees north.
+        lat_deg: f64,
+        /// Longitude, degrees east.
+        lon_deg: f64,
+    },
 }
 
 /// What a recording says about its radar.
@@ -51,7 +60,7 @@ impl Event {
         match self {
             Event::Sweep(s) => s.time_s,
             Event::Attitude(a) => a.t_s,
-            Event::Heading { t_s, .. } | Event::Velocity { t_s, .. } => *t_s,
+            Event::Heading { t_s, .. } | Event::Velocity { t_s, .. } | Event::Position { t_s, .. } => *t_s,
             Event::Radar(r) => r.t_s,
         }
     }

@@ -81,6 +81,7 @@ pub(crate) mod plan;
 pub mod ppi;
 pub mod raster;
 pub mod sweep;
+pub mod track;
 
 #[cfg(feature = "sim")]
 pub mod bench;

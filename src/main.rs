@@ -45,9 +45,11 @@ fn main() -> ExitCode {
         Command::Record(a) => record(a),
         Command::Convert(a) => convert(a),
         Command::Doppler(a) => doppler(a),
+        Command::Track(a) => track(a),
         Command::Bench(a) => bench_command(a),
         Command::BenchDoppler(a) => bench_doppler(a),
         Command::BenchIngest(a) => bench_ingest(a),
+        Command::BenchTrack(a) => bench_track(a),
         Command::Soak(a) => soak(a),
         Command::Adapter => adapter(),
         Command::View { args } => return view(&args),
@@ -195,7 +197,7 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     let gpu = gpu_or_cpu(a.backend, a.verbose, "rendering with the CPU backend");
     let backend = gpu.map_or(DisplayBackend::Cpu, |g| DisplayBackend::Gpu(Box::new(g)));
     let setup = DisplaySetup { config, range_from_input: a.range.is_none(), backend };
-    let engine_config = EngineConfig { source: a.input.radar, doppler: doppler_setup, doppler_gpu: None };
+    let engine_config = EngineConfig { source: a.input.radar, doppler: doppler_setup, ..Default::default() };
     let mut engine = Engine::new(engine_config).with_display(setup);
     if live {
         eprintln!(
@@ -289,7 +291,7 @@ fn draw(
         }
     }
     bar.finish_and_clear();
-    rows.extend(engine.finish().map_err(run_err)?);
+    rows.extend(engine.finish().map_err(run_err)?.rows);
     Ok(rows)
 }
 
@@ -452,6 +454,149 @@ fn doppler(a: DopplerArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Where `track` writes: rows to stdout (alarms to stderr as CSV, or inline as JSON), and
+/// the NMEA sentences to a UDP address.
+struct TrackOut {
+    json: bool,
+    nmea: Option<(std::net::UdpSocket, std::net::SocketAddr)>,
+    alarm_header: bool,
+    /// Sentences not sent: the track's number above 99, or the socket refused.
+    unsent: u64,
+    rows: u64,
+}
+
+impl TrackOut {
+    fn new(a: &TrackArgs) -> Result<Self, Failure> {
+        let nmea = match &a.nmea_out {
+            Some(text) => {
+                use std::net::ToSocketAddrs;
+                let to = text.to_socket_addrs().ok().and_then(|mut s| s.next());
+                let to = to.ok_or_else(|| usage(format!("--nmea-out {text}: not a HOST:PORT")))?;
+                let bind = if to.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" };
+                Some((std::net::UdpSocket::bind(bind).map_err(run_err)?, to))
+            }
+            None => None,
+        };
+        let json = a.format == TableFormat::Json;
+        if !json {
+            print!("{}", radar_ppi::track::output::csv_header());
+        }
+        Ok(TrackOut { json, nmea, alarm_header: false, unsent: 0, rows: 0 })
+    }
+
+    fn step(&mut self, step: &radar_ppi::engine::Step, own: &radar_ppi::track::ownship::OwnShip) {
+        use radar_ppi::track::{nmea, output};
+        let mut text = String::new();
+        for r in &step.tracks {
+            text += &if self.json { output::json_row(r) } else { output::csv_row(r) };
+            self.rows += 1;
+            if let Some((socket, to)) = &self.nmea {
+                let sentences = [nmea::ttm(r), nmea::tll(r, own)];
+                if sentences[0].is_none() {
+                    self.unsent += 1;
+                }
+                for s in sentences.into_iter().flatten() {
+                    self.unsent += socket.send_to(s.as_bytes(), to).is_err() as u64;
+                }
+            }
+        }
+        for a in &step.alarms {
+            if self.json {
+                text += &output::alarm_json_row(a);
+            } else {
+                if !std::mem::replace(&mut self.alarm_header, true) {
+                    eprint!("{}", output::alarm_csv_header());
+                }
+                eprint!("{}", output::alarm_csv_row(a));
+            }
+        }
+        // A reader that stops early (`| head`) is not an error worth a message.
+        let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), text.as_bytes());
+    }
+}
+
+fn track(a: TrackArgs) -> Result<(), Failure> {
+    let input_args = a.input_args();
+    if !input_args.given() {
+        return Err(usage("--scenario, --input, --udp or an INPUT file is required"));
+    }
+    let scenario = input_args.load_scenario().map_err(run_err)?;
+    let doppler = a.doppler == OnOff::On;
+    let mut config = match &scenario {
+        Some(s) => radar_ppi::track::simulate::engine_config(s, doppler),
+        None => EngineConfig {
+            source: input_args.radar,
+            doppler: if doppler {
+                DopplerSetup::FromInput { lag: 1, lever_arm: None, threshold: a.threshold }
+            } else {
+                DopplerSetup::Off
+            },
+            tracking: Some(Default::default()),
+            ..Default::default()
+        },
+    };
+    let Some(setup) = config.tracking.as_mut() else { return Err(run_err("no tracking")) };
+    a.apply(setup).map_err(usage)?;
+    let mut out = TrackOut::new(&a)?;
+    let minutes = a.minutes.or(scenario.as_ref().map(|_| 6.0));
+    let rotations = scenario.as_ref().map(|s| (minutes.unwrap_or(6.0) * s.radar.rpm).ceil() as u32);
+    let mut input = input_args.open(ScenarioRun { rotations, iq: doppler }).map_err(run_err)?;
+    let mut engine = Engine::new(config);
+    let Some(stage) = engine.tracking_mut() else { return Err(run_err("no tracking")) };
+    if let Acquire::Places(places) = &a.acquire {
+        for &(r, b) in places {
+            stage.tracker_mut().acquire(r, b);
+        }
+    }
+    let live = input.is_live();
+    let stop = interrupted(live);
+    let deadline = minutes.filter(|_| live).map(|m| Instant::now() + Duration::from_secs_f64(m * 60.0));
+    let mut until: Option<f64> = None;
+    loop {
+        if stop.load(Ordering::Relaxed) || deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
+        let event = match input.poll(Duration::from_millis(50)) {
+            Poll::Event(e) => e,
+            Poll::Idle => continue,
+            Poll::End => break,
+        };
+        let t = event.time_s();
+        if let (Some(m), false, None) = (minutes, live, until) {
+            until = Some(t + m * 60.0);
+        }
+        if until.is_some_and(|u| t > u) && scenario.is_none() {
+            break;
+        }
+        let step = engine.push(event).map_err(run_err)?;
+        let own = engine.tracking().map(|s| s.tracker().own().clone()).unwrap_or_default();
+        out.step(&step, &own);
+    }
+    let step = engine.finish().map_err(run_err)?;
+    let Some(stage) = engine.tracking() else { return Err(run_err("no tracking")) };
+    out.step(&step, stage.tracker().own());
+    eprintln!("{}", input.stats().summary());
+    eprintln!("{}", stage_summary(stage, &out));
+    Ok(())
+}
+
+/// One line: what the tracker did, what it dropped, what was not sent.
+fn stage_summary(stage: &radar_ppi::engine::TrackStage, out: &TrackOut) -> String {
+    let c = stage.tracker().counters();
+    let p = stage.extractor().counters();
+    let mut line = format!(
+        "{} scans, {} plots, {} rows; radial velocities used {}, not used {}; {} echoes too big for a target (land) left out",
+        c.scans, c.plots, out.rows, c.radial_used, c.radial_refused, p.too_big
+    );
+    if c.refused_full + c.manual_failed + p.over_limit + out.unsent > 0 {
+        line += &format!(
+            "; skipped: {} acquisitions (track table full), {} operator acquisitions (no echo there), {} plots over the limit, {} NMEA sentences",
+            c.refused_full, c.manual_failed, p.over_limit, out.unsent
+        );
+    }
+    line
+}
+
 /// `--lever-arm auto`: the rows recomputed for the lever arm that steadies the targets most.
 fn calibrated(rows: Vec<doppler::processor::TargetRow>, nominal: glam::DVec3) -> Vec<doppler::processor::TargetRow> {
     // Steady targets: seen, valid and compensated, in at least half the scans.
@@ -497,6 +642,21 @@ fn soak(a: SoakArgs) -> Result<(), Failure> {
     .map_err(run_err)?;
     println!("{}", report.lines());
     println!("counters steady: {}", if report.counters_steady(sweep_s) { "yes" } else { "NO" });
+    Ok(())
+}
+
+fn bench_track(a: BenchTrackArgs) -> Result<(), Failure> {
+    use radar_ppi::track::bench::{BenchTrackConfig, run};
+    let config = BenchTrackConfig { runs: a.runs, video_runs: a.video_runs, ..Default::default() };
+    let bar = steps("scenario and mode");
+    let result = run(config, advance(&bar)).map_err(run_err)?;
+    bar.finish_and_clear();
+    if let Some(dir) = &a.plot {
+        for path in result.plot(dir).map_err(run_err)? {
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    print!("{}", if a.json { result.json() } else { result.text() });
     Ok(())
 }
 

@@ -46,7 +46,7 @@ fn glyph(c: char) -> Option<[u8; 5]> {
 }
 
 /// Writes `text` with its top-left at (x, y), `scale` pixels per glyph pixel.
-fn text(image: &mut RgbaImage, x: i64, y: i64, scale: i64, text: &str, colour: [u8; 3]) {
+pub(crate) fn text(image: &mut RgbaImage, x: i64, y: i64, scale: i64, text: &str, colour: [u8; 3]) {
     for (k, c) in text.chars().enumerate() {
         let Some(rows) = glyph(c) else { continue };
         for (r, bits) in rows.iter().enumerate() {
@@ -59,7 +59,7 @@ fn text(image: &mut RgbaImage, x: i64, y: i64, scale: i64, text: &str, colour: [
     }
 }
 
-fn fill(image: &mut RgbaImage, x: i64, y: i64, w: i64, h: i64, colour: [u8; 3]) {
+pub(crate) fn fill(image: &mut RgbaImage, x: i64, y: i64, w: i64, h: i64, colour: [u8; 3]) {
     for yy in y.max(0)..(y + h).min(image.height() as i64) {
         for xx in x.max(0)..(x + w).min(image.width() as i64) {
             image.put_pixel(xx as u32, yy as u32, Rgba([colour[0], colour[1], colour[2], 255]));

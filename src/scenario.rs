@@ -112,6 +112,13 @@ pub struct Ownship {
     /// The speed log's constant error: every speed it reports is this much off, knots.
     #[serde(default)]
     pub log_error_kn: f64,
+    /// Standard deviation of the log's noise on each speed it reports, knots.
+    #[serde(default)]
+    pub log_noise_kn: f64,
+    /// Where own ship is at t = 0: latitude and longitude, degrees (the tracker's position
+    /// fix, for `$RATLL`); unknown when absent.
+    #[serde(default)]
+    pub position_deg: Option<[f64; 2]>,
     /// Antenna offset from the centre of gravity, body axes (x forward, y starboard, z down).
     #[serde(default = "default_antenna_offset")]
     pub antenna_offset_m: [f64; 3],
@@ -138,6 +145,8 @@ impl Default for Ownship {
             gyro_bias_deg: 0.0,
             gyro_noise_deg: 0.0,
             log_error_kn: 0.0,
+            log_noise_kn: 0.0,
+            position_deg: None,
             antenna_offset_m: default_antenna_offset(),
             ship_model: None,
         }
@@ -353,6 +362,11 @@ impl Scenario {
         within("ownship.gyro_bias_deg", o.gyro_bias_deg, -180.0, 180.0)?;
         within("ownship.gyro_noise_deg", o.gyro_noise_deg, 0.0, 45.0)?;
         within("ownship.log_error_kn", o.log_error_kn, -100.0, 100.0)?;
+        within("ownship.log_noise_kn", o.log_noise_kn, 0.0, 100.0)?;
+        if let Some([lat, lon]) = o.position_deg {
+            within("ownship.position_deg[0]", lat, -89.0, 89.0)?;
+            within("ownship.position_deg[1]", lon, -180.0, 180.0)?;
+        }
         for (i, v) in o.antenna_offset_m.iter().enumerate() {
             finite(&format!("ownship.antenna_offset_m[{i}]"), *v)?;
         }

@@ -37,6 +37,27 @@ fn velocity_and_rate_of_turn() {
 }
 
 #[test]
+fn position_from_gga_and_gll_and_not_without_a_fix() {
+    let gga = read("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,");
+    assert!(
+        matches!(gga, Reading::Position { lat_deg, lon_deg } if (lat_deg - 48.1173).abs() < 1e-4 && (lon_deg - 11.516_667).abs() < 1e-4),
+        "{gga:?}"
+    );
+    let gll = read("GPGLL,4916.45,N,12311.12,W,225444,A,A");
+    assert!(
+        matches!(gll, Reading::Position { lat_deg, lon_deg } if (lat_deg - 49.274_167).abs() < 1e-5 && (lon_deg + 123.185_333).abs() < 1e-5),
+        "{gll:?}"
+    );
+    // Fix quality 0 (GGA) and status V (GLL): no position.
+    for no_fix in ["GPGGA,123519,4807.038,N,01131.000,E,0,00,,,M,,M,,", "GPGLL,4916.45,N,12311.12,W,225444,V,N"] {
+        assert!(
+            matches!(parse_line(&sentence(no_fix), &AttitudeSigns::default()), Err(Refused::Malformed(_))),
+            "{no_fix}"
+        );
+    }
+}
+
+#[test]
 fn attitude_from_each_source_in_this_projects_signs() {
     assert_eq!(read("PFEC,GPatt,296.0,+1.5,-3.2"), Reading::Attitude { roll_deg: -3.2, pitch_deg: Some(1.5) });
     assert_eq!(read("PSXN,23,4.1,-0.7,296.0,0.12"), Reading::Attitude { roll_deg: 4.1, pitch_deg: Some(-0.7) });

@@ -37,6 +37,7 @@ fn events() -> Vec<Event> {
             out.push(Event::Attitude(Attitude { t_s: t, roll_deg: 3.5, pitch_deg: -1.25 }));
             out.push(Event::Heading { t_s: t, degrees: 271.0 });
             out.push(Event::Velocity { t_s: t, speed_mps: 5.0, course_deg: 80.0 });
+            out.push(Event::Position { t_s: t, lat_deg: 59.91 + t, lon_deg: -10.75 });
         }
     }
     out

@@ -206,7 +206,8 @@ fn sensor_errors_are_in_what_the_sensors_report() {
         Simulator::new(Scenario::parse(&text).unwrap())
     };
     let gyro = with("gyro_bias_deg = 2.0\ngyro_noise_deg = 0.5", "[ownship]");
-    let mean: f64 = (0..400).map(|k| gyro.sweep(k).heading_deg.unwrap() as f64 - 30.0).sum::<f64>() / 400.0;
+    // The gyro's noise is drawn once a second: sweeps a second apart (1000 at 1 kHz).
+    let mean: f64 = (0..400).map(|j| gyro.sweep(j * 1000).heading_deg.unwrap() as f64 - 30.0).sum::<f64>() / 400.0;
     // The mean of 400 draws of σ 0.5° is within 4σ/√400 = 0.1° of the bias.
     assert!((mean - 2.0).abs() < 0.1, "mean heading error {mean}");
     let log = with("log_error_kn = 1.0", "[ownship]");
@@ -223,7 +224,7 @@ fn sensor_errors_are_in_what_the_sensors_report() {
         assert!(plain.sweep(k).azimuth_deg as f64 - encoder.sweep(k).azimuth_deg as f64 <= 360.0 / 4096.0 + 1e-4);
     }
     // Glint of σ 10 m along the target's course (east, across the beam at bearing 000°):
-    // the echo's bearing moves (by about atan(10/1500) = 0.38°) from sweep to sweep.
+    // the echo's bearing moves (by about atan(10/1500) = 0.38°) from scan to scan.
     let glint = with("glint_m = 10.0", "size_m = 30.0");
     assert_eq!(plain.sweep(5).amplitude, Simulator::new(Scenario::parse(&base).unwrap()).sweep(5).amplitude);
     // The beam (heading 030° + antenna) is on the target at antenna 330°: sweep ≈ 2292.

@@ -42,6 +42,24 @@
 // Dim red-amber on black, to keep night vision.
 #define RPP_PALETTE_NIGHT 3
 
+// A track acquired, not yet seen three times.
+#define RPP_TRACK_ACQUIRING 0
+
+// A track followed.
+#define RPP_TRACK_TRACKING 1
+
+// A track seen in fewer than 5 of the last 10 scans.
+#define RPP_TRACK_LOST 2
+
+// CPA inside its limit within the TCPA limit.
+#define RPP_ALARM_CPA 0
+
+// A target entered a guard zone.
+#define RPP_ALARM_GUARD 1
+
+// A target was lost.
+#define RPP_ALARM_LOST 2
+
 // A display (opaque to C).
 typedef struct RppDisplay RppDisplay;
 
@@ -70,6 +88,46 @@ typedef struct RppCounters {
   // Whole rotations of the antenna seen.
   uint64_t rotations;
 } RppCounters;
+
+// A track as `rpp_tracks` gives it (metres, degrees true, m/s, seconds).
+typedef struct RppTrack {
+  // Its number (1…, reused once dropped).
+  uint32_t id;
+  // `RPP_TRACK_ACQUIRING`, `RPP_TRACK_TRACKING` or `RPP_TRACK_LOST`.
+  uint32_t state;
+  // Range from own ship, metres.
+  double range_m;
+  // True bearing from own ship, degrees.
+  double bearing_deg;
+  // True course over ground, degrees.
+  double course_deg;
+  // True speed over ground, m/s.
+  double speed_mps;
+  // Course relative to own ship, degrees.
+  double rel_course_deg;
+  // Speed relative to own ship, m/s.
+  double rel_speed_mps;
+  // Closest point of approach, metres.
+  double cpa_m;
+  // Time to it, seconds (negative: passed).
+  double tcpa_s;
+} RppTrack;
+
+// An alarm as `rpp_alarms` gives it.
+typedef struct RppAlarm {
+  // Its number, for `rpp_acknowledge`.
+  uint64_t serial;
+  // When it was raised, seconds.
+  double time_s;
+  // `RPP_ALARM_CPA`, `RPP_ALARM_GUARD` or `RPP_ALARM_LOST`.
+  uint32_t kind;
+  // The track it is about.
+  uint32_t track;
+  // 1 once acknowledged.
+  uint32_t acknowledged;
+  // 1 while its condition holds.
+  uint32_t active;
+} RppAlarm;
 
 #ifdef __cplusplus
 extern "C" {
@@ -143,6 +201,59 @@ int32_t rpp_set_orientation(struct RppDisplay *display, uint32_t orientation);
 // # Safety
 // `display` came from `rpp_display_new`; `out` points to a writable `RppCounters`.
 int32_t rpp_counters(struct RppDisplay *display, struct RppCounters *out);
+
+// Pushes own ship's velocity over ground (the log): speed m/s, course degrees true. The
+// tracker dead-reckons own ship from it, so tracks are over ground.
+//
+// # Safety
+// `display` came from `rpp_display_new`.
+int32_t rpp_push_velocity(struct RppDisplay *display,
+                          double time_s,
+                          double speed_mps,
+                          double course_deg);
+
+// Starts tracking targets from the next rotation on: `auto_acquire` 1 acquires every echo,
+// 0 only what `rpp_acquire` points at; CPA alarm limits in metres and seconds.
+//
+// # Safety
+// `display` came from `rpp_display_new`.
+int32_t rpp_enable_tracking(struct RppDisplay *display,
+                            uint32_t auto_acquire,
+                            double cpa_limit_m,
+                            double tcpa_limit_s);
+
+// Acquires the echo nearest to (range m, true bearing °) in the next scans.
+//
+// # Safety
+// `display` came from `rpp_display_new`.
+int32_t rpp_acquire(struct RppDisplay *display, double range_m, double bearing_deg);
+
+// Copies the tracks of the last scan into `out` (at most `capacity`) and their number into
+// `count` (which may be more than `capacity`: call again with room for them all).
+//
+// # Safety
+// `display` came from `rpp_display_new`; `out` points to `capacity` writable `RppTrack`s
+// (or is null with `capacity` 0); `count` points to a writable `size_t`.
+int32_t rpp_tracks(struct RppDisplay *display,
+                   struct RppTrack *out,
+                   size_t capacity,
+                   size_t *count);
+
+// Copies the alarm list (oldest first) into `out` (at most `capacity`) and its length into
+// `count`.
+//
+// # Safety
+// As `rpp_tracks`, with `RppAlarm`s.
+int32_t rpp_alarms(struct RppDisplay *display,
+                   struct RppAlarm *out,
+                   size_t capacity,
+                   size_t *count);
+
+// Acknowledges alarm `serial` (0: every alarm).
+//
+// # Safety
+// `display` came from `rpp_display_new`.
+int32_t rpp_acknowledge(struct RppDisplay *display, uint64_t serial);
 
 // Copies the calling thread's last error message, NUL-terminated and cut to fit, into
 // `buf` (`len` bytes; may be null to ask the length); the message's full length in bytes.

@@ -1,20 +1,24 @@
 //! radar-ppi's C ABI (`include/radar_ppi.h`, made by cbindgen from this file): a display a
 //! C or C++ program — a chart plotter such as OpenCPN — creates from a configuration, pushes
-//! spokes, heading and attitude into, reads back as RGBA, re-ranges and turns, and asks for
-//! its counters. Behind it is the library's engine with one display (CPU reference or GPU).
+//! spokes, heading, own ship's velocity and attitude into, reads back as RGBA, re-ranges and
+//! turns, and asks for its counters; and, once `rpp_enable_tracking` is called, the tracker's
+//! tracks (ARPA: range, bearing, course, speed, CPA, TCPA) and alarms. Behind it is the
+//! library's engine with one display (CPU reference or GPU).
 //!
 //! Every entry point returns a status (`RPP_OK` or an error code); the reason for the last
 //! error on the calling thread is `rpp_last_error`. No panic crosses the boundary: each entry
-//! point catches unwinding and returns `RPP_ERROR_INTERNAL`. Not covered: Doppler rows, the
+//! point catches unwinding and returns `RPP_ERROR_INTERNAL`. Not covered: Doppler rows, guard
+//! zones (set them through the Rust API), the
 //! GPU texture handle (a C caller has no wgpu to use it with), and several displays sharing
 //! one engine. A display is used from one thread at a time (it is not synchronised).
 
 #![warn(missing_docs)]
 
-use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig, TrackSetup};
 use radar_ppi::event::Event;
 use radar_ppi::gpu::GpuContext;
 use radar_ppi::motion::Attitude;
+use radar_ppi::track::{AlarmKind, TrackState};
 use radar_ppi::{Orientation, PaletteKind, PpiConfig, Sweep};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};
@@ -74,6 +78,63 @@ pub struct RppCounters {
     /// Whole rotations of the antenna seen.
     pub rotations: u64,
 }
+
+/// A track as `rpp_tracks` gives it (metres, degrees true, m/s, seconds).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RppTrack {
+    /// Its number (1…, reused once dropped).
+    pub id: u32,
+    /// `RPP_TRACK_ACQUIRING`, `RPP_TRACK_TRACKING` or `RPP_TRACK_LOST`.
+    pub state: u32,
+    /// Range from own ship, metres.
+    pub range_m: f64,
+    /// True bearing from own ship, degrees.
+    pub bearing_deg: f64,
+    /// True course over ground, degrees.
+    pub course_deg: f64,
+    /// True speed over ground, m/s.
+    pub speed_mps: f64,
+    /// Course relative to own ship, degrees.
+    pub rel_course_deg: f64,
+    /// Speed relative to own ship, m/s.
+    pub rel_speed_mps: f64,
+    /// Closest point of approach, metres.
+    pub cpa_m: f64,
+    /// Time to it, seconds (negative: passed).
+    pub tcpa_s: f64,
+}
+
+/// An alarm as `rpp_alarms` gives it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RppAlarm {
+    /// Its number, for `rpp_acknowledge`.
+    pub serial: u64,
+    /// When it was raised, seconds.
+    pub time_s: f64,
+    /// `RPP_ALARM_CPA`, `RPP_ALARM_GUARD` or `RPP_ALARM_LOST`.
+    pub kind: u32,
+    /// The track it is about.
+    pub track: u32,
+    /// 1 once acknowledged.
+    pub acknowledged: u32,
+    /// 1 while its condition holds.
+    pub active: u32,
+}
+
+/// A track acquired, not yet seen three times.
+pub const RPP_TRACK_ACQUIRING: u32 = 0;
+/// A track followed.
+pub const RPP_TRACK_TRACKING: u32 = 1;
+/// A track seen in fewer than 5 of the last 10 scans.
+pub const RPP_TRACK_LOST: u32 = 2;
+/// CPA inside its limit within the TCPA limit.
+pub const RPP_ALARM_CPA: u32 = 0;
+/// A target entered a guard zone.
+pub const RPP_ALARM_GUARD: u32 = 1;
+/// A target was lost.
+pub const RPP_ALARM_LOST: u32 = 2;
 
 /// A display (opaque to C).
 pub struct RppDisplay {
@@ -346,6 +407,191 @@ pub unsafe extern "C" fn rpp_counters(display: *mut RppDisplay, out: *mut RppCou
             rotations: d.engine.rotation().rotations(),
         };
         Ok(())
+    })
+}
+
+/// Pushes own ship's velocity over ground (the log): speed m/s, course degrees true. The
+/// tracker dead-reckons own ship from it, so tracks are over ground.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_push_velocity(
+    display: *mut RppDisplay,
+    time_s: f64,
+    speed_mps: f64,
+    course_deg: f64,
+) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        push(d, Event::Velocity { t_s: time_s, speed_mps, course_deg })
+    })
+}
+
+/// Starts tracking targets from the next rotation on: `auto_acquire` 1 acquires every echo,
+/// 0 only what `rpp_acquire` points at; CPA alarm limits in metres and seconds.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_enable_tracking(
+    display: *mut RppDisplay,
+    auto_acquire: u32,
+    cpa_limit_m: f64,
+    tcpa_limit_s: f64,
+) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        if !(cpa_limit_m.is_finite() && tcpa_limit_s.is_finite() && cpa_limit_m >= 0.0 && tcpa_limit_s >= 0.0) {
+            return Err(argument("CPA and TCPA limits must be finite and not negative"));
+        }
+        let mut setup = TrackSetup::default();
+        setup.tracker.auto_acquire = auto_acquire != 0;
+        setup.tracker.cpa_limit_m = cpa_limit_m;
+        setup.tracker.tcpa_limit_s = tcpa_limit_s;
+        d.engine.set_tracking(Some(setup));
+        Ok(())
+    })
+}
+
+fn tracker(d: &mut RppDisplay) -> Result<&mut radar_ppi::track::Tracker, (i32, String)> {
+    match d.engine.tracking_mut() {
+        Some(t) => Ok(t.tracker_mut()),
+        None => Err(argument("tracking is off: call rpp_enable_tracking first")),
+    }
+}
+
+/// Acquires the echo nearest to (range m, true bearing °) in the next scans.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_acquire(display: *mut RppDisplay, range_m: f64, bearing_deg: f64) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        match tracker(d)?.acquire(range_m, bearing_deg) {
+            true => Ok(()),
+            false => Err(argument("the track table is full, or the place is not a number")),
+        }
+    })
+}
+
+/// Copies the tracks of the last scan into `out` (at most `capacity`) and their number into
+/// `count` (which may be more than `capacity`: call again with room for them all).
+///
+/// # Safety
+/// `display` came from `rpp_display_new`; `out` points to `capacity` writable `RppTrack`s
+/// (or is null with `capacity` 0); `count` points to a writable `size_t`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_tracks(
+    display: *mut RppDisplay,
+    out: *mut RppTrack,
+    capacity: usize,
+    count: *mut usize,
+) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        // SAFETY: the caller's contract above; null is refused.
+        let count = unsafe { count.as_mut() }.ok_or_else(|| argument("count is null"))?;
+        let reports = tracker(d)?.reports();
+        let rows = reports.iter().map(|r| RppTrack {
+            id: r.id,
+            state: match r.state {
+                TrackState::Acquiring => RPP_TRACK_ACQUIRING,
+                TrackState::Tracking => RPP_TRACK_TRACKING,
+                TrackState::Lost | TrackState::Dropped => RPP_TRACK_LOST,
+            },
+            range_m: r.range_m,
+            bearing_deg: r.bearing_deg,
+            course_deg: r.course_deg,
+            speed_mps: r.speed_mps,
+            rel_course_deg: r.rel_course_deg,
+            rel_speed_mps: r.rel_speed_mps,
+            cpa_m: r.cpa_m,
+            tcpa_s: r.tcpa_s,
+        });
+        *count = reports.len();
+        // SAFETY: `out` points to `capacity` writable entries (the caller's contract).
+        unsafe { copy_out(rows, out, capacity) }
+    })
+}
+
+/// Copies the alarm list (oldest first) into `out` (at most `capacity`) and its length into
+/// `count`.
+///
+/// # Safety
+/// As `rpp_tracks`, with `RppAlarm`s.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_alarms(
+    display: *mut RppDisplay,
+    out: *mut RppAlarm,
+    capacity: usize,
+    count: *mut usize,
+) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        // SAFETY: the caller's contract above; null is refused.
+        let count = unsafe { count.as_mut() }.ok_or_else(|| argument("count is null"))?;
+        let list = tracker(d)?.alarms().list();
+        let rows = list.iter().map(|a| RppAlarm {
+            serial: a.serial,
+            time_s: a.time_s,
+            kind: match a.kind {
+                AlarmKind::Cpa => RPP_ALARM_CPA,
+                AlarmKind::Guard(_) => RPP_ALARM_GUARD,
+                AlarmKind::Lost => RPP_ALARM_LOST,
+            },
+            track: a.track,
+            acknowledged: a.acknowledged as u32,
+            active: a.active as u32,
+        });
+        *count = list.len();
+        // SAFETY: `out` points to `capacity` writable entries (the caller's contract).
+        unsafe { copy_out(rows, out, capacity) }
+    })
+}
+
+/// Writes the first `capacity` items into `out`.
+///
+/// # Safety
+/// `out` points to `capacity` writable `T`s, or `capacity` is 0.
+unsafe fn copy_out<T>(items: impl Iterator<Item = T>, out: *mut T, capacity: usize) -> Result<(), (i32, String)> {
+    if capacity == 0 {
+        return Ok(());
+    }
+    if out.is_null() {
+        return Err(argument("out is null"));
+    }
+    for (i, item) in items.take(capacity).enumerate() {
+        // SAFETY: i < capacity, within the caller's buffer.
+        unsafe { out.add(i).write(item) };
+    }
+    Ok(())
+}
+
+/// Acknowledges alarm `serial` (0: every alarm).
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_acknowledge(display: *mut RppDisplay, serial: u64) -> i32 {
+    guard(|| {
+        // SAFETY: the caller's contract above.
+        let d = unsafe { display_of(display) }?;
+        let alarms = tracker(d)?.alarms_mut();
+        if serial == 0 {
+            alarms.acknowledge_all();
+            return Ok(());
+        }
+        match alarms.acknowledge(serial) {
+            true => Ok(()),
+            false => Err(argument(format!("no alarm {serial}"))),
+        }
     })
 }
 

@@ -151,3 +151,49 @@ fn a_setting_changed_before_the_first_spoke_keeps_the_range_from_the_spokes() {
         assert!(rpp_last_error(message.as_mut_ptr(), message.len()) > 0, "the NaN spoke's reason");
     }
 }
+
+/// A chart plotter's tracking through the C ABI: spokes of one vessel receding at 5 m/s on
+/// a bearing of 090° (own ship at rest), tracking enabled with automatic acquisition; after
+/// 20 rotations `rpp_tracks` gives one track where the vessel is (within 2 range cells and
+/// 1°), at its speed (within 0.5 m/s) and course (within 5°); the alarm calls answer.
+#[test]
+fn tracks_come_out_through_the_c_api() {
+    use radar_ppi_capi::*;
+    let config = RppConfig { size: 64, range_m: 0.0, orientation: RPP_NORTH_UP, palette: RPP_PALETTE_DAY, use_gpu: 0 };
+    let mut display = std::ptr::null_mut();
+    let (spokes, samples, range) = (1024usize, 512usize, 2000.0f32);
+    let cell = range as f64 / samples as f64;
+    let mut count = 0usize;
+    let mut tracks = [RppTrack::default(); 4];
+    // SAFETY: the pointers are to locals that outlive the calls; the display is freed once.
+    unsafe {
+        assert_eq!(rpp_display_new(&config, &mut display), RPP_OK);
+        assert_ne!(rpp_tracks(display, tracks.as_mut_ptr(), tracks.len(), &mut count), RPP_OK, "tracking is off");
+        assert_eq!(rpp_enable_tracking(display, 1, 926.0, 720.0), RPP_OK);
+        assert_eq!(rpp_push_velocity(display, 0.0, 0.0, 0.0), RPP_OK);
+        let mut t = 0.0;
+        for k in 0..20 * spokes + 1 {
+            t = k as f64 * 2.5 / spokes as f64;
+            let azimuth = (k % spokes) as f32 * 360.0 / spokes as f32;
+            let at = 1000.0 + 5.0 * t;
+            let on = (azimuth - 90.0).abs() <= 1.5;
+            let amplitude: Vec<u8> = (0..samples)
+                .map(|n| if on && ((n as f64 + 0.5) * cell - at).abs() <= 2.0 * cell { 200 } else { 0 })
+                .collect();
+            assert_eq!(rpp_push_spoke(display, t, azimuth, 0.0, range, amplitude.as_ptr(), samples), RPP_OK);
+        }
+        assert_eq!(rpp_tracks(display, tracks.as_mut_ptr(), tracks.len(), &mut count), RPP_OK);
+        assert_eq!(count, 1, "{:?}", &tracks[..count.min(4)]);
+        let tr = tracks[0];
+        assert_eq!(tr.state, RPP_TRACK_TRACKING);
+        assert!((tr.range_m - (1000.0 + 5.0 * t)).abs() < 2.0 * cell, "{tr:?}");
+        assert!((tr.bearing_deg - 90.0).abs() < 1.0 && (tr.speed_mps - 5.0).abs() < 0.5, "{tr:?}");
+        assert!((tr.course_deg - 90.0).abs() < 5.0, "{tr:?}");
+        let mut alarms = [RppAlarm::default(); 4];
+        assert_eq!(rpp_alarms(display, alarms.as_mut_ptr(), alarms.len(), &mut count), RPP_OK);
+        assert_eq!(count, 0, "a receding vessel raises no alarm");
+        assert_eq!(rpp_acknowledge(display, 0), RPP_OK);
+        assert_eq!(rpp_acquire(display, 500.0, 10.0), RPP_OK);
+        rpp_display_free(display);
+    }
+}

@@ -4,6 +4,8 @@
 //! target `cli` can drive the same parser and checks.
 
 use super::InputArgs;
+use crate::engine::TrackSetup;
+use crate::track::zones::{GuardZone, MAX_ZONES};
 use crate::{Interpolation, Orientation, PaletteKind, PpiConfig};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -37,10 +39,14 @@ pub enum Command {
     Convert(ConvertArgs),
     /// Per-target radial velocities of a scenario or a recording with I/Q, as CSV or JSON.
     Doppler(DopplerArgs),
+    /// Track targets (ARPA): a row per track per rotation, alarms, TTM/TLL over UDP.
+    Track(TrackArgs),
     /// Benchmark the display pipeline against the naive baseline.
     Bench(BenchArgs),
     /// Benchmark the Doppler estimator against simulated truth.
     BenchDoppler(JsonArg),
+    /// Benchmark the tracker against simulated truth in the standard's four scenarios.
+    BenchTrack(BenchTrackArgs),
     /// Benchmark decoding a capture, as a multiple of real time.
     BenchIngest(BenchIngestArgs),
     /// Run hours of simulated radar time through the engine and display: memory and counters.
@@ -216,6 +222,111 @@ pub struct DopplerArgs {
     pub threshold: Option<u8>,
 }
 
+/// `track`'s arguments.
+#[derive(Args)]
+pub struct TrackArgs {
+    /// What to read.
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// A file to read (the same as --input FILE).
+    #[arg(value_name = "INPUT", conflicts_with_all = ["input", "scenario", "udp"])]
+    pub file: Option<PathBuf>,
+    /// Radar minutes to track: a scenario 6 unless given, a file all of it, live until Ctrl-C.
+    #[arg(long, value_parser = track_minutes)]
+    pub minutes: Option<f64>,
+    /// Output format: CSV (alarms on stderr) or JSON objects, one per line.
+    #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
+    pub format: TableFormat,
+    /// Doppler aiding from the input's I/Q.
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    pub doppler: OnOff,
+    /// What to acquire: auto (every echo), none (guard zones only), or places R_M,BRG_DEG;…
+    #[arg(long, value_name = "auto|none|R_M,BRG_DEG;…", default_value = "auto", value_parser = parse_acquire)]
+    pub acquire: Acquire,
+    /// A guard zone, up to two: ranges in metres, a sector clockwise from FROM to TO, from the
+    /// bow unless `true`; `exclude` makes it an exclusion zone.
+    #[arg(long, value_name = "INNER_M,OUTER_M,FROM_DEG,TO_DEG[,true][,exclude]", value_parser = GuardZone::parse)]
+    pub guard: Vec<GuardZone>,
+    /// CPA alarm limit, nautical miles.
+    #[arg(long, value_name = "NM", default_value_t = 0.5)]
+    pub cpa_limit: f64,
+    /// TCPA alarm limit, minutes.
+    #[arg(long, value_name = "MIN", default_value_t = 12.0)]
+    pub tcpa_limit: f64,
+    /// Send $RATTM (and $RATLL when own position is known) to this UDP address.
+    #[arg(long, value_name = "HOST:PORT")]
+    pub nmea_out: Option<String>,
+    /// Video level of a plot (a file without Doppler: 40 unless given).
+    #[arg(long, value_name = "LEVEL")]
+    pub threshold: Option<u8>,
+}
+
+/// What `track` acquires.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Acquire {
+    /// Every echo no track holds.
+    Auto,
+    /// These places (range m, true bearing °); none for guard zones only.
+    Places(Vec<(f64, f64)>),
+}
+
+fn parse_acquire(text: &str) -> Result<Acquire, String> {
+    match text {
+        "auto" => return Ok(Acquire::Auto),
+        "none" => return Ok(Acquire::Places(Vec::new())),
+        _ => {}
+    }
+    let place = |p: &str| -> Result<(f64, f64), String> {
+        let (r, b) = p.split_once(',').ok_or(format!("{p:?}: want R_M,BRG_DEG"))?;
+        let r: f64 = r.trim().parse().map_err(|_| format!("{r:?} is not a range"))?;
+        let b: f64 = b.trim().parse().map_err(|_| format!("{b:?} is not a bearing"))?;
+        if !(r > 0.0 && r <= crate::config::MAX_RANGE_M as f64 && b.is_finite()) {
+            return Err(format!("{p:?}: want a range in (0, 1,000 km] and a bearing"));
+        }
+        Ok((r, b))
+    };
+    text.split(';').filter(|p| !p.trim().is_empty()).map(place).collect::<Result<_, _>>().map(Acquire::Places)
+}
+
+/// Minutes for `track`: positive, at most a day.
+fn track_minutes(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(m) if m > 0.0 && m <= 1440.0 => Ok(m),
+        _ => Err(format!("expected minutes above 0 and at most 1440, got {text}")),
+    }
+}
+
+impl TrackArgs {
+    /// The input named, the positional file as --input.
+    pub fn input_args(&self) -> InputArgs {
+        let mut input = self.input.clone();
+        if let Some(f) = &self.file {
+            input.input = Some(f.clone());
+        }
+        input
+    }
+
+    /// The tracking settings the arguments give, checked: at most two zones, limits positive.
+    pub fn apply(&self, setup: &mut TrackSetup) -> Result<(), String> {
+        if self.guard.len() > MAX_ZONES {
+            return Err(format!("--guard: at most {MAX_ZONES} zones"));
+        }
+        if !(self.cpa_limit >= 0.0 && self.cpa_limit <= 100.0 && self.tcpa_limit >= 0.0 && self.tcpa_limit <= 1440.0) {
+            return Err("--cpa-limit 0–100 NM and --tcpa-limit 0–1440 min".into());
+        }
+        let t = &mut setup.tracker;
+        t.doppler = self.doppler == OnOff::On;
+        t.auto_acquire = self.acquire == Acquire::Auto;
+        t.zones = self.guard.clone();
+        t.cpa_limit_m = self.cpa_limit * 1852.0;
+        t.tcpa_limit_s = self.tcpa_limit * 60.0;
+        if let Some(level) = self.threshold {
+            setup.plots.threshold = level;
+        }
+        Ok(())
+    }
+}
+
 /// `bench`'s arguments.
 #[derive(Args)]
 pub struct BenchArgs {
@@ -261,6 +372,23 @@ pub struct JsonArg {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `bench-track`'s arguments.
+#[derive(Args)]
+pub struct BenchTrackArgs {
+    /// Print JSON instead of the tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Also draw each scenario's errors against time into this directory (PNG).
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Plot-level Monte Carlo runs per scenario and mode.
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub runs: u32,
+    /// End-to-end runs through the simulated video per scenario and mode (0: none).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=1000))]
+    pub video_runs: u32,
 }
 
 /// `bench-ingest`'s arguments.

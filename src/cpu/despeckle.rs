@@ -1,7 +1,9 @@
 //! CPU twin of shaders/despeckle.wgsl: solitary-data removal along range (and azimuth), then
 //! range resampling to the raster's rings.
 
+use crate::config::DespeckleConfig;
 use crate::layout::{DespeckleJob, NO_SAMPLE, NO_SLOT, Params};
+use crate::plan::pack_samples;
 
 const DESPECKLE_OFF: u32 = 0;
 const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
@@ -62,4 +64,28 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
             despeckled[(job.slot * params.rings + ring) as usize] = out;
         }
     }
+}
+
+/// One sweep despeckled along range on its own, at its own sample count (no raster, no
+/// neighbouring sweeps): the video the Doppler processor and the plot extractor read.
+pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
+    let n = amplitude.len() as u32;
+    let params = Params {
+        samples: n,
+        sweep_words: n.div_ceil(4),
+        size: 0,
+        interp: 0,
+        despeckle_mode: if d.enabled { 1 } else { 0 },
+        threshold: d.threshold as u32,
+        n1: d.n1,
+        n2: d.n2,
+        rings: n,
+        trails: 0,
+        _pad1: 0,
+        _pad2: 0,
+    };
+    let mut out = vec![0u32; n as usize];
+    let job = DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: NO_SLOT, scale: 1.0 };
+    despeckle(&params, &[job], &pack_samples(amplitude), &mut out);
+    out.into_iter().map(|v| v as u8).collect()
 }

@@ -22,13 +22,12 @@ use super::targets::{Detection, Track, associate, extract};
 use super::validity::{Compensation, CompensationState, ValidityConfig, assess};
 use super::{PulsePairConfig, VelocityEstimate, estimate};
 use crate::config::DespeckleConfig;
-use crate::cpu::despeckle::despeckle;
+use crate::cpu::despeckle::along_range;
 use crate::cpu::pulse_pair::pulse_pair;
 use crate::gpu::GpuContext;
 use crate::gpu::pulse_pair::PulsePairGpu;
-use crate::layout::{Autocorrelation, DespeckleJob, Dwell, NO_SLOT, Params, PulsePairParams};
+use crate::layout::{Autocorrelation, Dwell, PulsePairParams};
 use crate::motion::{Attitude, AttitudeSeries, along_azimuth, antenna_position, antenna_velocity};
-use crate::plan::pack_samples;
 use crate::sweep::Sweep;
 use glam::DVec3;
 use std::collections::HashMap;
@@ -173,6 +172,8 @@ pub struct DopplerProcessor {
     /// Completed rotations waiting for attitude readings to cover their last sweep.
     pending: std::collections::VecDeque<Vec<ScanSweep>>,
     scan_index: u32,
+    /// Time of the last sweep of the latest scan processed.
+    processed_until_s: Option<f64>,
     tracks: Vec<Track>,
     next_id: u32,
     attitude: AttitudeSeries,
@@ -207,6 +208,7 @@ impl DopplerProcessor {
             scan: Vec::new(),
             pending: Default::default(),
             scan_index: 0,
+            processed_until_s: None,
             tracks: Vec::new(),
             next_id: 0,
             attitude: AttitudeSeries::new(),
@@ -244,6 +246,12 @@ impl DopplerProcessor {
     /// Own ship's speed over ground (m/s) and course (degrees true).
     pub fn set_ownship(&mut self, speed_mps: f64, course_deg: f64) {
         self.ownship = (speed_mps, course_deg);
+    }
+
+    /// Time of the last sweep of the latest scan whose rows have come out: a consumer waiting
+    /// for a scan's rows (the tracker) knows it has them all once this reaches the scan's end.
+    pub fn processed_until_s(&self) -> Option<f64> {
+        self.processed_until_s
     }
 
     /// Sweeps in the scan in progress.
@@ -290,7 +298,7 @@ impl DopplerProcessor {
             azimuth_deg: sweep.azimuth_deg as f64,
             heading_deg: sweep.heading_deg.unwrap_or(0.0) as f64,
             range_m: sweep.range_m as f64,
-            video: self.despeckle(&sweep.amplitude),
+            video: along_range(&sweep.amplitude, &self.config.despeckle),
             iq: iq.clone(),
         });
         Ok(rows)
@@ -304,29 +312,6 @@ impl DopplerProcessor {
             rows.extend(self.process_scan(waiting)?);
         }
         Ok(rows)
-    }
-
-    fn despeckle(&self, amplitude: &[u8]) -> Vec<u8> {
-        let n = amplitude.len() as u32;
-        let d = &self.config.despeckle;
-        let params = Params {
-            samples: n,
-            sweep_words: n.div_ceil(4),
-            size: 0,
-            interp: 0,
-            despeckle_mode: if d.enabled { 1 } else { 0 },
-            threshold: d.threshold as u32,
-            n1: d.n1,
-            n2: d.n2,
-            rings: n,
-            trails: 0,
-            _pad1: 0,
-            _pad2: 0,
-        };
-        let mut out = vec![0u32; n as usize];
-        let job = DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: NO_SLOT, scale: 1.0 };
-        despeckle(&params, &[job], &pack_samples(amplitude), &mut out);
-        out.into_iter().map(|v| v as u8).collect()
     }
 
     fn process_scan(&mut self, scan: Vec<ScanSweep>) -> Result<Vec<TargetRow>, String> {
@@ -485,6 +470,7 @@ impl DopplerProcessor {
             })
             .collect();
         self.scan_index += 1;
+        self.processed_until_s = Some(scan[k_n - 1].time_s);
         Ok(out)
     }
 

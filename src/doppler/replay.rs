@@ -3,7 +3,7 @@
 //! processor up from what the stream says about its radar and drives it.
 
 use super::processor::TargetRow;
-use crate::engine::{DopplerSetup, Engine, EngineConfig, SourceChoice};
+use crate::engine::{DopplerSetup, Engine, EngineConfig};
 use crate::event::Event;
 use crate::gpu::GpuContext;
 use glam::DVec3;
@@ -31,7 +31,7 @@ pub fn replay(
     ctx: Option<&GpuContext>,
     operator_targets: &[(f64, f64)],
 ) -> Result<Replay, String> {
-    let config = EngineConfig { source: SourceChoice::default(), doppler: setup, doppler_gpu: ctx.cloned() };
+    let config = EngineConfig { doppler: setup, doppler_gpu: ctx.cloned(), ..Default::default() };
     let mut engine = Engine::new(config);
     for &(range_m, bearing_deg) in operator_targets {
         engine.add_operator_target(range_m, bearing_deg);
@@ -40,7 +40,7 @@ pub fn replay(
     for event in events {
         rows.extend(engine.push(event).map_err(|e| e.to_string())?.rows);
     }
-    rows.extend(engine.finish().map_err(|e| e.to_string())?);
+    rows.extend(engine.finish().map_err(|e| e.to_string())?.rows);
     let stage = engine.doppler();
     if let Some(why) = stage.unavailable() {
         return Err(why.to_string());

@@ -9,14 +9,16 @@
 //! 3. tracks the antenna's rotations (`rotation`: the only bow-pass detector there is);
 //! 4. feeds the Doppler processor (`doppler`): sweeps with I/Q, attitude, own ship's
 //!    velocity, the ends of scans;
-//! 5. draws the sweeps in batches on its display (`display`: a `Ppi`, built when the first
+//! 5. tracks targets (`tracking`, when set up): plots from each rotation's video, joined to
+//!    the Doppler rows of the same rotation, into the tracker (`crate::track`);
+//! 6. draws the sweeps in batches on its display (`display`: a `Ppi`, built when the first
 //!    sweep says its sample count), keeping about a rotation to redraw after a change.
 //!
 //! Each `push` says what happened (`Step`): whether the sweep was drawn, the pass of the
-//! bow it made, and the Doppler rows of scans completed. The commands, the viewer and the
-//! replays are loops over an input that push into an engine. A tracker, or a second display
-//! (range B beside range A), plugs in here: another consumer of the admitted sweeps and of
-//! the rows, fed in step 4 and 5's place.
+//! bow it made, the Doppler rows of scans completed, and the tracker's reports and alarms.
+//! The commands, the viewer and the replays are loops over an input that push into an
+//! engine. A second display (range B beside range A) plugs in here: another consumer of the
+//! admitted sweeps, fed in step 6's place.
 //!
 //! ```
 //! use radar_ppi::cli::{ScenarioRun, scenario_input};
@@ -45,11 +47,13 @@ pub mod display;
 pub mod doppler;
 pub mod rotation;
 pub mod sources;
+pub mod tracking;
 
 pub use display::{DisplayBackend, DisplaySetup};
 pub use doppler::{DEFAULT_LEVER_ARM, DopplerSetup};
 pub use rotation::{BowPass, RotationTracker};
 pub use sources::{SourceChoice, Sources};
+pub use tracking::{TrackSetup, TrackStage};
 
 use crate::config::PpiConfig;
 use crate::doppler::processor::TargetRow;
@@ -57,6 +61,7 @@ use crate::event::Event;
 use crate::gpu::{GpuContext, GpuError};
 use crate::ppi::{Ppi, PpiError};
 use crate::sweep::Sweep;
+use crate::track::{Alarm, TrackReport, tracker::ScanOutcome};
 use display::Display;
 use doppler::DopplerStage;
 
@@ -73,6 +78,8 @@ pub struct EngineConfig {
     pub doppler: DopplerSetup,
     /// The device the Doppler processor's pulse-pair pass runs on; the CPU when None.
     pub doppler_gpu: Option<GpuContext>,
+    /// Whether, and how, targets are tracked (off when None).
+    pub tracking: Option<TrackSetup>,
 }
 
 /// Why the engine could not go on.
@@ -101,6 +108,19 @@ pub struct Step {
     pub bow: Option<BowPass>,
     /// Rows of Doppler scans this event completed.
     pub rows: Vec<TargetRow>,
+    /// Reports of the tracker's scans this event completed (every track, each scan's end).
+    pub tracks: Vec<TrackReport>,
+    /// Alarms those scans raised.
+    pub alarms: Vec<Alarm>,
+}
+
+impl Step {
+    fn add(&mut self, outcomes: Vec<ScanOutcome>) {
+        for o in outcomes {
+            self.tracks.extend(o.reports);
+            self.alarms.extend(o.alarms);
+        }
+    }
 }
 
 /// Own ship as the sensors last said.
@@ -112,6 +132,8 @@ pub struct Ownship {
     pub course_deg: Option<f64>,
     /// Speed over ground, m/s.
     pub speed_mps: Option<f64>,
+    /// The last position fix: latitude, longitude, degrees.
+    pub position_deg: Option<[f64; 2]>,
 }
 
 /// See the module docs.
@@ -122,6 +144,7 @@ pub struct Engine {
     /// The last compass reading: (time, degrees true).
     compass: Option<(f64, f64)>,
     doppler: DopplerStage,
+    tracking: Option<TrackStage>,
     display: Option<Display>,
 }
 
@@ -134,6 +157,7 @@ impl Engine {
             ownship: Ownship::default(),
             compass: None,
             doppler: DopplerStage::new(config.doppler, config.doppler_gpu),
+            tracking: config.tracking.map(TrackStage::new),
             display: None,
         }
     }
@@ -151,14 +175,29 @@ impl Engine {
             Event::Heading { t_s, degrees } => {
                 self.compass = Some((t_s, degrees));
                 self.ownship.heading_deg = Some(degrees);
+                if let Some(t) = &mut self.tracking {
+                    t.tracker_mut().own_mut().heading_deg = Some(degrees);
+                }
             }
             Event::Attitude(a) => self.doppler.attitude(a),
-            Event::Velocity { speed_mps, course_deg, .. } => {
+            Event::Velocity { t_s, speed_mps, course_deg } => {
                 self.ownship.speed_mps = Some(speed_mps);
                 self.ownship.course_deg = Some(course_deg);
                 self.doppler.ownship(speed_mps, course_deg);
+                if let Some(t) = &mut self.tracking {
+                    t.tracker_mut().own_mut().velocity(t_s, speed_mps, course_deg);
+                }
             }
             Event::Radar(info) => self.doppler.radar(info),
+            Event::Position { t_s, lat_deg, lon_deg } => {
+                self.ownship.position_deg = Some([lat_deg, lon_deg]);
+                if let Some(t) = &mut self.tracking
+                    && lat_deg.is_finite()
+                    && lon_deg.is_finite()
+                {
+                    t.tracker_mut().own_mut().fix = Some(crate::track::ownship::Fix { t_s, lat_deg, lon_deg });
+                }
+            }
         }
         Ok(Step::default())
     }
@@ -167,12 +206,15 @@ impl Engine {
     /// keeps, so with neither display nor Doppler a sweep is not copied at all.
     pub fn push_ref(&mut self, event: &Event) -> Result<Step, EngineError> {
         match event {
-            Event::Sweep(s) if self.display.is_none() && self.doppler.unavailable().is_some() => {
+            Event::Sweep(s)
+                if self.display.is_none() && self.tracking.is_none() && self.doppler.unavailable().is_some() =>
+            {
                 if !self.sources.admit(s.source) {
                     return Ok(Step::default());
                 }
-                let bow = self.track(s)?;
-                Ok(Step { admitted: true, bow, rows: Vec::new() })
+                let mut step = Step { admitted: true, ..Default::default() };
+                step.bow = self.track(s, &mut step)?;
+                Ok(step)
             }
             other => self.push(other.clone()),
         }
@@ -188,24 +230,34 @@ impl Engine {
                 .filter(|(t, _)| sweep.time_s - t <= HEADING_STALE_S && sweep.time_s >= *t)
                 .map(|(_, h)| h as f32);
         }
-        let bow = self.track(&sweep)?;
-        let rows = self.doppler.sweep(&sweep).map_err(EngineError::Doppler)?;
+        let mut step = Step { admitted: true, ..Default::default() };
+        step.bow = self.track(&sweep, &mut step)?;
+        step.rows = self.doppler.sweep(&sweep).map_err(EngineError::Doppler)?;
+        if let Some(t) = &mut self.tracking {
+            let joined = t.rows(&step.rows, &self.doppler);
+            step.add(joined);
+            let closed = t.sweep(&sweep, &self.doppler);
+            step.add(closed);
+        }
         if let Some(d) = &mut self.display {
             sweep.iq = None;
             d.push(sweep)?;
         }
-        Ok(Step { admitted: true, bow, rows })
+        Ok(step)
     }
 
     /// Own ship's heading and the rotation from an admitted sweep; at a pass of the bow the
-    /// Doppler scan ends and the display starts its next rotation.
-    fn track(&mut self, sweep: &Sweep) -> Result<Option<BowPass>, EngineError> {
+    /// Doppler and tracking scans end and the display starts its next rotation.
+    fn track(&mut self, sweep: &Sweep, step: &mut Step) -> Result<Option<BowPass>, EngineError> {
         if let Some(h) = sweep.heading_deg {
             self.ownship.heading_deg = Some(h as f64);
         }
         let bow = self.rotation.observe(sweep.azimuth_deg, sweep.time_s);
         if bow.is_some() {
             self.doppler.end_scan();
+            if let Some(t) = &mut self.tracking {
+                step.add(t.end_scan(&self.doppler));
+            }
             let per_rotation = self.rotation.sweeps_per_rotation();
             if let Some(d) = &mut self.display {
                 d.bow_pass(per_rotation)?;
@@ -215,8 +267,8 @@ impl Engine {
     }
 
     /// The end of the input: draws what waits and processes the scans still waiting for
-    /// attitude; their rows.
-    pub fn finish(&mut self) -> Result<Vec<TargetRow>, EngineError> {
+    /// attitude; their rows, and the tracker's scans that waited for them.
+    pub fn finish(&mut self) -> Result<Step, EngineError> {
         if let Some(d) = &mut self.display {
             d.flush()?;
             if let Some(p) = d.ppi_mut() {
@@ -226,7 +278,13 @@ impl Engine {
                 }
             }
         }
-        self.doppler.finish().map_err(EngineError::Doppler)
+        let mut step = Step { rows: self.doppler.finish().map_err(EngineError::Doppler)?, ..Default::default() };
+        if let Some(t) = &mut self.tracking {
+            let joined = t.rows(&step.rows, &self.doppler);
+            step.add(joined);
+            step.add(t.finish(&self.doppler));
+        }
+        Ok(step)
     }
 
     /// Draws the sweeps waiting for a full batch (before reading the picture mid-stream).
@@ -301,6 +359,22 @@ impl Engine {
     /// Own ship as the sensors last said.
     pub fn ownship(&self) -> Ownship {
         self.ownship
+    }
+
+    /// Starts tracking targets from the next rotation on as `setup` says (or stops, None):
+    /// for an embedder that turns it on after the engine was built.
+    pub fn set_tracking(&mut self, setup: Option<TrackSetup>) {
+        self.tracking = setup.map(TrackStage::new);
+    }
+
+    /// The tracking stage, when the engine tracks: its tracker's tracks, reports and alarms.
+    pub fn tracking(&self) -> Option<&TrackStage> {
+        self.tracking.as_ref()
+    }
+
+    /// The tracking stage, to acquire and cancel tracks, acknowledge alarms, set zones.
+    pub fn tracking_mut(&mut self) -> Option<&mut TrackStage> {
+        self.tracking.as_mut()
     }
 
     /// The Doppler stage: whether it runs, why not, its processor.

@@ -1,6 +1,6 @@
 //! NMEA 0183 from ship sensors: heading, own-ship velocity, rate of turn and attitude.
 //!
-//! HDT, VTG and RMC go through the `nmea` crate; THS, HDG, ROT and the attitude sentences
+//! HDT, VTG, RMC, GGA and GLL go through the `nmea` crate; THS, HDG, ROT and the attitude sentences
 //! (`$PFEC,GPatt` Furuno, `$PSXN,23` Kongsberg Seatex, `$--HRM` IEC 61162-1 heel/roll) through
 //! the small parsers below. Every sentence's checksum is verified; a sentence failing it, or
 //! malformed, is refused and counted, never half-read.
@@ -40,6 +40,13 @@ pub enum Reading {
     RateOfTurn {
         /// Degrees per minute, positive = to starboard.
         deg_per_min: f64,
+    },
+    /// Own ship's position fix.
+    Position {
+        /// Latitude, degrees north.
+        lat_deg: f64,
+        /// Longitude, degrees east.
+        lon_deg: f64,
     },
     /// Attitude in this project's signs.
     Attitude {
@@ -99,6 +106,16 @@ fn number(fields: &[&str], k: usize, what: &str) -> Result<f64, Refused> {
         .ok_or_else(|| Refused::Malformed(format!("{what} not a number")))
 }
 
+/// A position reading, refused when a coordinate is missing or out of range.
+fn position(lat: Option<f64>, lon: Option<f64>) -> Result<Reading, Refused> {
+    match (lat, lon) {
+        (Some(lat_deg), Some(lon_deg)) if lat_deg.abs() <= 90.0 && lon_deg.abs() <= 180.0 => {
+            Ok(Reading::Position { lat_deg, lon_deg })
+        }
+        _ => Err(Refused::Malformed("position empty or out of range".into())),
+    }
+}
+
 /// Parses one sentence. `signs` gives the attitude factors for the sentence's source.
 pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused> {
     let data = checked(line)?;
@@ -106,7 +123,7 @@ pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused>
     let kind = fields[0];
     let formatter = kind.get(2..).unwrap_or("");
     match (kind, formatter) {
-        (_, "HDT" | "VTG" | "RMC") => {
+        (_, "HDT" | "VTG" | "RMC" | "GGA" | "GLL") => {
             let parsed = nmea::parse_str(line.trim()).map_err(|e| Refused::Malformed(format!("{e:?}")))?;
             match parsed {
                 nmea::ParseResult::HDT(h) => Ok(Reading::Heading {
@@ -121,6 +138,13 @@ pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused>
                     speed_kn: r.speed_over_ground.ok_or(Refused::Malformed("RMC speed empty".into()))? as f64,
                     course_deg: r.true_course.ok_or(Refused::Malformed("RMC course empty".into()))? as f64,
                 }),
+                nmea::ParseResult::GGA(g) if g.fix_type.is_some_and(|f| f.is_valid()) => {
+                    position(g.latitude, g.longitude)
+                }
+                nmea::ParseResult::GLL(g) if g.valid => position(g.latitude, g.longitude),
+                nmea::ParseResult::GGA(_) | nmea::ParseResult::GLL(_) => {
+                    Err(Refused::Malformed("position marked not valid".into()))
+                }
                 _ => Err(Refused::Unused),
             }
         }
@@ -236,6 +260,7 @@ pub fn event(reading: Reading, t_s: f64) -> Option<Event> {
         Reading::Attitude { roll_deg, pitch_deg } => {
             Some(Event::Attitude(Attitude { t_s, roll_deg, pitch_deg: pitch_deg.unwrap_or(0.0) }))
         }
+        Reading::Position { lat_deg, lon_deg } => Some(Event::Position { t_s, lat_deg, lon_deg }),
         Reading::Heading { true_north: false, .. } | Reading::RateOfTurn { .. } => None,
     }
 }
@@ -332,7 +357,20 @@ pub fn sentence(body: &str) -> String {
     format!("${body}*{sum:02X}\r\n")
 }
 
-/// The sentences that carry an event (HDT, VTG, Furuno attitude), for writing captures.
+/// A GLL sentence's body for a fix at `t_s` (its time of day as hhmmss.ss).
+fn gll(t_s: f64, lat: f64, lon: f64) -> String {
+    let dm = |deg: f64, digits: usize| {
+        let a = deg.abs();
+        format!("{:0digits$}{:07.4}", a.floor() as u32, ((a - a.floor()) * 60.0).min(59.9999))
+    };
+    let day = t_s.rem_euclid(86_400.0);
+    let time =
+        format!("{:02}{:02}{:05.2}", (day / 3600.0) as u32, ((day % 3600.0) / 60.0) as u32, (day % 60.0).min(59.99));
+    let (ns, ew) = (if lat < 0.0 { 'S' } else { 'N' }, if lon < 0.0 { 'W' } else { 'E' });
+    format!("GPGLL,{},{ns},{},{ew},{time},A,A", dm(lat, 2), dm(lon, 3))
+}
+
+/// The sentences that carry an event (HDT, VTG, GLL, Furuno attitude), for writing captures.
 pub fn event_sentence(e: &Event) -> Option<String> {
     match e {
         Event::Heading { degrees, .. } => Some(sentence(&format!("HEHDT,{degrees:.2},T"))),
@@ -341,6 +379,7 @@ pub fn event_sentence(e: &Event) -> Option<String> {
             Some(sentence(&format!("GPVTG,{course_deg:.2},T,,M,{kn:.3},N,{:.3},K,A", kn * 1.852)))
         }
         Event::Attitude(a) => Some(sentence(&format!("PFEC,GPatt,,{:.3},{:.3}", a.pitch_deg, a.roll_deg))),
+        Event::Position { t_s, lat_deg, lon_deg } => Some(sentence(&gll(*t_s, *lat_deg, *lon_deg))),
         Event::Sweep(_) | Event::Radar(_) => None,
     }
 }

@@ -46,6 +46,7 @@ const HEADING: u8 = 3;
 const VELOCITY: u8 = 4;
 const RADAR: u8 = 5;
 const SOURCE: u8 = 6;
+const POSITION: u8 = 7;
 const FLAG_IQ: u8 = 1;
 const FLAG_MARKS: u8 = 2;
 /// Largest record accepted: a sweep of 65 536 samples with I/Q and marks fits.
@@ -134,6 +135,12 @@ impl<W: Write> Writer<W> {
                     b.extend_from_slice(&v.to_le_bytes());
                 }
                 RADAR
+            }
+            Event::Position { t_s, lat_deg, lon_deg } => {
+                for v in [*t_s, *lat_deg, *lon_deg] {
+                    b.extend_from_slice(&v.to_le_bytes());
+                }
+                POSITION
             }
         };
         self.record(kind)
@@ -448,6 +455,7 @@ fn decode(kind: u8, payload: &[u8]) -> Decoded {
         ATTITUDE => (|| Some(Event::Attitude(Attitude { t_s: f.f64()?, roll_deg: f.f64()?, pitch_deg: f.f64()? })))(),
         HEADING => (|| Some(Event::Heading { t_s: f.f64()?, degrees: f.f64()? }))(),
         VELOCITY => (|| Some(Event::Velocity { t_s: f.f64()?, speed_mps: f.f64()?, course_deg: f.f64()? }))(),
+        POSITION => (|| Some(Event::Position { t_s: f.f64()?, lat_deg: f.f64()?, lon_deg: f.f64()? }))(),
         RADAR => (|| {
             Some(Event::Radar(RadarInfo {
                 t_s: f.f64()?,
@@ -463,6 +471,7 @@ fn decode(kind: u8, payload: &[u8]) -> Decoded {
         Event::Attitude(a) => [a.t_s, a.roll_deg, a.pitch_deg].iter().all(|v| v.is_finite()),
         Event::Heading { t_s, degrees } => t_s.is_finite() && degrees.is_finite(),
         Event::Velocity { t_s, speed_mps, course_deg } => [*t_s, *speed_mps, *course_deg].iter().all(|v| v.is_finite()),
+        Event::Position { t_s, lat_deg, lon_deg } => t_s.is_finite() && lat_deg.abs() <= 90.0 && lon_deg.abs() <= 180.0,
         Event::Radar(r) => {
             r.t_s.is_finite() && [r.frequency_hz, r.prf_hz, r.beamwidth_deg].iter().all(|v| v.is_finite() && *v > 0.0)
         }

@@ -194,12 +194,14 @@ impl Simulator {
         [speed_kn * KNOT * c.sin(), speed_kn * KNOT * c.cos()]
     }
 
-    /// The heading the gyro reports with sweep k: the truth, its bias and its noise (drawn
-    /// from a generator of its own, so a scene without gyro noise is unchanged).
-    fn gyro(&self, heading_deg: f64, k: u64) -> f64 {
+    /// The heading the gyro reports at time t: the truth, its bias and its noise — a new
+    /// draw each second, as a compass's readings come (from a generator of its own, so a scene
+    /// without gyro noise is unchanged).
+    fn gyro(&self, heading_deg: f64, t: f64) -> f64 {
         let o = &self.scenario.ownship;
+        let second = t.floor() as u64;
         let noise = if o.gyro_noise_deg > 0.0 {
-            Rng::new(self.scenario.seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x6779)
+            Rng::new(self.scenario.seed ^ second.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x6779)
                 .complex_normal(o.gyro_noise_deg)[0]
         } else {
             0.0
@@ -215,15 +217,20 @@ impl Simulator {
         }
     }
 
-    /// Target `i`'s echo centre for sweep k: its position, moved along its course by its glint.
-    fn glinted(&self, i: usize, t: f64, k: u64) -> [f64; 2] {
+    /// Target `i`'s echo centre at time t: its position, moved along its course by its glint.
+    /// The glint is drawn anew for each pass of the beam (numbered so that the count changes
+    /// half a rotation away from the target), so it holds through a dwell — the echo stays
+    /// coherent — and differs from scan to scan, as the centroid of a long ship wanders.
+    fn glinted(&self, i: usize, t: f64, own: &OwnshipState) -> [f64; 2] {
         let p = self.target_position(i, t);
         let glint = self.scenario.targets[i].glint_m;
         if glint <= 0.0 {
             return p;
         }
+        let relative = (p[0] - own.position[0]).atan2(p[1] - own.position[1]).to_degrees() - own.heading_deg;
+        let pass = (t * self.scenario.radar.rpm / 60.0 - relative.rem_euclid(360.0) / 360.0).round() as i64 as u64;
         let seed =
-            self.scenario.seed ^ k.wrapping_mul(0xA24B_AED4_963E_E407) ^ (i as u64 + 1).wrapping_mul(0x9FB2_1C65);
+            self.scenario.seed ^ pass.wrapping_mul(0xA24B_AED4_963E_E407) ^ (i as u64 + 1).wrapping_mul(0x9FB2_1C65);
         let d = Rng::new(seed).complex_normal(glint)[0];
         let [e, n] = self.target_velocity(i, t);
         let speed = e.hypot(n);
@@ -256,7 +263,7 @@ impl Simulator {
         };
         for i in 0..s.targets.len() {
             let tg = &s.targets[i];
-            let p = self.glinted(i, t, k);
+            let p = self.glinted(i, t, &own);
             let (dx, dy) = (p[0] - antenna[0], p[1] - antenna[1]);
             let range = (dx * dx + dy * dy).sqrt();
             let off = wrap180(dx.atan2(dy).to_degrees() - beam_deg);
@@ -322,7 +329,7 @@ impl Simulator {
         Sweep {
             time_s: t,
             azimuth_deg: self.encoded(antenna_deg) as f32,
-            heading_deg: Some(self.gyro(own.heading_deg, k) as f32),
+            heading_deg: Some(self.gyro(own.heading_deg, t) as f32),
             range_m: r.range_m as f32,
             amplitude,
             iq,
@@ -404,7 +411,8 @@ fn ray_polygon(origin: [f64; 2], dir: [f64; 2], points: &[[f64; 2]]) -> Vec<(f64
     hits.chunks(2).map(|p| (p[0], p[1])).collect()
 }
 
-/// The ship's sensors as the simulator makes them: the log once a second from t = 0, the
+/// The ship's sensors as the simulator makes them: the log once a second from t = 0 (and,
+/// when the scenario gives own ship's position, a GNSS fix with each reading), the
 /// inclination sensor at `attitude_rate_hz` from a third of a period in, each reading the
 /// attitude of `attitude_delay_s` earlier plus noise — one reading at a time.
 #[derive(Clone)]
@@ -412,6 +420,8 @@ pub struct Sensors {
     rng: Rng,
     next_velocity_s: f64,
     next_attitude_s: f64,
+    /// The fix that follows the log's last reading.
+    fix: Option<Event>,
 }
 
 impl Sensors {
@@ -421,16 +431,23 @@ impl Sensors {
             rng: Rng::new(sim.scenario.seed ^ 0xA771_7DE5),
             next_velocity_s: 0.0,
             next_attitude_s: 1.0 / sim.scenario.ownship.attitude_rate_hz / 3.0,
+            fix: None,
         }
     }
 
     /// Time of the next reading.
     pub fn next_time(&self) -> f64 {
-        self.next_velocity_s.min(self.next_attitude_s)
+        match &self.fix {
+            Some(f) => f.time_s(),
+            None => self.next_velocity_s.min(self.next_attitude_s),
+        }
     }
 
-    /// The next reading (the log's first at equal times).
+    /// The next reading (the log's first at equal times, then its fix).
     pub fn next(&mut self, sim: &Simulator) -> Event {
+        if let Some(fix) = self.fix.take() {
+            return fix;
+        }
         if self.next_velocity_s <= self.next_attitude_s {
             self.velocity(sim)
         } else {
@@ -442,8 +459,18 @@ impl Sensors {
         let t = self.next_velocity_s;
         self.next_velocity_s += 1.0;
         let [e, n] = sim.ownship_velocity(t);
-        // The log's error is on the speed it reports (never below zero).
-        let speed_mps = (e.hypot(n) + sim.scenario.ownship.log_error_kn * KNOT).max(0.0);
+        // The log's error and noise are on the speed it reports (never below zero); the noise
+        // is drawn only when there is some, so a scene without it is unchanged.
+        let o = &sim.scenario.ownship;
+        let noise = if o.log_noise_kn > 0.0 { self.rng.complex_normal(o.log_noise_kn)[0] } else { 0.0 };
+        let speed_mps = (e.hypot(n) + (o.log_error_kn + noise) * KNOT).max(0.0);
+        self.fix = o.position_deg.map(|[lat, lon]| {
+            // The true position, flat earth about the start (1′ of latitude is 1852 m).
+            let p = sim.ownship(t).position;
+            let lat_deg = lat + p[1] / 1852.0 / 60.0;
+            let lon_deg = lon + p[0] / (1852.0 * 60.0 * lat.to_radians().cos().max(1e-6));
+            Event::Position { t_s: t, lat_deg, lon_deg }
+        });
         Event::Velocity { t_s: t, speed_mps, course_deg: e.atan2(n).to_degrees().rem_euclid(360.0) }
     }
 

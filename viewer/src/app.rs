@@ -11,6 +11,7 @@ use radar_ppi::doppler::validity::Compensation;
 use radar_ppi::engine::{Engine, Ownship};
 use radar_ppi::motion::{Attitude, AttitudeSeries};
 use radar_ppi::ship::ShipModel;
+use radar_ppi::track::{Alarm, GuardZone, TrackReport, ZoneKind, ZoneReference};
 use radar_ppi::{Interpolation, Orientation, PaletteKind, PpiConfig, Sweep};
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::MutexGuard;
@@ -78,6 +79,44 @@ pub struct Settings {
     pub ebl: [Marker; 2],
     pub vrm: [Marker; 2],
     pub help: bool,
+    pub tracking: TrackingSettings,
+}
+
+/// The operator's tracking settings: vectors, trails, acquisition, alarm limits, zones.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrackingSettings {
+    /// Vector length, minutes.
+    pub vector_min: f32,
+    /// True vectors (over ground), else relative to own ship.
+    pub true_vectors: bool,
+    pub past_positions: bool,
+    pub auto_acquire: bool,
+    pub cpa_limit_nm: f64,
+    pub tcpa_limit_min: f64,
+    /// The two guard zones, each on or off.
+    pub zones: [(bool, GuardZone); 2],
+}
+
+impl Default for TrackingSettings {
+    fn default() -> Self {
+        let zone = |inner_nm: f64, outer_nm: f64, from_deg, to_deg| GuardZone {
+            inner_m: inner_nm * 1852.0,
+            outer_m: outer_nm * 1852.0,
+            from_deg,
+            to_deg,
+            reference: ZoneReference::Bow,
+            kind: ZoneKind::Acquisition,
+        };
+        TrackingSettings {
+            vector_min: 6.0,
+            true_vectors: true,
+            past_positions: true,
+            auto_acquire: false,
+            cpa_limit_nm: 0.5,
+            tcpa_limit_min: 12.0,
+            zones: [(false, zone(0.5, 1.0, 315.0, 45.0)), (false, zone(0.25, 0.5, 0.0, 0.0))],
+        }
+    }
 }
 
 impl Settings {
@@ -101,6 +140,7 @@ impl Settings {
             ebl: [Marker { on: false, value: 45.0 }, Marker { on: false, value: 315.0 }],
             vrm: [Marker { on: false, value: range / 2.0 }, Marker { on: false, value: range / 4.0 }],
             help: false,
+            tracking: TrackingSettings::default(),
         }
     }
 
@@ -170,6 +210,12 @@ pub struct ViewerApp {
     /// Latest row of each target.
     pub targets: BTreeMap<u32, TargetRow>,
     pub selected: Option<u32>,
+    /// The tracker's reports of its last scan, and its alarm list.
+    pub tracks: Vec<TrackReport>,
+    pub alarms: Vec<Alarm>,
+    pub selected_track: Option<u32>,
+    /// The tracking settings last given to the tracker.
+    applied_tracking: Option<TrackingSettings>,
     /// Also list estimates judged invalid.
     pub show_invalid: bool,
     pub doppler_note: Option<String>,
@@ -223,6 +269,10 @@ impl ViewerApp {
             course_ref_deg: None,
             targets: BTreeMap::new(),
             selected: None,
+            tracks: Vec::new(),
+            alarms: Vec::new(),
+            selected_track: None,
+            applied_tracking: None,
             show_invalid: false,
             doppler_note: info.doppler_note,
             lever_arm: info.lever_arm,
@@ -334,10 +384,73 @@ impl ViewerApp {
             self.selected = Some(id);
             return;
         }
-        let id = self.engine().add_operator_target(range_m, bearing_deg);
+        let mut engine = self.engine();
+        let id = engine.add_operator_target(range_m, bearing_deg);
+        if let Some(t) = engine.tracking_mut() {
+            t.tracker_mut().acquire(range_m, bearing_deg);
+        }
+        drop(engine);
         if id.is_some() {
             self.selected = id;
         }
+    }
+
+    /// The operator's tracking settings to the tracker (when changed), and its reports and
+    /// alarms to the screen.
+    fn sync_tracking(&mut self) {
+        let settings = self.settings.tracking.clone();
+        let engine = self.engine.clone();
+        let mut engine = lock(&engine);
+        let Some(stage) = engine.tracking_mut() else { return };
+        let tracker = stage.tracker_mut();
+        if self.applied_tracking.as_ref() != Some(&settings) {
+            tracker.set_auto_acquire(settings.auto_acquire);
+            tracker.set_cpa_limits(settings.cpa_limit_nm * 1852.0, settings.tcpa_limit_min * 60.0);
+            let on: Vec<GuardZone> =
+                settings.zones.iter().filter(|(on, z)| *on && z.validate().is_ok()).map(|(_, z)| *z).collect();
+            for i in 0..2 {
+                tracker.set_zone(i, None);
+            }
+            for (i, z) in on.into_iter().enumerate() {
+                tracker.set_zone(i, Some(z));
+            }
+            self.applied_tracking = Some(settings);
+        }
+        self.tracks = tracker.reports().to_vec();
+        self.alarms = tracker.alarms().list().to_vec();
+        if self.selected_track.is_some_and(|id| self.tracks.iter().all(|t| t.id != id)) {
+            self.selected_track = None;
+        }
+    }
+
+    /// Acknowledges one alarm, or all when None.
+    pub fn acknowledge(&mut self, serial: Option<u64>) {
+        if let Some(t) = self.engine().tracking_mut() {
+            let alarms = t.tracker_mut().alarms_mut();
+            match serial {
+                Some(s) => {
+                    alarms.acknowledge(s);
+                }
+                None => alarms.acknowledge_all(),
+            }
+        }
+        self.sync_tracking();
+    }
+
+    /// Cancels the selected track, or every track when `all`.
+    pub fn cancel_tracks(&mut self, all: bool) {
+        let selected = self.selected_track;
+        if let Some(t) = self.engine().tracking_mut() {
+            match (all, selected) {
+                (true, _) => t.tracker_mut().cancel_all(),
+                (false, Some(id)) => {
+                    t.tracker_mut().cancel(id);
+                }
+                (false, None) => {}
+            }
+        }
+        self.selected_track = None;
+        self.sync_tracking();
     }
 
     /// Range scale one longer (+1) or shorter (−1).
@@ -380,6 +493,7 @@ impl ViewerApp {
         let note = self.engine().doppler().unavailable().map(str::to_string);
         self.doppler_note = note;
         self.take(batch);
+        self.sync_tracking();
     }
 
     /// Data read before the first frame (the first rotation), drawn when the PPI is built.

@@ -163,7 +163,7 @@ impl Feed {
         let mut engine = lock(&self.engine);
         if self.ended && !self.finished_engine {
             self.finished_engine = true;
-            out.rows.extend(engine.finish().map_err(|e| e.to_string())?);
+            out.rows.extend(engine.finish().map_err(|e| e.to_string())?.rows);
         }
         engine.flush_display().map_err(|e| e.to_string())
     }

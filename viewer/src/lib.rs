@@ -6,7 +6,9 @@
 //! texture on **eframe's own wgpu device** (`GpuContext::from_device`); that texture is
 //! registered with egui's renderer as a native texture and painted in the central panel,
 //! so no raster is copied through the CPU per frame. The overlays (range rings, bearing
-//! scale, heading line, own ship, EBLs/VRMs, Doppler targets) are egui shapes drawn over it.
+//! scale, heading line, own ship, EBLs/VRMs, Doppler targets, tracks with their vectors and
+//! past positions, guard zones) are egui shapes drawn over it. The engine tracks targets
+//! (`radar_ppi::track`); the window shows its reports and alarms and sets its zones.
 //!
 //! Data comes from a [`feed::Feed`]: the scenario simulated as it goes (sweeps with I/Q,
 //! attitude and log readings) or a recorded input replayed, with the Doppler processor run on
@@ -50,12 +52,20 @@ impl ViewerApp {
         // Side panels of a fixed width: the PPI does not move as the table fills.
         egui::Panel::left("controls").exact_size(250.0).show(ui, |ui| {
             ui.spacing_mut().slider_width = 90.0;
-            egui::ScrollArea::vertical().id_salt("controls").show(ui, |ui| panels::controls(self, ui));
+            egui::ScrollArea::vertical().id_salt("controls").show(ui, |ui| {
+                panels::controls(self, ui);
+                ui.separator();
+                panels::tracking_controls(self, ui);
+            });
         });
         egui::Panel::right("targets and motion").exact_size(430.0).show(ui, |ui| {
-            panels::targets(self, ui);
-            ui.separator();
-            panels::motion(self, ui);
+            egui::ScrollArea::vertical().id_salt("right").show(ui, |ui| {
+                panels::tracks(self, ui);
+                ui.separator();
+                panels::targets(self, ui);
+                ui.separator();
+                panels::motion(self, ui);
+            });
         });
         // No frame: the window's clear colour is the panel's background already, and on a
         // CPU rasteriser every layer of fill costs a pass over the pixels (lavapipe: ~30 %

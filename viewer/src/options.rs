@@ -6,11 +6,12 @@
 use crate::app::{Clock, FeedInfo, View, ViewerApp};
 use crate::feed::{Batch, Feed, LiveFeed, Speed};
 use radar_ppi::cli::{InputArgs, ScenarioRun, parse_lever_arm, scenario_input};
-use radar_ppi::engine::{DisplayBackend, DisplaySetup, DopplerSetup, Engine, EngineConfig};
+use radar_ppi::engine::{DisplayBackend, DisplaySetup, DopplerSetup, Engine, EngineConfig, TrackSetup};
 use radar_ppi::gpu::GpuContext;
 use radar_ppi::ingest::event::Event;
 use radar_ppi::ingest::input::{Input, Poll};
 use radar_ppi::ship::ShipModel;
+use radar_ppi::track::GuardZone;
 use radar_ppi::{PaletteKind, PpiConfig, Scenario};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -62,6 +63,26 @@ pub struct ViewOptions {
     /// Print frame statistics at exit (after --frames frames).
     #[arg(long)]
     pub stats: bool,
+    /// Acquire every echo automatically (else by a click, and in guard zones).
+    #[arg(long)]
+    pub auto_acquire: bool,
+    /// A guard zone set from the start, up to two (as `radar-ppi track --guard`).
+    #[arg(long, value_name = "INNER_M,OUTER_M,FROM_DEG,TO_DEG[,true][,exclude]", value_parser = GuardZone::parse)]
+    pub guard: Vec<GuardZone>,
+    /// CPA alarm limit, nautical miles.
+    #[arg(long, value_name = "NM", default_value_t = 0.5, value_parser = limit)]
+    pub cpa_limit: f64,
+    /// TCPA alarm limit, minutes.
+    #[arg(long, value_name = "MIN", default_value_t = 12.0, value_parser = limit)]
+    pub tcpa_limit: f64,
+}
+
+/// An alarm limit: a number from 0 to 100.
+fn limit(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if (0.0..=100.0).contains(&v) => Ok(v),
+        _ => Err(format!("expected a number from 0 to 100, got {text}")),
+    }
 }
 
 /// A window size in points.
@@ -104,9 +125,9 @@ impl ViewOptions {
         }
     }
 
-    /// The source (the default scene when none is named), how its Doppler is set up, and
-    /// the ship it is drawn with.
-    fn open(&self) -> Result<(Input, DopplerSetup, Option<ShipModel>), String> {
+    /// The source (the default scene when none is named), how its Doppler and tracking are
+    /// set up, and the ship it is drawn with.
+    fn open(&self) -> Result<Opened, String> {
         let ship = match &self.ship {
             Some(p) => Some(radar_ppi::ship::load(p)?),
             None => None,
@@ -114,7 +135,8 @@ impl ViewOptions {
         if self.input.input.is_some() || self.input.udp.is_some() {
             let lever_arm = self.lever_arm.or(ship.as_ref().map(|s| s.lever_arm));
             let doppler = DopplerSetup::FromInput { lag: 1, lever_arm, threshold: None };
-            return Ok((self.input.open(ScenarioRun::default())?, doppler, ship));
+            let tracking = tracking(TrackSetup::default());
+            return Ok(Opened { input: self.input.open(ScenarioRun::default())?, doppler, tracking, ship });
         }
         let (scenario, default_ship) = match self.input.load_scenario()? {
             Some(s) => {
@@ -129,8 +151,26 @@ impl ViewOptions {
         let ship = ship.or(default_ship);
         let lever_arm = self.lever_arm.or(ship.as_ref().map(|s| s.lever_arm));
         let doppler = DopplerSetup::Given(radar_ppi::doppler::simulate::config_for(&scenario, 1, lever_arm));
-        Ok((scenario_input(scenario, ScenarioRun { rotations: None, iq: true }), doppler, ship))
+        let tracking =
+            tracking(radar_ppi::track::simulate::engine_config(&scenario, true).tracking.unwrap_or_default());
+        let input = scenario_input(scenario, ScenarioRun { rotations: None, iq: true });
+        Ok(Opened { input, doppler, tracking, ship })
     }
+}
+
+/// The viewer's tracking: by hand and in guard zones until the operator turns automatic
+/// acquisition on (sea clutter and land would otherwise fill the screen with candidates).
+fn tracking(mut setup: TrackSetup) -> TrackSetup {
+    setup.tracker.auto_acquire = false;
+    setup
+}
+
+/// What `ViewOptions::open` opens.
+struct Opened {
+    input: Input,
+    doppler: DopplerSetup,
+    tracking: TrackSetup,
+    ship: Option<ShipModel>,
 }
 
 /// How long the first rotation from a live radar may take to arrive.
@@ -142,13 +182,14 @@ pub struct Started {
     input: Input,
     first: Vec<Event>,
     doppler: DopplerSetup,
+    tracking: TrackSetup,
     ship: Option<ShipModel>,
 }
 
 /// Opens the source of `options` and reads its first rotation (before any window, so a bad
 /// input is a plain error).
 pub fn start(options: &ViewOptions) -> Result<Started, String> {
-    let (mut input, doppler, ship) = options.open()?;
+    let Opened { mut input, doppler, tracking, ship } = options.open()?;
     // An engine of its own tells where the first rotation ends (the window's is built on
     // eframe's device, which does not exist yet).
     let mut probe = Engine::new(EngineConfig { source: options.input.radar, ..Default::default() });
@@ -171,7 +212,7 @@ pub fn start(options: &ViewOptions) -> Result<Started, String> {
     if sweeps == 0 {
         return Err(format!("no sweeps: none in the {}, or none arrived within 10 s", input.kind.name()));
     }
-    Ok(Started { input, first, doppler, ship })
+    Ok(Started { input, first, doppler, tracking, ship })
 }
 
 /// A viewer for `options` on `render_state`'s device: live, or clocked by frames at
@@ -192,7 +233,7 @@ pub fn viewer_of(
     render_state: &eframe::egui_wgpu::RenderState,
     frame_dt_s: Option<f64>,
 ) -> Result<ViewerApp, String> {
-    let Started { input, first, doppler, ship } = started;
+    let Started { input, first, doppler, tracking, ship } = started;
     let gpu = GpuContext::from_device(
         render_state.device.clone(),
         render_state.queue.clone(),
@@ -202,7 +243,8 @@ pub fn viewer_of(
     let mut config = PpiConfig::new(512, 1.0, 1);
     config.palette = options.palette();
     let setup = DisplaySetup { config, range_from_input: true, backend: DisplayBackend::Gpu(Box::new(gpu)) };
-    let engine = Engine::new(EngineConfig { source: options.input.radar, doppler, doppler_gpu: None });
+    let config = EngineConfig { source: options.input.radar, doppler, tracking: Some(tracking), ..Default::default() };
+    let engine = Engine::new(config);
     let mut feed = Feed::new(input, engine.with_display(setup), first);
     let mut batch = Batch::default();
     feed.advance_rotation(&mut batch)?;
@@ -214,6 +256,15 @@ pub fn viewer_of(
     let mut app = ViewerApp::new(render_state, clock, info, ship)?;
     app.settings.palette = options.palette();
     app.settings.view = options.view();
+    if options.guard.len() > app.settings.tracking.zones.len() {
+        return Err("--guard: at most two zones".into());
+    }
+    for (slot, zone) in app.settings.tracking.zones.iter_mut().zip(&options.guard) {
+        *slot = (true, *zone);
+    }
+    app.settings.tracking.auto_acquire = options.auto_acquire;
+    app.settings.tracking.cpa_limit_nm = options.cpa_limit;
+    app.settings.tracking.tcpa_limit_min = options.tcpa_limit;
     app.preload(batch);
     Ok(app)
 }

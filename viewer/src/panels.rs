@@ -1,5 +1,7 @@
 //! The panels round the PPI: the source and display bar on top, the operator's controls on
-//! the left, targets and ship motion on the right, the status bar, and the help overlay.
+//! the left (picture, markers, tracking and guard zones), tracks with the selected one's data
+//! block and the alarm list, Doppler targets and ship motion on the right, the status bar,
+//! and the help overlay.
 
 use crate::app::{MOTION_WINDOW_S, View, ViewerApp};
 use crate::feed::Speed;
@@ -7,6 +9,7 @@ use crate::scales::{self, Units};
 use eframe::egui::{self, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 use radar_ppi::motion::{along_azimuth, antenna_velocity};
+use radar_ppi::track::{ZoneKind, ZoneReference};
 use radar_ppi::{Interpolation, PaletteKind};
 
 /// The keys, for the help overlay (and the README).
@@ -16,7 +19,7 @@ pub const KEYS: [(&str, &str); 6] = [
     ("space", "pause / run"),
     ("n", "step one rotation (pauses)"),
     ("h", "this help"),
-    ("click", "select a target, or acquire one where none is"),
+    ("click", "select a track or target, or acquire one where none is"),
 ];
 
 pub fn top_bar(app: &mut ViewerApp, ui: &mut egui::Ui) {
@@ -111,6 +114,125 @@ pub fn controls(app: &mut ViewerApp, ui: &mut egui::Ui) {
             s.vrm[k].value = s.vrm[k].value.min(range);
             ui.add_enabled(s.vrm[k].on, egui::Slider::new(&mut s.vrm[k].value, 0.0..=range).text("m"));
         });
+    }
+}
+
+pub fn tracking_controls(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    let t = &mut app.settings.tracking;
+    ui.heading("Tracking");
+    ui.checkbox(&mut t.auto_acquire, "Acquire automatically");
+    ui.add(egui::Slider::new(&mut t.vector_min, 1.0..=30.0).text("Vectors (min)"));
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut t.true_vectors, true, "true");
+        ui.radio_value(&mut t.true_vectors, false, "relative");
+        ui.checkbox(&mut t.past_positions, "past positions");
+    });
+    ui.add(egui::Slider::new(&mut t.cpa_limit_nm, 0.1..=3.0).text("CPA limit (NM)"));
+    ui.add(egui::Slider::new(&mut t.tcpa_limit_min, 1.0..=30.0).text("TCPA limit (min)"));
+    for (k, (on, z)) in t.zones.iter_mut().enumerate() {
+        ui.checkbox(on, format!("Guard zone {}", k + 1));
+        ui.add_enabled_ui(*on, |ui| {
+            let mut inner = z.inner_m / 1852.0;
+            let mut outer = z.outer_m / 1852.0;
+            ui.add(egui::Slider::new(&mut inner, 0.0..=12.0).text("inner NM"));
+            ui.add(egui::Slider::new(&mut outer, 0.1..=12.0).text("outer NM"));
+            ui.add(egui::Slider::new(&mut z.from_deg, 0.0..=359.0).text("from °"));
+            ui.add(egui::Slider::new(&mut z.to_deg, 0.0..=359.0).text("to °"));
+            z.inner_m = inner.min(outer - 0.05).max(0.0) * 1852.0;
+            z.outer_m = outer * 1852.0;
+            let mut bow = z.reference == ZoneReference::Bow;
+            let mut exclude = z.kind == ZoneKind::Exclusion;
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut bow, "from the bow");
+                ui.checkbox(&mut exclude, "exclusion");
+            });
+            z.reference = if bow { ZoneReference::Bow } else { ZoneReference::North };
+            z.kind = if exclude { ZoneKind::Exclusion } else { ZoneKind::Acquisition };
+        });
+    }
+}
+
+/// The tracks table, the selected track's data block, and the alarm list.
+pub fn tracks(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    ui.heading("Tracks");
+    let units = app.settings.units;
+    let mut clicked = None;
+    egui::ScrollArea::vertical().id_salt("tracks").max_height(150.0).show(ui, |ui| {
+        egui::Grid::new("track table").striped(true).num_columns(8).spacing([8.0, 2.0]).show(ui, |ui| {
+            for h in ["no", "state", "range", "brg °", "crs °", "spd kn", "CPA NM", "TCPA min"] {
+                ui.label(RichText::new(h).strong());
+            }
+            ui.end_row();
+            for t in &app.tracks {
+                if ui.selectable_label(app.selected_track == Some(t.id), format!("{:02}", t.id)).clicked() {
+                    clicked = Some(t.id);
+                }
+                ui.label(t.state.name());
+                ui.label(scales::range_text(units, t.range_m));
+                ui.label(format!("{:05.1}", t.bearing_deg));
+                ui.label(format!("{:05.1}", t.course_deg));
+                ui.label(scales::knots(t.speed_mps));
+                ui.label(format!("{:.2}", t.cpa_m / 1852.0));
+                ui.label(format!("{:.1}", t.tcpa_s / 60.0));
+                ui.end_row();
+            }
+        });
+    });
+    if let Some(id) = clicked {
+        app.selected_track = Some(id);
+    }
+    if let Some(t) = app.selected_track.and_then(|id| app.tracks.iter().find(|t| t.id == id)) {
+        ui.label(
+            RichText::new(format!(
+                "Track {:02} {}: {} {:05.1}°T, course {:05.1}° {} kn, CPA {:.2} NM in {:.1} min",
+                t.id,
+                t.state.name(),
+                scales::range_text(units, t.range_m),
+                t.bearing_deg,
+                t.course_deg,
+                scales::knots(t.speed_mps),
+                t.cpa_m / 1852.0,
+                t.tcpa_s / 60.0
+            ))
+            .strong(),
+        );
+    } else if app.tracks.is_empty() {
+        ui.label("No tracks: click an echo to acquire it, or set a guard zone.");
+    }
+    ui.horizontal(|ui| {
+        if ui.add_enabled(app.selected_track.is_some(), egui::Button::new("Cancel track")).clicked() {
+            app.cancel_tracks(false);
+        }
+        if ui.button("Cancel all").clicked() {
+            app.cancel_tracks(true);
+        }
+    });
+    ui.horizontal(|ui| {
+        let open = app.alarms.iter().filter(|a| !a.acknowledged).count();
+        ui.label(RichText::new(format!("Alarms ({open} unacknowledged)")).strong());
+        if ui.add_enabled(open > 0, egui::Button::new("Ack all")).clicked() {
+            app.acknowledge(None);
+        }
+    });
+    let mut ack = None;
+    egui::ScrollArea::vertical().id_salt("alarms").max_height(80.0).show(ui, |ui| {
+        for a in app.alarms.iter().rev() {
+            ui.horizontal(|ui| {
+                let text = format!("{:>7.1} s  {:02} {}: {}", a.time_s, a.track, a.kind.name(), a.detail);
+                let text = if a.acknowledged {
+                    RichText::new(text)
+                } else {
+                    RichText::new(text).color(egui::Color32::from_rgb(255, 90, 60))
+                };
+                ui.label(text);
+                if !a.acknowledged && ui.small_button("Ack").clicked() {
+                    ack = Some(a.serial);
+                }
+            });
+        }
+    });
+    if ack.is_some() {
+        app.acknowledge(ack);
     }
 }
 

@@ -1,7 +1,8 @@
 //! The PPI on the screen: the compute pipeline's texture filling the central panel at its
 //! aspect ratio, and what an operator draws over it — range rings with labels, the heading
-//! line, the bearing scale, own ship, EBLs and VRMs, Doppler targets, the cursor readout —
-//! and the clicks that select or acquire a target.
+//! line, the bearing scale, own ship, EBLs and VRMs, Doppler targets, the tracker's tracks
+//! (symbols, vectors, past positions) and guard zones, the cursor readout — and the clicks
+//! that select a track or a target, or acquire one.
 
 use crate::app::ViewerApp;
 use crate::scales::{self, KNOT};
@@ -94,6 +95,8 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
     if app.settings.doppler_overlay {
         targets(app, &painter, &scope);
     }
+    zones(app, &painter, &scope, colour);
+    tracks(app, &painter, &scope, colour);
     // The cursor readout, and clicks: near a target selects it, elsewhere acquires one.
     app.cursor = response.hover_pos().filter(|p| (*p - scope.centre).length() <= radius).map(|p| scope.polar(p));
     if let (Some((range, bearing)), Some(p)) = (app.cursor, response.hover_pos()) {
@@ -104,15 +107,22 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
         && let Some(p) = response.interact_pointer_pos()
         && (p - scope.centre).length() <= radius
     {
+        let near_track = app
+            .tracks
+            .iter()
+            .map(|t| (t.id, (scope.point(t.range_m, t.bearing_deg) - p).length()))
+            .filter(|(_, d)| *d <= PICK_RADIUS)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
         let near = app
             .targets
             .values()
             .map(|t| (t.id, (scope.point(t.range_m, t.bearing_deg) - p).length()))
             .filter(|(_, d)| *d <= PICK_RADIUS)
             .min_by(|a, b| a.1.total_cmp(&b.1));
-        match near {
-            Some((id, _)) => app.selected = Some(id),
-            None => {
+        match (near_track, near) {
+            (Some((id, _)), _) => app.selected_track = Some(id),
+            (None, Some((id, _))) => app.selected = Some(id),
+            (None, None) => {
                 let (range, bearing) = scope.polar(p);
                 app.acquire(range, bearing);
             }
@@ -249,6 +259,98 @@ fn targets(app: &ViewerApp, painter: &egui::Painter, scope: &Scope) {
                 r.right_top(),
                 Align2::LEFT_BOTTOM,
                 scales::target_name(t.id),
+                FontId::proportional(11.0),
+                Color32::YELLOW,
+            );
+        }
+    }
+}
+
+/// Where a point `offset` metres (east, north) from own ship is on the screen.
+fn at_offset(scope: &Scope, offset: [f64; 2]) -> Pos2 {
+    scope.point(offset[0].hypot(offset[1]), offset[0].atan2(offset[1]).to_degrees())
+}
+
+/// The guard zones on: ring sectors, dashed, turning with the bow when bow-relative.
+fn zones(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color32) {
+    let heading = app.ownship.heading_deg.unwrap_or(0.0);
+    let stroke = Stroke::new(1.2, colour.gamma_multiply(0.8));
+    for (on, z) in &app.settings.tracking.zones {
+        if !*on || z.validate().is_err() {
+            continue;
+        }
+        let base = if z.reference == radar_ppi::track::ZoneReference::Bow { heading } else { 0.0 };
+        let width = match (z.to_deg - z.from_deg).rem_euclid(360.0) {
+            0.0 => 360.0,
+            w => w,
+        };
+        let arc = |r: f64| -> Vec<Pos2> {
+            (0..=72).map(|i| scope.point(r.min(scope.range_m), base + z.from_deg + width * i as f64 / 72.0)).collect()
+        };
+        let mut outline = arc(z.inner_m);
+        outline.extend(arc(z.outer_m).into_iter().rev());
+        if width < 360.0 {
+            outline.push(outline[0]);
+        }
+        painter.extend(Shape::dashed_line(&outline, stroke, 6.0, 4.0));
+    }
+}
+
+/// The tracks: acquiring a broken circle, tracked a circle with its vector (true or
+/// relative, of the length set) and past positions as dots, lost a circle crossed out;
+/// red while its CPA alarm holds; the selected one boxed with its number.
+fn tracks(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color32) {
+    use radar_ppi::track::{AlarmKind, TrackState};
+    let t_set = &app.settings.tracking;
+    let seconds = t_set.vector_min as f64 * 60.0;
+    let red = Color32::from_rgb(255, 60, 40);
+    if t_set.true_vectors
+        && let (Some(c), Some(v)) = (app.ownship.course_deg, app.ownship.speed_mps)
+    {
+        // Own ship's true vector, from the centre.
+        painter.line_segment([scope.centre, scope.point(v * seconds, c)], Stroke::new(1.5, colour));
+    }
+    for t in &app.tracks {
+        let p = at_offset(scope, t.offset_m);
+        if (p - scope.centre).length() > scope.radius {
+            continue;
+        }
+        let danger = app.alarms.iter().any(|a| a.track == t.id && a.kind == AlarmKind::Cpa && a.active);
+        let c = if danger { red } else { colour };
+        let stroke = Stroke::new(1.8, c);
+        if t_set.past_positions {
+            for q in &t.past_m {
+                painter.circle_filled(at_offset(scope, *q), 1.5, c.gamma_multiply(0.7));
+            }
+        }
+        match t.state {
+            TrackState::Acquiring => {
+                for k in 0..4 {
+                    let a0 = k as f32 * std::f32::consts::FRAC_PI_2 + 0.3;
+                    let points: Vec<Pos2> = (0..=6).map(|i| p + Vec2::angled(a0 + i as f32 * 0.16) * 7.0).collect();
+                    painter.add(Shape::line(points, stroke));
+                }
+            }
+            TrackState::Tracking => {
+                painter.circle_stroke(p, 6.0, stroke);
+                let v = if t_set.true_vectors { t.velocity_mps } else { t.rel_velocity_mps };
+                let end = at_offset(scope, [t.offset_m[0] + v[0] * seconds, t.offset_m[1] + v[1] * seconds]);
+                painter.line_segment([p, end], stroke);
+            }
+            TrackState::Lost | TrackState::Dropped => {
+                painter.circle_stroke(p, 6.0, Stroke::new(1.8, red));
+                let d = Vec2::splat(6.0);
+                painter.line_segment([p - d, p + d], Stroke::new(1.8, red));
+                painter.line_segment([p + Vec2::new(-6.0, 6.0), p + Vec2::new(6.0, -6.0)], Stroke::new(1.8, red));
+            }
+        }
+        if app.selected_track == Some(t.id) {
+            let r = Rect::from_center_size(p, Vec2::splat(18.0));
+            painter.rect_stroke(r, 0.0, Stroke::new(1.5, Color32::YELLOW), egui::StrokeKind::Outside);
+            painter.text(
+                r.right_top(),
+                Align2::LEFT_BOTTOM,
+                format!("{:02}", t.id),
                 FontId::proportional(11.0),
                 Color32::YELLOW,
             );

@@ -140,17 +140,25 @@ fn space_pauses_and_n_steps_one_rotation() {
 #[test]
 fn clicking_acquires_a_target_and_selects_it_in_the_table_and_on_the_ppi() {
     let Some(rs) = render_state() else { return };
-    let mut h = harness(&rs, 0.25, &[]);
+    let mut h = harness(&rs, 0.25, &["--auto-acquire"]);
     until_targets(&mut h, 80);
-    h.run_steps(1);
-    // Click on an extracted target: it is selected.
+    // With automatic acquisition on, the tracker acquires the echoes; a click on a track
+    // selects it and shows its data.
+    for _ in 0..80 {
+        h.step();
+        if h.state().tracks.iter().any(|t| t.state == radar_ppi::track::TrackState::Tracking) {
+            break;
+        }
+    }
     let scope = h.state().last_scope.unwrap();
     let (id, pos) = {
-        let t = h.state().targets.values().find(|t| t.valid && t.range_m < scope.range_m * 0.9).unwrap();
+        let t = h.state().tracks.iter().find(|t| t.range_m < scope.range_m * 0.9).expect("a track").clone();
         (t.id, scope.point(t.range_m, t.bearing_deg))
     };
     click(&mut h, pos);
-    assert_eq!(h.state().selected, Some(id));
+    assert_eq!(h.state().selected_track, Some(id));
+    h.run_steps(1);
+    assert!(h.query_all_by_label_contains(&format!("Track {id:02}")).next().is_some(), "its data block");
     // Click where there is nothing: an operator target is acquired there and selected, and
     // the next scans measure it.
     let at = scope.point(1200.0, 200.0);
@@ -168,7 +176,7 @@ fn clicking_acquires_a_target_and_selects_it_in_the_table_and_on_the_ppi() {
     let row = h.state().targets.get(&acquired).expect("the acquired target is measured").clone();
     eprintln!("acquired at {range} m {bearing}°: row at {:.1} m {:.2}°", row.range_m, row.bearing_deg);
     assert!((row.range_m - range).abs() < 30.0 && ((row.bearing_deg - bearing + 540.0) % 360.0 - 180.0).abs() < 2.0);
-    // It is in the table as the operator's first mark; a row clicked in the table is selected.
+    // It is in the Doppler table as the operator's first mark; a row clicked there is selected.
     assert!(h.query_by_label("M1").is_some());
     let first = h.state().targets.values().find(|t| t.valid).unwrap().id;
     h.get_by_label(&radar_ppi_viewer::scales::target_name(first)).click();
@@ -273,4 +281,37 @@ fn an_impossible_window_size_is_a_bad_argument() {
     assert_eq!(err.exit_code(), 2);
     assert!(err.to_string().contains("16384x16384"), "{err}");
     assert!(ViewOptions::parse(&args("16384x800")).is_ok());
+}
+
+/// A guard zone set on the command line acquires what enters it (automatic acquisition off)
+/// and raises its alarm in the list; "Ack all" acknowledges it; the relative-vector choice
+/// and the zone's switch take effect; "Cancel all" clears the tracks.
+#[test]
+fn a_guard_zone_alarm_is_listed_acknowledged_and_its_tracks_cancelled() {
+    let Some(rs) = render_state() else { return };
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/arpa.toml");
+    let mut h = harness(&rs, 0.5, &["--scenario", scene, "--guard", "1000,4000,20,70"]);
+    for _ in 0..120 {
+        h.step();
+        if h.state().alarms.iter().any(|a| a.kind == radar_ppi::track::AlarmKind::Guard(1)) {
+            break;
+        }
+    }
+    let app = h.state();
+    assert!(app.alarms.iter().any(|a| !a.acknowledged), "a guard alarm: {:?}", app.alarms);
+    // Only what entered the zone (20°–70° off the bow, 1–4 km) was acquired.
+    assert!(app.tracks.iter().all(|t| (15.0..75.0).contains(&t.bearing_deg)), "{:?}", app.tracks);
+    h.get_by_label("Ack all").click();
+    h.run_steps(2);
+    assert!(h.state().alarms.iter().all(|a| a.acknowledged));
+    h.get_by_label("relative").click();
+    h.run_steps(1);
+    assert!(!h.state().settings.tracking.true_vectors);
+    // The zone turned off, "Cancel all" leaves no track, and none comes back.
+    h.get_by_label("Guard zone 1").click();
+    h.run_steps(1);
+    assert!(!h.state().settings.tracking.zones[0].0);
+    h.get_by_label("Cancel all").click();
+    h.run_steps(12);
+    assert!(h.state().tracks.is_empty(), "{:?}", h.state().tracks);
 }
