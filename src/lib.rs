@@ -75,6 +75,7 @@ pub(crate) mod files;
 pub mod gpu;
 pub(crate) mod layout;
 pub mod motion;
+pub(crate) mod nmea_text;
 pub mod overlay;
 pub mod palette;
 pub(crate) mod plan;

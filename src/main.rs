@@ -521,11 +521,31 @@ fn track(a: TrackArgs) -> Result<(), Failure> {
         return Err(usage("--scenario, --input, --udp or an INPUT file is required"));
     }
     let scenario = input_args.load_scenario().map_err(run_err)?;
+    let mut engine = track_engine(&a, &input_args, scenario.as_ref())?;
+    let mut out = TrackOut::new(&a)?;
+    let minutes = a.minutes.or(scenario.as_ref().map(|_| 6.0));
+    let rotations = scenario.as_ref().map(|s| (minutes.unwrap_or(6.0) * s.radar.rpm).ceil() as u32);
     let doppler = a.doppler == OnOff::On;
-    let mut config = match &scenario {
+    let mut input = input_args.open(ScenarioRun { rotations, iq: doppler }).map_err(run_err)?;
+    // A scenario runs its whole rotations; a file `minutes` of its own time; live the clock's.
+    let limit_s = minutes.filter(|_| scenario.is_none()).map(|m| m * 60.0);
+    track_loop(&mut input, &mut engine, &mut out, limit_s)?;
+    let step = engine.finish().map_err(run_err)?;
+    let Some(stage) = engine.tracking() else { return Err(run_err("no tracking")) };
+    out.step(&step, stage.tracker().own());
+    eprintln!("{}", input.stats().summary());
+    eprintln!("{}", stage_summary(stage, &out));
+    Ok(())
+}
+
+/// The engine `track` runs: tracking as the arguments say (a scenario's radar and noise, or
+/// a file's own settings), the operator's acquisitions asked for.
+fn track_engine(a: &TrackArgs, input: &InputArgs, scenario: Option<&Scenario>) -> Result<Engine, Failure> {
+    let doppler = a.doppler == OnOff::On;
+    let mut config = match scenario {
         Some(s) => radar_ppi::track::simulate::engine_config(s, doppler),
         None => EngineConfig {
-            source: input_args.radar,
+            source: input.radar,
             doppler: if doppler {
                 DopplerSetup::FromInput { lag: 1, lever_arm: None, threshold: a.threshold }
             } else {
@@ -537,46 +557,38 @@ fn track(a: TrackArgs) -> Result<(), Failure> {
     };
     let Some(setup) = config.tracking.as_mut() else { return Err(run_err("no tracking")) };
     a.apply(setup).map_err(usage)?;
-    let mut out = TrackOut::new(&a)?;
-    let minutes = a.minutes.or(scenario.as_ref().map(|_| 6.0));
-    let rotations = scenario.as_ref().map(|s| (minutes.unwrap_or(6.0) * s.radar.rpm).ceil() as u32);
-    let mut input = input_args.open(ScenarioRun { rotations, iq: doppler }).map_err(run_err)?;
     let mut engine = Engine::new(config);
-    let Some(stage) = engine.tracking_mut() else { return Err(run_err("no tracking")) };
-    if let Acquire::Places(places) = &a.acquire {
+    if let (Acquire::Places(places), Some(stage)) = (&a.acquire, engine.tracking_mut()) {
         for &(r, b) in places {
             stage.tracker_mut().acquire(r, b);
         }
     }
+    Ok(engine)
+}
+
+/// Pushes the input into the engine and writes each step's rows: until the input ends, for
+/// `limit_s` of the input's own time (a file) or the wall clock's (live), or Ctrl-C.
+fn track_loop(input: &mut Input, engine: &mut Engine, out: &mut TrackOut, limit_s: Option<f64>) -> Result<(), Failure> {
     let live = input.is_live();
     let stop = interrupted(live);
-    let deadline = minutes.filter(|_| live).map(|m| Instant::now() + Duration::from_secs_f64(m * 60.0));
+    let deadline = limit_s.filter(|_| live).map(|s| Instant::now() + Duration::from_secs_f64(s));
     let mut until: Option<f64> = None;
-    loop {
-        if stop.load(Ordering::Relaxed) || deadline.is_some_and(|d| Instant::now() >= d) {
-            break;
-        }
+    while !stop.load(Ordering::Relaxed) && deadline.is_none_or(|d| Instant::now() < d) {
         let event = match input.poll(Duration::from_millis(50)) {
             Poll::Event(e) => e,
             Poll::Idle => continue,
             Poll::End => break,
         };
         let t = event.time_s();
-        if let (Some(m), false, None) = (minutes, live, until) {
-            until = Some(t + m * 60.0);
-        }
-        if until.is_some_and(|u| t > u) && scenario.is_none() {
+        let until = *until.get_or_insert(t + limit_s.filter(|_| !live).unwrap_or(f64::INFINITY));
+        if t > until {
             break;
         }
         let step = engine.push(event).map_err(run_err)?;
-        let own = engine.tracking().map(|s| s.tracker().own().clone()).unwrap_or_default();
-        out.step(&step, &own);
+        if let Some(stage) = engine.tracking() {
+            out.step(&step, stage.tracker().own());
+        }
     }
-    let step = engine.finish().map_err(run_err)?;
-    let Some(stage) = engine.tracking() else { return Err(run_err("no tracking")) };
-    out.step(&step, stage.tracker().own());
-    eprintln!("{}", input.stats().summary());
-    eprintln!("{}", stage_summary(stage, &out));
     Ok(())
 }
 

@@ -48,6 +48,12 @@ fn position_from_gga_and_gll_and_not_without_a_fix() {
         matches!(gll, Reading::Position { lat_deg, lon_deg } if (lat_deg - 49.274_167).abs() < 1e-5 && (lon_deg + 123.185_333).abs() < 1e-5),
         "{gll:?}"
     );
+    // As the HALO capture's receiver sends it: no time, the longitude's degrees unpadded.
+    let real = read("CHGLL,5310.7400,N,516.0606,E,,A,D");
+    assert!(
+        matches!(real, Reading::Position { lat_deg, lon_deg } if (lat_deg - 53.179).abs() < 1e-6 && (lon_deg - 5.267_677).abs() < 1e-6),
+        "{real:?}"
+    );
     // Fix quality 0 (GGA) and status V (GLL): no position.
     for no_fix in ["GPGGA,123519,4807.038,N,01131.000,E,0,00,,,M,,M,,", "GPGLL,4916.45,N,12311.12,W,225444,V,N"] {
         assert!(

@@ -179,12 +179,15 @@ fn the_four_test_scenarios_meet_the_standards_limits() {
     }
 }
 
-/// Two vessels crossing 150 m apart, one echo while the radar cannot part them: no swap in
-/// 100 runs, with or without Doppler.
+/// Two vessels passing 150 m apart across the line of sight, one echo while the beam cannot
+/// part them — head on (about 10 s) and one overtaking the other (about a minute): no swap
+/// and no track lost in 100 runs each, with or without Doppler.
 #[test]
 fn a_close_crossing_does_not_swap_tracks() {
-    for doppler in [false, true] {
-        assert_eq!(msc::crossing_swaps(100, doppler), (0, 0), "doppler {doppler}");
+    for passing in [msc::Passing::Crossing, msc::Passing::Overtaking] {
+        for doppler in [false, true] {
+            assert_eq!(msc::passing_swaps(100, doppler, passing), (0, 0), "{passing:?} doppler {doppler}");
+        }
     }
 }
 
@@ -391,4 +394,62 @@ fn the_track_command_prints_rows_and_sends_sentences() {
     };
     assert_eq!(code, Some(2), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+/// Zones keep their numbers: zone 2 set alone is zone 2, clearing zone 1 leaves it, and a
+/// zone changed under a target ends that target's alarm of it.
+#[test]
+fn guard_zones_keep_their_numbers_and_alarms_end_with_them() {
+    let mut t = tracker(TrackerConfig::default());
+    let zone = GuardZone::parse("1000,5000,340,20").unwrap();
+    assert!(t.set_zone(1, Some(zone)));
+    assert!(t.set_zone(0, None));
+    assert_eq!(t.zones(), &[None, Some(zone)]);
+    assert!(!t.set_zone(2, Some(zone)));
+    let (_, alarms) = run(&mut t, 10, &[([0.0, 3000.0], [0.0, 0.0])], |_, _| true);
+    assert!(alarms.iter().any(|a| a.kind == AlarmKind::Guard(2)), "{alarms:?}");
+    t.set_zone(1, None);
+    assert!(t.alarms().list().iter().all(|a| !a.active), "{:?}", t.alarms().list());
+}
+
+/// Cancelling a track ends its alarms (an acknowledged one then leaves the list), so a new
+/// track given the same number does not inherit them.
+#[test]
+fn a_cancelled_track_takes_its_alarms_with_it() {
+    let mut t = tracker(auto());
+    let (_, alarms) = run(&mut t, 20, &[([0.0, 3000.0], [0.0, -8.0])], |_, _| true);
+    let cpa = alarms.iter().find(|a| a.kind == AlarmKind::Cpa).expect("a CPA alarm");
+    assert!(t.cancel(cpa.track));
+    assert!(t.alarms().list().iter().all(|a| !a.active));
+    t.alarms_mut().acknowledge_all();
+    assert!(t.alarms().list().is_empty());
+}
+
+/// A lost target comes back only when seen in 6 of 10 scans: one seen every other scan
+/// after it was lost (5 of 10) stays lost, with one alarm, not one every scan.
+#[test]
+fn a_lost_target_seen_half_the_time_rings_once() {
+    let mut t = tracker(auto());
+    let seen = |_: usize, k: usize| k < 20 || (k >= 26 && k.is_multiple_of(2));
+    let (reports, alarms) = run(&mut t, 60, &[([0.0, 3000.0], [0.0, 0.0])], seen);
+    assert_eq!(alarms.iter().filter(|a| a.kind == AlarmKind::Lost).count(), 1, "{alarms:?}");
+    assert_eq!(reports.last().map(|r| r.state), Some(TrackState::Lost));
+}
+
+/// Plots that are not numbers are counted and left out; a clock that goes back starts the
+/// tracks again rather than predicting them backwards.
+#[test]
+fn bad_plots_and_a_clock_going_back() {
+    let mut t = tracker(auto());
+    let mut bad = plot(0.0, 0.0, 3000.0);
+    bad.range_m = f64::NAN;
+    let o = t.scan(&[bad], 0.1);
+    assert!(o.reports.is_empty());
+    assert_eq!(t.counters().bad_plots, 1);
+    run(&mut t, 5, &[([0.0, 3000.0], [0.0, 0.0])], |_, _| true);
+    assert_eq!(t.tracks().len(), 1);
+    t.scan(&[plot(-100.0, 0.0, 3000.0)], -99.9);
+    assert_eq!(t.counters().restarts, 1);
+    assert_eq!(t.tracks().len(), 1, "the old track gone, a new one acquired");
+    assert_eq!(t.tracks()[0].acquired_s(), -100.0);
 }

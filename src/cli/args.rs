@@ -259,6 +259,18 @@ pub struct TrackArgs {
     /// Video level of a plot (a file without Doppler: 40 unless given).
     #[arg(long, value_name = "LEVEL")]
     pub threshold: Option<u8>,
+    /// Largest echo that is a target, metres (in range, and across the beam beyond its
+    /// spread): land and extended echoes are bigger.
+    #[arg(long, value_name = "METRES", default_value_t = 500.0, value_parser = max_size)]
+    pub max_size: f64,
+}
+
+/// `--max-size`: 10 m to 10 km.
+fn max_size(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(m) if (10.0..=10_000.0).contains(&m) => Ok(m),
+        _ => Err(format!("expected metres from 10 to 10000, got {text}")),
+    }
 }
 
 /// What `track` acquires.
@@ -323,6 +335,7 @@ impl TrackArgs {
         if let Some(level) = self.threshold {
             setup.plots.threshold = level;
         }
+        setup.plots.max_size_m = self.max_size;
         Ok(())
     }
 }

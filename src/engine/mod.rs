@@ -143,6 +143,8 @@ pub struct Engine {
     ownship: Ownship,
     /// The last compass reading: (time, degrees true).
     compass: Option<(f64, f64)>,
+    /// The last log reading: (time, speed m/s, course degrees true).
+    log: Option<(f64, f64, f64)>,
     doppler: DopplerStage,
     tracking: Option<TrackStage>,
     display: Option<Display>,
@@ -156,6 +158,7 @@ impl Engine {
             rotation: RotationTracker::new(),
             ownship: Ownship::default(),
             compass: None,
+            log: None,
             doppler: DopplerStage::new(config.doppler, config.doppler_gpu),
             tracking: config.tracking.map(TrackStage::new),
             display: None,
@@ -183,6 +186,7 @@ impl Engine {
             Event::Velocity { t_s, speed_mps, course_deg } => {
                 self.ownship.speed_mps = Some(speed_mps);
                 self.ownship.course_deg = Some(course_deg);
+                self.log = Some((t_s, speed_mps, course_deg));
                 self.doppler.ownship(speed_mps, course_deg);
                 if let Some(t) = &mut self.tracking {
                     t.tracker_mut().own_mut().velocity(t_s, speed_mps, course_deg);
@@ -251,6 +255,9 @@ impl Engine {
     fn track(&mut self, sweep: &Sweep, step: &mut Step) -> Result<Option<BowPass>, EngineError> {
         if let Some(h) = sweep.heading_deg {
             self.ownship.heading_deg = Some(h as f64);
+            if let Some(t) = &mut self.tracking {
+                t.tracker_mut().own_mut().heading_deg = Some(h as f64);
+            }
         }
         let bow = self.rotation.observe(sweep.azimuth_deg, sweep.time_s);
         if bow.is_some() {
@@ -361,10 +368,18 @@ impl Engine {
         self.ownship
     }
 
-    /// Starts tracking targets from the next rotation on as `setup` says (or stops, None):
-    /// for an embedder that turns it on after the engine was built.
+    /// Starts tracking targets as `setup` says from the next sweep on (the rotation in
+    /// progress is its first, partial scan), own ship as the sensors last said; or stops
+    /// (None). For an embedder that turns it on after the engine was built.
     pub fn set_tracking(&mut self, setup: Option<TrackSetup>) {
         self.tracking = setup.map(TrackStage::new);
+        if let Some(t) = &mut self.tracking {
+            let own = t.tracker_mut().own_mut();
+            own.heading_deg = self.ownship.heading_deg;
+            if let Some((t_s, speed_mps, course_deg)) = self.log {
+                own.velocity(t_s, speed_mps, course_deg);
+            }
+        }
     }
 
     /// The tracking stage, when the engine tracks: its tracker's tracks, reports and alarms.

@@ -1,6 +1,6 @@
 //! NMEA 0183 from ship sensors: heading, own-ship velocity, rate of turn and attitude.
 //!
-//! HDT, VTG, RMC, GGA and GLL go through the `nmea` crate; THS, HDG, ROT and the attitude sentences
+//! HDT, VTG and RMC go through the `nmea` crate; GGA, GLL, THS, HDG, ROT and the attitude sentences
 //! (`$PFEC,GPatt` Furuno, `$PSXN,23` Kongsberg Seatex, `$--HRM` IEC 61162-1 heel/roll) through
 //! the small parsers below. Every sentence's checksum is verified; a sentence failing it, or
 //! malformed, is refused and counted, never half-read.
@@ -106,9 +106,19 @@ fn number(fields: &[&str], k: usize, what: &str) -> Result<f64, Refused> {
         .ok_or_else(|| Refused::Malformed(format!("{what} not a number")))
 }
 
-/// A position reading, refused when a coordinate is missing or out of range.
-fn position(lat: Option<f64>, lon: Option<f64>) -> Result<Reading, Refused> {
-    match (lat, lon) {
+/// The position in fields `at..at + 4` (ddmm.mm, N/S, dddmm.mm, E/W: any number of
+/// whole-degree digits), refused when missing or out of range.
+fn position(fields: &[&str], at: usize) -> Result<Reading, Refused> {
+    let angle = |value: usize, hemisphere: usize, negative: &str| -> Option<f64> {
+        let v: f64 = fields.get(value)?.parse().ok().filter(|v: &f64| v.is_finite() && *v >= 0.0)?;
+        let degrees = (v / 100.0).floor() + (v % 100.0) / 60.0;
+        match *fields.get(hemisphere)? {
+            h if h == negative => Some(-degrees),
+            "N" | "E" => Some(degrees),
+            _ => None,
+        }
+    };
+    match (angle(at, at + 1, "S"), angle(at + 2, at + 3, "W")) {
         (Some(lat_deg), Some(lon_deg)) if lat_deg.abs() <= 90.0 && lon_deg.abs() <= 180.0 => {
             Ok(Reading::Position { lat_deg, lon_deg })
         }
@@ -123,7 +133,12 @@ pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused>
     let kind = fields[0];
     let formatter = kind.get(2..).unwrap_or("");
     match (kind, formatter) {
-        (_, "HDT" | "VTG" | "RMC" | "GGA" | "GLL") => {
+        // Position ourselves: ships' receivers send GLL without a time and with the longitude's
+        // degrees unpadded ("516.0606,E"), which the crate refuses.
+        (_, "GLL") if fields.get(6) == Some(&"A") => position(&fields, 1),
+        (_, "GGA") if fields.get(6).is_some_and(|q| !q.is_empty() && *q != "0") => position(&fields, 2),
+        (_, "GLL" | "GGA") => Err(Refused::Malformed("position marked not valid".into())),
+        (_, "HDT" | "VTG" | "RMC") => {
             let parsed = nmea::parse_str(line.trim()).map_err(|e| Refused::Malformed(format!("{e:?}")))?;
             match parsed {
                 nmea::ParseResult::HDT(h) => Ok(Reading::Heading {
@@ -138,13 +153,6 @@ pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused>
                     speed_kn: r.speed_over_ground.ok_or(Refused::Malformed("RMC speed empty".into()))? as f64,
                     course_deg: r.true_course.ok_or(Refused::Malformed("RMC course empty".into()))? as f64,
                 }),
-                nmea::ParseResult::GGA(g) if g.fix_type.is_some_and(|f| f.is_valid()) => {
-                    position(g.latitude, g.longitude)
-                }
-                nmea::ParseResult::GLL(g) if g.valid => position(g.latitude, g.longitude),
-                nmea::ParseResult::GGA(_) | nmea::ParseResult::GLL(_) => {
-                    Err(Refused::Malformed("position marked not valid".into()))
-                }
                 _ => Err(Refused::Unused),
             }
         }
@@ -353,21 +361,14 @@ fn rmc_time(sentence: &str) -> Option<f64> {
 
 /// A sentence with its checksum and line end: `body` is the text between `$` and `*`.
 pub fn sentence(body: &str) -> String {
-    let sum = body.bytes().fold(0u8, |a, b| a ^ b);
-    format!("${body}*{sum:02X}\r\n")
+    crate::nmea_text::sentence(body)
 }
 
 /// A GLL sentence's body for a fix at `t_s` (its time of day as hhmmss.ss).
 fn gll(t_s: f64, lat: f64, lon: f64) -> String {
-    let dm = |deg: f64, digits: usize| {
-        let a = deg.abs();
-        format!("{:0digits$}{:07.4}", a.floor() as u32, ((a - a.floor()) * 60.0).min(59.9999))
-    };
-    let day = t_s.rem_euclid(86_400.0);
-    let time =
-        format!("{:02}{:02}{:05.2}", (day / 3600.0) as u32, ((day % 3600.0) / 60.0) as u32, (day % 60.0).min(59.99));
-    let (ns, ew) = (if lat < 0.0 { 'S' } else { 'N' }, if lon < 0.0 { 'W' } else { 'E' });
-    format!("GPGLL,{},{ns},{},{ew},{time},A,A", dm(lat, 2), dm(lon, 3))
+    use crate::nmea_text::{degrees_minutes, time_of_day};
+    let ((la, ns), (lo, ew)) = (degrees_minutes(lat, 2, 'N', 'S'), degrees_minutes(lon, 3, 'E', 'W'));
+    format!("GPGLL,{la},{ns},{lo},{ew},{},A,A", time_of_day(t_s))
 }
 
 /// The sentences that carry an event (HDT, VTG, GLL, Furuno attitude), for writing captures.

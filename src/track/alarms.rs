@@ -1,8 +1,9 @@
 //! The tracker's alarms: a CPA/TCPA below its limits, a target entering a guard zone, a
 //! target lost. Each is an event with its time and track, raised once when its condition
 //! begins; the operator acknowledges each on its own (or all). An alarm stays in the list
-//! until it is acknowledged and its condition has ended, so an unacknowledged one is never
-//! silently cleared; the list is bounded, the oldest acknowledged going first.
+//! until it is acknowledged and its condition has ended. The list is bounded (`MAX_ALARMS`):
+//! when it is full the oldest acknowledged alarm goes first, else the oldest whose condition
+//! has ended, and only then the oldest of all.
 
 /// What an alarm is about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,7 +62,9 @@ impl Alarms {
         self.next += 1;
         let alarm = Alarm { serial: self.next, time_s, kind, track, detail, acknowledged: false, active: true };
         if self.list.len() >= MAX_ALARMS {
-            let oldest = self.list.iter().position(|a| a.acknowledged).unwrap_or(0);
+            let oldest = (self.list.iter().position(|a| a.acknowledged))
+                .or(self.list.iter().position(|a| !a.active))
+                .unwrap_or(0);
             self.list.remove(oldest);
         }
         self.list.push(alarm.clone());
@@ -71,6 +74,14 @@ impl Alarms {
     /// The condition of `kind` for `track` ended.
     pub fn end(&mut self, kind: AlarmKind, track: u32) {
         for a in self.list.iter_mut().filter(|a| a.kind == kind && a.track == track) {
+            a.active = false;
+        }
+        self.list.retain(|a| a.active || !a.acknowledged);
+    }
+
+    /// Every condition of `track` ended (the track cancelled or dropped).
+    pub fn end_track(&mut self, track: u32) {
+        for a in self.list.iter_mut().filter(|a| a.track == track) {
             a.active = false;
         }
         self.list.retain(|a| a.active || !a.acknowledged);

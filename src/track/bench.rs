@@ -3,7 +3,7 @@
 //! Doppler aiding, and reports them as a text table or JSON; `--plot DIR` draws each
 //! scenario's 95th-percentile errors against time (`chart`).
 
-use super::msc::{self, RunErrors, SCENARIOS, TestScenario};
+use super::msc::{self, Passing, RunErrors, SCENARIOS, TestScenario};
 use super::report::TrackReport;
 use super::simulate;
 use super::tracker::TrackState;
@@ -59,8 +59,9 @@ pub struct BenchTrack {
     pub config: BenchTrackConfig,
     /// Per scenario.
     pub scenarios: Vec<ScenarioFigures>,
-    /// Crossing 150 m apart, plot level: (swaps, tracks lost) of `runs`, [without, with].
-    pub crossing: [(u32, u32); 2],
+    /// Two targets passing 150 m apart, plot level: (swaps, tracks lost) of `runs`, head on
+    /// and overtaking, each [without, with] Doppler.
+    pub passing: [[(u32, u32); 2]; 2],
     /// 95th-percentile seconds to follow a 60° turn to 5°, [without, with].
     pub turn_s: [Option<f64>; 2],
     /// Share of one core the tracker takes with 100 tracks at 24 rpm.
@@ -177,7 +178,8 @@ pub fn run(config: BenchTrackConfig, mut progress: impl FnMut(u64, u64)) -> Resu
     Ok(BenchTrack {
         config,
         scenarios,
-        crossing: [msc::crossing_swaps(config.runs, false), msc::crossing_swaps(config.runs, true)],
+        passing: [Passing::Crossing, Passing::Overtaking]
+            .map(|p| [msc::passing_swaps(config.runs, false, p), msc::passing_swaps(config.runs, true, p)]),
         turn_s: [msc::turn_follow_s(config.runs, false), msc::turn_follow_s(config.runs, true)],
         cost_100: msc::cost_share(100),
     })
@@ -236,15 +238,20 @@ impl BenchTrack {
                 }
             }
         }
+        let p = &self.passing;
         out += &format!(
-            "\nCrossing 150 m apart ({} runs): swaps without Doppler {}, with {}; tracks lost {} and {}.\n\
+            "\nTwo targets passing 150 m apart ({} runs each; swaps, then tracks lost): head on without Doppler {} and {}, with {} and {}; overtaking without {} and {}, with {} and {}.\n\
              60° turn, 95th percentile time to true course within 5°: without Doppler {}, with {}.\n\
              100 tracks at 24 rpm: {:.2} % of one core.\n",
             self.config.runs,
-            self.crossing[0].0,
-            self.crossing[1].0,
-            self.crossing[0].1,
-            self.crossing[1].1,
+            p[0][0].0,
+            p[0][0].1,
+            p[0][1].0,
+            p[0][1].1,
+            p[1][0].0,
+            p[1][0].1,
+            p[1][1].0,
+            p[1][1].1,
             settle(self.turn_s[0]),
             settle(self.turn_s[1]),
             100.0 * self.cost_100
@@ -295,15 +302,15 @@ impl BenchTrack {
             })
             .collect();
         let opt = |v: Option<f64>| v.map_or("null".into(), |s| format!("{s:.1}"));
+        let pair =
+            |r: [(u32, u32); 2]| format!("{{\"swaps\":[{},{}],\"lost\":[{},{}]}}", r[0].0, r[1].0, r[0].1, r[1].1);
         format!(
-            "{{\"errors\":{:?},\"scenarios\":[{}],\"crossing\":{{\"runs\":{},\"swaps\":[{},{}],\"lost\":[{},{}]}},\"turn_60_s\":[{},{}],\"cost_100_tracks\":{:.5}}}\n",
+            "{{\"errors\":{:?},\"scenarios\":[{}],\"passing\":{{\"runs\":{},\"head_on\":{},\"overtaking\":{}}},\"turn_60_s\":[{},{}],\"cost_100_tracks\":{:.5}}}\n",
             msc::ERROR_NAMES,
             scenarios.join(","),
             self.config.runs,
-            self.crossing[0].0,
-            self.crossing[1].0,
-            self.crossing[0].1,
-            self.crossing[1].1,
+            pair(self.passing[0]),
+            pair(self.passing[1]),
             opt(self.turn_s[0]),
             opt(self.turn_s[1]),
             self.cost_100

@@ -3,8 +3,11 @@
 //! * `plots` — each rotation's detections from the despeckled video (land and extended
 //!   echoes left out), with the Doppler processor's radial velocity where there is I/Q;
 //! * `filter` — the constant-velocity Kalman filter of one track;
-//! * `tracker` — association, Doppler aiding with unfolding, manoeuvre detection,
-//!   acquisition (manual, automatic, guard zones), the track states and the alarms;
+//! * `measurement` — a plot over ground, with its errors along and across the line of sight;
+//! * `association` — which plot each track takes, and an echo two tracks share;
+//! * `aiding` — a radial velocity unfolded to the track's prediction and taken in;
+//! * `tracker` — the scan: updates, manoeuvre detection, acquisition (manual, automatic,
+//!   guard zones), the track states and the alarms;
 //! * `ownship` — own ship's dead reckoning from the log, so tracks are over ground;
 //! * `report` — range, bearing, true and relative course and speed, CPA and TCPA;
 //! * `zones`, `alarms` — the two guard zones, and the alarm list with acknowledgement;
@@ -13,12 +16,15 @@
 //! The engine runs it as a stage beside the Doppler processor (`engine::tracking`); an
 //! embedder reads `Engine::tracker()`. docs/TRACKING.md explains the filter and its figures.
 
+pub mod aiding;
 pub mod alarms;
+pub mod association;
 #[cfg(feature = "sim")]
 pub mod bench;
 #[cfg(feature = "sim")]
 mod chart;
 pub mod filter;
+pub mod measurement;
 #[cfg(feature = "sim")]
 pub mod msc;
 pub mod nmea;

@@ -3,7 +3,8 @@
 //! of MSC.192(79) 5.25.4.7; a plot-level model of those errors, so hundreds of Monte Carlo
 //! runs take seconds; and the measurements `radar-ppi bench-track` reports (`bench`):
 //! errors against truth scan by scan, their 95th percentiles, the time each settles inside
-//! its limit, two targets crossing 150 m apart, a 60° turn, the cost of 100 tracks.
+//! its limit, two targets passing 150 m apart (head on, and overtaking), a 60° turn, the cost
+//! of 100 tracks.
 
 use super::KNOT_MPS;
 use super::plots::{Plot, Radial};
@@ -200,7 +201,7 @@ impl PlotMaker {
         let u = unit(course_of(offset));
         let true_radial = u[0] * (velocity[0] - own_v[0]) + u[1] * (velocity[1] - own_v[1]);
         let radial = Radial { v_mps: 0.0, sqi: e.doppler.0, sweeps: e.doppler.1, v_max_mps: v_max() };
-        let measured = true_radial + self.normal(super::tracker::radial_variance(radial).sqrt());
+        let measured = true_radial + self.normal(super::aiding::radial_variance(radial).sqrt());
         let span = 2.0 * v_max();
         Plot {
             time_s: t,
@@ -327,49 +328,71 @@ pub fn settles(curve: &[[f64; 6]], e: usize, limit: f64) -> Option<f64> {
     }
 }
 
-/// Crossing: two targets 4 NM ahead on reciprocal courses at 12 kn, passing 150 m apart,
-/// own ship stopped; one plot where the radar cannot tell them apart (within 60 m in range
-/// and the beam across). Runs in which either track ends nearer the other target: swaps.
-pub fn crossing_swaps(runs: u32, doppler: bool) -> (u32, u32) {
-    let mut swaps = 0;
-    let mut lost = 0;
+/// How two targets pass 150 m apart, 4 NM ahead of own ship (stopped), across the line of
+/// sight — so the 1.5° beam (194 m there) cannot part them while they are within 60 m of
+/// each other in range.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Passing {
+    /// Head on, on reciprocal courses along the line of sight at 12 kn each: one echo for
+    /// about 10 s.
+    Crossing,
+    /// One overtaking the other, 14 kn and 10 kn on the same course: one echo for about a
+    /// minute.
+    Overtaking,
+}
+
+impl Passing {
+    /// Where each target starts (m east, north) and its velocity (m/s), and the seconds run.
+    fn geometry(self) -> ([[f64; 2]; 2], [[f64; 2]; 2], f64) {
+        let kn = KNOT_MPS;
+        match self {
+            Passing::Crossing => ([[-75.0, 6208.0], [75.0, 8608.0]], [[0.0, 12.0 * kn], [0.0, -12.0 * kn]], 390.0),
+            Passing::Overtaking => ([[-75.0, 7108.0], [75.0, 7408.0]], [[0.0, 14.0 * kn], [0.0, 10.0 * kn]], 300.0),
+        }
+    }
+}
+
+/// Two targets passing close (`Passing`): one plot, between them, while the radar cannot
+/// part them. Of `runs` runs: those in which either track ends nearer the other target
+/// (swaps), and those in which a track was lost or dropped.
+pub fn passing_swaps(runs: u32, doppler: bool, passing: Passing) -> (u32, u32) {
+    let (start, vel, seconds) = passing.geometry();
+    let at = |i: usize, t: f64| [start[i][0] + vel[i][0] * t, start[i][1] + vel[i][1] * t];
+    let (mut swaps, mut lost) = (0, 0);
     for run in 0..runs {
         let mut maker = PlotMaker::new(0xC405 + run as u64, PlotErrors::default());
         let mut tracker = Tracker::new(tracker_config(doppler));
         tracker.own_mut().velocity(0.0, 0.0, 0.0);
-        let v = 12.0 * KNOT_MPS;
-        let start = [[-1500.0, 7408.0], [1500.0, 7558.0]];
-        let vel = [[v, 0.0], [-v, 0.0]];
-        let at = |i: usize, t: f64| [start[i][0] + vel[i][0] * t, start[i][1] + vel[i][1] * t];
-        let scans = (2.0 * 1500.0 / v / scan_s()) as usize;
+        let scans = (seconds / scan_s()) as usize;
         for k in 0..scans {
             let t = k as f64 * scan_s();
             let (a, b) = (at(0, t), at(1, t));
-            let apart = (a[0] - b[0]).abs() < a[1].hypot(a[0]) * 1.5f64.to_radians() && (a[1] - b[1]).abs() < 60.0;
-            let plots = if apart {
+            let beam_m = a[0].hypot(a[1]) * 1.5f64.to_radians();
+            let one_echo = (a[0] - b[0]).abs() < beam_m && (a[1] - b[1]).abs() < 60.0;
+            let plots = if one_echo {
                 let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
-                vec![maker.plot(t, mid, [0.0, 0.0], [0.0, 0.0], 0.0)]
+                let v = [(vel[0][0] + vel[1][0]) / 2.0, (vel[0][1] + vel[1][1]) / 2.0];
+                vec![maker.plot(t, mid, v, [0.0, 0.0], 0.0)]
             } else {
                 vec![maker.plot(t, a, vel[0], [0.0, 0.0], 0.0), maker.plot(t, b, vel[1], [0.0, 0.0], 0.0)]
             };
             tracker.scan(&plots, t + scan_s() * 0.99);
         }
         let end = scans as f64 * scan_s();
-        let first = tracker.tracks().iter().filter(|t| t.state() != TrackState::Lost).collect::<Vec<_>>();
-        if first.len() < 2 {
+        let followed = tracker.tracks().iter().filter(|t| t.state() == TrackState::Tracking).count();
+        if followed < 2 {
             lost += 1;
             continue;
         }
-        // Track 1 was acquired on target a (farther west at the start); it must still be on a.
-        for (track, target) in [(1u32, 0usize), (2, 1)] {
-            let Some(t) = tracker.tracks().iter().find(|t| t.id() == track) else { continue };
-            let p = t.filter().predicted(end, 0.0).position();
-            let d = |i: usize| (p[0] - at(i, end)[0]).hypot(p[1] - at(i, end)[1]);
-            if d(target) > d(1 - target) {
-                swaps += 1;
-                break;
-            }
-        }
+        // Track 1 was acquired on target a (its plot comes first), track 2 on b.
+        let swapped = [(1u32, 0usize), (2, 1)].iter().any(|&(track, target)| {
+            tracker.tracks().iter().find(|t| t.id() == track).is_some_and(|t| {
+                let p = t.filter().predicted(end, 0.0).position();
+                let d = |i: usize| (p[0] - at(i, end)[0]).hypot(p[1] - at(i, end)[1]);
+                d(target) > d(1 - target)
+            })
+        });
+        swaps += swapped as u32;
     }
     (swaps, lost)
 }

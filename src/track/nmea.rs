@@ -9,22 +9,10 @@ use super::KNOT_MPS;
 use super::ownship::OwnShip;
 use super::report::TrackReport;
 use super::tracker::{Acquisition, TrackState};
+use crate::nmea_text::{degrees_minutes, sentence, time_of_day};
 
 /// Highest target number a sentence carries.
 pub const MAX_NUMBER: u32 = 99;
-
-/// `$…*hh\r\n` around a sentence body.
-fn sentence(body: &str) -> String {
-    let sum = body.bytes().fold(0u8, |a, b| a ^ b);
-    format!("${body}*{sum:02X}\r\n")
-}
-
-/// hhmmss.ss of a time in seconds (its time of day).
-fn utc(time_s: f64) -> String {
-    let day = time_s.rem_euclid(86_400.0);
-    let (h, m) = ((day / 3600.0) as u32, ((day % 3600.0) / 60.0) as u32);
-    format!("{h:02}{m:02}{:05.2}", (day % 60.0).min(59.99))
-}
 
 fn status(state: TrackState) -> char {
     match state {
@@ -54,17 +42,9 @@ pub fn ttm(r: &TrackReport) -> Option<String> {
         r.tcpa_s / 60.0,
         r.id,
         status(r.state),
-        utc(r.time_s),
+        time_of_day(r.time_s),
         acquisition
     )))
-}
-
-/// Degrees as NMEA's d…dmm.mmmm and its hemisphere letter.
-fn angle(deg: f64, digits: usize, pos: char, neg: char) -> (String, char) {
-    let a = deg.abs();
-    let whole = a.floor();
-    let minutes = (a - whole) * 60.0;
-    (format!("{:0digits$}{:07.4}", whole as u32, minutes.min(59.9999)), if deg < 0.0 { neg } else { pos })
 }
 
 /// The track's `$RATLL`, or None when own position is unknown or its number too big.
@@ -73,26 +53,13 @@ pub fn tll(r: &TrackReport, own: &OwnShip) -> Option<String> {
         return None;
     }
     let (lat, lon) = own.lat_lon(r.time_s, r.offset_m)?;
-    let (la, ns) = angle(lat, 2, 'N', 'S');
-    let (lo, ew) = angle(lon, 3, 'E', 'W');
+    let (la, ns) = degrees_minutes(lat, 2, 'N', 'S');
+    let (lo, ew) = degrees_minutes(lon, 3, 'E', 'W');
     Some(sentence(&format!(
         "RATLL,{:02},{la},{ns},{lo},{ew},T{:02},{},{},",
         r.id,
         r.id,
-        utc(r.time_s),
+        time_of_day(r.time_s),
         status(r.state)
     )))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn checksums_and_angles() {
-        // The classic example: $GPGLL,4916.45,N,12311.12,W,225444,A*31
-        assert_eq!(sentence("GPGLL,4916.45,N,12311.12,W,225444,A"), "$GPGLL,4916.45,N,12311.12,W,225444,A*31\r\n");
-        assert_eq!(angle(-123.5, 3, 'E', 'W'), ("12330.0000".to_string(), 'W'));
-        assert_eq!(utc(3723.5), "010203.50");
-    }
 }

@@ -10,6 +10,8 @@ use std::collections::VecDeque;
 
 /// Legs kept: at the log's usual 1 Hz, eight minutes — far more than a scan waits.
 const MAX_LEGS: usize = 512;
+/// A reading this many seconds behind the last is of another clock.
+const CLOCK_BACK_S: f64 = 10.0;
 
 /// One leg: from time `t_s` own ship moved from `position` at `velocity`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,17 +48,24 @@ impl OwnShip {
         if !(t_s.is_finite() && speed_mps.is_finite() && course_deg.is_finite()) {
             return;
         }
+        // A reading a moment late is dropped; one far behind is another clock: start again.
+        match self.legs.back() {
+            Some(last) if t_s < last.t_s - CLOCK_BACK_S => self.restart(),
+            Some(last) if t_s < last.t_s => return,
+            _ => {}
+        }
         let (s, c) = course_deg.to_radians().sin_cos();
         let velocity = [speed_mps * s, speed_mps * c];
-        let position = match self.legs.back() {
-            Some(last) if t_s < last.t_s => return,
-            Some(_) => self.at(t_s).0,
-            None => [0.0, 0.0],
-        };
+        let position = if self.legs.is_empty() { [0.0, 0.0] } else { self.at(t_s).0 };
         if self.legs.len() >= MAX_LEGS {
             self.legs.pop_front();
         }
         self.legs.push_back(Leg { t_s, position, velocity });
+    }
+
+    /// Forgets the dead reckoning (the clock went back: its legs are of another time).
+    pub fn restart(&mut self) {
+        self.legs.clear();
     }
 
     /// Whether a log has been read: the tracks are over ground.
@@ -66,7 +75,9 @@ impl OwnShip {
 
     /// Position (metres east and north of the origin) and velocity (m/s) at `t_s`.
     pub fn at(&self, t_s: f64) -> ([f64; 2], [f64; 2]) {
-        let leg = self.legs.iter().rev().find(|l| l.t_s <= t_s).or(self.legs.front());
+        // The legs are in time order: the last one begun by `t_s` (or the first).
+        let after = self.legs.partition_point(|l| l.t_s <= t_s);
+        let leg = self.legs.get(after.saturating_sub(1));
         match leg {
             Some(l) => {
                 let dt = t_s - l.t_s;

@@ -84,6 +84,9 @@ const MAX_SCAN_SWEEPS: usize = 16_384;
 const MAX_SCAN_BYTES: usize = 64 << 20;
 /// Plots one rotation gives at most; the rest are counted.
 pub const MAX_PLOTS: usize = 4096;
+/// Echoes one rotation holds at most while plots are made of them (a pathological scan of
+/// countless specks keeps its memory bounded; those beyond are not plots).
+const MAX_COMPONENTS: usize = 4 * MAX_PLOTS;
 /// The last degrees of antenna azimuth before the scan ends whose echoes wait for the next
 /// scan: an echo across the bow is then extracted whole, in one piece, from the sweeps on
 /// both sides (wider than any target's echo: a 200 m ship abeam at 1 NM and the beam's
@@ -158,30 +161,53 @@ impl PlotExtractor {
     }
 
     /// The antenna passed the bow: the plots of the scan that ended — every echo but those
-    /// reaching into its last `CARRIED_DEG`, whose sweeps are kept to start the next scan
-    /// (so an echo across the bow is seen whole, one scan late).
+    /// reaching into its last `CARRIED_DEG`, whose sweeps (from the first sweep of each such
+    /// echo) are kept to start the next scan, so an echo across the bow is seen whole, one
+    /// scan late.
     pub fn end_scan(&mut self) -> Vec<Plot> {
         let mut scan = std::mem::take(&mut self.scan);
-        let tail = tail_start(&scan);
-        let (plots, too_big, over) = extract(&scan, tail, &self.config);
-        self.counters.too_big += too_big;
-        self.counters.over_limit += over;
-        self.scan = scan.split_off(tail);
+        let components = components(&scan, &self.config);
+        let start = carry_start(&scan, &components);
+        let mut plots = Vec::new();
+        for c in components.iter().filter(|c| c.last < start) {
+            match plot_of(&c.moments, &scan[c.moments.peak_sweep], c.origin, &self.config) {
+                None => self.counters.too_big += 1,
+                Some(_) if plots.len() >= MAX_PLOTS => self.counters.over_limit += 1,
+                Some(p) => plots.push(p),
+            }
+        }
+        self.scan = scan.split_off(start);
         self.bytes = self.scan.iter().map(|s| s.video.len()).sum();
         plots
     }
 }
 
-/// Index of the first sweep within `CARRIED_DEG` of antenna azimuth before the last one (the
-/// scan's whole length when it is shorter than that: nothing then is carried twice).
-fn tail_start(scan: &[ScanSweep]) -> usize {
+/// Index of the first sweep within `degrees` of antenna azimuth before the last one (the
+/// scan's whole length when it is all within that: a sector scan, a stopped antenna, carry
+/// nothing).
+fn tail_start(scan: &[ScanSweep], degrees: f64) -> usize {
     let Some(last) = scan.last() else { return 0 };
     let mut k = scan.len();
-    while k > 1 && (last.azimuth_deg - scan[k - 1].azimuth_deg).rem_euclid(360.0) <= CARRIED_DEG {
+    while k > 1 && (last.azimuth_deg - scan[k - 1].azimuth_deg).rem_euclid(360.0) <= degrees {
         k -= 1;
     }
-    // A scan that is all tail (a sector, a stopped antenna) carries nothing.
     if k <= 1 { scan.len() } else { k }
+}
+
+/// Where the sweeps carried to the next scan begin: the last `CARRIED_DEG`, moved back to the
+/// first sweep of every echo reaching into them (so none is cut in two), but never more than
+/// twice `CARRIED_DEG` back (an echo wider than that is land, too big to be a plot anyway).
+fn carry_start(scan: &[ScanSweep], components: &[Component]) -> usize {
+    let floor = tail_start(scan, 2.0 * CARRIED_DEG);
+    let mut start = tail_start(scan, CARRIED_DEG);
+    loop {
+        let first = components.iter().filter(|c| c.last >= start).map(|c| c.first).min().unwrap_or(start);
+        let next = first.max(floor);
+        if next >= start {
+            return start;
+        }
+        start = next;
+    }
 }
 
 /// Sums over one component's samples, weighted by the square of their height above the
@@ -200,23 +226,26 @@ struct Moments {
     r_max: f64,
     off_min: f64,
     off_max: f64,
-    /// It reaches into the carried tail.
-    in_tail: bool,
 }
 
-/// The plots of one scan but those reaching sweep `tail` or later, and counts of the
-/// components too big and beyond the limit.
-fn extract(scan: &[ScanSweep], tail: usize, config: &PlotConfig) -> (Vec<Plot>, u64, u64) {
+/// One echo: its sweeps (first, last, as indices into the scan), its first sample's bearing
+/// and time, and its moments.
+struct Component {
+    first: usize,
+    last: usize,
+    origin: (f64, f64),
+    moments: Moments,
+}
+
+/// The 4-connected components of at least `min_samples` samples at or above the threshold.
+fn components(scan: &[ScanSweep], config: &PlotConfig) -> Vec<Component> {
     let k_n = scan.len();
-    if k_n == 0 {
-        return (Vec::new(), 0, 0);
-    }
     let offsets: Vec<usize> =
         scan.iter().scan(0, |acc, s| Some(std::mem::replace(acc, *acc + s.video.len()))).collect();
-    let total = offsets[k_n - 1] + scan[k_n - 1].video.len();
+    let total = offsets.last().map_or(0, |o| o + scan[k_n - 1].video.len());
     let mut labelled = vec![false; total];
     let above = |k: usize, n: usize| scan[k].video.get(n).is_some_and(|&v| v >= config.threshold);
-    let (mut plots, mut too_big, mut over) = (Vec::new(), 0u64, 0u64);
+    let mut out = Vec::new();
     let mut stack = Vec::new();
     for k0 in 0..k_n {
         for n0 in 0..scan[k0].video.len() {
@@ -225,17 +254,22 @@ fn extract(scan: &[ScanSweep], tail: usize, config: &PlotConfig) -> (Vec<Plot>, 
             }
             labelled[offsets[k0] + n0] = true;
             stack.push((k0, n0));
-            let mut m = Moments {
-                off_min: f64::MAX,
-                off_max: f64::MIN,
-                r_min: f64::MAX,
-                r_max: f64::MIN,
-                ..Default::default()
-            };
             let origin = (scan[k0].bearing_deg, scan[k0].time_s);
+            let mut c = Component {
+                first: k0,
+                last: k0,
+                origin,
+                moments: Moments {
+                    off_min: f64::MAX,
+                    off_max: f64::MIN,
+                    r_min: f64::MAX,
+                    r_max: f64::MIN,
+                    ..Default::default()
+                },
+            };
             while let Some((k, n)) = stack.pop() {
-                accumulate(&mut m, &scan[k], k, n, origin, config.threshold);
-                m.in_tail |= k >= tail;
+                accumulate(&mut c.moments, &scan[k], k, n, origin, config.threshold);
+                (c.first, c.last) = (c.first.min(k), c.last.max(k));
                 let neighbours = [(k.wrapping_sub(1), n), (k + 1, n), (k, n.wrapping_sub(1)), (k, n + 1)];
                 for (kk, nn) in neighbours {
                     if kk < k_n && above(kk, nn) && !labelled[offsets[kk] + nn] {
@@ -244,17 +278,12 @@ fn extract(scan: &[ScanSweep], tail: usize, config: &PlotConfig) -> (Vec<Plot>, 
                     }
                 }
             }
-            if m.samples < config.min_samples || m.in_tail {
-                continue;
-            }
-            match plot_of(&m, &scan[m.peak_sweep], origin, config) {
-                None => too_big += 1,
-                Some(_) if plots.len() >= MAX_PLOTS => over += 1,
-                Some(p) => plots.push(p),
+            if c.moments.samples >= config.min_samples && out.len() < MAX_COMPONENTS {
+                out.push(c);
             }
         }
     }
-    (plots, too_big, over)
+    out
 }
 
 /// Adds sample n of sweep k to a component's moments (bearings and times relative to its
@@ -305,4 +334,78 @@ fn plot_of(m: &Moments, peak: &ScanSweep, origin: (f64, f64), config: &PlotConfi
 /// Degrees wrapped into [−180, 180).
 pub(crate) fn wrap180(d: f64) -> f64 {
     (d + 180.0).rem_euclid(360.0) - 180.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Scans of 720 sweeps (0.5° apart) of 100 cells of 10 m, heading 0, with an echo at
+    /// `range_m` over the antenna azimuths `from_deg..to_deg` (clockwise, across the bow when
+    /// to < from), scan by scan: the plots of each.
+    fn scans(n: usize, range_m: f64, from_deg: f64, to_deg: f64) -> Vec<Vec<Plot>> {
+        let config = PlotConfig {
+            threshold: 40,
+            despeckle: DespeckleConfig { enabled: false, ..Default::default() },
+            ..Default::default()
+        };
+        let mut x = PlotExtractor::new(config);
+        let mut out = Vec::new();
+        for k in 0..n * 720 {
+            let az = (k % 720) as f64 * 0.5;
+            if k % 720 == 0 && k > 0 {
+                out.push(x.end_scan());
+            }
+            let inside =
+                if from_deg <= to_deg { (from_deg..=to_deg).contains(&az) } else { az >= from_deg || az <= to_deg };
+            let cell = (range_m / 10.0) as usize;
+            let amplitude = (0..100).map(|c| if inside && (cell..cell + 3).contains(&c) { 200 } else { 0 }).collect();
+            let sweep = crate::Sweep {
+                time_s: k as f64 * 0.01,
+                azimuth_deg: az as f32,
+                heading_deg: Some(0.0),
+                range_m: 1000.0,
+                amplitude,
+                iq: None,
+                doppler: Vec::new(),
+                source: Default::default(),
+            };
+            assert!(x.push(&sweep).is_none());
+        }
+        out.push(x.end_scan());
+        out
+    }
+
+    #[test]
+    fn an_echo_across_the_bow_is_one_plot_where_it_is() {
+        // 356° to 4°: the first scan has only its start (and holds it back), then one whole
+        // plot a scan, centred on the bow.
+        let s = scans(4, 500.0, 356.0, 4.0);
+        for plots in &s[1..] {
+            assert_eq!(plots.len(), 1, "{plots:?}");
+            assert!(wrap180(plots[0].bearing_deg).abs() < 0.3, "{plots:?}");
+            assert!((plots[0].range_m - 515.0).abs() < 1.0, "{plots:?}");
+        }
+    }
+
+    #[test]
+    fn an_echo_across_the_carried_edge_is_not_cut() {
+        // 340° to 350° reaches the last 15° before the bow: it waits whole for the next scan,
+        // so 4 scans give 3 plots (the last is still waiting when the input ends), each whole.
+        let s = scans(4, 300.0, 340.0, 350.0);
+        let all: Vec<&Plot> = s.iter().flatten().collect();
+        assert_eq!(all.len(), 3, "{all:?}");
+        assert!(s[0].is_empty() && all.iter().all(|p| p.samples == 63), "{s:?}");
+        assert!(all.iter().all(|p| (p.bearing_deg - 345.0).abs() < 0.3), "{all:?}");
+        // Elsewhere, one plot in the scan it is in.
+        let s = scans(3, 300.0, 90.0, 95.0);
+        assert!(s.iter().all(|p| p.len() == 1 && (p[0].bearing_deg - 92.5).abs() < 0.3), "{s:?}");
+    }
+
+    #[test]
+    fn land_is_not_a_plot() {
+        // 60° wide at 900 m (880 m across beyond the beam's spread, 30 m deep): a coast.
+        let mut s = scans(2, 900.0, 100.0, 160.0);
+        assert!(s.iter_mut().all(|p| p.is_empty()), "{s:?}");
+    }
 }

@@ -38,6 +38,8 @@ pub struct TrackReport {
     pub doppler: bool,
     /// Whether the filter is following a manoeuvre.
     pub manoeuvring: bool,
+    /// Whether its velocity is sure enough to show as a vector (and judge a CPA by).
+    pub vector: bool,
     /// Where it is from own ship, metres east and north.
     pub offset_m: [f64; 2],
     /// Its velocity over ground, m/s east and north.
@@ -87,6 +89,7 @@ pub(crate) fn report(t: &Track, k: &Kalman, time_s: f64, own_p: [f64; 2], own_v:
         tcpa_s,
         doppler: t.doppler_used(),
         manoeuvring: t.manoeuvring(),
+        vector: t.vector_ready(),
         offset_m: offset,
         velocity_mps: v,
         rel_velocity_mps: rel_v,

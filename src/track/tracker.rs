@@ -1,29 +1,28 @@
 //! The tracker: plots of each rotation in, tracks out. Per scan it
 //!
-//! 1. predicts each track to each plot's own time and gates the pairs by their Mahalanobis
-//!    distance (position along and across the line of sight, chi-square of 2 degrees);
-//! 2. assigns plots to tracks globally nearest first (cost d² + ln|S|), each once; a plot
-//!    that two established tracks both want while one of them has nothing else is *merged*
-//!    (two targets passing close, one echo): neither takes it, both coast on their
-//!    velocity, both count as seen — so a crossing does not swap or drag the tracks;
-//! 3. updates each assigned track with the plot's position and, where the plot carries a
-//!    valid radial velocity and the track's own prediction is sure enough to unfold it, with
-//!    that velocity (Doppler aiding);
-//! 4. watches each track's normalised innovations: when they stay high the target is
-//!    manoeuvring and the filter's process noise is raised until they settle;
-//! 5. acquires what is left over — where the operator asked, everywhere under automatic
+//! 1. measures each plot (`measurement`) and associates them with the tracks
+//!    (`association`: gated, globally nearest first, a shared echo coasted through);
+//! 2. updates each track with its plot's position and, where the plot carries a valid radial
+//!    velocity the track's prediction can unfold, with that velocity (`aiding`);
+//! 3. watches each track's normalised innovations: a sustained excess is a manoeuvre, and the
+//!    track's velocity is made unsure again so that the next plots turn it;
+//! 4. acquires what is left over — where the operator asked, everywhere under automatic
 //!    acquisition, or inside an acquisition zone — and moves each track through acquiring →
 //!    tracking (3 hits) → lost (seen in fewer than 5 of the last 10 scans, as the standard
-//!    says) → dropped (not seen in 10), raising the alarms of `alarms`.
+//!    says; back to tracking at 6 of 10) → dropped (not seen in 10), raising the alarms of
+//!    `alarms`.
 //!
 //! Tracks are ground-stabilised: positions over ground from own ship's dead reckoning
 //! (`ownship`), so true course and speed come from the filter and relative ones from own
 //! ship's log.
 
+use super::aiding::radial_update;
 use super::alarms::{Alarm, AlarmKind, Alarms};
-use super::filter::{Kalman, position_rows, radial_row};
+use super::association::{Candidate, MAX_MERGED_SCANS, Pick, associate};
+use super::filter::{Kalman, position_rows};
+use super::measurement::{Measured, east_north, measure};
 use super::ownship::OwnShip;
-use super::plots::{Plot, Radial};
+use super::plots::Plot;
 use super::report::{TrackReport, report};
 use super::zones::{GuardZone, MAX_ZONES, ZoneKind};
 use std::collections::VecDeque;
@@ -53,11 +52,11 @@ pub struct TrackerConfig {
     pub cpa_limit_m: f64,
     /// TCPA alarm limit, seconds.
     pub tcpa_limit_s: f64,
-    /// Guard zones, at most `MAX_ZONES`.
+    /// Guard zones at the start, at most `MAX_ZONES` (then `Tracker::set_zone`).
     pub zones: Vec<GuardZone>,
     /// Seconds between past positions kept.
     pub history_interval_s: f64,
-    /// Past positions kept per track.
+    /// Past positions kept per track (at most `MAX_HISTORY`).
     pub history_len: usize,
     /// Speed uncertainty of a new track (1σ per axis), m/s.
     pub initial_speed_sigma_mps: f64,
@@ -91,6 +90,26 @@ pub const VECTOR_SIGMA_MPS: f64 = 0.75;
 
 /// Most tracks any tracker keeps, whatever it is configured for.
 pub const TRACK_LIMIT: usize = 1000;
+/// Most past positions a track keeps, whatever it is configured for.
+pub const MAX_HISTORY: usize = 100;
+/// A scan ending this many seconds before the last one is another clock: the tracks and own
+/// ship's dead reckoning start again.
+const TIME_BACK_S: f64 = 10.0;
+/// A lost track is tracked again once seen in this many of the last 10 scans (one more than
+/// the loss's 5, so a target seen half the time does not ring the alarm every scan).
+const FOUND_AGAIN: u32 = 6;
+/// The fading mean d² above which a track is taken to be manoeuvring (2 when steady); it
+/// leaves the manoeuvre below 3.
+const MANOEUVRE_NIS: f64 = 6.0;
+/// What a detected manoeuvre adds to the velocity's variance on each axis, (m/s)²: a turn
+/// of 60° at 15 kn changes the velocity by 7.7 m/s.
+const MANOEUVRE_INFLATION: f64 = 16.0;
+/// The fading mean's weight of the newest d²: a memory of about two scans, so a turn shows
+/// within three or four.
+const NIS_WEIGHT: f64 = 0.4;
+/// How far from where the operator points an echo may be, metres (or 3 % of its range); and
+/// how far from every track an echo must be to be acquired automatically.
+const MANUAL_RADIUS_M: f64 = 200.0;
 
 /// Where a track is in its life.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -183,10 +202,11 @@ impl Track {
     pub fn past(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
         self.history.iter().map(|(_, p)| *p)
     }
-    /// Whether its velocity is sure enough to show a vector and judge a CPA by: 1σ under
-    /// `VECTOR_SIGMA_MPS` on each axis.
+    /// Whether it is followed and its velocity sure enough to show a vector and judge a CPA
+    /// by: 1σ under `VECTOR_SIGMA_MPS` on each axis.
     pub fn vector_ready(&self) -> bool {
-        self.filter.p[2][2].max(self.filter.p[3][3]) < VECTOR_SIGMA_MPS * VECTOR_SIGMA_MPS
+        self.state == TrackState::Tracking
+            && self.filter.p[2][2].max(self.filter.p[3][3]) < VECTOR_SIGMA_MPS * VECTOR_SIGMA_MPS
     }
     /// Scans in the last 10 it was seen in.
     pub fn seen_of_10(&self) -> u32 {
@@ -201,6 +221,8 @@ pub struct TrackerCounters {
     pub scans: u64,
     /// Plots given.
     pub plots: u64,
+    /// Plots refused: a time, range or bearing that is not a number.
+    pub bad_plots: u64,
     /// Radial velocities used.
     pub radial_used: u64,
     /// Radial velocities not used: the track's prediction too unsure to unfold them, or
@@ -210,6 +232,8 @@ pub struct TrackerCounters {
     pub refused_full: u64,
     /// Operator acquisitions that found no echo within three scans.
     pub manual_failed: u64,
+    /// Times the clock went back and the tracks started again.
+    pub restarts: u64,
 }
 
 /// An operator's request to acquire what is at a place.
@@ -233,43 +257,38 @@ pub struct ScanOutcome {
 #[derive(Clone, Debug)]
 pub struct Tracker {
     config: TrackerConfig,
+    zones: [Option<GuardZone>; MAX_ZONES],
     tracks: Vec<Track>,
     own: OwnShip,
     alarms: Alarms,
     requests: Vec<Request>,
     reports: Vec<TrackReport>,
     counters: TrackerCounters,
+    last_end_s: Option<f64>,
 }
 
-/// The fading mean d² above which a track is taken to be manoeuvring (2 when steady); it
-/// leaves the manoeuvre below 3.
-const MANOEUVRE_NIS: f64 = 6.0;
-/// What a detected manoeuvre adds to the velocity's variance on each axis, (m/s)²: a turn
-/// of 60° at 15 kn changes the velocity by 7.7 m/s.
-const MANOEUVRE_INFLATION: f64 = 16.0;
-/// Plots farther than this from a track's prediction, metres, are not gated at all.
-const FAR_M: f64 = 5000.0;
-/// How far from where the operator points an echo may be, metres (or 3 % of its range); and
-/// how far from every track an echo must be to be acquired automatically.
-const MANUAL_RADIUS_M: f64 = 200.0;
-
 impl Tracker {
-    /// A tracker with these settings (`max_tracks` at most `TRACK_LIMIT`, two zones kept).
+    /// A tracker with these settings (`max_tracks` at most `TRACK_LIMIT`, `history_len` at
+    /// most `MAX_HISTORY`, the first `MAX_ZONES` zones).
     pub fn new(mut config: TrackerConfig) -> Self {
         config.max_tracks = config.max_tracks.min(TRACK_LIMIT);
+        config.history_len = config.history_len.clamp(1, MAX_HISTORY);
         config.zones.truncate(MAX_ZONES);
+        let zones = std::array::from_fn(|i| config.zones.get(i).copied());
         Tracker {
             config,
+            zones,
             tracks: Vec::new(),
             own: OwnShip::default(),
             alarms: Alarms::default(),
             requests: Vec::new(),
             reports: Vec::new(),
             counters: TrackerCounters::default(),
+            last_end_s: None,
         }
     }
 
-    /// Its settings.
+    /// Its settings (the zones as they were at the start: `zones` for now).
     pub fn config(&self) -> &TrackerConfig {
         &self.config
     }
@@ -320,18 +339,23 @@ impl Tracker {
         self.config.tcpa_limit_s = tcpa_s.max(0.0);
     }
 
-    /// Sets guard zone `index` (0 or 1), or clears it; false for another index.
+    /// The guard zones, zone 1 first.
+    pub fn zones(&self) -> &[Option<GuardZone>; MAX_ZONES] {
+        &self.zones
+    }
+
+    /// Sets guard zone `index` (0 for zone 1, 1 for zone 2), or clears it; false for another
+    /// index. Its alarms end, and targets inside a new zone raise them anew.
     pub fn set_zone(&mut self, index: usize, zone: Option<GuardZone>) -> bool {
         if index >= MAX_ZONES {
             return false;
         }
-        match zone {
-            Some(z) if index < self.config.zones.len() => self.config.zones[index] = z,
-            Some(z) => self.config.zones.push(z),
-            None if index < self.config.zones.len() => {
-                self.config.zones.remove(index);
+        if self.zones[index] != zone {
+            self.zones[index] = zone;
+            for t in &mut self.tracks {
+                t.in_zone[index] = false;
+                self.alarms.end(AlarmKind::Guard(index as u8 + 1), t.id);
             }
-            None => {}
         }
         true
     }
@@ -349,16 +373,20 @@ impl Tracker {
         true
     }
 
-    /// Stops tracking `id`; false when there is no such track.
+    /// Stops tracking `id` (its alarms end); false when there is no such track.
     pub fn cancel(&mut self, id: u32) -> bool {
         let before = self.tracks.len();
         self.tracks.retain(|t| t.id != id);
         self.reports.retain(|r| r.id != id);
+        self.alarms.end_track(id);
         before != self.tracks.len()
     }
 
-    /// Stops tracking everything.
+    /// Stops tracking everything (every track's alarms end).
     pub fn cancel_all(&mut self) {
+        for t in &self.tracks {
+            self.alarms.end_track(t.id);
+        }
         self.tracks.clear();
         self.reports.clear();
         self.requests.clear();
@@ -366,46 +394,75 @@ impl Tracker {
 
     /// One scan's plots, the scan ending at `t_end_s`: what it produced (module docs).
     pub fn scan(&mut self, plots: &[Plot], t_end_s: f64) -> ScanOutcome {
+        self.restart_if_time_went_back(t_end_s);
         self.counters.scans += 1;
         self.counters.plots += plots.len() as u64;
+        let measured: Vec<Option<Measured>> = plots.iter().map(|p| measure(p, &self.own, &self.config)).collect();
+        self.counters.bad_plots += measured.iter().filter(|m| m.is_none()).count() as u64;
         for t in &mut self.tracks {
             t.seen <<= 1;
             t.scans += 1;
             t.doppler = false;
         }
-        let (assigned, merged) = self.associate(plots);
-        let mut taken = vec![false; plots.len()];
-        for (ti, pick) in assigned.iter().enumerate() {
-            match pick {
-                Some(pi) if !merged[ti] => {
-                    taken[*pi] = true;
-                    self.update(ti, &plots[*pi]);
-                }
-                Some(pi) => {
-                    taken[*pi] = true;
-                    self.tracks[ti].seen |= 1;
-                    self.tracks[ti].merged += 1;
-                }
-                None => {}
-            }
-            if pick.is_none() || !merged[ti] {
-                self.tracks[ti].merged = 0;
-            }
+        let mut taken: Vec<bool> = measured.iter().map(Option::is_none).collect();
+        let picks = self.picks(&measured);
+        for (ti, pick) in picks.into_iter().enumerate() {
+            self.take(ti, pick, plots, &measured, &mut taken);
         }
         let mut outcome = ScanOutcome::default();
-        self.acquire_leftovers(plots, &mut taken);
+        self.acquire_leftovers(plots, &measured, &mut taken);
         self.advance_states(t_end_s, &mut outcome.alarms);
-        for t in &mut self.tracks {
-            if t.history.back().is_none_or(|(ht, _)| t_end_s - ht >= self.config.history_interval_s) {
-                if t.history.len() >= self.config.history_len.max(1) {
-                    t.history.pop_front();
-                }
-                t.history.push_back((t_end_s, t.filter.predicted(t_end_s, 0.0).position()));
-            }
-        }
+        self.keep_history(t_end_s);
         self.report(t_end_s, &mut outcome);
         self.tracks.retain(|t| t.state != TrackState::Dropped);
         outcome
+    }
+
+    /// A scan ending well before the last one is another clock (a replay restarted, a clock
+    /// stepped back): nothing tracked before means anything on it.
+    fn restart_if_time_went_back(&mut self, t_end_s: f64) {
+        if self.last_end_s.is_some_and(|last| t_end_s < last - TIME_BACK_S) {
+            self.cancel_all();
+            self.own.restart();
+            self.counters.restarts += 1;
+        }
+        self.last_end_s = Some(t_end_s);
+    }
+
+    /// What association gives each track.
+    fn picks(&self, measured: &[Option<Measured>]) -> Vec<Pick> {
+        let candidates: Vec<Candidate> = self
+            .tracks
+            .iter()
+            .map(|t| Candidate { filter: &t.filter, q: self.q(t), tracking: t.state == TrackState::Tracking })
+            .collect();
+        associate(&candidates, measured, self.config.gate)
+    }
+
+    /// Track `ti` takes its pick: its own plot; a shared echo coasted through (seen, not
+    /// updated) until the merge lasts, then taken by the nearer track only.
+    fn take(&mut self, ti: usize, pick: Pick, plots: &[Plot], measured: &[Option<Measured>], taken: &mut [bool]) {
+        let merged = self.tracks[ti].merged;
+        self.tracks[ti].merged = if matches!(pick, Pick::Merged { .. }) { merged + 1 } else { 0 };
+        let plot = match pick {
+            Pick::Nothing => return,
+            Pick::Plot(i) => i,
+            Pick::Merged { plot, nearer } => {
+                taken[plot] = true;
+                if merged < MAX_MERGED_SCANS {
+                    self.tracks[ti].seen |= 1;
+                    return;
+                }
+                if !nearer {
+                    return;
+                }
+                plot
+            }
+        };
+        taken[plot] = true;
+        if let Some(m) = &measured[plot] {
+            self.update(ti, &plots[plot], m);
+        }
     }
 
     /// The process noise a track is predicted with.
@@ -413,99 +470,20 @@ impl Tracker {
         if t.manoeuvring { self.config.manoeuvre_noise } else { self.config.process_noise }
     }
 
-    /// A plot's position over ground and its two measurement variances (along, across).
-    fn measure(&self, p: &Plot) -> ([f64; 2], [f64; 2], (f64, f64)) {
-        let (s, c) = p.bearing_deg.to_radians().sin_cos();
-        let (own, _) = self.own.at(p.time_s);
-        let ground = [own[0] + p.range_m * s, own[1] + p.range_m * c];
-        let glint = self.config.glint_m.powi(2);
-        let along = self.config.range_sigma_m.powi(2) + p.cell_m.powi(2) / 12.0 + glint;
-        let across = (p.range_m * self.config.bearing_sigma_deg.to_radians()).powi(2) + glint + 25.0;
-        (ground, [s, c], (along, across))
-    }
-
-    /// d² of plot `p` to track `t` (predicted to the plot's time), and ln|S|.
-    fn distance(&self, t: &Track, p: &Plot) -> Option<(f64, f64)> {
-        let (g, u, (ra, rc)) = self.measure(p);
-        let k = t.filter.predicted(p.time_s, self.q(t));
-        let pos = k.position();
-        if (pos[0] - g[0]).hypot(pos[1] - g[1]) > FAR_M {
-            return None;
-        }
-        let (ha, hc) = position_rows(u);
-        let (a, c) = (ha[0] * g[0] + ha[1] * g[1] - k.expect(ha), hc[0] * g[0] + hc[1] * g[1] - k.expect(hc));
-        let saa = k.variance(ha) + ra;
-        let scc = k.variance(hc) + rc;
-        let sac: f64 = (0..4).map(|i| ha[i] * (0..4).map(|j| k.p[i][j] * hc[j]).sum::<f64>()).sum();
-        let det = saa * scc - sac * sac;
-        if det <= 0.0 {
-            return None;
-        }
-        Some(((a * a * scc - 2.0 * a * c * sac + c * c * saa) / det, det.ln()))
-    }
-
-    /// Each track's plot (index), and whether that plot is merged with another track's.
-    fn associate(&self, plots: &[Plot]) -> (Vec<Option<usize>>, Vec<bool>) {
-        let mut pairs = Vec::new();
-        for (ti, t) in self.tracks.iter().enumerate() {
-            for (pi, p) in plots.iter().enumerate() {
-                if let Some((d2, ln_det)) = self.distance(t, p).filter(|(d2, _)| *d2 <= self.config.gate) {
-                    pairs.push((d2 + ln_det, ti, pi));
-                }
-            }
-        }
-        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut track_of = vec![None; plots.len()];
-        let mut plot_of = vec![None; self.tracks.len()];
-        for &(_, ti, pi) in &pairs {
-            if plot_of[ti].is_none() && track_of[pi].is_none() {
-                plot_of[ti] = Some(pi);
-                track_of[pi] = Some(ti);
-            }
-        }
-        // An established track left without a plot that another track took: one echo of two.
-        let established = |t: &Track| t.state != TrackState::Acquiring;
-        let mut merged = vec![false; self.tracks.len()];
-        for &(_, ti, pi) in &pairs {
-            if let (None, Some(other)) = (plot_of[ti], track_of[pi])
-                && established(&self.tracks[ti])
-                && established(&self.tracks[other])
-            {
-                merged[other] = true;
-                merged[ti] = true;
-                plot_of[ti] = Some(pi);
-            }
-        }
-        (plot_of, merged)
-    }
-
-    /// Track `ti` takes plot `p`: position, then radial velocity; manoeuvre watch.
-    fn update(&mut self, ti: usize, p: &Plot) {
-        let (g, u, (ra, rc)) = self.measure(p);
-        let (_, own_v) = self.own.at(p.time_s);
+    /// Track `ti` takes plot `p` (measured `m`): position, manoeuvre watch, radial velocity.
+    fn update(&mut self, ti: usize, p: &Plot, m: &Measured) {
+        let (_, own_v) = self.own.at(m.time_s);
         let q = self.q(&self.tracks[ti]);
-        let use_doppler = self.config.doppler;
         let t = &mut self.tracks[ti];
-        t.filter.predict(p.time_s, q);
-        let (ha, hc) = position_rows(u);
-        let nis =
-            t.filter.update(ha, ha[0] * g[0] + ha[1] * g[1], ra) + t.filter.update(hc, hc[0] * g[0] + hc[1] * g[1], rc);
-        t.nis = 0.6 * t.nis + 0.4 * nis;
-        // A sustained excess of the innovations is a manoeuvre: the velocity is made unsure
-        // again (its variance raised by MANOEUVRE_INFLATION), so the next plots turn it, and
-        // the process noise stays raised until the innovations settle.
-        if t.scans > 4 && !t.manoeuvring && t.nis > MANOEUVRE_NIS {
-            t.manoeuvring = true;
-            t.filter.p[2][2] += MANOEUVRE_INFLATION;
-            t.filter.p[3][3] += MANOEUVRE_INFLATION;
-            t.nis = 2.0;
-        } else if t.manoeuvring && t.nis < 3.0 {
-            t.manoeuvring = false;
-        }
+        t.filter.predict(m.time_s, q);
+        let (ha, hc) = position_rows(m.u);
+        let dot = |h: [f64; 4]| h[0] * m.ground[0] + h[1] * m.ground[1];
+        let nis = t.filter.update(ha, dot(ha), m.along_var) + t.filter.update(hc, dot(hc), m.across_var);
+        t.watch_manoeuvre(nis);
         t.seen |= 1;
         t.hits += 1;
-        if let Some(r) = p.radial.filter(|_| use_doppler) {
-            if radial_update(&mut t.filter, r, u, own_v) {
+        if let Some(r) = p.radial.filter(|_| self.config.doppler) {
+            if radial_update(&mut t.filter, r, m.u, own_v) {
                 t.doppler = true;
                 self.counters.radial_used += 1;
             } else {
@@ -515,20 +493,48 @@ impl Tracker {
     }
 
     /// New tracks from the plots no track took: where the operator asked, and (unless in an
-    /// exclusion zone) everywhere under automatic acquisition or in an acquisition zone.
-    fn acquire_leftovers(&mut self, plots: &[Plot], taken: &mut [bool]) {
+    /// exclusion zone, or near a track) everywhere under automatic acquisition or in an
+    /// acquisition zone.
+    fn acquire_leftovers(&mut self, plots: &[Plot], measured: &[Option<Measured>], taken: &mut [bool]) {
+        self.serve_requests(plots, measured, taken);
         let heading = self.own.heading_deg.unwrap_or(0.0);
-        let requests = std::mem::take(&mut self.requests);
-        for mut r in requests {
-            let near = |p: &Plot| polar_distance(p.range_m, p.bearing_deg, r.range_m, r.bearing_deg);
+        for (i, p) in plots.iter().enumerate() {
+            let Some(m) = measured[i].filter(|_| !taken[i]) else { continue };
+            let zones = &self.zones;
+            let inside =
+                |kind| zones.iter().flatten().any(|z| z.kind == kind && z.contains(p.range_m, p.bearing_deg, heading));
+            // Near a track (a second piece of one echo, a merged pair): no new one.
+            let clear = MANUAL_RADIUS_M.max(0.03 * p.range_m);
+            let near_track = self.tracks.iter().any(|t| {
+                let at = t.filter.predicted(m.time_s, 0.0).position();
+                (at[0] - m.ground[0]).hypot(at[1] - m.ground[1]) <= clear
+            });
+            if (self.config.auto_acquire || inside(ZoneKind::Acquisition))
+                && !inside(ZoneKind::Exclusion)
+                && !near_track
+            {
+                self.start(&m, Acquisition::Auto);
+            }
+        }
+    }
+
+    /// The operator's requests: each takes the nearest free echo within reach of where it
+    /// points (even beside a track: the operator may want both), or waits up to three scans.
+    fn serve_requests(&mut self, plots: &[Plot], measured: &[Option<Measured>], taken: &mut [bool]) {
+        for mut r in std::mem::take(&mut self.requests) {
+            let at = east_north(r.range_m, r.bearing_deg);
+            let near = |p: &Plot| {
+                let q = east_north(p.range_m, p.bearing_deg);
+                (q[0] - at[0]).hypot(q[1] - at[1])
+            };
             let radius = MANUAL_RADIUS_M.max(0.03 * r.range_m);
             let best = (0..plots.len())
                 .filter(|&i| !taken[i] && near(&plots[i]) <= radius)
                 .min_by(|&a, &b| near(&plots[a]).total_cmp(&near(&plots[b])));
-            match best {
-                Some(i) => {
+            match best.and_then(|i| measured[i].map(|m| (i, m))) {
+                Some((i, m)) => {
                     taken[i] = true;
-                    self.start(&plots[i], Acquisition::Manual);
+                    self.start(&m, Acquisition::Manual);
                 }
                 None if r.scans_left > 1 => {
                     r.scans_left -= 1;
@@ -537,44 +543,20 @@ impl Tracker {
                 None => self.counters.manual_failed += 1,
             }
         }
-        for (i, p) in plots.iter().enumerate() {
-            if taken[i] {
-                continue;
-            }
-            let zones = &self.config.zones;
-            let inside = |kind| zones.iter().any(|z| z.kind == kind && z.contains(p.range_m, p.bearing_deg, heading));
-            // Near an existing track (a second piece of one echo, a merged pair): no new one.
-            let clear = MANUAL_RADIUS_M.max(0.03 * p.range_m);
-            let (g, _, _) = self.measure(p);
-            let near_track = self.tracks.iter().any(|t| {
-                let at = t.filter.predicted(p.time_s, 0.0).position();
-                (at[0] - g[0]).hypot(at[1] - g[1]) <= clear
-            });
-            if (self.config.auto_acquire || inside(ZoneKind::Acquisition))
-                && !inside(ZoneKind::Exclusion)
-                && !near_track
-            {
-                self.start(p, Acquisition::Auto);
-            }
-        }
     }
 
-    /// A new track at plot `p`, with the lowest free number.
-    fn start(&mut self, p: &Plot, acquisition: Acquisition) {
+    /// A new track at a measured plot, with the lowest free number. A new target is taken
+    /// as at rest over ground, unsure by `initial_speed_sigma_mps`.
+    fn start(&mut self, m: &Measured, acquisition: Acquisition) {
         if self.tracks.len() >= self.config.max_tracks {
             self.counters.refused_full += 1;
             return;
         }
-        let id = (1..).find(|id| self.tracks.iter().all(|t| t.id != *id)).unwrap_or(0);
-        let (g, _, (ra, rc)) = self.measure(p);
-        let (_, own_v) = self.own.at(p.time_s);
-        // A new target is taken as at rest over ground (own ship's velocity relative), unsure.
+        let mut ids: Vec<u32> = self.tracks.iter().map(|t| t.id).collect();
+        ids.sort_unstable();
+        let id = ids.iter().zip(1..).find(|(a, b)| **a != *b).map_or(ids.len() as u32 + 1, |(_, free)| free);
         let sigma = self.config.initial_speed_sigma_mps;
-        let mut filter = Kalman::new(p.time_s, g, [0.0, 0.0], ra.max(rc), sigma * sigma);
-        if !self.own.ground_stabilised() {
-            filter.x[2] = own_v[0];
-            filter.x[3] = own_v[1];
-        }
+        let filter = Kalman::new(m.time_s, m.ground, [0.0, 0.0], m.along_var.max(m.across_var), sigma * sigma);
         self.tracks.push(Track {
             id,
             state: TrackState::Acquiring,
@@ -590,7 +572,7 @@ impl Tracker {
             history: VecDeque::new(),
             in_zone: [false; MAX_ZONES],
             cpa_alarm: false,
-            acquired_s: p.time_s,
+            acquired_s: m.time_s,
         });
     }
 
@@ -603,24 +585,32 @@ impl Tracker {
                 TrackState::Acquiring if t.hits >= 3 => TrackState::Tracking,
                 TrackState::Acquiring if missed_in_row >= 3 => TrackState::Dropped,
                 TrackState::Tracking if t.scans >= 5 && 10u32.min(t.scans + 1) - seen > 5 => {
-                    alarms.push(self.alarms.raise(
-                        t_end_s,
-                        AlarmKind::Lost,
-                        t.id,
-                        format!("seen in {seen} of the last 10 scans"),
-                    ));
+                    let detail = format!("seen in {seen} of the last 10 scans");
+                    alarms.push(self.alarms.raise(t_end_s, AlarmKind::Lost, t.id, detail));
                     TrackState::Lost
                 }
-                TrackState::Lost if seen >= 5 => {
+                TrackState::Lost if seen >= FOUND_AGAIN => {
                     self.alarms.end(AlarmKind::Lost, t.id);
                     TrackState::Tracking
                 }
                 TrackState::Lost if missed_in_row >= 10 => {
-                    self.alarms.end(AlarmKind::Lost, t.id);
+                    self.alarms.end_track(t.id);
                     TrackState::Dropped
                 }
                 s => s,
             };
+        }
+    }
+
+    /// Each track's past position, every `history_interval_s`.
+    fn keep_history(&mut self, t_end_s: f64) {
+        for t in &mut self.tracks {
+            if t.history.back().is_none_or(|(ht, _)| t_end_s - ht >= self.config.history_interval_s) {
+                if t.history.len() >= self.config.history_len {
+                    t.history.pop_front();
+                }
+                t.history.push_back((t_end_s, t.filter.predicted(t_end_s, 0.0).position()));
+            }
         }
     }
 
@@ -630,38 +620,11 @@ impl Tracker {
         let heading = self.own.heading_deg.unwrap_or(0.0);
         let mut reports = Vec::with_capacity(self.tracks.len());
         for t in &mut self.tracks {
-            let k = t.filter.predicted(t_end_s, 0.0);
-            let r = report(t, &k, t_end_s, own_p, own_v);
-            let live = matches!(t.state, TrackState::Tracking);
-            // Raised inside the limits; ended only 10 % outside them, so an estimate hovering
-            // at a limit does not raise it again and again.
-            let margin = if t.cpa_alarm { 1.1 } else { 1.0 };
-            let danger = live
-                && t.vector_ready()
-                && r.tcpa_s >= 0.0
-                && r.tcpa_s <= margin * self.config.tcpa_limit_s
-                && r.cpa_m <= margin * self.config.cpa_limit_m;
-            if danger && !t.cpa_alarm {
-                let detail = format!("CPA {:.2} NM in {:.1} min", r.cpa_m / 1852.0, r.tcpa_s / 60.0);
-                outcome.alarms.push(self.alarms.raise(t_end_s, AlarmKind::Cpa, t.id, detail));
-            } else if !danger && t.cpa_alarm {
-                self.alarms.end(AlarmKind::Cpa, t.id);
+            let r = report(t, &t.filter.predicted(t_end_s, 0.0), t_end_s, own_p, own_v);
+            if let Some(a) = t.judge_cpa(&r, &self.config, &mut self.alarms) {
+                outcome.alarms.push(a);
             }
-            t.cpa_alarm = danger;
-            for (z, zone) in self.config.zones.iter().enumerate() {
-                let inside =
-                    live && zone.kind == ZoneKind::Acquisition && zone.contains(r.range_m, r.bearing_deg, heading);
-                if inside && !t.in_zone[z] {
-                    let detail = format!("entered guard zone {} at {:.2} NM", z + 1, r.range_m / 1852.0);
-                    outcome.alarms.push(self.alarms.raise(t_end_s, AlarmKind::Guard(z as u8 + 1), t.id, detail));
-                } else if !inside && t.in_zone[z] {
-                    self.alarms.end(AlarmKind::Guard(z as u8 + 1), t.id);
-                }
-                t.in_zone[z] = inside;
-            }
-            if t.state == TrackState::Dropped {
-                self.alarms.end(AlarmKind::Cpa, t.id);
-            }
+            outcome.alarms.extend(t.judge_zones(&r, &self.zones, heading, &mut self.alarms));
             reports.push(r);
         }
         outcome.reports = reports.clone();
@@ -669,39 +632,76 @@ impl Tracker {
     }
 }
 
-/// Uses a radial velocity: unfolded to the track's prediction of it (relative to own ship,
-/// whose velocity over ground is `own_v`), when that prediction is sure to well within the
-/// fold; false when it was not used (too unsure, or too far from the prediction).
-fn radial_update(filter: &mut Kalman, r: Radial, u: [f64; 2], own_v: [f64; 2]) -> bool {
-    let h = radial_row(u);
-    let own_along = u[0] * own_v[0] + u[1] * own_v[1];
-    let predicted = filter.expect(h) - own_along;
-    let spread = filter.variance(h);
-    if r.v_max_mps <= 0.0 || 3.0 * spread.sqrt() > r.v_max_mps {
-        return false;
+impl Track {
+    /// Takes in a scan's position d²: a sustained excess is a manoeuvre — the velocity is
+    /// made unsure again (its variance raised by `MANOEUVRE_INFLATION`), so the next plots
+    /// turn it, and the process noise stays raised until the innovations settle.
+    fn watch_manoeuvre(&mut self, nis: f64) {
+        self.nis = (1.0 - NIS_WEIGHT) * self.nis + NIS_WEIGHT * nis;
+        if self.scans > 4 && !self.manoeuvring && self.nis > MANOEUVRE_NIS {
+            self.manoeuvring = true;
+            self.filter.p[2][2] += MANOEUVRE_INFLATION;
+            self.filter.p[3][3] += MANOEUVRE_INFLATION;
+            self.nis = 2.0;
+        } else if self.manoeuvring && self.nis < 3.0 {
+            self.manoeuvring = false;
+        }
     }
-    let span = 2.0 * r.v_max_mps;
-    let v = r.v_mps + ((predicted - r.v_mps) / span).round() * span;
-    let var = radial_variance(r);
-    if (v - predicted).powi(2) > 9.0 * (spread + var) {
-        return false;
+
+    /// The CPA alarm: raised when a followed track with a sure vector will pass inside the
+    /// limits; ended only when it is judged again 10 % outside them (a track lost, or unsure
+    /// after a manoeuvre, keeps an alarm it has: a turn towards own ship must not end it).
+    fn judge_cpa(&mut self, r: &TrackReport, config: &TrackerConfig, alarms: &mut Alarms) -> Option<Alarm> {
+        if self.state == TrackState::Dropped {
+            return None;
+        }
+        if !self.vector_ready() {
+            return None;
+        }
+        let margin = if self.cpa_alarm { 1.1 } else { 1.0 };
+        let danger =
+            r.tcpa_s >= 0.0 && r.tcpa_s <= margin * config.tcpa_limit_s && r.cpa_m <= margin * config.cpa_limit_m;
+        let was = std::mem::replace(&mut self.cpa_alarm, danger);
+        match (was, danger) {
+            (false, true) => {
+                let detail = format!("CPA {:.2} NM in {:.1} min", r.cpa_m / 1852.0, r.tcpa_s / 60.0);
+                Some(alarms.raise(r.time_s, AlarmKind::Cpa, self.id, detail))
+            }
+            (true, false) => {
+                alarms.end(AlarmKind::Cpa, self.id);
+                None
+            }
+            _ => None,
+        }
     }
-    filter.update(h, v + own_along, var);
-    true
-}
 
-/// The variance of a pulse-pair velocity, (m/s)²: the estimator's spread at its quality
-/// index ρ over M sweeps, (v_max/π)²·(1 − ρ²)/(2Mρ²), plus (0.1 m/s)² left by the antenna
-/// motion compensation.
-pub fn radial_variance(r: Radial) -> f64 {
-    let rho = r.sqi.clamp(0.05, 0.999);
-    let m = r.sweeps.max(1) as f64;
-    (r.v_max_mps / std::f64::consts::PI).powi(2) * (1.0 - rho * rho) / (2.0 * m * rho * rho) + 0.01
-}
-
-/// Metres between two places given by range and bearing from one point.
-fn polar_distance(r1: f64, b1: f64, r2: f64, b2: f64) -> f64 {
-    let (s1, c1) = b1.to_radians().sin_cos();
-    let (s2, c2) = b2.to_radians().sin_cos();
-    (r1 * s1 - r2 * s2).hypot(r1 * c1 - r2 * c2)
+    /// The guard-zone alarms: a followed track entering an acquisition zone raises one; one
+    /// leaving it ends it (a lost track keeps its zones as they were).
+    fn judge_zones(
+        &mut self,
+        r: &TrackReport,
+        zones: &[Option<GuardZone>; MAX_ZONES],
+        heading_deg: f64,
+        alarms: &mut Alarms,
+    ) -> Vec<Alarm> {
+        let mut raised = Vec::new();
+        if self.state != TrackState::Tracking {
+            return raised;
+        }
+        for (z, zone) in zones.iter().enumerate() {
+            let inside = zone.is_some_and(|zone| {
+                zone.kind == ZoneKind::Acquisition && zone.contains(r.range_m, r.bearing_deg, heading_deg)
+            });
+            let kind = AlarmKind::Guard(z as u8 + 1);
+            match (std::mem::replace(&mut self.in_zone[z], inside), inside) {
+                (false, true) => {
+                    let detail = format!("entered guard zone {} at {:.2} NM", z + 1, r.range_m / 1852.0);
+                    raised.push(alarms.raise(r.time_s, kind, self.id, detail));
+                }
+                (true, false) => alarms.end(kind, self.id),
+                _ => {}
+            }
+        }
+        raised
+    }
 }

@@ -406,13 +406,8 @@ impl ViewerApp {
         if self.applied_tracking.as_ref() != Some(&settings) {
             tracker.set_auto_acquire(settings.auto_acquire);
             tracker.set_cpa_limits(settings.cpa_limit_nm * 1852.0, settings.tcpa_limit_min * 60.0);
-            let on: Vec<GuardZone> =
-                settings.zones.iter().filter(|(on, z)| *on && z.validate().is_ok()).map(|(_, z)| *z).collect();
-            for i in 0..2 {
-                tracker.set_zone(i, None);
-            }
-            for (i, z) in on.into_iter().enumerate() {
-                tracker.set_zone(i, Some(z));
+            for (i, (on, z)) in settings.zones.iter().enumerate() {
+                tracker.set_zone(i, (*on && z.validate().is_ok()).then_some(*z));
             }
             self.applied_tracking = Some(settings);
         }

@@ -155,6 +155,21 @@ pub fn tracking_controls(app: &mut ViewerApp, ui: &mut egui::Ui) {
 /// The tracks table, the selected track's data block, and the alarm list.
 pub fn tracks(app: &mut ViewerApp, ui: &mut egui::Ui) {
     ui.heading("Tracks");
+    track_table(app, ui);
+    data_block(app, ui);
+    ui.horizontal(|ui| {
+        if ui.add_enabled(app.selected_track.is_some(), egui::Button::new("Cancel track")).clicked() {
+            app.cancel_tracks(false);
+        }
+        if ui.button("Cancel all").clicked() {
+            app.cancel_tracks(true);
+        }
+    });
+    alarm_list(app, ui);
+}
+
+/// A row a track: number (click to select), state, range, bearing, course, speed, CPA, TCPA.
+fn track_table(app: &mut ViewerApp, ui: &mut egui::Ui) {
     let units = app.settings.units;
     let mut clicked = None;
     egui::ScrollArea::vertical().id_salt("tracks").max_height(150.0).show(ui, |ui| {
@@ -181,32 +196,31 @@ pub fn tracks(app: &mut ViewerApp, ui: &mut egui::Ui) {
     if let Some(id) = clicked {
         app.selected_track = Some(id);
     }
+}
+
+/// The selected track's data, on one line, or how to get tracks.
+fn data_block(app: &ViewerApp, ui: &mut egui::Ui) {
+    let units = app.settings.units;
     if let Some(t) = app.selected_track.and_then(|id| app.tracks.iter().find(|t| t.id == id)) {
-        ui.label(
-            RichText::new(format!(
-                "Track {:02} {}: {} {:05.1}°T, course {:05.1}° {} kn, CPA {:.2} NM in {:.1} min",
-                t.id,
-                t.state.name(),
-                scales::range_text(units, t.range_m),
-                t.bearing_deg,
-                t.course_deg,
-                scales::knots(t.speed_mps),
-                t.cpa_m / 1852.0,
-                t.tcpa_s / 60.0
-            ))
-            .strong(),
+        let text = format!(
+            "Track {:02} {}: {} {:05.1}°T, course {:05.1}° {} kn, CPA {:.2} NM in {:.1} min",
+            t.id,
+            t.state.name(),
+            scales::range_text(units, t.range_m),
+            t.bearing_deg,
+            t.course_deg,
+            scales::knots(t.speed_mps),
+            t.cpa_m / 1852.0,
+            t.tcpa_s / 60.0
         );
+        ui.label(RichText::new(text).strong());
     } else if app.tracks.is_empty() {
         ui.label("No tracks: click an echo to acquire it, or set a guard zone.");
     }
-    ui.horizontal(|ui| {
-        if ui.add_enabled(app.selected_track.is_some(), egui::Button::new("Cancel track")).clicked() {
-            app.cancel_tracks(false);
-        }
-        if ui.button("Cancel all").clicked() {
-            app.cancel_tracks(true);
-        }
-    });
+}
+
+/// The alarms, newest first, unacknowledged in red with their Ack; Ack all.
+fn alarm_list(app: &mut ViewerApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         let open = app.alarms.iter().filter(|a| !a.acknowledged).count();
         ui.label(RichText::new(format!("Alarms ({open} unacknowledged)")).strong());
@@ -219,10 +233,9 @@ pub fn tracks(app: &mut ViewerApp, ui: &mut egui::Ui) {
         for a in app.alarms.iter().rev() {
             ui.horizontal(|ui| {
                 let text = format!("{:>7.1} s  {:02} {}: {}", a.time_s, a.track, a.kind.name(), a.detail);
-                let text = if a.acknowledged {
-                    RichText::new(text)
-                } else {
-                    RichText::new(text).color(egui::Color32::from_rgb(255, 90, 60))
+                let text = match a.acknowledged {
+                    true => RichText::new(text),
+                    false => RichText::new(text).color(egui::Color32::from_rgb(255, 90, 60)),
                 };
                 ui.label(text);
                 if !a.acknowledged && ui.small_button("Ack").clicked() {

@@ -300,7 +300,7 @@ fn zones(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color3
 /// relative, of the length set) and past positions as dots, lost a circle crossed out;
 /// red while its CPA alarm holds; the selected one boxed with its number.
 fn tracks(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color32) {
-    use radar_ppi::track::{AlarmKind, TrackState};
+    use radar_ppi::track::AlarmKind;
     let t_set = &app.settings.tracking;
     let seconds = t_set.vector_min as f64 * 60.0;
     let red = Color32::from_rgb(255, 60, 40);
@@ -317,33 +317,12 @@ fn tracks(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color
         }
         let danger = app.alarms.iter().any(|a| a.track == t.id && a.kind == AlarmKind::Cpa && a.active);
         let c = if danger { red } else { colour };
-        let stroke = Stroke::new(1.8, c);
         if t_set.past_positions {
             for q in &t.past_m {
                 painter.circle_filled(at_offset(scope, *q), 1.5, c.gamma_multiply(0.7));
             }
         }
-        match t.state {
-            TrackState::Acquiring => {
-                for k in 0..4 {
-                    let a0 = k as f32 * std::f32::consts::FRAC_PI_2 + 0.3;
-                    let points: Vec<Pos2> = (0..=6).map(|i| p + Vec2::angled(a0 + i as f32 * 0.16) * 7.0).collect();
-                    painter.add(Shape::line(points, stroke));
-                }
-            }
-            TrackState::Tracking => {
-                painter.circle_stroke(p, 6.0, stroke);
-                let v = if t_set.true_vectors { t.velocity_mps } else { t.rel_velocity_mps };
-                let end = at_offset(scope, [t.offset_m[0] + v[0] * seconds, t.offset_m[1] + v[1] * seconds]);
-                painter.line_segment([p, end], stroke);
-            }
-            TrackState::Lost | TrackState::Dropped => {
-                painter.circle_stroke(p, 6.0, Stroke::new(1.8, red));
-                let d = Vec2::splat(6.0);
-                painter.line_segment([p - d, p + d], Stroke::new(1.8, red));
-                painter.line_segment([p + Vec2::new(-6.0, 6.0), p + Vec2::new(6.0, -6.0)], Stroke::new(1.8, red));
-            }
-        }
+        symbol(painter, p, t, t_set, seconds, c, scope);
         if app.selected_track == Some(t.id) {
             let r = Rect::from_center_size(p, Vec2::splat(18.0));
             painter.rect_stroke(r, 0.0, Stroke::new(1.5, Color32::YELLOW), egui::StrokeKind::Outside);
@@ -354,6 +333,44 @@ fn tracks(app: &ViewerApp, painter: &egui::Painter, scope: &Scope, colour: Color
                 FontId::proportional(11.0),
                 Color32::YELLOW,
             );
+        }
+    }
+}
+
+/// A track's symbol at `p`: acquiring a broken circle, tracked a circle with its vector once
+/// the velocity is sure (true or relative, `seconds` long), lost a red circle crossed out.
+fn symbol(
+    painter: &egui::Painter,
+    p: Pos2,
+    t: &radar_ppi::track::TrackReport,
+    settings: &crate::app::TrackingSettings,
+    seconds: f64,
+    colour: Color32,
+    scope: &Scope,
+) {
+    use radar_ppi::track::TrackState;
+    let stroke = Stroke::new(1.8, colour);
+    match t.state {
+        TrackState::Acquiring => {
+            for k in 0..4 {
+                let a0 = k as f32 * std::f32::consts::FRAC_PI_2 + 0.3;
+                let points: Vec<Pos2> = (0..=6).map(|i| p + Vec2::angled(a0 + i as f32 * 0.16) * 7.0).collect();
+                painter.add(Shape::line(points, stroke));
+            }
+        }
+        TrackState::Tracking => {
+            painter.circle_stroke(p, 6.0, stroke);
+            if t.vector {
+                let v = if settings.true_vectors { t.velocity_mps } else { t.rel_velocity_mps };
+                let end = at_offset(scope, [t.offset_m[0] + v[0] * seconds, t.offset_m[1] + v[1] * seconds]);
+                painter.line_segment([p, end], stroke);
+            }
+        }
+        TrackState::Lost | TrackState::Dropped => {
+            let red = Stroke::new(1.8, Color32::from_rgb(255, 60, 40));
+            painter.circle_stroke(p, 6.0, red);
+            painter.line_segment([p - Vec2::splat(6.0), p + Vec2::splat(6.0)], red);
+            painter.line_segment([p + Vec2::new(-6.0, 6.0), p + Vec2::new(6.0, -6.0)], red);
         }
     }
 }
