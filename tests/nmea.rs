@@ -29,10 +29,16 @@ fn velocity_and_rate_of_turn() {
     assert!(
         matches!(vtg, Reading::Velocity { speed_kn, course_deg } if (speed_kn - 5.5).abs() < 1e-4 && (course_deg - 54.7).abs() < 1e-4)
     );
+    // RMC carries the position too, when its fix is valid (A); without one (V), the velocity.
     let rmc = read("GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W");
     assert!(
-        matches!(rmc, Reading::Velocity { speed_kn, course_deg } if (speed_kn - 22.4).abs() < 1e-4 && (course_deg - 84.4).abs() < 1e-4)
+        matches!(rmc, Reading::Fix { speed_kn, course_deg, lat_deg, .. } if (speed_kn - 22.4).abs() < 1e-4 && (course_deg - 84.4).abs() < 1e-4 && (lat_deg - 48.1173).abs() < 1e-4),
+        "{rmc:?}"
     );
+    let events: Vec<_> = radar_ppi::ingest::nmea::events(rmc, 5.0).collect();
+    assert!(matches!(events[..], [radar_ppi::event::Event::Velocity { .. }, radar_ppi::event::Event::Position { t_s: 5.0, .. }]), "{events:?}");
+    let no_fix = read("GPRMC,123519,V,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W");
+    assert!(matches!(no_fix, Reading::Velocity { .. }), "{no_fix:?}");
     assert_eq!(read("HEROT,-12.5,A"), Reading::RateOfTurn { deg_per_min: -12.5 });
 }
 

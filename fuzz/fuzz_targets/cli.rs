@@ -9,10 +9,16 @@ fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
     let args = std::iter::once("radar-ppi").chain(text.split('\0'));
     if let Ok(cli) = Cli::try_parse_from(args) {
-        if let Command::Render(a) = cli.command {
-            let _ = render_config(&a);
-            let _ = listen_for(a.seconds);
-            let _ = a.input.udp.as_ref().map(|e| e.0.len());
+        match cli.command {
+            Command::Render(a) => {
+                let _ = render_config(&a);
+                let _ = listen_for(a.seconds);
+                let _ = a.input.udp.as_ref().map(|e| e.0.len());
+            }
+            Command::Track(a) => {
+                let _ = a.apply(&mut radar_ppi::engine::TrackSetup::default());
+            }
+            _ => {}
         }
     }
 });

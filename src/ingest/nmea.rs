@@ -41,6 +41,17 @@ pub enum Reading {
         /// Degrees per minute, positive = to starboard.
         deg_per_min: f64,
     },
+    /// Own ship's velocity over ground and position together (RMC with a valid fix).
+    Fix {
+        /// Speed, knots.
+        speed_kn: f64,
+        /// Course, degrees true.
+        course_deg: f64,
+        /// Latitude, degrees north.
+        lat_deg: f64,
+        /// Longitude, degrees east.
+        lon_deg: f64,
+    },
     /// Own ship's position fix.
     Position {
         /// Latitude, degrees north.
@@ -149,10 +160,17 @@ pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused>
                     speed_kn: v.speed_over_ground.ok_or(Refused::Malformed("VTG speed empty".into()))? as f64,
                     course_deg: v.true_course.ok_or(Refused::Malformed("VTG course empty".into()))? as f64,
                 }),
-                nmea::ParseResult::RMC(r) => Ok(Reading::Velocity {
-                    speed_kn: r.speed_over_ground.ok_or(Refused::Malformed("RMC speed empty".into()))? as f64,
-                    course_deg: r.true_course.ok_or(Refused::Malformed("RMC course empty".into()))? as f64,
-                }),
+                nmea::ParseResult::RMC(r) => {
+                    let speed_kn = r.speed_over_ground.ok_or(Refused::Malformed("RMC speed empty".into()))? as f64;
+                    let course_deg = r.true_course.ok_or(Refused::Malformed("RMC course empty".into()))? as f64;
+                    let fixed = r.status_of_fix != nmea::sentences::rmc::RmcStatusOfFix::Invalid;
+                    Ok(match (r.lat, r.lon) {
+                        (Some(lat_deg), Some(lon_deg)) if fixed && lat_deg.abs() <= 90.0 && lon_deg.abs() <= 180.0 => {
+                            Reading::Fix { speed_kn, course_deg, lat_deg, lon_deg }
+                        }
+                        _ => Reading::Velocity { speed_kn, course_deg },
+                    })
+                }
                 _ => Err(Refused::Unused),
             }
         }
@@ -269,6 +287,7 @@ pub fn event(reading: Reading, t_s: f64) -> Option<Event> {
             Some(Event::Attitude(Attitude { t_s, roll_deg, pitch_deg: pitch_deg.unwrap_or(0.0) }))
         }
         Reading::Position { lat_deg, lon_deg } => Some(Event::Position { t_s, lat_deg, lon_deg }),
+        Reading::Fix { speed_kn, course_deg, .. } => event(Reading::Velocity { speed_kn, course_deg }, t_s),
         Reading::Heading { true_north: false, .. } | Reading::RateOfTurn { .. } => None,
     }
 }
@@ -277,7 +296,16 @@ pub fn event(reading: Reading, t_s: f64) -> Option<Event> {
 pub fn datagram_events(text: &str, t_s: f64, signs: &AttitudeSigns, stats: &mut NmeaStats, out: &mut Vec<Event>) {
     let (read, s) = readings(text, signs);
     stats.add(&s);
-    out.extend(read.into_iter().filter_map(|r| event(r, t_s)));
+    out.extend(read.into_iter().flat_map(|r| events(r, t_s)));
+}
+
+/// What a reading says as events: `event`'s one, and an RMC's position after its velocity.
+pub fn events(reading: Reading, t_s: f64) -> impl Iterator<Item = Event> {
+    let position = match reading {
+        Reading::Fix { lat_deg, lon_deg, .. } => Some(Event::Position { t_s, lat_deg, lon_deg }),
+        _ => None,
+    };
+    event(reading, t_s).into_iter().chain(position)
 }
 
 /// The events of an NMEA log file (see `LogParser`).
