@@ -36,7 +36,13 @@ fn velocity_and_rate_of_turn() {
         "{rmc:?}"
     );
     let events: Vec<_> = radar_ppi::ingest::nmea::events(rmc, 5.0).collect();
-    assert!(matches!(events[..], [radar_ppi::event::Event::Velocity { .. }, radar_ppi::event::Event::Position { t_s: 5.0, .. }]), "{events:?}");
+    assert!(
+        matches!(
+            events[..],
+            [radar_ppi::event::Event::Velocity { .. }, radar_ppi::event::Event::Position { t_s: 5.0, .. }]
+        ),
+        "{events:?}"
+    );
     let no_fix = read("GPRMC,123519,V,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W");
     assert!(matches!(no_fix, Reading::Velocity { .. }), "{no_fix:?}");
     assert_eq!(read("HEROT,-12.5,A"), Reading::RateOfTurn { deg_per_min: -12.5 });
