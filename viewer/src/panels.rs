@@ -111,8 +111,10 @@ pub fn controls(app: &mut ViewerApp, ui: &mut egui::Ui) {
     for k in 0..2 {
         ui.horizontal(|ui| {
             ui.checkbox(&mut s.vrm[k].on, format!("VRM{}", k + 1));
-            s.vrm[k].value = s.vrm[k].value.min(range);
-            ui.add_enabled(s.vrm[k].on, egui::Slider::new(&mut s.vrm[k].value, 0.0..=range).text("m"));
+            // A range the user set stays when the scale changes (MSC.192(79)): the slider
+            // keeps a value beyond it, the picture just does not reach it.
+            let slider = egui::Slider::new(&mut s.vrm[k].value, 0.0..=range).clamping(egui::SliderClamping::Edits);
+            ui.add_enabled(s.vrm[k].on, slider.text("m"));
         });
     }
 }

@@ -21,9 +21,10 @@ pub struct Scale {
     pub ring_m: f64,
 }
 
-/// (range, ring spacing) in nautical miles.
+/// (range, ring spacing) in nautical miles: the mandatory scales of MSC.192(79), with two to
+/// six rings on 0.25, 0.5 and 0.75 NM and six on each of the others.
 const NAUTICAL: [(f64, f64); 8] =
-    [(0.25, 0.05), (0.5, 0.1), (0.75, 0.25), (1.5, 0.5), (3.0, 0.5), (6.0, 1.0), (12.0, 2.0), (24.0, 4.0)];
+    [(0.25, 0.05), (0.5, 0.1), (0.75, 0.25), (1.5, 0.25), (3.0, 0.5), (6.0, 1.0), (12.0, 2.0), (24.0, 4.0)];
 /// (range, ring spacing) in kilometres.
 const METRIC: [(f64, f64); 8] =
     [(0.25, 0.05), (0.5, 0.1), (1.0, 0.2), (2.0, 0.5), (4.0, 1.0), (8.0, 2.0), (16.0, 4.0), (32.0, 8.0)];
@@ -101,6 +102,16 @@ mod tests {
     fn the_scales_are_the_ones_operators_know() {
         let nm: Vec<f64> = (0..SCALES).map(|k| scale(Units::Nautical, k).range_m / NM).collect();
         assert_eq!(nm, [0.25, 0.5, 0.75, 1.5, 3.0, 6.0, 12.0, 24.0]);
+        // MSC.192(79) (as MSC.64(67) 3.4.1): 2 to 6 rings up to 0.75 NM, six on the others.
+        for (k, range_nm) in nm.iter().enumerate() {
+            let s = scale(Units::Nautical, k);
+            let rings = (s.range_m / s.ring_m).round() as u32;
+            if k < 3 {
+                assert!((2..=6).contains(&rings), "{range_nm} NM: {rings} rings");
+            } else {
+                assert_eq!(rings, 6, "{range_nm} NM");
+            }
+        }
         for units in [Units::Nautical, Units::Metric] {
             for k in 0..SCALES {
                 let s = scale(units, k);

@@ -216,7 +216,7 @@ fn markers(app: &ViewerApp, painter: &egui::Painter, scope: &Scope) {
             colours[k],
         );
     }
-    for (k, m) in app.settings.vrm.iter().enumerate().filter(|(_, m)| m.on) {
+    for (k, m) in app.settings.vrm.iter().enumerate().filter(|(_, m)| m.on && m.value <= scope.range_m) {
         let stroke = Stroke::new(1.2, colours[k]);
         let points: Vec<Pos2> = (0..=180).map(|i| scope.point(m.value, i as f64 * 2.0)).collect();
         painter.extend(Shape::dashed_line(&points, stroke, 6.0, 4.0));

@@ -71,6 +71,9 @@ fn range_keys_and_buttons_change_the_scale() {
     let mut h = harness(&rs, 0.1, &[]);
     h.run_steps(2);
     assert_eq!(h.state().settings.range_m(), 1.5 * 1852.0);
+    // A VRM the operator set at 1.2 NM stays there through every scale change (MSC.192(79):
+    // a range set by the user does not change automatically), though 0.5 NM cannot show it.
+    h.state_mut().settings.vrm[0] = radar_ppi_viewer::app::Marker { on: true, value: 1.2 * 1852.0 };
     h.key_press(egui::Key::Plus);
     h.run_steps(1);
     assert_eq!(h.state().settings.range_m(), 3.0 * 1852.0, "+ is a longer range");
@@ -87,6 +90,10 @@ fn range_keys_and_buttons_change_the_scale() {
     let engine = h.state().engine();
     let ppi = engine.display().unwrap();
     assert_eq!(ppi.config().display_range_m, 0.5 * 1852.0);
+    drop(engine);
+    assert_eq!(h.state().settings.vrm[0].value, 1.2 * 1852.0, "the VRM was moved by a scale change");
+    let engine = h.state().engine();
+    let ppi = engine.display().unwrap();
     let image = ppi.image().unwrap();
     let drawn = image.pixels().filter(|p| p.0[3] == 255).count() as f64;
     assert!(drawn > 0.7 * std::f64::consts::PI / 4.0 * (image.width() as f64).powi(2), "{drawn} pixels");
