@@ -366,8 +366,11 @@ pub fn status_bar(app: &ViewerApp, ui: &mut egui::Ui) {
         ui.separator();
         if app.live() {
             ui.label(format!("frame {:.1} ms", app.stats.frame_ms));
-            ui.separator();
-            ui.label(format!("lag {:.2} s", app.stats.lag_s));
+            // Once a replay has ended there is nothing to lag behind.
+            if !app.finished {
+                ui.separator();
+                ui.label(format!("lag {:.2} s", app.stats.lag_s));
+            }
         } else {
             ui.label("clocked by frames");
         }
@@ -377,9 +380,13 @@ pub fn status_bar(app: &ViewerApp, ui: &mut egui::Ui) {
             ui.separator();
             ui.label(format!("cursor {} {bearing:05.1}°T", scales::range_text(app.settings.units, range)));
         }
-        if let (Some(h), Some(c), Some(s)) = (app.ownship.heading_deg, app.ownship.course_deg, app.ownship.speed_mps) {
+        // Each as soon as it is known, whatever its source (the spokes' own heading included).
+        if let Some(h) = app.ownship.heading_deg {
             ui.separator();
-            ui.label(format!("HDG {h:05.1}° COG {c:05.1}° SOG {:.1} kn", s / scales::KNOT));
+            ui.label(format!("HDG {h:05.1}°"));
+        }
+        if let (Some(c), Some(s)) = (app.ownship.course_deg, app.ownship.speed_mps) {
+            ui.label(format!("COG {c:05.1}° SOG {:.1} kn", s / scales::KNOT));
         }
         if app.finished {
             ui.separator();

@@ -236,6 +236,8 @@ fn a_capture_replays_with_its_doppler_marks_and_the_table_says_n_a() {
     assert!(app.marks.is_some(), "the radar's own Doppler marks are an overlay");
     assert!(app.stats.sweeps > 2048);
     assert!(h.query_all_by_label_contains("Doppler n/a").next().is_some());
+    // The heading comes in the spokes alone (no NMEA log): the status bar shows it.
+    assert!(app_heading_shown(&h), "HDG in the status bar");
     // A click marks a position; its velocities say n/a.
     let scope = h.state().last_scope.unwrap();
     click(&mut h, scope.point(scope.range_m / 2.0, 90.0));
@@ -321,4 +323,9 @@ fn a_guard_zone_alarm_is_listed_acknowledged_and_its_tracks_cancelled() {
     h.get_by_label("Cancel all").click();
     h.run_steps(12);
     assert!(h.state().tracks.is_empty(), "{:?}", h.state().tracks);
+}
+
+/// Whether the status bar reads "HDG …°".
+fn app_heading_shown(h: &Harness<'static, ViewerApp>) -> bool {
+    h.state().ownship.heading_deg.is_some() && h.query_all_by_label_contains("HDG ").next().is_some()
 }
