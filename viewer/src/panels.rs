@@ -46,6 +46,8 @@ pub fn top_bar(app: &mut ViewerApp, ui: &mut egui::Ui) {
         if ui.button("+").on_hover_text("longer range").clicked() {
             app.change_range(1);
         }
+        let s = scales::scale(app.settings.units, app.settings.scale);
+        ui.label(format!("rings {}", scales::range_text(app.settings.units, s.ring_m)));
         let metric = app.settings.units == Units::Metric;
         if ui.selectable_label(metric, "km").on_hover_text("metric range scales").clicked() {
             let range = app.settings.range_m();

@@ -78,6 +78,7 @@ fn range_keys_and_buttons_change_the_scale() {
     h.run_steps(1);
     assert_eq!(h.state().settings.range_m(), 3.0 * 1852.0, "+ is a longer range");
     assert!(h.query_by_label("3.0 NM").is_some(), "the scale label follows");
+    assert!(h.query_by_label("rings 0.50 NM").is_some(), "and the ring spacing is stated");
     h.get_by_label("−").click();
     h.run_steps(2);
     h.get_by_label("−").click();
