@@ -120,12 +120,12 @@ impl Kalman {
 
 /// The measurement rows of a position seen along unit line of sight `u` (east, north):
 /// along it (range) and across it (bearing).
-pub fn position_rows(u: [f64; 2]) -> ([f64; 4], [f64; 4]) {
+pub(crate) fn position_rows(u: [f64; 2]) -> ([f64; 4], [f64; 4]) {
     ([u[0], u[1], 0.0, 0.0], [u[1], -u[0], 0.0, 0.0])
 }
 
 /// The measurement row of the velocity along `u`.
-pub fn radial_row(u: [f64; 2]) -> [f64; 4] {
+pub(crate) fn radial_row(u: [f64; 2]) -> [f64; 4] {
     [0.0, 0.0, u[0], u[1]]
 }
 

@@ -16,15 +16,15 @@
 //! The engine runs it as a stage beside the Doppler processor (`engine::tracking`); an
 //! embedder reads `Engine::tracker()`. docs/TRACKING.md explains the filter and its figures.
 
-pub mod aiding;
+pub(crate) mod aiding;
 pub mod alarms;
-pub mod association;
+pub(crate) mod association;
 #[cfg(feature = "sim")]
 pub mod bench;
 #[cfg(feature = "sim")]
 mod chart;
 pub mod filter;
-pub mod measurement;
+pub(crate) mod measurement;
 #[cfg(feature = "sim")]
 pub mod msc;
 pub mod nmea;

@@ -41,9 +41,9 @@ pub const PRF_HZ: f64 = 1000.0;
 /// Antenna rotations per minute.
 pub const RPM: f64 = 24.0;
 
+/// The unit vector (east, north) of a bearing.
 fn unit(deg: f64) -> [f64; 2] {
-    let (s, c) = deg.to_radians().sin_cos();
-    [s, c]
+    super::measurement::east_north(1.0, deg)
 }
 
 impl TestScenario {
