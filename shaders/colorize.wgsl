@@ -1,23 +1,21 @@
-// Repaint after a palette change: the raster words of the sectors given (the whole pixel
-// table) through the new palette, without any sweep. CPU twin: src/cpu/colorize.rs.
+// Repaint after a palette change: every raster word the pixel table draws, through the new
+// palette, without any sweep; a workgroup a tile (dispatched as the grid of tiles). CPU twin: src/cpu/colorize.rs.
 //#import common
-//#import chunk
+//#import tile
+//#import place
 //#import paint
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(6) var<storage, read> raster: array<u32>;
 
-@compute @workgroup_size(256)
-fn main(
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-    @builtin(local_invocation_index) lid: u32,
-) {
-    let w = work_of(wid, nwg, lid);
-    if !w.valid {
+@compute @workgroup_size(TILE_PIXELS)
+fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
+    let t = tile_pixel(wid.x, wid.y, lid);
+    if !t.inside {
         return;
     }
-    let x = w.entry.pixel & 0xFFFFu;
-    let y = w.entry.pixel >> 16u;
-    paint(x, y, raster[y * params.size + x]);
+    let p = place(t.x, t.y);
+    if p.inside {
+        paint(p.x, p.y, raster[p.y * params.size + p.x]);
+    }
 }

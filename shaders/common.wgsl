@@ -2,6 +2,15 @@
 // the two layouts against each other through naga.
 
 const WORKGROUP: u32 = 256u;
+// Scan conversion's tiles of the raster, one workgroup each (layout::TILE_W, TILE_H).
+const TILE_W: u32 = 16u;
+const TILE_H: u32 = 16u;
+const TILE_PIXELS: u32 = TILE_W * TILE_H;
+// The uniform windows of one scan_convert dispatch (layout::GROUP_SECTORS, DISPATCH_TILES).
+const GROUP_SECTORS: u32 = 1024u;
+const DISPATCH_TILES: u32 = 4096u;
+// The uniform window of one despeckle dispatch (layout::DESPECKLE_JOBS).
+const DESPECKLE_JOBS: u32 = 2048u;
 const NO_SLOT: u32 = 0xFFFFFFFFu;
 // A despeckled ring value beyond the sweep's last sample (real values are 0-255).
 const NO_SAMPLE: u32 = 0xFFFFFFFFu;
@@ -11,6 +20,9 @@ const SECTOR_NO_DATA: u32 = 1u;
 const INTERP_LINEAR: u32 = 0u;
 const INTERP_HOLD: u32 = 1u;
 const INTERP_AVERAGE: u32 = 2u;
+const MOTION_RELATIVE: u32 = 0u;
+const MOTION_TRUE_TRAILS: u32 = 1u;
+const MOTION_TRUE: u32 = 2u;
 const DESPECKLE_OFF: u32 = 0u;
 const DESPECKLE_RANGE: u32 = 1u;
 const DESPECKLE_RANGE_AZIMUTH: u32 = 2u;
@@ -33,8 +45,18 @@ struct Params {
     rings: u32,
     // Trail persistence: the share (of 256) of a pixel's last level kept after a rotation; 0 = off.
     trails: u32,
-    _pad1: u32,
-    _pad2: u32,
+    motion: u32,
+    // True motion: the radar's origin in pixels from the raster's centre, now and before.
+    origin_x: i32,
+    origin_y: i32,
+    prev_origin_x: i32,
+    prev_origin_y: i32,
+    // True trails: own ship's ground displacement in pixels (x east, y south), now and before.
+    ground_x: i32,
+    ground_y: i32,
+    prev_ground_x: i32,
+    prev_ground_y: i32,
+    _pad: u32,
 }
 
 struct DespeckleJob {
@@ -42,17 +64,15 @@ struct DespeckleJob {
     prev_slot: u32,
     next_slot: u32,
     scale: f32,
-}
-
-struct TableEntry {
-    pixel: u32,
-    angle: u32,
-    radius: f32,
+    samples: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct Sector {
-    first: u32,
-    count: u32,
+    start: u32,
+    reach: u32,
     kind: u32,
     beta: u32,
     span: u32,
@@ -61,23 +81,22 @@ struct Sector {
     weight: u32,
     slot_a: u32,
     slot_b: u32,
-}
-
-struct Chunk {
-    sector: u32,
-    start: u32,
-}
-
-struct Group {
-    first_chunk: u32,
-    chunk_count: u32,
     _pad0: u32,
     _pad1: u32,
 }
 
-// Linear workgroup index of a pass that may spill into y (see layout::workgroups_for).
-fn workgroup_index(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
-    return wid.y * nwg.x + wid.x;
+struct TileWork {
+    tile: u32,
+    first: u32,
+    count: u32,
+    _pad: u32,
+}
+
+struct Group {
+    first_sector: u32,
+    sector_count: u32,
+    first_tile: u32,
+    tile_count: u32,
 }
 
 struct RedrawParams {

@@ -1,18 +1,68 @@
-// Azimuth-interpolated scan conversion (seed 002). One thread per pixel of each sector: the
-// pixel's own angle, quantised to the δ grid from β, picks the drawn sweep i of N, and its
-// data is b + i·(a−b)/N (linear), b (hold) or (a+b)/2 (average), in integers so the CPU twin
-// (src/cpu/scan_convert.rs) agrees bit for bit. The word is kept in the raster and painted
-// into the display texture at once, with its trail if trails are on (one pass instead of two: on lavapipe a second pass over
-// the same pixels cost as much as the conversion itself).
+// Azimuth-interpolated scan conversion (seed 002). A workgroup a tile of the raster that the
+// group's sectors cross, a thread a pixel of it: the pixel finds the sector holding its own
+// angle (a binary search of the few the planner found meeting the tile), and that angle,
+// quantised to the δ grid from β, picks the drawn sweep i of N, whose data is b + i·(a−b)/N
+// (linear), b (hold) or (a+b)/2 (average), in integers so the CPU twin
+// (src/cpu/scan_convert.rs) agrees bit for bit. A pixel no sector holds is left as it is. The
+// word is kept in the raster and painted into the display texture at once, with its trail if
+// trails are on (one pass instead of two). In true motion the pixel is drawn off the centre as
+// place.wgsl says; with true trails its trail comes from the ground memory.
+//
+// The dispatch's sectors and tiles are uniform buffers, windows of the batch's lists at the
+// dispatch's dynamic offsets: lavapipe reads a uniform buffer almost for free, while every
+// word a thread reads from a storage buffer costs it a scalar load per lane (docs/BENCHMARKS.md).
 //#import common
-//#import chunk
+//#import tile
+//#import place
 //#import paint
 
 @group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<uniform> dispatch_group: Group;
+@group(0) @binding(2) var<uniform> sectors: array<Sector, GROUP_SECTORS>;
+@group(0) @binding(3) var<uniform> tiles: array<TileWork, DISPATCH_TILES>;
 @group(0) @binding(5) var<storage, read> despeckled: array<u32>;
 @group(0) @binding(6) var<storage, read_write> raster: array<u32>;
+@group(0) @binding(7) var<storage, read_write> ground: array<u32>;
 
-fn interpolate(s: Sector, angle: u32, radius: f32) -> u32 {
+// Sector m of the tile's run: the group's sector w.first + m, wrapping past its last.
+fn run_sector(w: TileWork, m: u32) -> u32 {
+    var k = w.first + m;
+    if k >= dispatch_group.sector_count {
+        k -= dispatch_group.sector_count;
+    }
+    return k;
+}
+
+// The sector of the tile's run holding `angle` (`found` false where none does). Clockwise
+// from the run's first sector's start, the last sector starting at or before the angle is the
+// only one that can hold it. The loop runs ⌈log2 count⌉ times for every thread alike.
+struct Found {
+    found: bool,
+    index: u32,
+}
+
+fn sector_of(w: TileWork, angle: u32) -> Found {
+    var f: Found;
+    if w.count == 0u {
+        return f;
+    }
+    let start = sectors[run_sector(w, 0u)].start;
+    let rel = angle - start - 1u;
+    var base = 0u;
+    var len = w.count;
+    while len > 1u {
+        let half = len / 2u;
+        if sectors[run_sector(w, base + half)].start - start <= rel {
+            base += half;
+        }
+        len -= half;
+    }
+    f.index = run_sector(w, base);
+    f.found = rel - (sectors[f.index].start - start) <= sectors[f.index].reach;
+    return f;
+}
+
+fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle - s.beta;
     // δ is a power of two: i = round(d / δ) by shifts.
@@ -22,7 +72,6 @@ fn interpolate(s: Sector, angle: u32, radius: f32) -> u32 {
         i = (d >> s.shift) + ((d >> (s.shift - 1u)) & 1u);
         i = min(i, s.divisions - 1u);
     }
-    let ring = u32(radius);
     var a = despeckled[s.slot_a * params.rings + ring];
     var b = despeckled[s.slot_b * params.rings + ring];
     if a == NO_SAMPLE && b == NO_SAMPLE {
@@ -76,26 +125,37 @@ fn with_trail(word: u32, old: u32) -> u32 {
     return word;
 }
 
-@compute @workgroup_size(256)
-fn main(
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-    @builtin(local_invocation_index) lid: u32,
-) {
-    let w = work_of(wid, nwg, lid);
-    if !w.valid {
+@compute @workgroup_size(TILE_PIXELS)
+fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
+    if wid.x >= dispatch_group.tile_count {
         return;
     }
-    let s = w.sector;
-    let e = w.entry;
-    let x = e.pixel & 0xFFFFu;
-    let y = e.pixel >> 16u;
+    let w = tiles[wid.x];
+    let t = tile_pixel(w.tile & 0xFFFFu, w.tile >> 16u, lid);
+    if !t.inside {
+        return;
+    }
+    let f = sector_of(w, t.angle);
+    if !f.found {
+        return;
+    }
+    let s = sectors[f.index];
+    let p = place(t.x, t.y);
+    if !p.inside {
+        return;
+    }
     var word = 0u;
     if s.kind != SECTOR_NO_DATA {
-        word = interpolate(s, e.angle, e.radius);
+        word = interpolate(s, t.angle, t.ring);
     }
-    let at = y * params.size + x;
-    word = with_trail(word, raster[at]);
+    let at = p.y * params.size + p.x;
+    if params.motion == MOTION_TRUE_TRAILS {
+        let g = ground_cell(t.x, t.y);
+        word = with_trail(word, ground[g]);
+        ground[g] = word;
+    } else if params.trails != 0u {
+        word = with_trail(word, raster[at]);
+    }
     raster[at] = word;
-    paint(x, y, word);
+    paint(p.x, p.y, word);
 }

@@ -10,6 +10,8 @@
 //! pixel of the square raster, its range and bearing by sqrt and atan2, as the fragment shaders
 //! of radar_pi and mayara do; (d) peak RSS after each backend. CPU time is the whole process's
 //! (getrusage), so lavapipe's worker threads count: on this machine "GPU" work is CPU work too.
+//! (e) each frame's latency in a second paced run, from its sweeps pushed to the texture ready
+//! (median and 99th percentile), and (f) the 2048² picture read back into memory.
 
 use crate::config::{PaletteKind, PpiConfig};
 use crate::cpu::full_redraw::full_redraw;
@@ -38,8 +40,15 @@ pub struct Row {
     pub cpu_per_radar_s: f64,
     /// (c) The full-redraw baseline's CPU seconds per second of radar.
     pub baseline_cpu_per_radar_s: f64,
-    /// (d) Peak resident memory, MiB.
+    /// (d) Peak resident memory of the whole process so far (before any (f)), MiB.
     pub peak_rss_mib: f64,
+    /// (e) From a frame's sweeps handed to the display to its texture ready (the GPU's work
+    /// waited for), paced at 20 fps after a warm-up rotation: median and 99th percentile, ms.
+    pub latency_p50_ms: f64,
+    /// (e), 99th percentile.
+    pub latency_p99_ms: f64,
+    /// (f) Reading the 2048² picture back into memory (RGBA8), median of five, ms.
+    pub readback_ms: f64,
 }
 
 /// The benchmark's figures on this machine.
@@ -159,6 +168,73 @@ fn real_time(ppi: &mut Ppi, sweeps: &[Sweep], rate: f64) -> Result<f64, String> 
     Ok(cost)
 }
 
+/// (e): each frame's latency at the real-time rate, from its sweeps pushed to the texture
+/// ready: (median, 99th percentile) in ms.
+fn frame_latency(ppi: &mut Ppi, sweeps: &[Sweep], rate: f64) -> Result<(f64, f64), String> {
+    let mut ms = Vec::new();
+    paced(sweeps, rate, |frame| {
+        let t = Instant::now();
+        ppi.push(frame);
+        ppi.finish().map_err(|e| e.to_string())?;
+        ms.push(t.elapsed().as_secs_f64() * 1e3);
+        Ok(())
+    })?;
+    ms.sort_by(f64::total_cmp);
+    let at = |q: f64| ms.get(((ms.len() as f64 * q) as usize).min(ms.len().saturating_sub(1))).copied();
+    Ok((at(0.5).unwrap_or(f64::NAN), at(0.99).unwrap_or(f64::NAN)))
+}
+
+/// A display that has drawn `sweeps`.
+fn drawn(ppi: Result<Ppi, crate::PpiError>, sweeps: &[Sweep]) -> Result<Ppi, String> {
+    let mut ppi = ppi.map_err(|e| e.to_string())?;
+    ppi.push(sweeps);
+    ppi.finish().map_err(|e| e.to_string())?;
+    Ok(ppi)
+}
+
+/// (f): the picture read back (median of five), ms.
+fn readback(ppi: &Ppi) -> Result<f64, String> {
+    let mut ms = Vec::new();
+    for _ in 0..5 {
+        let t = Instant::now();
+        ppi.image().map_err(|e| e.to_string())?;
+        ms.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    ms.sort_by(f64::total_cmp);
+    Ok(ms[2])
+}
+
+/// (a), (b), (e) and (d) of one backend, `make` building its display; (c) and (f) are the
+/// caller's.
+fn measure(
+    make: impl Fn() -> Result<Ppi, crate::PpiError>,
+    stream: &[Sweep],
+    per_rotation: usize,
+    realtime: &[Sweep],
+    rate: f64,
+) -> Result<Row, String> {
+    let spokes_per_s = sustained(&make, stream, per_rotation)?;
+    let cpu_per_radar_s = real_time(&mut make().map_err(|e| e.to_string())?, realtime, rate)?;
+    // Latency in the steady state: a display warmed on the first rotation (first-touch page
+    // faults, driver caches), then the frames after it.
+    let mut ppi = make().map_err(|e| e.to_string())?;
+    ppi.push(&stream[..per_rotation]);
+    ppi.finish().map_err(|e| e.to_string())?;
+    let after = &stream[per_rotation..(per_rotation + realtime.len()).min(stream.len())];
+    let (latency_p50_ms, latency_p99_ms) = frame_latency(&mut ppi, after, rate)?;
+    Ok(Row {
+        backend: String::new(),
+        spokes_per_s,
+        cpu_per_radar_s,
+        baseline_cpu_per_radar_s: f64::NAN,
+        peak_rss_mib: peak_rss_mib(),
+        latency_p50_ms,
+        latency_p99_ms,
+        // (f) comes last (`run`), so its copies of the picture are in no backend's (d).
+        readback_ms: f64::NAN,
+    })
+}
+
 /// (c): CPU-seconds per radar-second of the full-redraw baseline at 20 fps.
 fn baseline(sweeps: &[Sweep], rate: f64, gpu: Option<&GpuContext>) -> Result<f64, String> {
     let samples = sweeps[0].amplitude.len() as u32;
@@ -211,44 +287,31 @@ pub fn run(seconds: f64, step: &mut dyn FnMut(u64, u64)) -> Result<Report, Strin
     let mut rows = Vec::new();
 
     let gpu = GpuContext::new();
-    let total = if gpu.is_ok() { 6 } else { 3 };
+    let total = if gpu.is_ok() { 4 } else { 2 };
     step(0, total);
-    match gpu {
+    let realtime = &stream[..realtime_n];
+    match &gpu {
         Ok(ctx) => {
-            let a = sustained(|| Ppi::new_gpu(config(samples), &ctx), &stream, per_rotation)?;
+            let row = measure(|| Ppi::new_gpu(config(samples), ctx), &stream, per_rotation, realtime, rate)?;
             step(1, total);
-            let mut ppi = Ppi::new_gpu(config(samples), &ctx).map_err(|e| e.to_string())?;
-            let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
-            drop(ppi);
+            let baseline_cpu_per_radar_s = baseline(realtime, rate, Some(ctx))?;
             step(2, total);
-            let c = baseline(&stream[..realtime_n], rate, Some(&ctx))?;
-            step(3, total);
-            rows.push(Row {
-                backend: format!("gpu ({})", ctx.adapter_info.name),
-                spokes_per_s: a,
-                cpu_per_radar_s: b,
-                baseline_cpu_per_radar_s: c,
-                peak_rss_mib: peak_rss_mib(),
-            });
+            rows.push(Row { backend: format!("gpu ({})", ctx.adapter_info.name), baseline_cpu_per_radar_s, ..row });
         }
         Err(e) => eprintln!("bench: {e}; measuring the CPU reference only"),
     }
-
-    let a = sustained(|| Ppi::new_cpu(config(samples)), &stream, per_rotation)?;
-    step(total - 2, total);
-    let mut ppi = Ppi::new_cpu(config(samples)).map_err(|e| e.to_string())?;
-    let b = real_time(&mut ppi, &stream[..realtime_n], rate)?;
-    drop(ppi);
+    let row = measure(|| Ppi::new_cpu(config(samples)), &stream, per_rotation, realtime, rate)?;
     step(total - 1, total);
-    let c = baseline(&stream[..realtime_n], rate, None)?;
+    let baseline_cpu_per_radar_s = baseline(realtime, rate, None)?;
     step(total, total);
-    rows.push(Row {
-        backend: "cpu reference".into(),
-        spokes_per_s: a,
-        cpu_per_radar_s: b,
-        baseline_cpu_per_radar_s: c,
-        peak_rss_mib: peak_rss_mib(),
-    });
+    rows.push(Row { backend: "cpu reference".into(), baseline_cpu_per_radar_s, ..row });
+    // (f), after every (d): a display drawn with a rotation, read back.
+    let first = &stream[..per_rotation];
+    if let Ok(ctx) = &gpu {
+        rows[0].readback_ms = readback(&drawn(Ppi::new_gpu(config(samples), ctx), first)?)?;
+    }
+    let cpu = rows.len() - 1;
+    rows[cpu].readback_ms = readback(&drawn(Ppi::new_cpu(config(samples)), first)?)?;
     Ok(Report { machine: machine(), rows })
 }
 
@@ -257,20 +320,23 @@ impl Report {
     pub fn to_table(&self) -> String {
         let mut s = format!(
             "radar-ppi bench: 2048 spokes × 1024 samples, 24 rpm, {SIZE}² raster; {}\n\
-             | backend | (a) spokes/s | × real time | (b) CPU-s per radar-s | (c) full redraw CPU-s per radar-s | (b)/(c) | (d) peak RSS MiB |\n\
-             |---|---|---|---|---|---|---|\n",
+             | backend | (a) spokes/s | × real time | (b) CPU-s per radar-s | (c) full redraw CPU-s per radar-s | (b)/(c) | (d) peak RSS MiB | (e) frame latency p50 / p99 ms | (f) readback ms |\n\
+             |---|---|---|---|---|---|---|---|---|\n",
             self.machine
         );
         for r in &self.rows {
             s += &format!(
-                "| {} | {:.0} | {:.1} | {:.4} | {:.3} | 1/{:.0} | {:.0} |\n",
+                "| {} | {:.0} | {:.1} | {:.4} | {:.3} | 1/{:.0} | {:.0} | {:.1} / {:.1} | {:.1} |\n",
                 r.backend,
                 r.spokes_per_s,
                 r.spokes_per_s / 819.2,
                 r.cpu_per_radar_s,
                 r.baseline_cpu_per_radar_s,
                 r.baseline_cpu_per_radar_s / r.cpu_per_radar_s,
-                r.peak_rss_mib
+                r.peak_rss_mib,
+                r.latency_p50_ms,
+                r.latency_p99_ms,
+                r.readback_ms
             );
         }
         s
@@ -283,8 +349,15 @@ impl Report {
             .iter()
             .map(|r| {
                 format!(
-                    "{{\"backend\":{:?},\"spokes_per_s\":{:.1},\"cpu_s_per_radar_s\":{:.5},\"full_redraw_cpu_s_per_radar_s\":{:.5},\"peak_rss_mib\":{:.1}}}",
-                    r.backend, r.spokes_per_s, r.cpu_per_radar_s, r.baseline_cpu_per_radar_s, r.peak_rss_mib
+                    "{{\"backend\":{:?},\"spokes_per_s\":{:.1},\"cpu_s_per_radar_s\":{:.5},\"full_redraw_cpu_s_per_radar_s\":{:.5},\"peak_rss_mib\":{:.1},\"frame_latency_ms\":{{\"p50\":{:.2},\"p99\":{:.2}}},\"readback_ms\":{:.2}}}",
+                    r.backend,
+                    r.spokes_per_s,
+                    r.cpu_per_radar_s,
+                    r.baseline_cpu_per_radar_s,
+                    r.peak_rss_mib,
+                    r.latency_p50_ms,
+                    r.latency_p99_ms,
+                    r.readback_ms
                 )
             })
             .collect();

@@ -12,6 +12,33 @@ pub enum Orientation {
     HeadUp,
 }
 
+/// Where own ship is drawn and what trails are relative to (MSC.192(79): relative and true
+/// motion, true and relative trails). Both true modes need a north-stabilised picture: in
+/// head-up they are drawn as `Relative`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    /// Own ship fixed at the centre, trails relative: an echo fixed to the ground leaves a
+    /// trail while own ship moves.
+    Relative,
+    /// Own ship fixed at the centre, trails true (ground-stabilised): only echoes that move
+    /// over the ground leave trails.
+    TrueTrails,
+    /// True motion: the picture is fixed to the ground and own ship moves across it (reset
+    /// when it nears the edge); trails are true.
+    True,
+}
+
+impl Motion {
+    /// The code the shaders use (see `MOTION_*` in shaders/common.wgsl).
+    pub(crate) fn code(self) -> u32 {
+        match self {
+            Motion::Relative => 0,
+            Motion::TrueTrails => 1,
+            Motion::True => 2,
+        }
+    }
+}
+
 /// How interpolated sweeps between two real sweeps get their data (seed, Tables 1 and 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interpolation {
@@ -117,6 +144,8 @@ pub struct PpiConfig {
     pub trail_persistence: f32,
     /// Gain: echoes below this level are shown as background (the raster keeps them).
     pub gain_threshold: u8,
+    /// Relative or true motion and trails; own ship's movement comes from `Ppi::set_motion`.
+    pub motion: Motion,
 }
 
 impl PpiConfig {
@@ -134,6 +163,7 @@ impl PpiConfig {
             max_batch: 256,
             trail_persistence: 0.0,
             gain_threshold: 0,
+            motion: Motion::Relative,
         }
     }
 
@@ -193,5 +223,6 @@ macro_rules! parse_enum {
 }
 
 parse_enum!(Orientation, "orientation", { "north-up" => Orientation::NorthUp, "head-up" => Orientation::HeadUp });
+parse_enum!(Motion, "motion", { "relative" => Motion::Relative, "true-trails" => Motion::TrueTrails, "true" => Motion::True });
 parse_enum!(Interpolation, "interpolation", { "linear" => Interpolation::Linear, "hold" => Interpolation::Hold, "average" => Interpolation::Average });
 parse_enum!(PaletteKind, "palette", { "gray" => PaletteKind::Gray, "day" => PaletteKind::Day, "dusk" => PaletteKind::Dusk, "night" => PaletteKind::Night });

@@ -19,6 +19,21 @@ pub enum Event {
         /// Degrees true.
         degrees: f64,
     },
+    /// Heading in degrees from magnetic north (a compass whose variation is not applied: a
+    /// Navico spoke's heading flagged magnetic, HDG without variation).
+    MagneticHeading {
+        /// Time, seconds.
+        t_s: f64,
+        /// Degrees magnetic.
+        degrees: f64,
+    },
+    /// The magnetic variation at own ship (RMC): true = magnetic + variation.
+    Variation {
+        /// Time, seconds.
+        t_s: f64,
+        /// Degrees, east positive.
+        degrees: f64,
+    },
     /// Own ship's velocity over ground: speed in m/s, course in degrees true.
     Velocity {
         /// Time, seconds.
@@ -60,7 +75,11 @@ impl Event {
         match self {
             Event::Sweep(s) => s.time_s,
             Event::Attitude(a) => a.t_s,
-            Event::Heading { t_s, .. } | Event::Velocity { t_s, .. } | Event::Position { t_s, .. } => *t_s,
+            Event::Heading { t_s, .. }
+            | Event::MagneticHeading { t_s, .. }
+            | Event::Variation { t_s, .. }
+            | Event::Velocity { t_s, .. }
+            | Event::Position { t_s, .. } => *t_s,
             Event::Radar(r) => r.t_s,
         }
     }

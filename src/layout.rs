@@ -19,8 +19,14 @@ pub const SECTOR_INTERPOLATE: u32 = 0;
 pub const SECTOR_NO_DATA: u32 = 1;
 /// Threads per workgroup in every 1-D pass (`WORKGROUP` in common.wgsl).
 pub const WORKGROUP: u32 = 256;
-/// Most workgroups along x; larger passes spill into y (WebGPU's per-dimension limit).
-pub const MAX_GROUPS_X: u32 = 65535;
+/// `Params::motion` with true trails: the only mode that reads the ground memory.
+pub const MOTION_TRUE_TRAILS: u32 = 1;
+
+/// Words of the ground memory a display needs: a raster's worth with true trails, else one
+/// (the shaders never touch it then, and a display should not carry 16 MiB it does not use).
+pub fn ground_words(params: &Params) -> usize {
+    if params.motion == MOTION_TRUE_TRAILS { (params.size as usize).pow(2) } else { 1 }
+}
 
 /// Per-pipeline constants (uniform).
 #[repr(C)]
@@ -44,8 +50,21 @@ pub struct Params {
     /// Trail persistence: the share (of 256) of a pixel's last level its trail keeps after a
     /// rotation; 0 = no trails.
     pub trails: u32,
-    pub _pad1: u32,
-    pub _pad2: u32,
+    /// `Motion::code()`.
+    pub motion: u32,
+    /// True motion: where the radar's origin is drawn, in pixels from the raster's centre
+    /// (x right, y down), now and before the last move.
+    pub origin_x: i32,
+    pub origin_y: i32,
+    pub prev_origin_x: i32,
+    pub prev_origin_y: i32,
+    /// True trails: own ship's displacement over the ground in pixels (x east, y south), now
+    /// and before the last move; the ground memory is indexed by pixel + this, wrapped.
+    pub ground_x: i32,
+    pub ground_y: i32,
+    pub prev_ground_x: i32,
+    pub prev_ground_y: i32,
+    pub _pad: u32,
 }
 
 /// One sweep to despeckle: where it and its azimuth neighbours sit in the ring.
@@ -59,30 +78,53 @@ pub struct DespeckleJob {
     pub next_slot: u32,
     /// Ring radius (pixels) → sample index for this sweep's range.
     pub scale: f32,
+    /// The sweep's own sample count: beyond it the ring holds padding, drawn as no data.
+    pub samples: u32,
+    /// A uniform array's elements are 16-byte aligned.
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
-/// One pixel of the angle-sorted table.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct TableEntry {
-    /// Packed pixel coordinates: x | y << 16.
-    pub pixel: u32,
-    /// Pixel-centre angle clockwise from up, fixed point (2³² = 360°).
-    pub angle: u32,
-    /// Pixel-centre distance from the centre, pixels.
-    pub radius: f32,
+impl DespeckleJob {
+    pub fn new(slot: u32, prev_slot: u32, next_slot: u32, scale: f32, samples: u32) -> Self {
+        DespeckleJob { slot, prev_slot, next_slot, scale, samples, _pad0: 0, _pad1: 0, _pad2: 0 }
+    }
 }
 
-/// A run of the angle-sorted pixel table written from one pair of real sweeps.
+/// Despeckle jobs in one despeckle dispatch: the window of the job list it binds as a uniform
+/// buffer (64 KiB; `DESPECKLE_JOBS` in common.wgsl).
+pub const DESPECKLE_JOBS: u32 = 2048;
+
+/// Scan conversion's tiles: a workgroup owns a tile of `TILE_W` × `TILE_H` raster pixels
+/// (`TILE_PIXELS` threads, one a pixel, row by row), so neighbouring threads read neighbouring
+/// table entries and write neighbouring pixels of a row (`TILE_W`, `TILE_H` in common.wgsl).
+pub const TILE_W: u32 = 16;
+pub const TILE_H: u32 = 16;
+pub const TILE_PIXELS: u32 = TILE_W * TILE_H;
+
+/// Most sectors in a dispatch group, and most tiles in one scan_convert dispatch: the windows
+/// of the sector and tile lists a dispatch binds as uniform buffers (48 KiB and 64 KiB, inside
+/// WebGPU's 64 KiB default; `GROUP_SECTORS`, `DISPATCH_TILES` in common.wgsl).
+pub const GROUP_SECTORS: u32 = 1024;
+pub const DISPATCH_TILES: u32 = 4096;
+/// A group's sectors and a dispatch's tiles start at a multiple of this many entries, so their
+/// windows' byte offsets are multiples of 256, the largest uniform offset alignment WebGPU allows.
+pub const WINDOW_STEP: usize = 16;
+
+/// The pixels written from one pair of real sweeps: those whose angle lies in the arc
+/// (`start`, `start` + `reach` + 1].
 ///
-/// Pixel k of the run is table entry `first + k`. Drawn sweeps stand at β, β+δ, …, β+(N−1)δ
-/// and α = β + span; a pixel takes the nearest one, i, and its data comes from the sweeps in
-/// `slot_b` (i = 0) and `slot_a` (i = N) as the interpolation mode says.
+/// Drawn sweeps stand at β, β+δ, …, β+(N−1)δ and α = β + span; a pixel takes the nearest one,
+/// i, and its data comes from the sweeps in `slot_b` (i = 0) and `slot_a` (i = N) as the
+/// interpolation mode says.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct Sector {
-    pub first: u32,
-    pub count: u32,
+    /// The arc's start, exclusive, fixed point.
+    pub start: u32,
+    /// The arc's width less one unit, so a whole turn (2³²) fits.
+    pub reach: u32,
     /// `SECTOR_INTERPOLATE` or `SECTOR_NO_DATA`.
     pub kind: u32,
     /// Display azimuth of the previous real sweep, fixed point (2³² = 360°).
@@ -97,40 +139,43 @@ pub struct Sector {
     pub weight: u32,
     pub slot_a: u32,
     pub slot_b: u32,
-}
-
-/// One workgroup's share of a sector: its pixels `start .. start + WORKGROUP` (clipped to the
-/// sector). A chunk list instead of a per-thread search for the sector: on lavapipe the search
-/// cost a fifth of the pass.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
-pub struct Chunk {
-    pub sector: u32,
-    pub start: u32,
-}
-
-/// One dispatch: chunks `first_chunk .. first_chunk + chunk_count`, one workgroup each, of
-/// sectors none of which overlaps another, so their pixels can be written in any order.
-/// Groups run in order: a later sweep overwrites an earlier one.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
-pub struct Group {
-    pub first_chunk: u32,
-    pub chunk_count: u32,
+    /// A uniform array's elements are 16-byte aligned.
     pub _pad0: u32,
     pub _pad1: u32,
 }
 
-impl Group {
-    /// Workgroups to dispatch for this group, as (x, y).
-    pub fn workgroups(&self) -> (u32, u32) {
-        workgroups_for(self.chunk_count)
+impl Sector {
+    /// Whether fixed-point angle `a` is one of the sector's.
+    pub fn holds(&self, a: u32) -> bool {
+        a.wrapping_sub(self.start).wrapping_sub(1) <= self.reach
     }
 }
 
-/// `n` workgroups as (x, y), spilling into y past the per-dimension limit.
-pub fn workgroups_for(n: u32) -> (u32, u32) {
-    if n <= MAX_GROUPS_X { (n, 1) } else { (MAX_GROUPS_X, n.div_ceil(MAX_GROUPS_X)) }
+/// One workgroup of a group: the tile at column `tile & 0xFFFF`, row `tile >> 16` of tiles,
+/// and the run of the group's sectors that may hold its pixels' angles: `count` of them from
+/// the group's sector `first` on, wrapping past the group's last to its first. A pixel
+/// searches this run, not the group's every sector.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct TileWork {
+    pub tile: u32,
+    pub first: u32,
+    pub count: u32,
+    pub _pad: u32,
+}
+
+/// One dispatch: sectors `first_sector .. + sector_count`, none overlapping another and
+/// sorted clockwise from the first, and tiles they cross, `first_tile .. + tile_count` of the
+/// tile list (at most `DISPATCH_TILES`), one workgroup each. Dispatches run in order: a later
+/// sweep overwrites an earlier one. A group crossing more tiles is several dispatches with
+/// the same sectors.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct Group {
+    pub first_sector: u32,
+    pub sector_count: u32,
+    pub first_tile: u32,
+    pub tile_count: u32,
 }
 
 /// Constants of the full-redraw baseline (benchmark only; shaders/full_redraw.wgsl).

@@ -15,23 +15,25 @@
 //! 2. **Planning** (`plan::Planner`, on the CPU, shared by both backends). Each accepted sweep
 //!    gets a slot in a ring buffer, a despeckle job, and the *sectors* it rewrites: the pixels
 //!    whose own angle lies between the previous real sweep's display azimuth β and this one's α
-//!    (north-up: antenna azimuth + heading; head-up: antenna azimuth). Every pixel inside the
-//!    range circle sits in an angle-sorted table (`raster::PixelTable`), so a sector is one
-//!    contiguous run of it and costs exactly its area. Heading jumps wider than the maximum gap
-//!    become no-data; backward swings draw only the sweep itself; bad sweeps are counted and
-//!    skipped. Sectors are grouped so that no two in a group overlap.
+//!    (north-up: antenna azimuth + heading; head-up: antenna azimuth). The raster is cut into
+//!    16×16 tiles, each with the arc of angles its pixels span (`raster::PixelTable`), so a
+//!    sector becomes the list of tiles it crosses, one workgroup each, and each tile the few
+//!    sectors that meet it. Heading jumps wider than the maximum gap become no-data; backward
+//!    swings draw only the sweep itself; bad sweeps are counted and skipped. Sectors are
+//!    grouped so that no two in a group overlap.
 //! 3. **despeckle** (`shaders/despeckle.wgsl` ↔ `cpu::despeckle`): a sample at or above the
 //!    threshold whose neighbours within (n1, n2) along range (optionally also the same cell of
 //!    the neighbouring sweeps) are all below it becomes the smaller adjacent sample.
 //! 4. **scan_convert** (`shaders/scan_convert.wgsl` ↔ `cpu::scan_convert`): each pixel of a
-//!    sector quantises its angle to the δ grid from β (δ = one pixel of arc at the display
+//!    listed tile finds the sector holding its own angle (pixels no sector holds are left
+//!    alone, so a tile on a sector's edge costs only its test), quantises its angle to the δ grid from β (δ = one pixel of arc at the display
 //!    edge), i = round((θ−β)/δ) of N = ⌈(α−β)/δ⌉, and takes b + i·(a−b)/N of the two despeckled
 //!    sweeps (or the conventional hold, or the average), in integer arithmetic.
 //! 5. **colorize** (`shaders/colorize.wgsl` ↔ `cpu::colorize`): the same pixels, raster word
 //!    to palette colour, into an Rgba8Unorm texture (gamma-encoded values) the caller samples
 //!    or reads back.
 //!
-//! Only the new sweeps and the sector list travel to the GPU per batch; the raster is never
+//! Only the new sweeps, the sector list and the tile list travel to the GPU per batch; the raster is never
 //! re-uploaded or redrawn whole. Because angles are fixed point (2³² per turn) and the
 //! interpolation is integer, the GPU and the CPU reference agree bit for bit, so golden
 //! images come from the CPU and hold for the GPU.
@@ -105,7 +107,7 @@ extern crate self as radar_ppi;
 #[cfg(all(test, feature = "cli"))]
 mod tests;
 
-pub use config::{DespeckleConfig, Interpolation, Orientation, PaletteKind, PpiConfig};
+pub use config::{DespeckleConfig, Interpolation, Motion, Orientation, PaletteKind, PpiConfig};
 pub use ppi::{Ppi, PpiError};
 #[cfg(feature = "sim")]
 pub use scenario::Scenario;

@@ -7,7 +7,7 @@
 
 use clap::Parser;
 use radar_ppi::cli::args::*;
-use radar_ppi::cli::{InputArgs, ScenarioRun, parse_lever_arm};
+use radar_ppi::cli::{InputArgs, ScenarioRun, parse_lever_arm, rotations};
 use radar_ppi::doppler;
 use radar_ppi::engine::{DisplayBackend, DisplaySetup, DopplerSetup, Engine, EngineConfig};
 use radar_ppi::gpu::GpuContext;
@@ -33,6 +33,16 @@ fn usage(m: impl Into<String>) -> Failure {
 
 fn run_err(m: impl ToString) -> Failure {
     Failure::Run(m.to_string())
+}
+
+/// One line of the command's answer on stdout. A reader that has stopped reading (`| head`)
+/// is not a failure; any other write error is (exit 1), where `println!` would panic.
+fn say(line: std::fmt::Arguments) -> Result<(), Failure> {
+    use std::io::Write;
+    match writeln!(std::io::stdout().lock(), "{line}") {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(run_err(format!("stdout: {e}"))),
+        _ => Ok(()),
+    }
 }
 
 fn main() -> ExitCode {
@@ -157,6 +167,13 @@ fn gpu_or_cpu(backend: BackendArg, verbose: bool, instead: &str) -> Option<GpuCo
         return None;
     }
     match GpuContext::new() {
+        Ok(ctx) if backend == BackendArg::Auto && ctx.is_software() => {
+            if verbose {
+                eprintln!("adapter: {}", ctx.describe());
+                eprintln!("radar-ppi: {SOFTWARE_CHOICE}");
+            }
+            None
+        }
         Ok(ctx) => {
             if verbose {
                 eprintln!("adapter: {}", ctx.describe());
@@ -193,10 +210,21 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
         _ => (DopplerSetup::Off, 0.0),
     };
     let run = ScenarioRun { rotations, iq: matches!(doppler_setup, DopplerSetup::Given(_)) };
+    if a.start.is_some() && a.input.input.is_none() {
+        return Err(usage("--start needs --input FILE"));
+    }
+    let chosen = match (&a.input.input, rotations) {
+        (Some(_), Some(n)) => Some(choose_rotations(&a, run, n)?),
+        _ => None,
+    };
+    if let Some(why) = chosen.as_ref().and_then(|c| c.nothing_after_start()) {
+        return Err(run_err(why));
+    }
     let mut input = a.input.open(run).map_err(run_err)?;
     let gpu = gpu_or_cpu(a.backend, a.verbose, "rendering with the CPU backend");
     let backend = gpu.map_or(DisplayBackend::Cpu, |g| DisplayBackend::Gpu(Box::new(g)));
-    let setup = DisplaySetup { config, range_from_input: a.range.is_none(), backend };
+    let auto_orientation = a.orientation == "auto";
+    let setup = DisplaySetup { config, range_from_input: a.range.is_none(), backend, auto_orientation };
     let engine_config = EngineConfig { source: a.input.radar, doppler: doppler_setup, ..Default::default() };
     let mut engine = Engine::new(engine_config).with_display(setup);
     if live {
@@ -207,8 +235,12 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
             a.seconds
         );
     }
-    let rows = draw(&mut input, &mut engine, rotations, deadline)?;
+    let (from_s, until_s) = chosen.as_ref().map_or((None, None), |c| (c.start_s, c.end_s));
+    let rows = draw(&mut input, &mut engine, Span { rotations, from_s, until_s, deadline })?;
     eprintln!("{}", input.stats().summary());
+    if let Some(c) = &chosen {
+        eprintln!("{}", c.describe());
+    }
     let kind = input.kind.name();
     let Some(mut image) = engine.image().map_err(run_err)? else {
         let summary = engine.summary();
@@ -219,6 +251,18 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     };
     let Some(ppi) = engine.display() else { return Err(run_err("no display")) };
     let (geometry, orientation) = (ppi.geometry(), ppi.config().orientation);
+    let counters = ppi.counters();
+    if orientation == Orientation::NorthUp && counters.accepted == 0 && counters.no_heading > 0 {
+        return Err(run_err(format!(
+            "north-up needs a heading, and none of the {kind}'s {} sweeps has one: use --orientation auto or head-up, or give a compass with --nmea LOG",
+            counters.no_heading
+        )));
+    }
+    if orientation == Orientation::NorthUp && engine.ownship().north == Some(radar_ppi::engine::North::Magnetic) {
+        eprintln!(
+            "radar-ppi: drawn north-up from a magnetic heading (no variation known): up is magnetic north, bearings °M"
+        );
+    }
     if a.doppler {
         if scenario.is_some() {
             // The targets of the last completed scan, by compensated radial velocity.
@@ -238,24 +282,52 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
         }
     }
     save_png(&image, &a.out)?;
-    report_render(&engine, &a.out, &image);
+    let drawn = chosen.as_ref().filter(|c| c.start_s.is_some()).map(|c| c.count());
+    report_render(&engine, &a.out, &image, drawn)?;
     say_memory(a.verbose);
     Ok(())
 }
 
-/// Pushes the input into the engine until `rotations` whole rotations are drawn (live: until
-/// the deadline or Ctrl-C), then, while Doppler runs, the sensors' readings of the next 10 s
-/// (so the last scan's attitude is covered); the Doppler rows.
-fn draw(
-    input: &mut Input,
-    engine: &mut Engine,
+/// A file's rotations to draw (`radar_ppi::cli::rotations`): a first pass through the file.
+fn choose_rotations(a: &RenderArgs, run: ScenarioRun, n: u32) -> Result<rotations::Choice, Failure> {
+    let mut input = a.input.open(run).map_err(run_err)?;
+    let config = EngineConfig { source: a.input.radar, ..Default::default() };
+    rotations::choose(&mut input, config, n, a.start).map_err(run_err)
+}
+
+/// What `draw` draws: the sweeps from `from_s` on, until `rotations` whole rotations are
+/// drawn or the pass of the bow at `until_s` (a file's chosen rotations: its first sweeps
+/// may share the time of the pass that began them, so that pass is not counted), or until
+/// `deadline` (live).
+struct Span {
     rotations: Option<u32>,
+    from_s: Option<f64>,
+    until_s: Option<f64>,
     deadline: Option<Instant>,
-) -> Result<Vec<doppler::processor::TargetRow>, Failure> {
+}
+
+impl Span {
+    fn ended_by(&self, bow: &radar_ppi::engine::BowPass) -> bool {
+        match (self.until_s, self.rotations) {
+            (Some(until), _) => bow.time_s >= until,
+            (None, Some(n)) => bow.rotations >= n as u64,
+            (None, None) => false,
+        }
+    }
+}
+
+/// Pushes the input into the engine as `span` says, then, while Doppler runs, the sensors'
+/// readings of the next 10 s (so the last scan's attitude is covered); the Doppler rows.
+fn draw(input: &mut Input, engine: &mut Engine, span: Span) -> Result<Vec<doppler::processor::TargetRow>, Failure> {
+    let Span { from_s, deadline, .. } = span;
+    if let Some(t) = from_s {
+        engine.draw_from(t);
+    }
     let stop = interrupted(input.is_live());
     let doppler = engine.doppler().unavailable().is_none();
     let mut rows = Vec::new();
     let mut drawn_until: Option<f64> = None;
+    let mut first_s: Option<f64> = None;
     let started = Instant::now();
     let bar = progress_for(input, deadline.map(|d| d.saturating_duration_since(started).as_secs_f64()));
     let mut events = 0u64;
@@ -278,10 +350,18 @@ fn draw(
                 continue;
             }
         }
+        let t_s = event.time_s();
         let step = engine.push(event).map_err(run_err)?;
         rows.extend(step.rows);
-        if let (Some(bow), Some(n)) = (step.bow, rotations)
-            && bow.rotations >= n as u64
+        if let Some(change) = step.heading_change {
+            let t0 = *first_s.get_or_insert(t_s);
+            eprintln!("radar-ppi: {:.1} s: {change}", change.t_s - t0);
+        }
+        if step.admitted {
+            first_s.get_or_insert(t_s);
+        }
+        if let Some(bow) = step.bow
+            && span.ended_by(&bow)
             && drawn_until.is_none()
         {
             if !doppler {
@@ -295,8 +375,10 @@ fn draw(
     Ok(rows)
 }
 
-fn report_render(engine: &Engine, out: &Path, image: &image::RgbaImage) {
-    let Some(ppi) = engine.display() else { return };
+/// `rotations`: how many the file's chosen span held (the engine counts its first turn only
+/// when it began at the bow).
+fn report_render(engine: &Engine, out: &Path, image: &image::RgbaImage, rotations: Option<u64>) -> Result<(), Failure> {
+    let Some(ppi) = engine.display() else { return Ok(()) };
     let counters = ppi.counters();
     eprintln!("{}", engine.summary());
     if counters.no_heading > 0 && ppi.config().orientation == Orientation::NorthUp {
@@ -306,14 +388,14 @@ fn report_render(engine: &Engine, out: &Path, image: &image::RgbaImage) {
         );
     }
     let path = std::fs::canonicalize(out).unwrap_or_else(|_| out.to_path_buf());
-    println!(
+    say(format_args!(
         "wrote {} ({}×{} px, {} rotation(s), {})",
         path.display(),
         image.width(),
         image.height(),
-        engine.rotation().rotations(),
+        rotations.unwrap_or(engine.rotation().rotations()),
         ppi.backend_name()
-    );
+    ))
 }
 
 fn endpoints(a: &InputArgs) -> String {
@@ -396,7 +478,7 @@ fn write_out(
         eprintln!("{sources}");
     }
     let report = writer.finish().map_err(run_err)?;
-    println!("wrote {}: {report}", out.display());
+    say(format_args!("wrote {}: {report}", out.display()))?;
     Ok(())
 }
 
@@ -479,7 +561,7 @@ impl TrackOut {
         };
         let json = a.format == TableFormat::Json;
         if !json {
-            print!("{}", radar_ppi::track::output::csv_header());
+            say(format_args!("{}", radar_ppi::track::output::csv_header().trim_end()))?;
         }
         Ok(TrackOut { json, nmea, alarm_header: false, unsent: 0, rows: 0 })
     }
@@ -635,7 +717,7 @@ fn bench_doppler(a: JsonArg) -> Result<(), Failure> {
     let report = doppler::bench::run_suite(&mut advance(&bar)).map_err(run_err);
     bar.finish_and_clear();
     let report = report?;
-    println!("{}", if a.json { report.to_json() } else { report.to_table() });
+    say(format_args!("{}", if a.json { report.to_json() } else { report.to_table() }))?;
     Ok(())
 }
 
@@ -652,8 +734,8 @@ fn soak(a: SoakArgs) -> Result<(), Failure> {
         eprintln!("{:.0} radar minutes, peak memory {:.1} MiB", t / 60.0, bench::peak_rss_mib())
     })
     .map_err(run_err)?;
-    println!("{}", report.lines());
-    println!("counters steady: {}", if report.counters_steady(sweep_s) { "yes" } else { "NO" });
+    say(format_args!("{}", report.lines()))?;
+    say(format_args!("counters steady: {}", if report.counters_steady(sweep_s) { "yes" } else { "NO" }))?;
     Ok(())
 }
 
@@ -668,7 +750,7 @@ fn bench_track(a: BenchTrackArgs) -> Result<(), Failure> {
             eprintln!("wrote {}", path.display());
         }
     }
-    print!("{}", if a.json { result.json() } else { result.text() });
+    say(format_args!("{}", (if a.json { result.json() } else { result.text() }).trim_end()))?;
     Ok(())
 }
 
@@ -677,7 +759,7 @@ fn bench_ingest(a: BenchIngestArgs) -> Result<(), Failure> {
     let report = radar_ppi::ingest::bench::run(&a.input, 7, &mut advance(&bar)).map_err(run_err);
     bar.finish_and_clear();
     let report = report?;
-    println!("{}", if a.json { report.to_json() } else { report.to_table() });
+    say(format_args!("{}", if a.json { report.to_json() } else { report.to_table() }))?;
     Ok(())
 }
 
@@ -689,7 +771,7 @@ fn bench_command(a: BenchArgs) -> Result<(), Failure> {
     let report = bench::run(a.seconds, &mut advance(&bar)).map_err(run_err);
     bar.finish_and_clear();
     let report = report?;
-    println!("{}", if a.json { report.to_json() } else { report.to_table() });
+    say(format_args!("{}", if a.json { report.to_json() } else { report.to_table() }))?;
     Ok(())
 }
 
@@ -711,8 +793,17 @@ fn view(args: &[String]) -> ExitCode {
     }
 }
 
+/// Why `--backend auto` passes a software adapter by.
+const SOFTWARE_CHOICE: &str = "the GPU adapter is a software rasteriser: working on the CPU reference, the faster on it \
+(radar-ppi bench: about 4× the spokes/s of lavapipe on two cores); --backend gpu uses the adapter anyway";
+
 fn adapter() -> Result<(), Failure> {
     let ctx = GpuContext::new().map_err(run_err)?;
-    println!("{}", ctx.describe());
+    say(format_args!("{}", ctx.describe()))?;
+    if ctx.is_software() {
+        say(format_args!("--backend auto (the default): {SOFTWARE_CHOICE}"))?;
+    } else {
+        say(format_args!("--backend auto (the default): the GPU"))?;
+    }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! The planner: turns a stream of sweeps into the work of one batch, the same for both backends.
 //!
-//! For every accepted sweep it picks a ring slot, a despeckle job, and the sectors of the
-//! angle-sorted pixel table that the sweep rewrites (seed 002: the interpolated sweeps between
+//! For every accepted sweep it picks a ring slot, a despeckle job, and the sectors (arcs of
+//! pixel angles) that the sweep rewrites (seed 002: the interpolated sweeps between
 //! the previous real sweep at β and this one at α):
 //!
 //! * forward by at most `max_gap_deg`: one sector (β, α] with N = ⌈(α−β)/δ⌉ divisions;
@@ -15,13 +15,19 @@
 //! A sweep's time is judged against a clock that one damaged timestamp cannot move
 //! (`Planner::clock`). Sectors of one dispatch group never overlap, so their pixels can be written in parallel in
 //! any order; a sector that overlaps one already in the group starts the next group, which the
-//! backends run after it: a later sweep always wins. Bad sweeps are counted and skipped here,
-//! before any backend sees them.
+//! backends run after it: a later sweep always wins. Each group lists the raster tiles its
+//! sectors cross (`PixelTable::tiles_meeting`), one workgroup a tile, and keeps its sectors
+//! sorted clockwise so a pixel finds its own by a binary search. Bad sweeps are counted and
+//! skipped here, before any backend sees them.
 
 use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
-use crate::layout::{Chunk, DespeckleJob, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector, WORKGROUP};
-use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
+use crate::layout::{
+    DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector, TileWork,
+    WINDOW_STEP,
+};
+use crate::raster::{PixelTable, RasterGeometry, TileArc, deg_to_fixed};
 use crate::sweep::Sweep;
+use bytemuck::Zeroable;
 
 /// What happened to the sweeps pushed so far. Nothing is dropped without being counted here.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -82,14 +88,34 @@ pub struct Upload {
 }
 
 /// The work of one batch, in execution order: uploads, despeckle jobs, then the groups, each
-/// a list of chunks (one workgroup each) over its sectors.
+/// its sectors and the tiles (one workgroup each) they cross.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BatchPlan {
     pub uploads: Vec<Upload>,
     pub jobs: Vec<DespeckleJob>,
     pub sectors: Vec<Sector>,
-    pub chunks: Vec<Chunk>,
+    /// The tiles of each group in turn, with their sector runs.
+    pub tiles: Vec<TileWork>,
     pub groups: Vec<Group>,
+}
+
+/// The tiles the open group has listed already: those with `seen[t] == stamp`. Each group
+/// takes a new stamp, so nothing is cleared between groups.
+#[derive(Default)]
+struct Marks {
+    seen: Vec<u32>,
+    stamp: u32,
+}
+
+impl Marks {
+    fn next(&mut self, tiles: usize) -> u32 {
+        if self.seen.len() != tiles || self.stamp == u32::MAX {
+            self.seen = vec![0; tiles];
+            self.stamp = 0;
+        }
+        self.stamp += 1;
+        self.stamp
+    }
 }
 
 impl BatchPlan {
@@ -97,24 +123,46 @@ impl BatchPlan {
         self.uploads.is_empty() && self.jobs.is_empty() && self.sectors.is_empty()
     }
 
-    fn push_sector(&mut self, sector: Sector) {
-        // Sectors of the current group: those its chunks point at, from its first chunk's on.
-        let overlaps = self.groups.last().is_some_and(|g| {
-            let from = self.chunks[g.first_chunk as usize].sector as usize;
-            self.sectors[from..]
-                .iter()
-                .any(|s| s.first < sector.first + sector.count && sector.first < s.first + s.count)
+    fn push_sector(&mut self, sector: Sector, table: &PixelTable, marks: &mut Marks) {
+        let full_or_overlapping = self.groups.last().is_none_or(|g| {
+            let group = &self.sectors[g.first_sector as usize..];
+            g.sector_count == GROUP_SECTORS
+                || group.iter().any(|s| s.holds(sector.start.wrapping_add(1)) || sector.holds(s.start.wrapping_add(1)))
         });
-        if overlaps || self.groups.is_empty() {
-            self.groups.push(Group { first_chunk: self.chunks.len() as u32, chunk_count: 0, _pad0: 0, _pad1: 0 });
+        if full_or_overlapping {
+            // Each group's sectors and tiles start a uniform window (filler between them).
+            self.sectors.resize(self.sectors.len().next_multiple_of(WINDOW_STEP), Sector::zeroed());
+            self.tiles.resize(self.tiles.len().next_multiple_of(WINDOW_STEP), TileWork::zeroed());
+            let (first_sector, first_tile) = (self.sectors.len() as u32, self.tiles.len() as u32);
+            self.groups.push(Group { first_sector, sector_count: 0, first_tile, tile_count: 0 });
+            marks.next(table.tiles() as usize);
         }
-        let index = self.sectors.len() as u32;
         self.sectors.push(sector);
+        let before = self.tiles.len();
+        table.tiles_meeting(sector.start.wrapping_add(1), sector.reach, &mut marks.seen, marks.stamp, &mut self.tiles);
         let group = self.groups.last_mut().expect("a group was just ensured");
-        for start in (0..sector.count).step_by(WORKGROUP as usize) {
-            self.chunks.push(Chunk { sector: index, start });
-            group.chunk_count += 1;
+        group.sector_count += 1;
+        group.tile_count += (self.tiles.len() - before) as u32;
+    }
+
+    /// Sorts each group's sectors clockwise from its first, gives each of its tiles the run of
+    /// them it meets (for the shaders' binary search), and cuts a group of more tiles than a
+    /// dispatch takes into several dispatches.
+    fn finish(&mut self, table: &PixelTable) {
+        let mut dispatches = Vec::with_capacity(self.groups.len());
+        for g in &self.groups {
+            let group = &mut self.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
+            let start = group[0].start;
+            group.sort_unstable_by_key(|s| s.start.wrapping_sub(start));
+            for work in &mut self.tiles[g.first_tile as usize..(g.first_tile + g.tile_count) as usize] {
+                (work.first, work.count) = table.arc(work.tile).map_or((0, 0), |arc| run(group, arc));
+            }
+            for from in (0..g.tile_count).step_by(DISPATCH_TILES as usize) {
+                let tile_count = (g.tile_count - from).min(DISPATCH_TILES);
+                dispatches.push(Group { first_tile: g.first_tile + from, tile_count, ..*g });
+            }
         }
+        self.groups = dispatches;
     }
 }
 
@@ -129,6 +177,8 @@ struct Placed {
     heading_deg: f64,
     /// Ring radius (px) → sample index for this sweep's range.
     scale: f32,
+    /// Its own sample count.
+    samples: u32,
     /// Slot of the sweep accepted before this one, for along-azimuth despeckle.
     prev_slot: u32,
 }
@@ -162,6 +212,7 @@ pub struct Planner {
     drawn: Option<Placed>,
     last_slot: u32,
     counters: SweepCounters,
+    marks: Marks,
 }
 
 impl Planner {
@@ -181,6 +232,7 @@ impl Planner {
             drawn: None,
             last_slot: NO_SLOT,
             counters: SweepCounters::default(),
+            marks: Marks::default(),
         }
     }
 
@@ -197,26 +249,39 @@ impl Planner {
         self.counters = counters;
     }
 
-    /// Chunks a batch may reach before it is closed: one rotation's worth of pixels.
-    pub fn chunk_limit(table: &PixelTable) -> u32 {
-        (table.len() as u32).div_ceil(WORKGROUP) + 1
+    /// Tile workgroups a batch may reach before it is closed: one raster's worth.
+    pub fn tile_limit(table: &PixelTable) -> u32 {
+        table.tiles()
     }
 
-    /// Chunk buffer size: the limit plus what one sweep can add on top (a whole-circle
-    /// no-data gap and its own sector, each split at the 0° seam).
-    pub fn chunk_capacity(table: &PixelTable) -> u32 {
-        2 * Self::chunk_limit(table) + 8
+    /// Tile list size: the limit plus what one sweep can add on top (a whole-circle no-data
+    /// gap and its own sector, each in a group of its own, after filler), and the last
+    /// dispatch's uniform window past the end.
+    pub fn tile_capacity(table: &PixelTable) -> u32 {
+        3 * Self::tile_limit(table) + 2 * WINDOW_STEP as u32 + DISPATCH_TILES
+    }
+
+    /// Sector list size: at most two sectors a sweep, each perhaps opening a group after
+    /// filler, and the last group's uniform window past the end.
+    pub fn sector_capacity(max_batch: u32) -> u32 {
+        2 * WINDOW_STEP as u32 * (max_batch + 1) + GROUP_SECTORS
+    }
+
+    /// Dispatches a batch may hold: one a group (at most one a sector) and one more for each
+    /// `DISPATCH_TILES` tiles.
+    pub fn dispatch_capacity(max_batch: u32, table: &PixelTable) -> u32 {
+        Self::sector_capacity(max_batch) + Self::tile_capacity(table) / DISPATCH_TILES + 1
     }
 
     /// Plans a batch from the front of `sweeps` (at most `max_batch` of them, fewer when the
     /// batch reaches the chunk limit, as after a heading jump). Returns the plan and how many
     /// sweeps it consumed.
     pub fn plan(&mut self, table: &PixelTable, sweeps: &[Sweep]) -> (BatchPlan, usize) {
-        let limit = Self::chunk_limit(table) as usize;
+        let limit = Self::tile_limit(table) as usize;
         let mut plan = BatchPlan::default();
         let mut consumed = 0;
         for sweep in sweeps.iter().take(self.config.max_batch as usize) {
-            if plan.chunks.len() >= limit {
+            if plan.tiles.len() >= limit {
                 break;
             }
             consumed += 1;
@@ -235,24 +300,15 @@ impl Planner {
             }
             if self.config.despeckle.along_azimuth {
                 if let Some(p) = self.pending.replace(placed) {
-                    plan.jobs.push(DespeckleJob {
-                        slot: p.slot,
-                        prev_slot: p.prev_slot,
-                        next_slot: placed.slot,
-                        scale: p.scale,
-                    });
+                    plan.jobs.push(DespeckleJob::new(p.slot, p.prev_slot, placed.slot, p.scale, p.samples));
                     self.draw(table, &mut plan, p);
                 }
             } else {
-                plan.jobs.push(DespeckleJob {
-                    slot: placed.slot,
-                    prev_slot: NO_SLOT,
-                    next_slot: NO_SLOT,
-                    scale: placed.scale,
-                });
+                plan.jobs.push(DespeckleJob::new(placed.slot, NO_SLOT, NO_SLOT, placed.scale, placed.samples));
                 self.draw(table, &mut plan, placed);
             }
         }
+        plan.finish(table);
         (plan, consumed)
     }
 
@@ -260,30 +316,10 @@ impl Planner {
     pub fn flush(&mut self, table: &PixelTable) -> BatchPlan {
         let mut plan = BatchPlan::default();
         if let Some(p) = self.pending.take() {
-            plan.jobs.push(DespeckleJob { slot: p.slot, prev_slot: p.prev_slot, next_slot: NO_SLOT, scale: p.scale });
+            plan.jobs.push(DespeckleJob::new(p.slot, p.prev_slot, NO_SLOT, p.scale, p.samples));
             self.draw(table, &mut plan, p);
         }
-        plan
-    }
-
-    /// A plan that recolours every pixel (after a palette change): one sector over the table,
-    /// for colorize only (which reads just the raster).
-    pub fn whole_table(table: &PixelTable) -> BatchPlan {
-        let mut plan = BatchPlan::default();
-        if !table.is_empty() {
-            plan.push_sector(Sector {
-                first: 0,
-                count: table.len() as u32,
-                kind: SECTOR_NO_DATA,
-                beta: 0,
-                span: 0,
-                shift: 0,
-                divisions: 1,
-                weight: 65536,
-                slot_a: 0,
-                slot_b: 0,
-            });
-        }
+        plan.finish(table);
         plan
     }
 
@@ -333,6 +369,7 @@ impl Planner {
             heading_deg,
             // Its own scale: sample n of its N at n·L/N of its own L (the ring pads the rest).
             scale: self.geometry.sample_scale(sweep.amplitude.len() as u32, sweep.range_m),
+            samples: sweep.amplitude.len() as u32,
             prev_slot: self.last_slot,
         };
         self.last_slot = slot;
@@ -359,14 +396,16 @@ impl Planner {
 
     fn draw(&mut self, table: &PixelTable, plan: &mut BatchPlan, a: Placed) {
         let (delta, shift) = (self.delta, self.shift);
-        let own_sector = |plan: &mut BatchPlan| {
-            let from = a.display.wrapping_sub(delta);
-            for (first, end) in table.arc(from, a.display) {
-                plan.push_sector(sector(first, end, SECTOR_INTERPOLATE, from, delta, shift, 1, &a, &a));
+        let marks = &mut self.marks;
+        let mut push = |plan: &mut BatchPlan, arc: Option<(u32, u32)>, kind, beta, span, divisions, b: &Placed| {
+            if let Some((from, reach)) = arc {
+                plan.push_sector(sector(from, reach, kind, beta, span, shift, divisions, &a, b), table, marks);
             }
         };
+        let from = a.display.wrapping_sub(delta);
+        let own = arc(from, a.display);
         match self.drawn {
-            None => own_sector(plan),
+            None => push(plan, own, SECTOR_INTERPOLATE, from, delta, 1, &a),
             Some(b) => {
                 let forward = wrap180(a.antenna_deg - b.antenna_deg) + wrap180(a.heading_deg - b.heading_deg);
                 let span = a.display.wrapping_sub(b.display);
@@ -374,33 +413,15 @@ impl Planner {
                     if forward < 0.0 {
                         self.counters.backward_swings += 1;
                     }
-                    own_sector(plan);
+                    push(plan, own, SECTOR_INTERPOLATE, from, delta, 1, &a);
                 } else if forward > self.config.max_gap_deg as f64 {
                     self.counters.gaps_no_data += 1;
-                    let ranges = if forward >= 360.0 {
-                        vec![(0, table.len() as u32)]
-                    } else {
-                        table.arc(b.display, a.display.wrapping_sub(delta))
-                    };
-                    for (first, end) in ranges {
-                        plan.push_sector(sector(first, end, SECTOR_NO_DATA, b.display, span, shift, 1, &a, &b));
-                    }
-                    own_sector(plan);
+                    let gap = if forward >= 360.0 { Some((b.display, u32::MAX)) } else { arc(b.display, from) };
+                    push(plan, gap, SECTOR_NO_DATA, b.display, span, 1, &b);
+                    push(plan, own, SECTOR_INTERPOLATE, from, delta, 1, &a);
                 } else {
                     let divisions = span.div_ceil(delta);
-                    for (first, end) in table.arc(b.display, a.display) {
-                        plan.push_sector(sector(
-                            first,
-                            end,
-                            SECTOR_INTERPOLATE,
-                            b.display,
-                            span,
-                            shift,
-                            divisions,
-                            &a,
-                            &b,
-                        ));
-                    }
+                    push(plan, arc(b.display, a.display), SECTOR_INTERPOLATE, b.display, span, divisions, &b);
                 }
             }
         }
@@ -408,10 +429,34 @@ impl Planner {
     }
 }
 
+/// The run of `sectors` (disjoint, sorted clockwise from the first) that may hold an angle of
+/// `arc`: (first, count), wrapping past the last to the first.
+fn run(sectors: &[Sector], arc: TileArc) -> (u32, u32) {
+    let n = sectors.len() as u32;
+    let origin = sectors[0].start;
+    // Angles as the shader compares them: rel = angle − origin − 1; sector k starts at lo_k.
+    let lo = |k: u32| sectors[k as usize].start.wrapping_sub(origin);
+    let last_at_or_before = |rel: u32| sectors.partition_point(|s| s.start.wrapping_sub(origin) <= rel) as u32 - 1;
+    let r0 = arc.start.wrapping_sub(origin).wrapping_sub(1);
+    let mut first = last_at_or_before(r0);
+    if r0 - lo(first) > sectors[first as usize].reach {
+        first += 1; // the arc begins in the gap after that sector
+    }
+    let end = last_at_or_before(r0.wrapping_add(arc.extent));
+    let passes_origin = r0 as u64 + arc.extent as u64 >= 1 << 32;
+    let count = if passes_origin { n - first + end + 1 } else { (end + 1).saturating_sub(first) };
+    (first % n, count.min(n))
+}
+
+/// The arc (from, to] as a sector's (from, reach); none when it is empty.
+fn arc(from: u32, to: u32) -> Option<(u32, u32)> {
+    (from != to).then(|| (from, to.wrapping_sub(from) - 1))
+}
+
 #[allow(clippy::too_many_arguments)]
 fn sector(
-    first: u32,
-    end: u32,
+    from: u32,
+    reach: u32,
     kind: u32,
     beta: u32,
     span: u32,
@@ -421,8 +466,8 @@ fn sector(
     b: &Placed,
 ) -> Sector {
     Sector {
-        first,
-        count: end - first,
+        start: from,
+        reach,
         kind,
         beta,
         span,
@@ -431,6 +476,8 @@ fn sector(
         weight: (65536 + divisions / 2) / divisions,
         slot_a: a.slot,
         slot_b: b.slot,
+        _pad0: 0,
+        _pad1: 0,
     }
 }
 
@@ -462,4 +509,91 @@ fn pack_slot(words: &mut Vec<u32>, samples: &[u8], width: usize) {
 
 fn pack_into(words: &mut Vec<u32>, samples: &[u8]) {
     words.extend(samples.chunks(4).map(|c| c.iter().enumerate().fold(0u32, |w, (i, &v)| w | (v as u32) << (8 * i))));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::TILE_PIXELS;
+
+    /// A pixel's sector as the shaders find it: through its tile's entry in the group, then
+    /// among the run of sectors the planner gave that tile.
+    fn through_tiles(plan: &BatchPlan, g: &Group, tile: u32, angle: u32) -> Option<usize> {
+        let group = &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
+        let tiles = &plan.tiles[g.first_tile as usize..(g.first_tile + g.tile_count) as usize];
+        let w = tiles.iter().find(|w| w.tile == tile)?;
+        (0..w.count).map(|m| ((w.first + m) % g.sector_count) as usize).find(|&k| group[k].holds(angle))
+    }
+
+    /// Random arcs — narrow and wide, across 0°, the whole turn — through the planner's tile
+    /// lists and sector runs: every pixel inside the circle is found in exactly the sector
+    /// that holds its angle (so none is missed and none written that no sector holds), and
+    /// each group's sectors are sorted and its tiles listed once.
+    #[test]
+    fn every_pixel_finds_the_sector_holding_its_angle_through_its_tile() {
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for size in [64u32, 100, 333] {
+            let table = PixelTable::new(&RasterGeometry { size, display_range_m: 1000.0 });
+            for _ in 0..40 {
+                let (mut plan, mut marks) = (BatchPlan::default(), Marks::default());
+                let mut at = next() as u32;
+                for _ in 0..(next() % 40 + 1) {
+                    let width = match next() % 4 {
+                        0 => (next() % 1000 + 1) as u32,
+                        1 => (next() % (1 << 26) + 1) as u32,
+                        2 => (next() % (1 << 31)) as u32 + 1,
+                        _ => u32::MAX,
+                    };
+                    let kind = if width == u32::MAX { SECTOR_NO_DATA } else { SECTOR_INTERPOLATE };
+                    let s = Sector { start: at, reach: width - 1, kind, ..Sector::zeroed() };
+                    plan.push_sector(s, &table, &mut marks);
+                    at = at.wrapping_add(width).wrapping_add((next() % 3 * 5000) as u32);
+                }
+                plan.finish(&table);
+                for g in &plan.groups {
+                    let group = &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
+                    let key = |s: &Sector| s.start.wrapping_sub(group[0].start);
+                    assert!(group.windows(2).all(|p| key(&p[0]) < key(&p[1])), "sorted clockwise");
+                    let tiles = &plan.tiles[g.first_tile as usize..(g.first_tile + g.tile_count) as usize];
+                    let mut listed: Vec<u32> = tiles.iter().map(|w| w.tile).collect();
+                    listed.sort_unstable();
+                    assert!(listed.windows(2).all(|p| p[0] != p[1]), "a tile listed twice");
+                }
+                check_every_pixel(&plan, &table, size);
+            }
+        }
+    }
+
+    fn check_every_pixel(plan: &BatchPlan, table: &PixelTable, size: u32) {
+        let (across, _) = table.grid();
+        // Dispatches of one group share its sectors: judge each group once, over all its tiles.
+        let mut groups: Vec<Group> = Vec::new();
+        for g in &plan.groups {
+            match groups.last_mut() {
+                Some(last) if last.first_sector == g.first_sector => last.tile_count += g.tile_count,
+                _ => groups.push(*g),
+            }
+        }
+        for g in &groups {
+            let group = &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
+            for (i, &angle) in table.angles.iter().enumerate() {
+                let (tile, lid) = (i as u32 / TILE_PIXELS, i as u32 % TILE_PIXELS);
+                let (tx, ty) = (tile % across, tile / across);
+                let (x, y) = PixelTable::position(across, tile, lid);
+                let c = size as f64 / 2.0;
+                let (dx, dy) = (x as f64 + 0.5 - c, y as f64 + 0.5 - c);
+                if x >= size || y >= size || (dx * dx + dy * dy).sqrt() >= c {
+                    continue;
+                }
+                let want = group.iter().position(|s| s.holds(angle));
+                assert_eq!(through_tiles(plan, g, tx | (ty << 16), angle), want, "pixel ({x}, {y})");
+            }
+        }
+    }
 }

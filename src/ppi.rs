@@ -3,7 +3,7 @@
 //! Long-lived state (config, pixel table, planner, backend buffers) is built once; each call to
 //! `push` plans and runs batches of at most `max_batch` sweeps.
 
-use crate::config::{PaletteKind, PpiConfig};
+use crate::config::{Motion, PaletteKind, PpiConfig};
 use crate::cpu::CpuBackend;
 use crate::gpu::{GpuBackend, GpuContext, GpuError};
 use crate::layout::Params;
@@ -37,6 +37,8 @@ pub struct Ppi {
     table: PixelTable,
     planner: Planner,
     backend: Backend,
+    /// The shader constants now (own ship's offsets included).
+    params: Params,
 }
 
 /// The shader constants for a configuration.
@@ -52,8 +54,9 @@ pub(crate) fn params(config: &PpiConfig) -> Params {
         n2: config.despeckle.n2,
         rings: config.size / 2,
         trails: config.trails_code(),
-        _pad1: 0,
-        _pad2: 0,
+        motion: config.motion.code(),
+        // Own ship at the centre until `Ppi::set_motion` moves it.
+        ..bytemuck::Zeroable::zeroed()
     }
 }
 
@@ -86,7 +89,52 @@ impl Ppi {
     }
 
     fn with_backend(config: PpiConfig, table: PixelTable, backend: Backend) -> Self {
-        Ppi { planner: Planner::new(&config), config, table, backend }
+        Ppi { planner: Planner::new(&config), params: params(&config), config, table, backend }
+    }
+
+    /// Own ship's place for true motion and true trails (`PpiConfig::motion`): `origin_px`,
+    /// where the radar's origin is drawn, in pixels from the raster's centre (x right, y down;
+    /// true motion), and `ground_px`, own ship's displacement over the ground in pixels (x
+    /// east, y south in the picture's frame; true trails). A move of a pixel or more runs the
+    /// motion pass (true motion blanks what the radar no longer covers; true trails forget the
+    /// ground that came into view) before the next sweep is drawn. Relative motion ignores
+    /// both. Origins farther off than the raster's size are held at that.
+    pub fn set_motion(&mut self, origin_px: [i32; 2], ground_px: [i32; 2]) {
+        let limit = self.config.size as i32;
+        let origin = match self.config.motion {
+            Motion::True => origin_px.map(|v| v.clamp(-limit, limit)),
+            _ => [0, 0],
+        };
+        let ground = match self.config.motion {
+            Motion::TrueTrails => ground_px,
+            _ => [0, 0],
+        };
+        let p = &self.params;
+        if [p.origin_x, p.origin_y] == origin && [p.ground_x, p.ground_y] == ground {
+            return;
+        }
+        let moved = Params {
+            prev_origin_x: p.origin_x,
+            prev_origin_y: p.origin_y,
+            prev_ground_x: p.ground_x,
+            prev_ground_y: p.ground_y,
+            origin_x: origin[0],
+            origin_y: origin[1],
+            ground_x: ground[0],
+            ground_y: ground[1],
+            ..*p
+        };
+        self.params = moved;
+        match &mut self.backend {
+            Backend::Cpu(b) => b.moved(moved),
+            Backend::Gpu(b) => b.moved(moved),
+        }
+    }
+
+    /// Where the radar's origin (own ship) is drawn, pixels from the raster's centre (x right,
+    /// y down): off the centre only in true motion.
+    pub fn origin_px(&self) -> [i32; 2] {
+        [self.params.origin_x, self.params.origin_y]
     }
 
     /// The settings it draws with.
@@ -159,13 +207,12 @@ impl Ppi {
 
     fn recolor(&mut self) {
         let colours = palette_with_gain(self.config.palette, self.config.gain_threshold);
-        let plan = Planner::whole_table(&self.table);
         match &mut self.backend {
             Backend::Cpu(b) => {
                 b.set_palette(colours);
-                b.recolor(&self.table, &plan);
+                b.recolor(&self.table);
             }
-            Backend::Gpu(b) => b.recolor(&colours, &plan),
+            Backend::Gpu(b) => b.recolor(&colours),
         }
     }
 
@@ -177,7 +224,9 @@ impl Ppi {
         config.trail_persistence = persistence;
         config.validate().map_err(PpiError::Config)?;
         self.config = config;
-        let p = params(&self.config);
+        // Own ship's offsets stay as they are.
+        let p = Params { trails: self.config.trails_code(), ..self.params };
+        self.params = p;
         match &mut self.backend {
             Backend::Cpu(b) => b.set_params(p),
             Backend::Gpu(b) => b.set_params(p),
@@ -215,7 +264,7 @@ impl Ppi {
     /// Raster words, row-major: bit 8 = data, bits 0–7 amplitude (waits for the GPU).
     pub fn raster(&self) -> Result<Vec<u32>, GpuError> {
         match &self.backend {
-            Backend::Cpu(b) => Ok(b.raster().to_vec()),
+            Backend::Cpu(b) => Ok(b.raster()),
             Backend::Gpu(b) => b.read_raster(),
         }
     }
@@ -223,7 +272,7 @@ impl Ppi {
     /// The despeckled sweep ring, slot-major (`samples` words a slot): for comparing stages.
     pub fn despeckled(&self) -> Result<Vec<u32>, GpuError> {
         match &self.backend {
-            Backend::Cpu(b) => Ok(b.despeckled().to_vec()),
+            Backend::Cpu(b) => Ok(b.despeckled()),
             Backend::Gpu(b) => b.read_despeckled(),
         }
     }

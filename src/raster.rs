@@ -1,15 +1,18 @@
-//! Raster geometry: where each pixel is in range and angle, and the angle-sorted pixel table.
+//! Raster geometry: where each pixel is in range and angle, and the tiled pixel table.
 //!
 //! Scan conversion writes, for each real sweep, the pixels whose own angle lies between the
-//! previous sweep's azimuth and this one's. Sorting every pixel inside the range circle by its
-//! angle turns that wedge into one contiguous run of the table (two at the 0° seam), so a
-//! sector costs exactly its area and no pixel is missed or written twice. The table is built
-//! once per raster size on the CPU and shared, read-only, by both backends.
+//! previous sweep's azimuth and this one's. The raster is cut into tiles of `TILE_W` ×
+//! `TILE_H` pixels, one workgroup each: the table holds every pixel's angle tile by tile (its
+//! ring the shaders find in integers), and each tile's arc (the angles its pixels span), so the planner finds the tiles a
+//! sector crosses through angle bins, and a workgroup tests its own pixels against the
+//! sectors — neighbouring threads then read neighbouring entries and write neighbouring pixels
+//! of a row. The table is built once per raster size on the CPU and shared, read-only, by both
+//! backends.
 //!
 //! Angles are fixed point, 2³² units per turn, clockwise from up: CPU and GPU then agree on
 //! every quantisation step bit for bit.
 
-use crate::layout::TableEntry;
+use crate::layout::{TILE_H, TILE_PIXELS, TILE_W, TileWork};
 
 /// Fixed-point units per turn.
 pub(crate) const TURN: f64 = 4_294_967_296.0;
@@ -82,70 +85,184 @@ impl RasterGeometry {
     }
 }
 
-/// Every pixel inside the range circle, sorted by angle (ties by position).
+/// Angle bins for finding the tiles an arc crosses: bin b holds the angles whose top
+/// `BIN_BITS` bits are b (about a third of a degree each).
+const BIN_BITS: u32 = 10;
+const BIN_SHIFT: u32 = 32 - BIN_BITS;
+
+/// The closed arc [start, start + extent] (fixed point, wrapping) holding the angles of every
+/// pixel of a tile that is inside the range circle.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TileArc {
+    pub start: u32,
+    pub extent: u32,
+}
+
+impl TileArc {
+    /// The smallest arc holding `angles` (any order, not empty): the turn less the widest gap
+    /// between neighbouring angles, so a tile round the centre gets the whole turn but one gap.
+    fn of(angles: &mut [u32]) -> TileArc {
+        angles.sort_unstable();
+        let n = angles.len();
+        let (mut gap, mut after) = (0u64, 0);
+        for k in 0..n {
+            let next = angles[(k + 1) % n];
+            let g = if k + 1 < n { (next - angles[k]) as u64 } else { (1u64 << 32) - (angles[k] - angles[0]) as u64 };
+            if g > gap {
+                (gap, after) = (g, (k + 1) % n);
+            }
+        }
+        let start = angles[after];
+        TileArc { start, extent: angles[(after + n - 1) % n].wrapping_sub(start) }
+    }
+
+    /// Whether the arc meets the closed arc [first, first + reach].
+    fn meets(&self, first: u32, reach: u32) -> bool {
+        self.start.wrapping_sub(first) <= reach || first.wrapping_sub(self.start) <= self.extent
+    }
+}
+
+/// The bins a closed arc [first, first + reach] touches, clockwise.
+fn bins_of(first: u32, reach: u32) -> impl Iterator<Item = u32> {
+    let bins = 1u32 << BIN_BITS;
+    let count = if reach >= u32::MAX - (1 << BIN_SHIFT) {
+        bins
+    } else {
+        ((first.wrapping_add(reach) >> BIN_SHIFT).wrapping_sub(first >> BIN_SHIFT) & (bins - 1)) + 1
+    };
+    (0..count).map(move |k| ((first >> BIN_SHIFT) + k) & (bins - 1))
+}
+
+/// Every pixel of the raster, tile by tile, with each tile's arc and the tiles of each angle bin.
 pub(crate) struct PixelTable {
-    pub entries: Vec<TableEntry>,
-    /// `bins[b]`: the first entry whose angle's top 16 bits are ≥ b (65 537 of them), so a
-    /// lookup searches one bin of ~R/10 entries instead of the whole table.
-    bins: Vec<u32>,
+    /// Each pixel's angle (clockwise from up, fixed point), `TILE_PIXELS` a tile, tiles row by
+    /// row, pixels row by row within a tile; 0 for a pixel outside the range circle (or past the
+    /// raster's edge, in the last row or column of tiles), which no shader reads.
+    pub angles: Vec<u32>,
+    /// Tiles across and down the raster.
+    across: u32,
+    down: u32,
+    /// Each tile's arc; `None` when no pixel of it is inside the circle.
+    arcs: Vec<Option<TileArc>>,
+    /// Bin b's tiles are `bin_tiles[bin_start[b] .. bin_start[b + 1]]`.
+    bin_start: Vec<u32>,
+    bin_tiles: Vec<u32>,
 }
 
 impl PixelTable {
     pub fn new(geometry: &RasterGeometry) -> Self {
         let size = geometry.size;
         let c = geometry.radius_px();
-        let mut entries = Vec::with_capacity((size as usize).pow(2) * 4 / 5);
-        for y in 0..size {
-            for x in 0..size {
+        let (across, down) = (size.div_ceil(TILE_W), size.div_ceil(TILE_H));
+        let tiles = (across * down) as usize;
+        let mut table = vec![0; tiles * TILE_PIXELS as usize];
+        let mut arcs = Vec::with_capacity(tiles);
+        let mut angles = Vec::with_capacity(TILE_PIXELS as usize);
+        for tile in 0..tiles as u32 {
+            angles.clear();
+            for k in 0..TILE_PIXELS {
+                let (x, y) = Self::position(across, tile, k);
                 let dx = x as f64 + 0.5 - c;
                 let dy = y as f64 + 0.5 - c;
                 let r = (dx * dx + dy * dy).sqrt();
-                if r < c {
-                    let theta = dx.atan2(-dy).to_degrees();
-                    entries.push(TableEntry { pixel: x | (y << 16), angle: deg_to_fixed(theta), radius: r as f32 });
+                if x < size && y < size && r < c {
+                    let angle = deg_to_fixed(dx.atan2(-dy).to_degrees());
+                    table[(tile * TILE_PIXELS + k) as usize] = angle;
+                    angles.push(angle);
+                }
+            }
+            arcs.push((!angles.is_empty()).then(|| TileArc::of(&mut angles)));
+        }
+        let (bin_start, bin_tiles) = Self::bins(&arcs);
+        PixelTable { angles: table, across, down, arcs, bin_start, bin_tiles }
+    }
+
+    /// Raster column and row of pixel `k` of `tile` (possibly past the raster's edge).
+    pub fn position(across: u32, tile: u32, k: u32) -> (u32, u32) {
+        ((tile % across) * TILE_W + k % TILE_W, (tile / across) * TILE_H + k / TILE_W)
+    }
+
+    /// Each bin's tiles, as compressed rows.
+    fn bins(arcs: &[Option<TileArc>]) -> (Vec<u32>, Vec<u32>) {
+        let mut lists = vec![Vec::new(); 1 << BIN_BITS];
+        for (tile, arc) in arcs.iter().enumerate() {
+            if let Some(arc) = arc {
+                for b in bins_of(arc.start, arc.extent) {
+                    lists[b as usize].push(tile as u32);
                 }
             }
         }
-        entries.sort_unstable_by_key(|e| (e.angle, e.pixel));
-        let mut bins = Vec::with_capacity(65537);
-        let mut k = 0;
-        for b in 0..=65536u32 {
-            while k < entries.len() && (entries[k].angle >> 16) < b {
-                k += 1;
-            }
-            bins.push(k as u32);
+        let mut start = Vec::with_capacity(lists.len() + 1);
+        start.push(0);
+        for list in &lists {
+            start.push(start.last().copied().unwrap_or(0) + list.len() as u32);
         }
-        PixelTable { entries, bins }
+        (start, lists.concat())
     }
 
-    /// Index of the first entry with angle > `a`.
-    fn after(&self, a: u32) -> u32 {
-        let b = (a >> 16) as usize;
-        let (lo, hi) = (self.bins[b] as usize, self.bins[b + 1] as usize);
-        (lo + self.entries[lo..hi].partition_point(|e| e.angle <= a)) as u32
+    /// Tiles across and down.
+    pub fn grid(&self) -> (u32, u32) {
+        (self.across, self.down)
     }
 
-    pub fn len(&self) -> usize {
-        self.entries.len()
+    /// Tiles of the raster.
+    pub fn tiles(&self) -> u32 {
+        self.across * self.down
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.entries.is_empty()
+    /// Appends to `out` the tiles holding a pixel whose angle may lie in the closed arc
+    /// [first, first + reach] and not yet marked `stamp` in `seen`, marking them (their
+    /// sector runs are left for the planner).
+    pub fn tiles_meeting(&self, first: u32, reach: u32, seen: &mut [u32], stamp: u32, out: &mut Vec<TileWork>) {
+        for b in bins_of(first, reach) {
+            let (lo, hi) = (self.bin_start[b as usize] as usize, self.bin_start[b as usize + 1] as usize);
+            for &tile in &self.bin_tiles[lo..hi] {
+                let t = tile as usize;
+                if seen[t] != stamp && self.arcs[t].is_some_and(|a| a.meets(first, reach)) {
+                    seen[t] = stamp;
+                    out.push(TileWork {
+                        tile: (tile % self.across) | ((tile / self.across) << 16),
+                        first: 0,
+                        count: 0,
+                        _pad: 0,
+                    });
+                }
+            }
+        }
     }
 
-    /// Table index range(s) of the pixels with angle in the half-open arc (from, to],
-    /// walking clockwise. Two ranges when the arc crosses 0°; none when from == to.
-    pub fn arc(&self, from: u32, to: u32) -> Vec<(u32, u32)> {
-        let lo = self.after(from);
-        let hi = self.after(to);
-        let n = self.len() as u32;
-        let ranges = if from < to {
-            vec![(lo, hi)]
-        } else if from > to {
-            vec![(lo, n), (0, hi)]
-        } else {
-            vec![]
-        };
-        ranges.into_iter().filter(|(s, e)| e > s).collect()
+    /// The arc of a listed tile (`TileWork::tile`); none for a tile without a pixel inside
+    /// the circle, which is never listed.
+    pub fn arc(&self, tile: u32) -> Option<TileArc> {
+        let index = (tile >> 16) * self.across + (tile & 0xFFFF);
+        self.arcs.get(index as usize).copied().flatten()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::cpu::tile::isqrt;
+
+    /// The shaders find a pixel's ring as ⌊⌊√q⌋ / 2⌋ with q = 4r² in integers, and whether it is
+    /// inside as q < size²; the pixel table and the display before it took ⌊r⌋ of r in f32 and
+    /// r < size/2 in f64. They agree on every pixel of every size up to the largest (4096), so
+    /// the integer form changes no pixel.
+    #[test]
+    fn the_integer_ring_and_circle_are_the_float_ones() {
+        for size in [16u32, 17, 255, 1000, 1001, 2048, 4095, 4096] {
+            let c = size as f64 / 2.0;
+            for y in 0..size {
+                for x in 0..size {
+                    let (dx, dy) = (x as f64 + 0.5 - c, y as f64 + 0.5 - c);
+                    let r = (dx * dx + dy * dy).sqrt();
+                    let (qx, qy) = (2 * x as i64 + 1 - size as i64, 2 * y as i64 + 1 - size as i64);
+                    let q = (qx * qx + qy * qy) as u32;
+                    assert_eq!(q < size * size, r < c, "inside, size {size} pixel ({x}, {y})");
+                    if r < c {
+                        assert_eq!(isqrt(q) / 2, r as f32 as u32, "ring, size {size} pixel ({x}, {y})");
+                    }
+                }
+            }
+        }
     }
 }

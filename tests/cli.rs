@@ -66,10 +66,10 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
     assert_eq!(code, 0, "{err}");
     let s = harbour();
     for (flag, value, reason) in [
-        ("--orientation", "sideways", "[possible values: north-up, head-up]"),
+        ("--orientation", "sideways", "[possible values: auto, north-up, head-up]"),
         ("--size", "-5", "'-5'"),
         ("--despeckle", "maybe", "[possible values: on, off]"),
-        ("--backend", "fpga", "[possible values: gpu, cpu]"),
+        ("--backend", "fpga", "[possible values: auto, gpu, cpu]"),
         ("--size", "8", "size must be 16..=4096"),
     ] {
         let (code, _, err) = radar_ppi(&["render", "--scenario", &s, "--out", &temp_png("x.png"), flag, value]);
@@ -126,6 +126,8 @@ fn render_gpu_names_the_adapter_and_matches_cpu() {
         "--verbose",
         "--orientation",
         "head-up",
+        "--backend",
+        "gpu",
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("adapter:"), "{err}");
@@ -157,6 +159,26 @@ fn without_an_adapter_render_falls_back_to_the_cpu_and_says_so() {
     let err = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "{err}");
     assert!(err.contains("rendering with the CPU backend instead"), "{err}");
+    assert!(std::path::Path::new(&out).exists());
+}
+
+/// `radar-ppi render … | head -0`, or a script that reads no answer: the reader has gone
+/// before the command writes its line. That is no failure and certainly no panic (Rust's
+/// `println!` panics on the broken pipe, exit 101, which is how CI's `adapter | head` failed).
+#[test]
+fn a_reader_that_stops_reading_is_no_failure() {
+    let out = temp_png("closed_stdout.png");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
+        .args(["render", "--scenario", &harbour(), "--out", &out, "--size", "64", "--backend", "cpu"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // closed long before the render's "wrote …" line
+    let output = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
     assert!(std::path::Path::new(&out).exists());
 }
 
@@ -219,9 +241,15 @@ fn a_capture_converted_to_cat240_with_nmea_heading_draws_the_same_north_up_ppi()
     assert_eq!(radar_ppi(&["convert", "--input", &cat, "--out", &ast]).0, 0);
     let (head_up, _) = render(&ast, &temp_png("halo-ast.png"), &["--orientation", "head-up"]);
     assert!(head_up.pixels().filter(|p| p.0[3] == 255).count() > 256 * 256 / 2);
-    let (_, err) = render(&ast, &temp_png("halo-ast-n.png"), &[]);
-    assert!(err.contains("no heading 3795"), "{err}");
-    assert!(err.contains("--orientation head-up"), "{err}");
+    // By default (auto) it falls back to head-up and says so; north-up asked for is refused.
+    let (auto, err) = render(&ast, &temp_png("halo-ast-auto.png"), &[]);
+    assert!(err.contains("no heading (north-up needs one at most 5 s old): drawing head-up"), "{err}");
+    assert_eq!(auto, head_up);
+    let refused = temp_png("halo-ast-n.png");
+    let (code, _, err) = radar_ppi(&["render", "--input", &ast, "--out", &refused, "--orientation", "north-up"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("north-up needs a heading") && err.contains("--orientation auto or head-up"), "{err}");
+    assert!(!std::path::Path::new(&refused).exists(), "no empty picture is written");
 }
 
 #[test]
@@ -288,4 +316,71 @@ fn a_raster_beyond_the_gpus_limits_is_refused_with_the_limit_named() {
         ),
         other => panic!("exit {other}: {err}"),
     }
+}
+
+/// Pixels inside the range circle (2 px in from its edge) that nothing was drawn on.
+fn undrawn_inside_the_circle(path: &str) -> usize {
+    let img = image::open(path).unwrap().to_rgba8();
+    let c = img.width() as f64 / 2.0;
+    img.enumerate_pixels()
+        .filter(|(x, y, p)| {
+            let (dx, dy) = (*x as f64 + 0.5 - c, *y as f64 + 0.5 - c);
+            (dx * dx + dy * dy).sqrt() < c - 2.0 && p.0[3] == 0
+        })
+        .count()
+}
+
+/// The 4G capture's first turns lost a wedge of packets (93° across the bow) while the
+/// later ones are whole: `render` draws complete rotations — the last by default, the first
+/// complete one from `--start` — so no wedge is left empty, and it says which it drew.
+#[test]
+fn render_draws_complete_rotations_and_says_which() {
+    let g4 = navico("4g-heading.pcap.gz");
+    let out = temp_png("4g-last.png");
+    let (code, _, err) = radar_ppi(&["render", "--input", &g4, "--out", &out, "--size", "256", "--backend", "cpu"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(undrawn_inside_the_circle(&out), 0, "{err}");
+    // The last of the whole rotations: "drew rotation K of K whole".
+    let said = err.lines().find(|l| l.starts_with("rotations: drew rotation ")).unwrap_or_else(|| panic!("{err}"));
+    let words: Vec<&str> = said.split_whitespace().collect();
+    assert_eq!(words[3], words[5], "{said}");
+
+    let first = temp_png("4g-first.png");
+    let (code, _, err) =
+        radar_ppi(&["render", "--input", &g4, "--out", &first, "--size", "256", "--backend", "cpu", "--start", "0"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(undrawn_inside_the_circle(&first), 0, "{err}");
+
+    let (code, _, err) =
+        radar_ppi(&["render", "--input", &g4, "--out", &first, "--rotations", "30", "--backend", "cpu"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("complete rotation(s) in a row where 30 were asked"), "{err}");
+    assert!(err.contains("of them incomplete (lost sweeps)"), "{err}");
+
+    let (code, _, err) = radar_ppi(&["render", "--input", &g4, "--out", &first, "--start", "1000"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("no whole rotation beginning that late"), "{err}");
+    let (code, _, err) = radar_ppi(&["render", "--scenario", &harbour(), "--out", &first, "--start", "1"]);
+    assert_eq!(code, 2, "{err}");
+}
+
+/// By default (`--backend auto`) a software rasteriser (lavapipe here) is passed by for the
+/// CPU reference, which `radar-ppi bench` measures faster on it, and `--verbose` says why;
+/// on a real GPU the GPU draws.
+#[test]
+fn the_default_backend_is_the_faster_one_for_the_adapter() {
+    let Some(ctx) = common::gpu() else { return };
+    let out = temp_png("auto.png");
+    let (code, stdout, err) =
+        radar_ppi(&["render", "--scenario", &harbour(), "--out", &out, "--size", "64", "--verbose"]);
+    assert_eq!(code, 0, "{err}");
+    if ctx.is_software() {
+        assert!(err.contains("software rasteriser: working on the CPU reference"), "{err}");
+        assert!(stdout.contains("cpu reference"), "{stdout}");
+    } else {
+        assert!(stdout.contains("gpu: "), "{stdout}");
+    }
+    let (code, stdout, _) = radar_ppi(&["adapter"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("--backend auto (the default): "), "{stdout}");
 }

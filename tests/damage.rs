@@ -5,22 +5,13 @@
 
 mod common;
 
-use radar_ppi::event::Event;
+use common::damaged::{converted, halo_bytes, shared, sweeps, temp};
+
 use radar_ppi::ingest::input::Input;
 use radar_ppi::ingest::nmea::AttitudeSigns;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn shared(path: &str) -> PathBuf {
-    let p = common::repo(path);
-    assert!(p.exists(), "the shared capture is needed at {}", p.display());
-    p
-}
-
-fn halo_bytes() -> Vec<u8> {
-    std::fs::read(shared("../shared/data/navico/halo_and_0183.pcap")).unwrap()
-}
 
 fn gunzip(path: &str) -> Vec<u8> {
     let mut out = Vec::new();
@@ -29,25 +20,10 @@ fn gunzip(path: &str) -> Vec<u8> {
     out
 }
 
-fn temp(name: &str, bytes: &[u8]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("radar-ppi-damage-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, bytes).unwrap();
-    path
-}
-
 fn gzip(bytes: &[u8]) -> Vec<u8> {
     let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
     gz.write_all(bytes).unwrap();
     gz.finish().unwrap()
-}
-
-/// Sweeps an input file yields, and its summary line.
-fn sweeps(path: &Path) -> (usize, String) {
-    let mut input = Input::open(path, &AttitudeSigns::default()).unwrap();
-    let n = input.by_ref().filter(|e| matches!(e, Event::Sweep(_))).count();
-    (n, input.stats().summary())
 }
 
 fn radar_ppi(args: &[&str]) -> (i32, String) {
@@ -169,16 +145,6 @@ fn a_cut_gzip_capture_keeps_what_came_before_the_cut() {
     assert!(summary.contains("1 truncated"), "recording: {summary}");
 }
 
-/// `input` converted to `to` (its extension names the format) by the library's converter.
-fn converted(input: &Path, to: &Path) {
-    use radar_ppi::ingest::convert::{Converter, Format};
-    let mut converter = Converter::create(to, Format::from_path(to).unwrap(), false).unwrap();
-    for event in Input::open(input, &AttitudeSigns::default()).unwrap() {
-        converter.write(&event).unwrap();
-    }
-    converter.finish().unwrap();
-}
-
 /// What the engine's display did with every sweep of an input (CPU reference, head-up so
 /// that a missing heading does not count).
 fn drawn(path: &Path) -> radar_ppi::ppi::SweepCounters {
@@ -286,8 +252,10 @@ fn counts_no_run_can_use_are_bad_arguments() {
 }
 
 /// The capture's first spoke with a range of 0 used to stop `render` as bad *arguments*
-/// (exit 2, with the usage). It is bad input, and one spoke of it: counted, skipped, and the
-/// picture drawn from the rest (exit 0).
+/// (exit 2, with the usage). It is bad input, and one spoke of it: the rotations are found
+/// past it and the picture drawn (exit 0). (`render` now draws the last complete rotation,
+/// so the display never meets that spoke; the display built from the next good sweep when
+/// its first is damaged is tests/geometry.rs's `a_damaged_first_sweep_…`.)
 #[test]
 fn a_first_spoke_of_range_zero_is_skipped_not_reported_as_bad_arguments() {
     let mut bad = halo_bytes();
@@ -313,33 +281,8 @@ fn a_first_spoke_of_range_zero_is_skipped_not_reported_as_bad_arguments() {
         "cpu",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("1 sweeps no display could be built from"), "{err}");
+    assert!(err.contains("rotations: drew rotation"), "{err}");
     assert!(image::open(&out).unwrap().to_rgba8().pixels().filter(|p| p.0[0] > 0).count() > 1000, "a picture");
-}
-
-/// A corpus made here: 40 single bit flips at random places in the HALO capture and in its
-/// recording (headers and payloads alike). Each keeps at least 95 % of the spokes (a flip
-/// costs at most the record it hits: one frame of 32 spokes is 0.5 %), and reading them all
-/// keeps this process under 200 MiB: memory is a record, not a file.
-#[test]
-fn random_bit_flips_cost_at_most_the_record_they_hit() {
-    let capture = halo_bytes();
-    let pcap = temp("flip-source.pcap", &capture);
-    let rppi = pcap.with_file_name("flip-source.rppi");
-    converted(&pcap, &rppi);
-    let mut rng = radar_ppi::sim::rng::Rng::new(10);
-    for (name, good) in [("pcap", capture), ("rppi", std::fs::read(&rppi).unwrap())] {
-        let (all, _) = sweeps(&temp(&format!("flip-good.{name}"), &good));
-        for k in 0..40 {
-            let mut bad = good.clone();
-            let at = 24 + (rng.uniform() * (bad.len() - 24) as f64) as usize;
-            bad[at] ^= 1 << (rng.next_u64() % 8);
-            let (kept, summary) = sweeps(&temp(&format!("flip{k}.{name}"), &bad));
-            assert!(kept * 100 >= all * 95, "{name}, bit flip at byte {at}: {kept} of {all}; {summary}");
-        }
-    }
-    let peak = radar_ppi::bench::peak_rss_mib();
-    assert!(peak < 200.0, "peak memory {peak} MiB");
 }
 
 /// Outputs are never destroyed: `--out` is checked before any work (its extension, its

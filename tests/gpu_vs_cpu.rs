@@ -156,6 +156,18 @@ fn golden_heading_jump() {
 }
 
 #[test]
+fn golden_magnified() {
+    // 128 samples over 3000 m drawn on 1200 m of 160 px: each sample spans 3.1 px, so range is
+    // interpolated (bilinear in polar with the azimuth interpolation), not stepped.
+    let mut s = scenario("harbour");
+    s.radar.samples = 128;
+    let mut c = config(&s, 320);
+    c.display_range_m = 1200.0;
+    c.palette = PaletteKind::Day;
+    golden("magnified", &s, c, 1);
+}
+
+#[test]
 fn golden_linear_vs_hold() {
     // A slow radar (150 spokes a rotation, 2.4° apart, N = 4 divisions on this raster): linear
     // shades between real sweeps, hold shows the conventional steps of seed 002's Table 1.
@@ -198,7 +210,7 @@ fn a_display_built_again_reuses_the_devices_pipelines_and_redraws_its_history() 
     }
     engine.finish().unwrap();
     let built = ctx.pipelines_built();
-    assert_eq!(built, 3, "despeckle, scan_convert, colorize");
+    assert_eq!(built, 4, "despeckle, scan_convert, colorize, motion");
     // Half the range, another size, head-up: a new display on the same pipelines, with the
     // rotation it keeps drawn again at once.
     let mut config = engine.display().unwrap().config().clone();

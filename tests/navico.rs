@@ -36,6 +36,23 @@ fn capture(name: &str) -> (Capture, Vec<Sweep>) {
     (Capture { events, stats }, sweeps)
 }
 
+/// The sweeps with the heading the engine gives them: their own, or the last magnetic
+/// reading's (the 4G's, drawn as given with no variation known).
+fn with_heading(c: &Capture) -> Vec<Sweep> {
+    let mut magnetic = None;
+    c.events
+        .iter()
+        .filter_map(|e| match e {
+            Event::MagneticHeading { degrees, .. } => {
+                magnetic = Some(*degrees as f32);
+                None
+            }
+            Event::Sweep(s) => Some(Sweep { heading_deg: s.heading_deg.or(magnetic), ..s.clone() }),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The engine's rotation tracker over the sweeps, and the indices of the passes of the bow.
 fn rotations(sweeps: &[Sweep]) -> (RotationTracker, Vec<usize>) {
     let mut t = RotationTracker::new();
@@ -84,10 +101,13 @@ fn navico_4g_capture_turns_at_24_rpm_for_21_rotations() {
     // The 52.7 s capture at ~24 rpm holds about 21 rotations; its spokes start a few seconds in.
     let passes = passes.len();
     assert!((18..=22).contains(&passes), "{passes} passes of the bow");
-    assert!(sweeps.iter().all(|s| s.heading_deg.is_some()), "the 4G capture has heading in its spokes");
-    // Its heading is magnetic: drawn as given, and said so.
+    // Its spokes' heading is magnetic: it comes as magnetic compass readings, not as the
+    // spokes' (true) heading, and is said so.
+    assert!(sweeps.iter().all(|s| s.heading_deg.is_none()), "a magnetic heading is not passed off as true");
+    let magnetic = c.events.iter().filter(|e| matches!(e, Event::MagneticHeading { .. })).count();
+    assert!(magnetic as f64 >= 52.0 / 0.5 * 0.9, "{magnetic} magnetic readings in 52 s");
     assert_eq!(c.stats.navico_magnetic as usize, sweeps.len());
-    assert!(c.stats.summary().contains("magnetic heading drawn as given"));
+    assert!(c.stats.summary().contains("with a magnetic heading (made true with the variation when known)"));
 }
 
 /// Levels 14 and 15 are Doppler codes only from a HALO: the 4G capture's reports name a 4G,
@@ -138,7 +158,8 @@ fn golden_images_of_one_rotation_of_each_capture() {
         ("navico_4g", "4g-heading.pcap.gz"),
         ("navico_velocitytrack", "halo-velocitytrack-away.pcap.gz"),
     ] {
-        let (_, sweeps) = capture(file);
+        let (c, _) = capture(file);
+        let sweeps = with_heading(&c);
         let mut config = PpiConfig::new(192, sweeps[0].range_m, 1024);
         config.orientation = Orientation::NorthUp;
         config.palette = radar_ppi::PaletteKind::Day;

@@ -39,7 +39,12 @@ fn velocity_and_rate_of_turn() {
     assert!(
         matches!(
             events[..],
-            [radar_ppi::event::Event::Velocity { .. }, radar_ppi::event::Event::Position { t_s: 5.0, .. }]
+            [
+                radar_ppi::event::Event::Velocity { .. },
+                radar_ppi::event::Event::Position { t_s: 5.0, .. },
+                // 003.1,W: the magnetic variation, west negative.
+                radar_ppi::event::Event::Variation { t_s: 5.0, degrees }
+            ] if (degrees + 3.1).abs() < 1e-4
         ),
         "{events:?}"
     );

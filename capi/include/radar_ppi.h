@@ -30,6 +30,10 @@
 // The bow at the top.
 #define RPP_HEAD_UP 1
 
+// North-up while a heading at most 5 s old is known, head-up otherwise (MSC.192(79)'s
+// fall-back when the heading fails; `rpp_heading_failed` says when it has).
+#define RPP_AUTO_UP 2
+
 // Grey levels on black.
 #define RPP_PALETTE_GRAY 0
 
@@ -69,7 +73,7 @@ typedef struct RppConfig {
   uint32_t size;
   // Display range, metres; 0 takes the first spoke's own range.
   float range_m;
-  // `RPP_NORTH_UP` or `RPP_HEAD_UP`.
+  // `RPP_NORTH_UP`, `RPP_HEAD_UP` or `RPP_AUTO_UP`.
   uint32_t orientation;
   // `RPP_PALETTE_*`.
   uint32_t palette;
@@ -190,11 +194,19 @@ int32_t rpp_read_rgba(struct RppDisplay *display, uint8_t *out, size_t len);
 // `display` came from `rpp_display_new`.
 int32_t rpp_set_range(struct RppDisplay *display, float range_m);
 
-// Changes the orientation (`RPP_NORTH_UP`, `RPP_HEAD_UP`) and redraws the last rotation.
+// Changes the orientation (`RPP_NORTH_UP`, `RPP_HEAD_UP`, `RPP_AUTO_UP`) and redraws the
+// last rotation.
 //
 // # Safety
 // `display` came from `rpp_display_new`.
 int32_t rpp_set_orientation(struct RppDisplay *display, uint32_t orientation);
+
+// 1 while the display draws head-up because north-up (`RPP_AUTO_UP`) was asked and the
+// heading has failed (none for 5 s, or none at all), 0 otherwise: the alarm a plotter shows.
+//
+// # Safety
+// `display` came from `rpp_display_new`.
+int32_t rpp_heading_failed(const struct RppDisplay *display);
 
 // The display's counters.
 //

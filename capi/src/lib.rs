@@ -39,6 +39,9 @@ pub const RPP_ERROR_INTERNAL: i32 = 4;
 pub const RPP_NORTH_UP: u32 = 0;
 /// The bow at the top.
 pub const RPP_HEAD_UP: u32 = 1;
+/// North-up while a heading at most 5 s old is known, head-up otherwise (MSC.192(79)'s
+/// fall-back when the heading fails; `rpp_heading_failed` says when it has).
+pub const RPP_AUTO_UP: u32 = 2;
 
 /// Grey levels on black.
 pub const RPP_PALETTE_GRAY: u32 = 0;
@@ -57,7 +60,7 @@ pub struct RppConfig {
     pub size: u32,
     /// Display range, metres; 0 takes the first spoke's own range.
     pub range_m: f32,
-    /// `RPP_NORTH_UP` or `RPP_HEAD_UP`.
+    /// `RPP_NORTH_UP`, `RPP_HEAD_UP` or `RPP_AUTO_UP`.
     pub orientation: u32,
     /// `RPP_PALETTE_*`.
     pub palette: u32,
@@ -185,9 +188,11 @@ unsafe fn display_of<'a>(display: *mut RppDisplay) -> Result<&'a mut RppDisplay,
 fn ppi_config(c: &RppConfig) -> Result<PpiConfig, (i32, String)> {
     let mut config = PpiConfig::new(c.size, if c.range_m > 0.0 { c.range_m } else { 1.0 }, 1);
     config.orientation = match c.orientation {
-        RPP_NORTH_UP => Orientation::NorthUp,
+        RPP_NORTH_UP | RPP_AUTO_UP => Orientation::NorthUp,
         RPP_HEAD_UP => Orientation::HeadUp,
-        other => return Err(argument(format!("orientation {other}: expected RPP_NORTH_UP or RPP_HEAD_UP"))),
+        other => {
+            return Err(argument(format!("orientation {other}: expected RPP_NORTH_UP, RPP_HEAD_UP or RPP_AUTO_UP")));
+        }
     };
     config.palette = match c.palette {
         RPP_PALETTE_GRAY => PaletteKind::Gray,
@@ -216,7 +221,8 @@ pub unsafe extern "C" fn rpp_display_new(config: *const RppConfig, out: *mut *mu
             _ => DisplayBackend::Gpu(Box::new(GpuContext::new().map_err(|e| (RPP_ERROR_GPU, e.to_string()))?)),
         };
         let range_from_input = c.range_m <= 0.0;
-        let setup = DisplaySetup { config: ppi.clone(), range_from_input, backend };
+        let auto_orientation = c.orientation == RPP_AUTO_UP;
+        let setup = DisplaySetup { config: ppi.clone(), range_from_input, backend, auto_orientation };
         let engine = Engine::new(EngineConfig::default()).with_display(setup);
         *out = Box::into_raw(Box::new(RppDisplay { engine, config: ppi, range_from_input }));
         Ok(())
@@ -346,7 +352,7 @@ pub unsafe extern "C" fn rpp_read_rgba(display: *mut RppDisplay, out: *mut u8, l
 }
 
 fn reconfigure(d: &mut RppDisplay, change: impl FnOnce(&mut PpiConfig)) -> Result<(), (i32, String)> {
-    let mut config = d.engine.display().map_or(d.config.clone(), |p| p.config().clone());
+    let mut config = d.engine.display_settings().unwrap_or_else(|| d.config.clone());
     change(&mut config);
     config.validate().map_err(argument)?;
     d.engine.reconfigure_display(config.clone(), 0.0).map_err(|e| (RPP_ERROR_GPU, e.to_string()))?;
@@ -368,7 +374,8 @@ pub unsafe extern "C" fn rpp_set_range(display: *mut RppDisplay, range_m: f32) -
     })
 }
 
-/// Changes the orientation (`RPP_NORTH_UP`, `RPP_HEAD_UP`) and redraws the last rotation.
+/// Changes the orientation (`RPP_NORTH_UP`, `RPP_HEAD_UP`, `RPP_AUTO_UP`) and redraws the
+/// last rotation.
 ///
 /// # Safety
 /// `display` came from `rpp_display_new`.
@@ -377,13 +384,29 @@ pub unsafe extern "C" fn rpp_set_orientation(display: *mut RppDisplay, orientati
     guard(|| {
         // SAFETY: the caller's contract above.
         let d = unsafe { display_of(display) }?;
-        let orientation = match orientation {
-            RPP_NORTH_UP => Orientation::NorthUp,
+        let chosen = match orientation {
+            RPP_NORTH_UP | RPP_AUTO_UP => Orientation::NorthUp,
             RPP_HEAD_UP => Orientation::HeadUp,
-            other => return Err(argument(format!("orientation {other}: expected RPP_NORTH_UP or RPP_HEAD_UP"))),
+            other => {
+                return Err(argument(format!(
+                    "orientation {other}: expected RPP_NORTH_UP, RPP_HEAD_UP or RPP_AUTO_UP"
+                )));
+            }
         };
-        reconfigure(d, |c| c.orientation = orientation)
+        reconfigure(d, |c| c.orientation = chosen)?;
+        d.engine.set_auto_orientation(orientation == RPP_AUTO_UP).map_err(|e| (RPP_ERROR_GPU, e.to_string()))
     })
+}
+
+/// 1 while the display draws head-up because north-up (`RPP_AUTO_UP`) was asked and the
+/// heading has failed (none for 5 s, or none at all), 0 otherwise: the alarm a plotter shows.
+///
+/// # Safety
+/// `display` came from `rpp_display_new`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rpp_heading_failed(display: *const RppDisplay) -> i32 {
+    // SAFETY: the caller's contract above; null gives 0.
+    unsafe { display.as_ref() }.is_some_and(|d| d.engine.heading_failed()) as i32
 }
 
 /// The display's counters.

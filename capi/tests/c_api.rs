@@ -197,3 +197,36 @@ fn tracks_come_out_through_the_c_api() {
         rpp_display_free(display);
     }
 }
+
+/// A plotter asks for north-up with the fall-back (`RPP_AUTO_UP`): spokes without a heading
+/// are drawn head-up and `rpp_heading_failed` says so; with a heading it is north-up again;
+/// plain `RPP_NORTH_UP` refuses the heading-less spokes instead.
+#[test]
+fn auto_orientation_falls_back_to_head_up_and_says_so() {
+    use radar_ppi_capi::*;
+    let run = |orientation: u32| -> (i32, i32, RppCounters) {
+        let config = RppConfig { size: 64, range_m: 0.0, orientation, palette: RPP_PALETTE_DAY, use_gpu: 0 };
+        let mut display = std::ptr::null_mut();
+        let samples = [255u8; 32];
+        // SAFETY: the pointers are to locals that outlive the calls; the display is freed once.
+        unsafe {
+            assert_eq!(rpp_display_new(&config, &mut display), RPP_OK);
+            let spoke = |k: u32, heading: f32| {
+                let azimuth = (k % 512) as f32 * 360.0 / 512.0;
+                rpp_push_spoke(display, k as f64 * 1e-2, azimuth, heading, 1000.0, samples.as_ptr(), 32)
+            };
+            (0..=512).for_each(|k| assert_eq!(spoke(k, f32::NAN), RPP_OK));
+            let failed = rpp_heading_failed(display);
+            (513..=1024).for_each(|k| assert_eq!(spoke(k, 45.0), RPP_OK));
+            let back = rpp_heading_failed(display);
+            let mut counters = RppCounters::default();
+            assert_eq!(rpp_counters(display, &mut counters), RPP_OK);
+            rpp_display_free(display);
+            (failed, back, counters)
+        }
+    };
+    let (failed, back, auto) = run(RPP_AUTO_UP);
+    assert_eq!((failed, back, auto.skipped), (1, 0, 0));
+    let (failed, _, fixed) = run(RPP_NORTH_UP);
+    assert_eq!((failed, fixed.skipped), (0, 513));
+}

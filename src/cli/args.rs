@@ -6,7 +6,7 @@
 use super::InputArgs;
 use crate::engine::TrackSetup;
 use crate::track::zones::{GuardZone, MAX_ZONES};
-use crate::{Interpolation, Orientation, PaletteKind, PpiConfig};
+use crate::{Interpolation, Motion, Orientation, PaletteKind, PpiConfig};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::time::Duration;
@@ -65,7 +65,10 @@ pub enum Command {
 /// Where a command's GPU work runs.
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum BackendArg {
-    /// The GPU (the CPU reference when there is none).
+    /// The GPU, unless the only one is a software rasteriser (lavapipe/llvmpipe, WARP,
+    /// SwiftShader): on those the CPU reference is the faster (docs/BENCHMARKS.md).
+    Auto,
+    /// The GPU, even a software one (the CPU reference when there is none).
     Gpu,
     /// The CPU reference.
     Cpu,
@@ -95,15 +98,21 @@ pub struct RenderArgs {
     /// Display range in metres (default: the radar's own).
     #[arg(long, value_name = "METRES")]
     pub range: Option<f32>,
-    /// North-up (from the heading) or head-up.
-    #[arg(long, default_value = "north-up", value_parser = ["north-up", "head-up"])]
+    /// North-up (from the heading), head-up, or auto: north-up while a heading is at most
+    /// 5 s old, head-up otherwise (each switch said on stderr). North-up with no heading at
+    /// all is an error.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "north-up", "head-up"])]
     pub orientation: String,
     /// The colours levels are painted in.
     #[arg(long, default_value = "gray", value_parser = ["gray", "day", "dusk", "night"])]
     pub palette: String,
-    /// Whole rotations to draw (default 1; live: until --seconds or Ctrl-C).
+    /// Whole rotations to draw (default 1; live: until --seconds or Ctrl-C). From a file,
+    /// the last N complete ones (no sweeps lost), or the first N from --start.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub rotations: Option<u32>,
+    /// Draw the first complete rotations beginning at least this many seconds into the file.
+    #[arg(long, value_name = "SECONDS", requires = "input", value_parser = non_negative_seconds)]
+    pub start: Option<f64>,
     /// Live: how long to listen, seconds.
     #[arg(long, default_value_t = 10.0)]
     pub seconds: f64,
@@ -131,8 +140,13 @@ pub struct RenderArgs {
     /// Trail persistence, 0..1 (0 = no trails).
     #[arg(long, default_value_t = 0.0)]
     pub trails: f32,
+    /// Relative motion with relative or true trails, or true motion (own ship moves across the
+    /// picture, reset near its edge). True ones need north-up and own ship's velocity (VTG,
+    /// RMC, or the scenario's own ship).
+    #[arg(long, default_value = "relative", value_parser = ["relative", "true-trails", "true"])]
+    pub motion: String,
     /// Where the work runs.
-    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
+    #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
     pub backend: BackendArg,
     /// Draw Doppler: targets by compensated radial velocity (scenario), or the radar's own
     /// VelocityTrack marks (capture).
@@ -215,7 +229,7 @@ pub struct DopplerArgs {
     #[arg(long, value_name = "auto|X,Y,Z", allow_hyphen_values = true)]
     pub lever_arm: Option<String>,
     /// Where the work runs.
-    #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
+    #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
     pub backend: BackendArg,
     /// Video level at which a sample belongs to a target.
     #[arg(long, value_name = "LEVEL")]
@@ -427,7 +441,10 @@ pub fn listen_for(seconds: f64) -> Result<Duration, String> {
 /// from the first sweep).
 pub fn render_config(a: &RenderArgs) -> Result<PpiConfig, String> {
     let mut config = PpiConfig::new(a.size, a.range.unwrap_or(1.0), 1);
-    config.orientation = a.orientation.parse::<Orientation>()?;
+    config.orientation = match a.orientation.as_str() {
+        "auto" => Orientation::NorthUp,
+        other => other.parse::<Orientation>()?,
+    };
     config.palette = a.palette.parse::<PaletteKind>()?;
     config.interpolation = a.interp.parse::<Interpolation>()?;
     config.despeckle.enabled = a.despeckle == OnOff::On;
@@ -437,7 +454,16 @@ pub fn render_config(a: &RenderArgs) -> Result<PpiConfig, String> {
     config.despeckle.along_azimuth = a.despeckle_azimuth == OnOff::On;
     config.max_gap_deg = a.max_gap.unwrap_or(config.max_gap_deg);
     config.trail_persistence = a.trails;
+    config.motion = a.motion.parse::<Motion>()?;
     // The sample count comes from the first sweep; everything else is checked now.
     config.validate()?;
     Ok(config)
+}
+
+/// A time into a file, seconds: finite and not negative.
+fn non_negative_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("'{text}' is not a number of seconds ≥ 0")),
+    }
 }

@@ -3,6 +3,7 @@
 //! an `Input` the engine reads.
 
 pub mod args;
+pub mod rotations;
 
 use crate::engine::SourceChoice;
 use crate::ingest::input::{Input, InputError};

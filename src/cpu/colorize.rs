@@ -1,13 +1,16 @@
 //! CPU twin of shaders/colorize.wgsl (repaint after a palette change) and of
 //! shaders/paint.wgsl (a raster word through the palette into the image).
 
-use super::chunk::for_each_work;
-use crate::layout::{Chunk, Group, Params, RASTER_VALID, Sector, TRAIL_SHIFT};
+use super::place::place;
+use super::tile::tile_pixel;
+use super::words::Words;
+use super::words::dispatch;
+use crate::layout::{Params, RASTER_VALID, TILE_PIXELS, TRAIL_SHIFT};
 use crate::palette::{NO_DATA, TRAILS};
 use crate::raster::PixelTable;
-use image::RgbaImage;
 
-pub fn paint(palette: &[u32], image: &mut RgbaImage, x: u32, y: u32, word: u32) {
+/// `image` holds a pixel a word (RGBA8, low byte first, as the palette), `size` to a row.
+pub fn paint(palette: &[u32], image: &Words, size: u32, x: u32, y: u32, word: u32) {
     let mut colour = palette[NO_DATA];
     if word & RASTER_VALID != 0 {
         let trail = (word >> TRAIL_SHIFT) & 0xFF;
@@ -17,23 +20,25 @@ pub fn paint(palette: &[u32], image: &mut RgbaImage, x: u32, y: u32, word: u32) 
             colour = palette[(word & 0xFF) as usize];
         }
     }
-    image.put_pixel(x, y, image::Rgba(colour.to_le_bytes()));
+    image.set((y * size + x) as usize, colour);
 }
 
-#[allow(clippy::too_many_arguments)] // the shader's bindings, in its order
-pub fn colorize(
-    params: &Params,
-    group: &Group,
-    sectors: &[Sector],
-    chunks: &[Chunk],
-    table: &PixelTable,
-    raster: &[u32],
-    palette: &[u32],
-    image: &mut RgbaImage,
-) {
-    for_each_work(group, sectors, chunks, table, |_, e| {
-        let x = e.pixel & 0xFFFF;
-        let y = e.pixel >> 16;
-        paint(palette, image, x, y, raster[(y * params.size + x) as usize]);
+/// Repaints every pixel the table draws, a tile at a time (the shader's grid of workgroups, on
+/// all cores).
+pub fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &[u32], image: &Words) {
+    let (across, down) = table.grid();
+    dispatch(down, 2, |ty| {
+        for tx in 0..across {
+            for lid in 0..TILE_PIXELS {
+                let t = tile_pixel(params, table, tx, ty, lid);
+                if !t.inside {
+                    continue;
+                }
+                let p = place(params, t.x, t.y);
+                if p.inside {
+                    paint(palette, image, params.size, p.x, p.y, raster.get((p.y * params.size + p.x) as usize));
+                }
+            }
+        }
     });
 }

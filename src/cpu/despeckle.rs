@@ -1,6 +1,8 @@
 //! CPU twin of shaders/despeckle.wgsl: solitary-data removal along range (and azimuth), then
-//! range resampling to the raster's rings.
+//! range resampling to the raster's rings (the peak where samples are denser than rings,
+//! linear interpolation where a sample spans more than a ring).
 
+use super::words::{Words, dispatch};
 use crate::config::DespeckleConfig;
 use crate::layout::{DespeckleJob, NO_SAMPLE, NO_SLOT, Params};
 use crate::plan::pack_samples;
@@ -24,7 +26,7 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
         }
     }
     for k in 1..=params.n2 {
-        if n + k < params.samples && raw_sample(params, raw, job.slot, n + k) >= params.threshold {
+        if n + k < job.samples && raw_sample(params, raw, job.slot, n + k) >= params.threshold {
             return v;
         }
     }
@@ -42,28 +44,60 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
     if n > 0 {
         left = raw_sample(params, raw, job.slot, n - 1);
     }
-    if n + 1 < params.samples {
+    if n + 1 < job.samples {
         right = raw_sample(params, raw, job.slot, n + 1);
     }
     left.min(right)
 }
 
-/// Runs every job: `despeckled[slot·rings + ρ]` for each ring ρ of each job's sweep.
-pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled: &mut [u32]) {
-    for job in jobs {
+// The strongest sample whose cell meets ring ρ.
+fn peak(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first: u32) -> u32 {
+    let end = (((ring + 1) as f32 * job.scale).ceil() as u32).max(first + 1).min(job.samples);
+    let mut out = 0;
+    for n in first..end {
+        out = out.max(despeckle_sample(params, raw, job, n));
+    }
+    out
+}
+
+// The ring's centre ρ + ½ is at (ρ + ½)·scale − ½ in sample centres; in 1/256 of a sample it
+// is one product, (2ρ + 1)·scale·128, so no fused multiply-add can round it otherwise than the
+// shader does (the ×128 is exact).
+fn interpolated(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32) -> u32 {
+    let t = ((2 * ring + 1) as f32 * job.scale * 128.0) as u32;
+    let mut at = 0;
+    if t > 128 {
+        at = t - 128;
+    }
+    let n0 = (at >> 8).min(job.samples - 1);
+    let n1 = (n0 + 1).min(job.samples - 1);
+    let f = at & 0xFF;
+    let v0 = despeckle_sample(params, raw, job, n0);
+    let v1 = despeckle_sample(params, raw, job, n1);
+    (v0 * (256 - f) + v1 * f + 128) >> 8
+}
+
+/// Jobs from which despeckle runs on every core.
+const PARALLEL_JOBS: u32 = 128;
+
+/// Runs every job: `despeckled[slot·rings + ρ]` for each ring ρ of each job's sweep (many jobs
+/// on all cores, as the shader's rows of workgroups; each writes its own slot).
+pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled: &Words) {
+    dispatch(jobs.len() as u32, PARALLEL_JOBS, |k| {
+        let job = &jobs[k as usize];
         for ring in 0..params.rings {
             let first = (ring as f32 * job.scale) as u32;
             let mut out = NO_SAMPLE;
-            if first < params.samples {
-                let end = (((ring + 1) as f32 * job.scale).ceil() as u32).max(first + 1).min(params.samples);
-                out = 0;
-                for n in first..end {
-                    out = out.max(despeckle_sample(params, raw, job, n));
+            if first < job.samples {
+                if job.scale < 1.0 {
+                    out = interpolated(params, raw, job, ring);
+                } else {
+                    out = peak(params, raw, job, ring, first);
                 }
             }
-            despeckled[(job.slot * params.rings + ring) as usize] = out;
+            despeckled.set((job.slot * params.rings + ring) as usize, out);
         }
-    }
+    });
 }
 
 /// One sweep despeckled along range on its own, at its own sample count (no raster, no
@@ -73,19 +107,16 @@ pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
     let params = Params {
         samples: n,
         sweep_words: n.div_ceil(4),
-        size: 0,
-        interp: 0,
         despeckle_mode: if d.enabled { 1 } else { 0 },
         threshold: d.threshold as u32,
         n1: d.n1,
         n2: d.n2,
         rings: n,
-        trails: 0,
-        _pad1: 0,
-        _pad2: 0,
+        // No raster: no trails, no own-ship offsets.
+        ..bytemuck::Zeroable::zeroed()
     };
-    let mut out = vec![0u32; n as usize];
-    let job = DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: NO_SLOT, scale: 1.0 };
-    despeckle(&params, &[job], &pack_samples(amplitude), &mut out);
-    out.into_iter().map(|v| v as u8).collect()
+    let out = Words::zeroed(n as usize);
+    let job = DespeckleJob::new(0, NO_SLOT, NO_SLOT, 1.0, n);
+    despeckle(&params, &[job], &pack_samples(amplitude), &out);
+    out.to_vec().into_iter().map(|v| v as u8).collect()
 }

@@ -1,29 +1,38 @@
 //! CPU reference backend: the same stages as shaders/, one file each, written to read side by
-//! side with the WGSL (index loops, same binding order, same integer arithmetic).
+//! side with the WGSL (index loops, same binding order, same integer arithmetic). A dispatch's
+//! workgroups run on all cores (rayon) over shared words (`words.rs`), as on a GPU: no two
+//! write one word, so the picture is the same bit for bit in any order.
 //!
 //! It is the source of the golden images and the `--backend cpu` renderer.
 
-pub mod chunk;
 pub mod colorize;
 pub mod despeckle;
 #[cfg(feature = "sim")]
 pub(crate) mod full_redraw;
+pub mod motion;
+pub mod place;
 pub mod pulse_pair;
 pub mod scan_convert;
+pub mod tile;
+pub mod words;
 
 use crate::layout::Params;
 use crate::plan::BatchPlan;
 use crate::raster::PixelTable;
 use image::RgbaImage;
+use words::Words;
 
 /// The CPU backend's buffers: the same ones the GPU backend allocates.
 pub(crate) struct CpuBackend {
     params: Params,
     raw: Vec<u32>,
-    despeckled: Vec<u32>,
-    raster: Vec<u32>,
+    despeckled: Words,
+    raster: Words,
+    /// True trails' ground memory (raster-sized, wrapping).
+    ground: Words,
     palette: Vec<u32>,
-    image: RgbaImage,
+    /// The picture, a pixel a word (RGBA8, low byte first).
+    image: Words,
 }
 
 impl CpuBackend {
@@ -32,10 +41,11 @@ impl CpuBackend {
         CpuBackend {
             params,
             raw: vec![0; (ring_capacity * params.sweep_words) as usize],
-            despeckled: vec![0; (ring_capacity * params.rings) as usize],
-            raster: vec![0; (size * size) as usize],
+            despeckled: Words::zeroed((ring_capacity * params.rings) as usize),
+            raster: Words::zeroed((size * size) as usize),
+            ground: Words::zeroed(crate::layout::ground_words(&params)),
             palette,
-            image: RgbaImage::new(size, size),
+            image: Words::zeroed((size * size) as usize),
         }
     }
 
@@ -45,36 +55,32 @@ impl CpuBackend {
             let base = upload.slot as usize * words;
             self.raw[base..base + upload.words.len()].copy_from_slice(&upload.words);
         }
-        despeckle::despeckle(&self.params, &plan.jobs, &self.raw, &mut self.despeckled);
+        despeckle::despeckle(&self.params, &plan.jobs, &self.raw, &self.despeckled);
         for group in &plan.groups {
             scan_convert::scan_convert(
                 &self.params,
                 group,
-                &plan.sectors,
-                &plan.chunks,
+                &plan.sectors[group.first_sector as usize..],
+                &plan.tiles[group.first_tile as usize..],
                 table,
                 &self.despeckled,
-                &mut self.raster,
+                &self.raster,
+                &self.ground,
                 &self.palette,
-                &mut self.image,
+                &self.image,
             );
         }
     }
 
-    /// Colour only, over the plan's sectors (after a palette change).
-    pub fn recolor(&mut self, table: &PixelTable, plan: &BatchPlan) {
-        for group in &plan.groups {
-            colorize::colorize(
-                &self.params,
-                group,
-                &plan.sectors,
-                &plan.chunks,
-                table,
-                &self.raster,
-                &self.palette,
-                &mut self.image,
-            );
-        }
+    /// Own ship moved (the params' offsets changed): the motion pass.
+    pub fn moved(&mut self, params: Params) {
+        self.params = params;
+        motion::motion(&self.params, &self.raster, &self.ground, &self.palette, &self.image);
+    }
+
+    /// Colour only, every pixel (after a palette change).
+    pub fn recolor(&mut self, table: &PixelTable) {
+        colorize::colorize(&self.params, table, &self.raster, &self.palette, &self.image);
     }
 
     pub fn set_params(&mut self, params: Params) {
@@ -86,16 +92,18 @@ impl CpuBackend {
     }
 
     pub fn image(&self) -> RgbaImage {
-        self.image.clone()
+        let size = self.params.size;
+        let bytes = self.image.to_vec().into_iter().flat_map(u32::to_le_bytes).collect();
+        RgbaImage::from_raw(size, size, bytes).expect("a size² image holds size² pixels")
     }
 
     /// The despeckled ring, slot-major.
-    pub fn despeckled(&self) -> &[u32] {
-        &self.despeckled
+    pub fn despeckled(&self) -> Vec<u32> {
+        self.despeckled.to_vec()
     }
 
     /// Raster words (bit 8 = data, bits 0–7 amplitude), row-major: for tests and measurement.
-    pub fn raster(&self) -> &[u32] {
-        &self.raster
+    pub fn raster(&self) -> Vec<u32> {
+        self.raster.to_vec()
     }
 }

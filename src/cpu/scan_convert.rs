@@ -1,17 +1,27 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
-//! each pixel painted as it is written (with its trail when trails are on).
+//! tile by tile, each pixel of a tile finding its sector, painted as it is written (with its
+//! trail when trails are on), drawn where true motion places it, its trail from the ground
+//! memory with true trails.
 
-use super::chunk::for_each_work;
 use super::colorize::paint;
-use crate::layout::{Chunk, Group, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TRAIL_SHIFT};
+use super::place::{ground_cell, place};
+use super::tile::tile_pixel;
+use super::words::Words;
+use super::words::dispatch;
+use crate::layout::{
+    Group, MOTION_TRUE_TRAILS, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TILE_PIXELS, TRAIL_SHIFT,
+    TileWork,
+};
 use crate::raster::PixelTable;
-use image::RgbaImage;
+
+/// Tiles from which a dispatch runs on every core (about 10 ms of work on one).
+const PARALLEL_TILES: u32 = 1024;
 
 const INTERP_HOLD: u32 = 1;
 const INTERP_AVERAGE: u32 = 2;
 
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
-fn interpolate(params: &Params, s: &Sector, angle: u32, radius: f32, despeckled: &[u32]) -> u32 {
+fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Words) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle.wrapping_sub(s.beta);
     // δ is a power of two: i = round(d / δ) by shifts.
@@ -21,9 +31,8 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, radius: f32, despeckled:
         i = (d >> s.shift) + ((d >> (s.shift - 1)) & 1);
         i = i.min(s.divisions - 1);
     }
-    let ring = radius as u32;
-    let mut a = despeckled[(s.slot_a * params.rings + ring) as usize];
-    let mut b = despeckled[(s.slot_b * params.rings + ring) as usize];
+    let mut a = despeckled.get((s.slot_a * params.rings + ring) as usize);
+    let mut b = despeckled.get((s.slot_b * params.rings + ring) as usize);
     if a == NO_SAMPLE && b == NO_SAMPLE {
         return 0;
     }
@@ -78,28 +87,83 @@ fn with_trail(params: &Params, word: u32, old: u32) -> u32 {
     word
 }
 
+// Sector m of the tile's run: the group's sector w.first + m, wrapping past its last.
+fn run_sector(g: &Group, w: &TileWork, m: u32) -> u32 {
+    let mut k = w.first + m;
+    if k >= g.sector_count {
+        k -= g.sector_count;
+    }
+    k
+}
+
+// The sector of the tile's run holding `angle` (none where none does). Clockwise from the
+// run's first sector's start, the last sector starting at or before the angle is the only one
+// that can hold it. The loop runs ⌈log2 count⌉ times for every thread alike.
+fn sector_of(g: &Group, sectors: &[Sector], w: &TileWork, angle: u32) -> Option<u32> {
+    if w.count == 0 {
+        return None;
+    }
+    let start = sectors[run_sector(g, w, 0) as usize].start;
+    let rel = angle.wrapping_sub(start).wrapping_sub(1);
+    let mut base = 0;
+    let mut len = w.count;
+    while len > 1 {
+        let half = len / 2;
+        if sectors[run_sector(g, w, base + half) as usize].start.wrapping_sub(start) <= rel {
+            base += half;
+        }
+        len -= half;
+    }
+    let index = run_sector(g, w, base);
+    let s = &sectors[index as usize];
+    (rel.wrapping_sub(s.start.wrapping_sub(start)) <= s.reach).then_some(index)
+}
+
+/// One dispatch: `sectors` and `tiles` are its windows of the batch's lists (from the
+/// group's first sector and first tile on), as the shader binds them; its workgroups on all
+/// cores when there are many (each writes its own tile's pixels).
 #[allow(clippy::too_many_arguments)] // the shader's bindings, in its order
 pub fn scan_convert(
     params: &Params,
     group: &Group,
     sectors: &[Sector],
-    chunks: &[Chunk],
+    tiles: &[TileWork],
     table: &PixelTable,
-    despeckled: &[u32],
-    raster: &mut [u32],
+    despeckled: &Words,
+    raster: &Words,
+    ground: &Words,
     palette: &[u32],
-    image: &mut RgbaImage,
+    image: &Words,
 ) {
-    for_each_work(group, sectors, chunks, table, |s, e| {
-        let x = e.pixel & 0xFFFF;
-        let y = e.pixel >> 16;
-        let mut word = 0;
-        if s.kind != SECTOR_NO_DATA {
-            word = interpolate(params, s, e.angle, e.radius, despeckled);
+    dispatch(group.tile_count, PARALLEL_TILES, |wid| {
+        let w = &tiles[wid as usize];
+        for lid in 0..TILE_PIXELS {
+            let t = tile_pixel(params, table, w.tile & 0xFFFF, w.tile >> 16, lid);
+            if !t.inside {
+                continue;
+            }
+            let Some(index) = sector_of(group, sectors, w, t.angle) else {
+                continue;
+            };
+            let s = &sectors[index as usize];
+            let p = place(params, t.x, t.y);
+            if !p.inside {
+                continue;
+            }
+            let mut word = 0;
+            if s.kind != SECTOR_NO_DATA {
+                word = interpolate(params, s, t.angle, t.ring, despeckled);
+            }
+            let at = (p.y * params.size + p.x) as usize;
+            if params.motion == MOTION_TRUE_TRAILS {
+                let g = ground_cell(params, t.x, t.y) as usize;
+                word = with_trail(params, word, ground.get(g));
+                ground.set(g, word);
+            } else if params.trails != 0 {
+                word = with_trail(params, word, raster.get(at));
+            }
+            raster.set(at, word);
+            paint(palette, image, params.size, p.x, p.y, word);
         }
-        let at = (y * params.size + x) as usize;
-        word = with_trail(params, word, raster[at]);
-        raster[at] = word;
-        paint(palette, image, x, y, word);
     });
 }

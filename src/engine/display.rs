@@ -4,7 +4,9 @@
 //! other counts and ranges are each drawn at their own scale: the ring grows for a longer
 //! sweep, and the display range follows the radar's at the bow unless the user fixed it.
 
-use crate::config::{MAX_SAMPLES, PpiConfig};
+use super::heading::{HeadingChange, North};
+use super::own_motion::OwnMotion;
+use crate::config::{MAX_SAMPLES, Motion, Orientation, PpiConfig};
 use crate::gpu::GpuContext;
 use crate::gpu::GpuError;
 use crate::plan::sound;
@@ -32,12 +34,18 @@ pub struct DisplaySetup {
     pub range_from_input: bool,
     /// Where it draws.
     pub backend: DisplayBackend,
+    /// North-up falls back to head-up while the heading has failed (none for
+    /// `HEADING_STALE_S`, or none at all), and returns when it is back, each change an alarm
+    /// (`Step::heading_change`), as MSC.192(79) asks; off, north-up refuses heading-less
+    /// sweeps (counted in `no_heading`).
+    pub auto_orientation: bool,
 }
 
 impl DisplaySetup {
-    /// A display of `size` pixels at the radar's own range, on `backend`.
+    /// A display of `size` pixels at the radar's own range, on `backend`, north-up falling
+    /// back to head-up without a heading.
     pub fn new(size: u32, backend: DisplayBackend) -> Self {
-        DisplaySetup { config: PpiConfig::new(size, 1.0, 1), range_from_input: true, backend }
+        DisplaySetup { config: PpiConfig::new(size, 1.0, 1), range_from_input: true, backend, auto_orientation: true }
     }
 }
 
@@ -73,11 +81,20 @@ pub(crate) struct Display {
     marks_bytes: usize,
     /// The widest ring this device could not build, less one (growth stops there).
     width_ceiling: u32,
+    /// The orientation asked for (the drawn one differs while `fallen_back`).
+    wanted: Orientation,
+    /// Drawing head-up because north-up was asked and the heading failed.
+    fallen_back: bool,
+    /// Own ship's movement, for true trails and true motion.
+    own: OwnMotion,
 }
 
 impl Display {
     pub(crate) fn new(setup: DisplaySetup) -> Self {
         Display {
+            wanted: setup.config.orientation,
+            fallen_back: false,
+            own: OwnMotion::default(),
             setup,
             ppi: None,
             pending: Vec::new(),
@@ -102,8 +119,14 @@ impl Display {
         self.ppi.as_mut()
     }
 
+    /// Own ship's velocity over ground from the log (true trails and true motion).
+    pub(crate) fn own_velocity(&mut self, t_s: f64, speed_mps: f64, course_deg: f64) {
+        self.own.velocity(t_s, speed_mps, course_deg);
+    }
+
     /// One sweep of the display's source (without its I/Q).
     pub(crate) fn push(&mut self, sweep: Sweep) -> Result<(), PpiError> {
+        self.own.advance(sweep.time_s);
         if !self.fit(&sweep)? {
             return Ok(());
         }
@@ -189,6 +212,7 @@ impl Display {
     fn rebuild(&mut self, config: PpiConfig) -> Result<(), PpiError> {
         self.flush()?;
         let mut ppi = self.build(config)?;
+        place_own_ship(&mut ppi, &mut self.own, self.up_deg);
         push_turned(&mut ppi, self.history.make_contiguous(), self.up_deg);
         if let Some(old) = &self.ppi {
             ppi.carry_counters(old.counters());
@@ -216,14 +240,20 @@ impl Display {
     }
 
     /// Draws the sweeps waiting; an error the GPU reported doing so.
-    pub(crate) fn flush(&mut self) -> Result<(), GpuError> {
+    pub(crate) fn flush(&mut self) -> Result<(), PpiError> {
+        if self.ppi.as_mut().is_some_and(|p| place_own_ship(p, &mut self.own, self.up_deg))
+            && let Some(config) = self.ppi.as_ref().map(|p| p.config().clone())
+        {
+            // True motion reset: the picture is drawn again around own ship's new place.
+            self.rebuild(config)?;
+        }
         let mut error = None;
         if let Some(ppi) = &mut self.ppi {
             push_turned(ppi, &self.pending, self.up_deg);
             error = ppi.take_error();
         }
         self.keep_drawn();
-        error.map_or(Ok(()), Err)
+        error.map_or(Ok(()), |e| Err(e.into()))
     }
 
     /// Records the sweeps waiting into the caller's encoder (see `Ppi::push_encoded`).
@@ -280,11 +310,71 @@ impl Display {
         if self.last_marks.is_empty() { &self.marks } else { &self.last_marks }
     }
 
+    /// The radar's range now (the last sound sweep's), metres.
+    pub(crate) fn radar_range_m(&self) -> Option<f32> {
+        self.radar_range.map(|(r, _)| r)
+    }
+
+    /// Whether the display draws head-up for want of the heading north-up needs.
+    pub(crate) fn fallen_back(&self) -> bool {
+        self.fallen_back
+    }
+
+    /// The display's settings as asked for: its orientation the one wanted, not the head-up
+    /// drawn while the heading has failed (a caller changing one setting passes this back).
+    pub(crate) fn asked_config(&self) -> Option<PpiConfig> {
+        self.ppi.as_ref().map(|p| PpiConfig { orientation: self.wanted, ..p.config().clone() })
+    }
+
+    /// Turns the fall-back to head-up on or off; off while fallen back, north-up is drawn
+    /// again (refusing heading-less sweeps).
+    pub(crate) fn set_auto_orientation(&mut self, on: bool) -> Result<(), PpiError> {
+        self.setup.auto_orientation = on;
+        if on || !self.fallen_back {
+            return Ok(());
+        }
+        self.fallen_back = false;
+        match self.asked_config() {
+            Some(config) => self.rebuild(config),
+            None => {
+                self.setup.config.orientation = self.wanted;
+                Ok(())
+            }
+        }
+    }
+
+    /// An admitted sweep's heading (its north; None without one): with `auto_orientation`,
+    /// north-up falls back to head-up when it fails and returns when it is back.
+    pub(crate) fn heading(&mut self, t_s: f64, north: Option<North>) -> Result<Option<HeadingChange>, PpiError> {
+        let has = north.is_some();
+        if !self.setup.auto_orientation || self.wanted != Orientation::NorthUp || has != self.fallen_back {
+            return Ok(None);
+        }
+        self.fallen_back = !has;
+        let drawn = if has { Orientation::NorthUp } else { Orientation::HeadUp };
+        match &self.ppi {
+            Some(ppi) => {
+                let config = PpiConfig { orientation: drawn, ..ppi.config().clone() };
+                self.rebuild(config)?;
+            }
+            None => self.setup.config.orientation = drawn,
+        }
+        Ok(Some(HeadingChange { t_s, lost: !has, drawn }))
+    }
+
     /// Builds the display again with `config` (its sample count kept), turned by `up_deg`,
-    /// and redraws what the history holds.
+    /// and redraws what the history holds. North-up asked while the heading has failed is
+    /// drawn head-up until it is back.
     pub(crate) fn reconfigure(&mut self, mut config: PpiConfig, up_deg: f64) -> Result<(), PpiError> {
         self.flush()?;
         self.up_deg = up_deg;
+        self.wanted = config.orientation;
+        if self.wanted != Orientation::NorthUp {
+            self.fallen_back = false;
+        }
+        if self.fallen_back {
+            config.orientation = Orientation::HeadUp;
+        }
         let Some(old) = &self.ppi else {
             // Before the first sweep: a range given now stands; otherwise the first sweep's.
             self.setup.range_from_input &= config.display_range_m == self.setup.config.display_range_m;
@@ -298,6 +388,18 @@ impl Display {
         }
         self.rebuild(config)
     }
+}
+
+/// Tells the display where own ship is (true trails, true motion; north-stabilised pictures
+/// only: head-up draws them relative); true when true motion was reset.
+fn place_own_ship(ppi: &mut Ppi, own: &mut OwnMotion, up_deg: f64) -> bool {
+    let motion = ppi.config().motion;
+    if motion == Motion::Relative || ppi.config().orientation != Orientation::NorthUp {
+        return false;
+    }
+    let (offsets, reset) = own.offsets(motion, &ppi.geometry(), up_deg);
+    ppi.set_motion(offsets.origin_px, offsets.ground_px);
+    reset
 }
 
 /// Draws sweeps, their headings turned by `up_deg` (copies only when it is not zero).

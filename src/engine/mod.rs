@@ -5,7 +5,9 @@
 //! radar's settings. The engine
 //!
 //! 1. admits the sweeps of the one source its display draws (`sources`), counting others;
-//! 2. gives a sweep without its own heading the compass's, while fresh (`HEADING_STALE_S`);
+//! 2. gives a sweep without its own heading the compass's, while fresh (`heading`: true, or
+//!    magnetic turned true by the variation, or said to be magnetic), and falls the display
+//!    back to head-up when the heading fails;
 //! 3. tracks the antenna's rotations (`rotation`: the only bow-pass detector there is);
 //! 4. feeds the Doppler processor (`doppler`): sweeps with I/Q, attitude, own ship's
 //!    velocity, the ends of scans;
@@ -45,12 +47,15 @@
 
 pub mod display;
 pub mod doppler;
+pub mod heading;
+mod own_motion;
 pub mod rotation;
 pub mod sources;
 pub mod tracking;
 
 pub use display::{DisplayBackend, DisplaySetup};
 pub use doppler::{DEFAULT_LEVER_ARM, DopplerSetup};
+pub use heading::{HEADING_STALE_S, HeadingChange, North};
 pub use rotation::{BowPass, RotationTracker};
 pub use sources::{SourceChoice, Sources};
 pub use tracking::{TrackSetup, TrackStage};
@@ -64,10 +69,6 @@ use crate::sweep::Sweep;
 use crate::track::{Alarm, TrackReport, tracker::ScanOutcome};
 use display::Display;
 use doppler::DopplerStage;
-
-/// How long a compass reading stands for the sweeps after it, seconds: a heading older than
-/// this is not used to draw north-up (the sweep is then refused as heading-less).
-pub const HEADING_STALE_S: f64 = 5.0;
 
 /// What an engine is built from.
 #[derive(Clone, Debug, Default)]
@@ -112,6 +113,8 @@ pub struct Step {
     pub tracks: Vec<TrackReport>,
     /// Alarms those scans raised.
     pub alarms: Vec<Alarm>,
+    /// The display fell back to head-up as the heading failed, or went back as it returned.
+    pub heading_change: Option<HeadingChange>,
 }
 
 impl Step {
@@ -126,8 +129,10 @@ impl Step {
 /// Own ship as the sensors last said.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Ownship {
-    /// Degrees true: the compass's, or the last sweep's own.
+    /// Degrees: the compass's, or the last sweep's own; from the north `north` says.
     pub heading_deg: Option<f64>,
+    /// The north the heading is from (magnetic only when no variation is known).
+    pub north: Option<North>,
     /// Course over ground, degrees true.
     pub course_deg: Option<f64>,
     /// Speed over ground, m/s.
@@ -141,13 +146,15 @@ pub struct Engine {
     sources: Sources,
     rotation: RotationTracker,
     ownship: Ownship,
-    /// The last compass reading: (time, degrees true).
-    compass: Option<(f64, f64)>,
+    /// The heading readings sweeps without their own get theirs from.
+    compass: heading::Compass,
     /// The last log reading: (time, speed m/s, course degrees true).
     log: Option<(f64, f64, f64)>,
     doppler: DopplerStage,
     tracking: Option<TrackStage>,
     display: Option<Display>,
+    /// Sweeps before this time are not drawn (`draw_from`).
+    draw_from_s: f64,
 }
 
 impl Engine {
@@ -157,12 +164,20 @@ impl Engine {
             sources: Sources::new(config.source),
             rotation: RotationTracker::new(),
             ownship: Ownship::default(),
-            compass: None,
+            compass: heading::Compass::default(),
             log: None,
             doppler: DopplerStage::new(config.doppler, config.doppler_gpu),
             tracking: config.tracking.map(TrackStage::new),
             display: None,
+            draw_from_s: f64::NEG_INFINITY,
         }
+    }
+
+    /// Draws only sweeps at or after `t_s`: those before are admitted as ever (sources are
+    /// lettered, rotations counted, Doppler and tracking fed) but not drawn, for a caller
+    /// drawing a chosen span of a file (`render`'s complete rotations).
+    pub fn draw_from(&mut self, t_s: f64) {
+        self.draw_from_s = t_s;
     }
 
     /// The engine with a display, built as `setup` says at the first sweep drawn.
@@ -176,18 +191,25 @@ impl Engine {
         match event {
             Event::Sweep(sweep) => return self.sweep(sweep),
             Event::Heading { t_s, degrees } => {
-                self.compass = Some((t_s, degrees));
+                self.compass.true_heading(t_s, degrees);
                 self.ownship.heading_deg = Some(degrees);
+                self.ownship.north = Some(North::True);
                 if let Some(t) = &mut self.tracking {
                     t.tracker_mut().own_mut().heading_deg = Some(degrees);
                 }
             }
+            // The tracker's own ship takes headings from the sweeps, once filled (true or not).
+            Event::MagneticHeading { t_s, degrees } => self.compass.magnetic_heading(t_s, degrees),
+            Event::Variation { degrees, .. } => self.compass.variation(degrees),
             Event::Attitude(a) => self.doppler.attitude(a),
             Event::Velocity { t_s, speed_mps, course_deg } => {
                 self.ownship.speed_mps = Some(speed_mps);
                 self.ownship.course_deg = Some(course_deg);
                 self.log = Some((t_s, speed_mps, course_deg));
                 self.doppler.ownship(speed_mps, course_deg);
+                if let Some(d) = &mut self.display {
+                    d.own_velocity(t_s, speed_mps, course_deg);
+                }
                 if let Some(t) = &mut self.tracking {
                     t.tracker_mut().own_mut().velocity(t_s, speed_mps, course_deg);
                 }
@@ -217,7 +239,7 @@ impl Engine {
                     return Ok(Step::default());
                 }
                 let mut step = Step { admitted: true, ..Default::default() };
-                step.bow = self.track(s, &mut step)?;
+                step.bow = self.track(s, None, &mut step)?;
                 Ok(step)
             }
             other => self.push(other.clone()),
@@ -228,14 +250,12 @@ impl Engine {
         if !self.sources.admit(sweep.source) {
             return Ok(Step::default());
         }
-        if sweep.heading_deg.is_none() {
-            sweep.heading_deg = self
-                .compass
-                .filter(|(t, _)| sweep.time_s - t <= HEADING_STALE_S && sweep.time_s >= *t)
-                .map(|(_, h)| h as f32);
-        }
+        let north = self.compass.fill(&mut sweep);
         let mut step = Step { admitted: true, ..Default::default() };
-        step.bow = self.track(&sweep, &mut step)?;
+        if let Some(d) = &mut self.display {
+            step.heading_change = d.heading(sweep.time_s, north)?;
+        }
+        step.bow = self.track(&sweep, north, &mut step)?;
         step.rows = self.doppler.sweep(&sweep).map_err(EngineError::Doppler)?;
         if let Some(t) = &mut self.tracking {
             let joined = t.rows(&step.rows, &self.doppler);
@@ -243,7 +263,9 @@ impl Engine {
             let closed = t.sweep(&sweep, &self.doppler);
             step.add(closed);
         }
-        if let Some(d) = &mut self.display {
+        if let Some(d) = &mut self.display
+            && sweep.time_s >= self.draw_from_s
+        {
             sweep.iq = None;
             d.push(sweep)?;
         }
@@ -252,9 +274,10 @@ impl Engine {
 
     /// Own ship's heading and the rotation from an admitted sweep; at a pass of the bow the
     /// Doppler and tracking scans end and the display starts its next rotation.
-    fn track(&mut self, sweep: &Sweep, step: &mut Step) -> Result<Option<BowPass>, EngineError> {
+    fn track(&mut self, sweep: &Sweep, north: Option<North>, step: &mut Step) -> Result<Option<BowPass>, EngineError> {
         if let Some(h) = sweep.heading_deg {
             self.ownship.heading_deg = Some(h as f64);
+            self.ownship.north = Some(north.unwrap_or(North::True));
             if let Some(t) = &mut self.tracking {
                 t.tracker_mut().own_mut().heading_deg = Some(h as f64);
             }
@@ -337,6 +360,32 @@ impl Engine {
     pub fn reconfigure_display(&mut self, config: PpiConfig, up_deg: f64) -> Result<(), EngineError> {
         match &mut self.display {
             Some(d) => Ok(d.reconfigure(config, up_deg)?),
+            None => Err(EngineError::NoDisplay),
+        }
+    }
+
+    /// The range the radar is set to now (its last sound sweep's), metres: what a display
+    /// states beside its own range scale.
+    pub fn radar_range_m(&self) -> Option<f32> {
+        self.display.as_ref()?.radar_range_m()
+    }
+
+    /// Whether the display draws head-up because north-up was asked and the heading failed.
+    pub fn heading_failed(&self) -> bool {
+        self.display.as_ref().is_some_and(|d| d.fallen_back())
+    }
+
+    /// The display's settings as asked for (`display().config()` is what is drawn: head-up
+    /// while the heading has failed): the base for a change passed to `reconfigure_display`.
+    pub fn display_settings(&self) -> Option<PpiConfig> {
+        self.display.as_ref()?.asked_config()
+    }
+
+    /// Whether north-up falls back to head-up while the heading has failed (see
+    /// `DisplaySetup::auto_orientation`).
+    pub fn set_auto_orientation(&mut self, on: bool) -> Result<(), EngineError> {
+        match &mut self.display {
+            Some(d) => Ok(d.set_auto_orientation(on)?),
             None => Err(EngineError::NoDisplay),
         }
     }

@@ -1,10 +1,10 @@
 //! The long-lived GPU resources and the encoding of one batch.
 //!
-//! Created once per display: the three pipelines, the raw and despeckled sweep rings, the
-//! angle-sorted pixel table, the raster words and the display texture. Per batch only the new
-//! sweeps, their despeckle jobs and the sector list are uploaded (a few KiB), then one compute
-//! pass runs despeckle and, for each dispatch group, scan_convert (which also paints the
-//! texture). wgpu orders dispatches within a pass, which is what lets a later group overwrite
+//! Created once per display: the pipelines, the raw and despeckled sweep rings, the tiled
+//! pixel table, the raster words and the display texture. Per batch only the new sweeps, their
+//! despeckle jobs, the sector list and the tile list are uploaded (a few KiB), then one compute
+//! pass runs despeckle and, for each dispatch group, scan_convert over the group's tiles
+//! (which also paints the texture). wgpu orders dispatches within a pass, which is what lets a later group overwrite
 //! an earlier one. colorize runs only after a palette change.
 
 use std::num::NonZeroU64;
@@ -12,7 +12,9 @@ use std::num::NonZeroU64;
 use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
-use crate::layout::{Chunk, DespeckleJob, Group, Params, Sector, WORKGROUP};
+use crate::layout::{
+    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, Params, Sector, TileWork, WORKGROUP,
+};
 use crate::plan::{BatchPlan, Planner};
 use crate::raster::PixelTable;
 use bytemuck::{bytes_of, cast_slice};
@@ -27,7 +29,7 @@ enum Target {
     Raw,
     Jobs,
     Sectors,
-    Chunks,
+    Tiles,
     Groups,
     Palette,
 }
@@ -41,12 +43,14 @@ pub struct GpuBackend {
     size: u32,
     max_jobs: u32,
     max_sectors: u32,
-    max_chunks: u32,
+    max_tiles: u32,
+    /// Tiles across and down the raster: colorize's grid of workgroups.
+    grid: (u32, u32),
     group_stride: u64,
     raw: wgpu::Buffer,
     jobs: wgpu::Buffer,
     sectors: wgpu::Buffer,
-    chunks: wgpu::Buffer,
+    tiles: wgpu::Buffer,
     groups: wgpu::Buffer,
     despeckled: wgpu::Buffer,
     raster: wgpu::Buffer,
@@ -56,6 +60,7 @@ pub struct GpuBackend {
     despeckle: (wgpu::ComputePipeline, wgpu::BindGroup),
     scan_convert: (wgpu::ComputePipeline, wgpu::BindGroup),
     colorize: (wgpu::ComputePipeline, wgpu::BindGroup),
+    motion: (wgpu::ComputePipeline, wgpu::BindGroup),
     /// The first error the device reported while drawing, until taken.
     error: Option<GpuError>,
     /// Batches were recorded into a caller's encoder: their upload buffers come back at the
@@ -73,8 +78,9 @@ fn check_limits(device: &wgpu::Device, params: &Params, ring: u32, table: &Pixel
         )));
     }
     let words = |n: u64| n * 4;
+    // The raster, and the ground memory of the same size.
     check_binding(device, "the raster", words(params.size as u64 * params.size as u64))?;
-    check_binding(device, "the pixel table", std::mem::size_of_val(&table.entries[..]) as u64)?;
+    check_binding(device, "the pixel table", std::mem::size_of_val(&table.angles[..]) as u64)?;
     check_binding(device, "the despeckled sweep ring", words(ring as u64 * params.rings as u64))?;
     check_binding(device, "the raw sweep ring", words(ring as u64 * params.sweep_words as u64))
 }
@@ -153,6 +159,16 @@ pub(crate) fn storage_buffer(device: &wgpu::Device, label: &str, contents: &[u8]
     })
 }
 
+/// A uniform buffer the staging belt fills.
+fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 pub(crate) fn image_texture(device: &wgpu::Device, size: u32) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some("ppi image"),
@@ -185,9 +201,9 @@ impl GpuBackend {
         let device = &ctx.device;
         let size = params.size;
         let max_jobs = max_batch + 1;
-        // Each sweep yields at most two no-data runs and two drawn runs (at the 0° seam).
-        let max_sectors = 4 * max_batch + 4;
-        let max_chunks = Planner::chunk_capacity(table);
+        let max_sectors = Planner::sector_capacity(max_batch);
+        let max_tiles = Planner::tile_capacity(table);
+        let max_dispatches = Planner::dispatch_capacity(max_batch, table);
         let group_stride = device.limits().min_uniform_buffer_offset_alignment.max(16) as u64;
 
         let params_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -198,25 +214,30 @@ impl GpuBackend {
         let zeros = |n: usize| vec![0u8; n.max(4)];
         let raw = storage_buffer(device, "raw ring", &zeros((ring_capacity * params.sweep_words * 4) as usize));
         let despeckled = storage_buffer(device, "despeckled ring", &zeros((ring_capacity * params.rings * 4) as usize));
-        let jobs = storage_buffer(device, "jobs", &zeros(max_jobs as usize * size_of::<DespeckleJob>()));
-        let sectors = storage_buffer(device, "sectors", &zeros(max_sectors as usize * size_of::<Sector>()));
+        // Whole windows, so the last one's binding stays inside the buffer.
+        let job_windows = max_jobs.div_ceil(DESPECKLE_JOBS) as u64;
+        let jobs =
+            uniform_buffer(device, "jobs", job_windows * (DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()) as u64);
+        let sectors = uniform_buffer(device, "sectors", max_sectors as u64 * size_of::<Sector>() as u64);
         let groups = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("groups"),
-            size: group_stride * max_sectors as u64,
+            size: group_stride * max_dispatches as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let chunks = storage_buffer(device, "chunks", &zeros(max_chunks as usize * size_of::<Chunk>()));
-        let table_buf = storage_buffer(device, "pixel table", cast_slice(&table.entries));
+        let tiles = uniform_buffer(device, "tiles", max_tiles as u64 * size_of::<TileWork>() as u64);
+        let table_buf = storage_buffer(device, "pixel table", cast_slice(&table.angles));
         let raster = storage_buffer(device, "raster", &zeros((size * size * 4) as usize));
+        let ground = storage_buffer(device, "ground memory", &zeros(crate::layout::ground_words(&params) * 4));
         let palette_buf = storage_buffer(device, "palette", cast_slice(palette));
         let texture = image_texture(device, size);
         let view = texture.create_view(&Default::default());
-        let group_binding = || {
+        // Uniform windows at each dispatch's dynamic offsets.
+        let window = |buffer, bytes: usize| {
             wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                buffer: &groups,
+                buffer,
                 offset: 0,
-                size: NonZeroU64::new(size_of::<Group>() as u64),
+                size: NonZeroU64::new(bytes as u64),
             })
         };
 
@@ -225,13 +246,13 @@ impl GpuBackend {
             "despeckle",
             &[
                 layout_entry(0, uniform(false)),
-                layout_entry(1, storage(true)),
+                layout_entry(1, uniform(true)),
                 layout_entry(2, storage(true)),
                 layout_entry(3, storage(false)),
             ],
             vec![
                 params_buf.as_entire_binding(),
-                jobs.as_entire_binding(),
+                window(&jobs, DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()),
                 raw.as_entire_binding(),
                 despeckled.as_entire_binding(),
             ],
@@ -242,22 +263,24 @@ impl GpuBackend {
             &[
                 layout_entry(0, uniform(false)),
                 layout_entry(1, uniform(true)),
-                layout_entry(2, storage(true)),
-                layout_entry(3, storage(true)),
+                layout_entry(2, uniform(true)),
+                layout_entry(3, uniform(true)),
                 layout_entry(4, storage(true)),
                 layout_entry(5, storage(true)),
                 layout_entry(6, storage(false)),
+                layout_entry(7, storage(false)),
                 layout_entry(8, storage(true)),
                 layout_entry(9, image_binding()),
             ],
             vec![
                 params_buf.as_entire_binding(),
-                group_binding(),
-                sectors.as_entire_binding(),
-                chunks.as_entire_binding(),
+                window(&groups, size_of::<Group>()),
+                window(&sectors, GROUP_SECTORS as usize * size_of::<Sector>()),
+                window(&tiles, DISPATCH_TILES as usize * size_of::<TileWork>()),
                 table_buf.as_entire_binding(),
                 despeckled.as_entire_binding(),
                 raster.as_entire_binding(),
+                ground.as_entire_binding(),
                 palette_buf.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&view),
             ],
@@ -267,9 +290,6 @@ impl GpuBackend {
             "colorize",
             &[
                 layout_entry(0, uniform(false)),
-                layout_entry(1, uniform(true)),
-                layout_entry(2, storage(true)),
-                layout_entry(3, storage(true)),
                 layout_entry(4, storage(true)),
                 layout_entry(6, storage(true)),
                 layout_entry(8, storage(true)),
@@ -277,11 +297,26 @@ impl GpuBackend {
             ],
             vec![
                 params_buf.as_entire_binding(),
-                group_binding(),
-                sectors.as_entire_binding(),
-                chunks.as_entire_binding(),
                 table_buf.as_entire_binding(),
                 raster.as_entire_binding(),
+                palette_buf.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&view),
+            ],
+        );
+        let motion = pipeline(
+            ctx,
+            "motion",
+            &[
+                layout_entry(0, uniform(false)),
+                layout_entry(6, storage(false)),
+                layout_entry(7, storage(false)),
+                layout_entry(8, storage(true)),
+                layout_entry(9, image_binding()),
+            ],
+            vec![
+                params_buf.as_entire_binding(),
+                raster.as_entire_binding(),
+                ground.as_entire_binding(),
                 palette_buf.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&view),
             ],
@@ -295,12 +330,13 @@ impl GpuBackend {
             size,
             max_jobs,
             max_sectors,
-            max_chunks,
+            max_tiles,
+            grid: table.grid(),
             group_stride,
             raw,
             jobs,
             sectors,
-            chunks,
+            tiles,
             groups,
             despeckled,
             raster,
@@ -310,6 +346,7 @@ impl GpuBackend {
             despeckle,
             scan_convert,
             colorize,
+            motion,
             error: None,
             recall_pending: false,
         };
@@ -370,7 +407,7 @@ impl GpuBackend {
         assert!(
             plan.jobs.len() as u32 <= self.max_jobs
                 && plan.sectors.len() as u32 <= self.max_sectors
-                && plan.chunks.len() as u32 <= self.max_chunks,
+                && plan.tiles.len() as u32 <= self.max_tiles,
             "planner bounds"
         );
         let bytes = self.params.sweep_words as u64 * 4;
@@ -382,20 +419,24 @@ impl GpuBackend {
         {
             let mut pass = encoder
                 .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("batch"), timestamp_writes: None });
-            if !plan.jobs.is_empty() {
+            for (k, window) in plan.jobs.chunks(DESPECKLE_JOBS as usize).enumerate() {
+                let offset = (k * DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()) as u32;
                 pass.set_pipeline(&self.despeckle.0);
-                pass.set_bind_group(0, &self.despeckle.1, &[]);
-                pass.dispatch_workgroups(self.params.rings.div_ceil(WORKGROUP), plan.jobs.len() as u32, 1);
+                pass.set_bind_group(0, &self.despeckle.1, &[offset]);
+                pass.dispatch_workgroups(self.params.rings.div_ceil(WORKGROUP), window.len() as u32, 1);
             }
             for (i, g) in plan.groups.iter().enumerate() {
-                let offset = [(i as u64 * self.group_stride) as u32];
-                let (x, y) = g.workgroups();
-                if x == 0 {
+                let offset = [
+                    (i as u64 * self.group_stride) as u32,
+                    g.first_sector * size_of::<Sector>() as u32,
+                    g.first_tile * size_of::<TileWork>() as u32,
+                ];
+                if g.tile_count == 0 {
                     continue;
                 }
                 pass.set_pipeline(&self.scan_convert.0);
                 pass.set_bind_group(0, &self.scan_convert.1, &offset);
-                pass.dispatch_workgroups(x, y, 1);
+                pass.dispatch_workgroups(g.tile_count, 1, 1);
             }
         }
     }
@@ -406,25 +447,44 @@ impl GpuBackend {
         self.queue.write_buffer(&self.params_buf, 0, bytes_of(&params));
     }
 
-    /// Recolours with a plan from `Planner::whole_table` after a palette upload (colorize only).
-    pub fn recolor(&mut self, palette: &[u32], plan: &BatchPlan) {
+    /// Own ship moved (the params' offsets changed): the motion pass, before the next batch.
+    pub fn moved(&mut self, params: Params) {
+        self.set_params(params);
         let device = self.device.clone();
-        if let Err(e) = scoped(&device, "recolouring", || self.encode_recolor(palette, plan)) {
+        let result = scoped(&device, "moving own ship", || {
+            let mut encoder = self.begin("motion");
+            {
+                let mut pass = encoder
+                    .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("motion"), timestamp_writes: None });
+                pass.set_pipeline(&self.motion.0);
+                pass.set_bind_group(0, &self.motion.1, &[]);
+                let n = self.size.div_ceil(16);
+                pass.dispatch_workgroups(n, n, 1);
+            }
+            self.submit(encoder);
+        });
+        if let Err(e) = result {
             self.error.get_or_insert(e);
         }
     }
 
-    fn encode_recolor(&mut self, palette: &[u32], plan: &BatchPlan) {
+    /// Uploads a palette and repaints every pixel with it (colorize only).
+    pub fn recolor(&mut self, palette: &[u32]) {
+        let device = self.device.clone();
+        if let Err(e) = scoped(&device, "recolouring", || self.encode_recolor(palette)) {
+            self.error.get_or_insert(e);
+        }
+    }
+
+    fn encode_recolor(&mut self, palette: &[u32]) {
         let mut encoder = self.begin("recolor");
         self.stage(&mut encoder, Target::Palette, 0, cast_slice(palette));
-        self.stage_sectors(&mut encoder, plan);
         {
             let mut pass = encoder
                 .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("recolor"), timestamp_writes: None });
-            let (x, y) = plan.groups[0].workgroups();
             pass.set_pipeline(&self.colorize.0);
-            pass.set_bind_group(0, &self.colorize.1, &[0]);
-            pass.dispatch_workgroups(x, y, 1);
+            pass.set_bind_group(0, &self.colorize.1, &[]);
+            pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
         }
         self.submit(encoder);
     }
@@ -453,17 +513,17 @@ impl GpuBackend {
             Target::Raw => &self.raw,
             Target::Jobs => &self.jobs,
             Target::Sectors => &self.sectors,
-            Target::Chunks => &self.chunks,
+            Target::Tiles => &self.tiles,
             Target::Groups => &self.groups,
             Target::Palette => &self.palette,
         };
         self.belt.write_buffer(encoder, buffer, offset, size).copy_from_slice(data);
     }
 
-    /// The sector, chunk and group lists of a plan (each group at its dynamic-offset stride).
+    /// The sector, tile and group lists of a plan (each group at its dynamic-offset stride).
     fn stage_sectors(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &BatchPlan) {
         self.stage(encoder, Target::Sectors, 0, cast_slice(&plan.sectors));
-        self.stage(encoder, Target::Chunks, 0, cast_slice(&plan.chunks));
+        self.stage(encoder, Target::Tiles, 0, cast_slice(&plan.tiles));
         let mut staged = vec![0u8; self.group_stride as usize * plan.groups.len()];
         for (i, g) in plan.groups.iter().enumerate() {
             let at = i * self.group_stride as usize;

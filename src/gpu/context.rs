@@ -142,6 +142,12 @@ impl GpuContext {
             .clone()
     }
 
+    /// Whether the adapter is a software rasteriser on the CPU (lavapipe/llvmpipe, WARP,
+    /// SwiftShader all say `DeviceType::Cpu`).
+    pub fn is_software(&self) -> bool {
+        self.adapter_info.device_type == wgpu::DeviceType::Cpu
+    }
+
     /// One line naming the adapter, its backend and driver.
     pub fn describe(&self) -> String {
         let i = &self.adapter_info;

@@ -12,6 +12,7 @@ pub const STAGES: &[(&str, &str)] = &[
     ("despeckle", include_str!("../../shaders/despeckle.wgsl")),
     ("scan_convert", include_str!("../../shaders/scan_convert.wgsl")),
     ("colorize", include_str!("../../shaders/colorize.wgsl")),
+    ("motion", include_str!("../../shaders/motion.wgsl")),
     ("full_redraw", include_str!("../../shaders/full_redraw.wgsl")),
     ("pulse_pair", include_str!("../../shaders/pulse_pair.wgsl")),
 ];
@@ -19,8 +20,9 @@ pub const STAGES: &[(&str, &str)] = &[
 /// Files that stages import.
 pub const IMPORTS: &[(&str, &str)] = &[
     ("common", include_str!("../../shaders/common.wgsl")),
-    ("chunk", include_str!("../../shaders/chunk.wgsl")),
+    ("tile", include_str!("../../shaders/tile.wgsl")),
     ("paint", include_str!("../../shaders/paint.wgsl")),
+    ("place", include_str!("../../shaders/place.wgsl")),
 ];
 
 /// The full source of a stage, imports expanded.

@@ -50,7 +50,7 @@ impl IngestStats {
         }
         if self.navico_spokes + self.navico_bad > 0 {
             let magnetic = if self.navico_magnetic > 0 {
-                format!(", {} with magnetic heading drawn as given (variation unknown)", self.navico_magnetic)
+                format!(", {} with a magnetic heading (made true with the variation when known)", self.navico_magnetic)
             } else {
                 String::new()
             };
@@ -102,12 +102,37 @@ pub struct Decoder {
     asterix: asterix::Decoder,
     signs: AttitudeSigns,
     messages: Vec<Message>,
+    /// The last magnetic heading passed on: (time, degrees).
+    last_magnetic: Option<(f64, f32)>,
 }
+
+/// Seconds between readings of an unchanged magnetic spoke heading (well inside the time a
+/// heading stands for, `engine::HEADING_STALE_S`).
+const MAGNETIC_EVERY_S: f64 = 0.5;
 
 impl Decoder {
     /// A decoder reading attitude sentences with these sign factors.
     pub fn new(signs: AttitudeSigns) -> Self {
-        Decoder { stats: IngestStats::default(), asterix: asterix::Decoder::new(), signs, messages: Vec::new() }
+        Decoder {
+            stats: IngestStats::default(),
+            asterix: asterix::Decoder::new(),
+            signs,
+            messages: Vec::new(),
+            last_magnetic: None,
+        }
+    }
+
+    /// A spoke's heading flagged magnetic, as the compass reading it is (the engine turns it
+    /// true when the variation is known, else draws it labelled magnetic), never as a true
+    /// heading: one reading when it changes, and at least every `MAGNETIC_EVERY_S`.
+    fn magnetic_reading(&mut self, spoke: &navico::Spoke) -> Option<Event> {
+        let degrees = spoke.sweep.heading_deg.filter(|_| spoke.heading_true == Some(false))?;
+        let t_s = spoke.sweep.time_s;
+        if self.last_magnetic.is_some_and(|(at, h)| h == degrees && t_s >= at && t_s - at < MAGNETIC_EVERY_S) {
+            return None;
+        }
+        self.last_magnetic = Some((t_s, degrees));
+        Some(Event::MagneticHeading { t_s, degrees: degrees as f64 })
     }
 
     /// One datagram received at `time_s`, sent to `source` (its sweeps carry it).
@@ -118,7 +143,11 @@ impl Decoder {
             self.stats.navico_spokes += spokes.len() as u64;
             self.stats.navico_magnetic += spokes.iter().filter(|s| s.heading_true == Some(false)).count() as u64;
             self.stats.navico_bad += bad as u64;
-            out.extend(spokes.into_iter().map(|s| Event::Sweep(Sweep { source, ..s.sweep })));
+            for spoke in spokes {
+                out.extend(self.magnetic_reading(&spoke));
+                let heading_deg = spoke.sweep.heading_deg.filter(|_| spoke.heading_true != Some(false));
+                out.push(Event::Sweep(Sweep { source, heading_deg, ..spoke.sweep }));
+            }
         } else if asterix::looks_like_cat240(payload) {
             self.messages.clear();
             self.asterix.decode(payload, &mut self.messages);

@@ -51,6 +51,8 @@ pub enum Reading {
         lat_deg: f64,
         /// Longitude, degrees east.
         lon_deg: f64,
+        /// Magnetic variation, degrees east, when the sentence gives it.
+        variation_deg: Option<f64>,
     },
     /// Own ship's position fix.
     Position {
@@ -166,7 +168,8 @@ pub fn parse_line(line: &str, signs: &AttitudeSigns) -> Result<Reading, Refused>
                     let fixed = r.status_of_fix != nmea::sentences::rmc::RmcStatusOfFix::Invalid;
                     Ok(match (r.lat, r.lon) {
                         (Some(lat_deg), Some(lon_deg)) if fixed && lat_deg.abs() <= 90.0 && lon_deg.abs() <= 180.0 => {
-                            Reading::Fix { speed_kn, course_deg, lat_deg, lon_deg }
+                            let variation_deg = r.magnetic_variation.map(f64::from).filter(|v| v.abs() <= 180.0);
+                            Reading::Fix { speed_kn, course_deg, lat_deg, lon_deg, variation_deg }
                         }
                         _ => Reading::Velocity { speed_kn, course_deg },
                     })
@@ -274,9 +277,9 @@ pub fn readings(text: &str, signs: &AttitudeSigns) -> (Vec<Reading>, NmeaStats) 
     (out, stats)
 }
 
-/// What a reading received at `t_s` says to the pipeline: a true heading, own ship's velocity
-/// (m/s), or attitude (a sentence without pitch, HRM, gives pitch 0). Magnetic headings and
-/// rates of turn are not used for drawing or compensation.
+/// What a reading received at `t_s` says to the pipeline: a true or magnetic heading, own
+/// ship's velocity (m/s), or attitude (a sentence without pitch, HRM, gives pitch 0). Rates of
+/// turn are not used for drawing or compensation.
 pub fn event(reading: Reading, t_s: f64) -> Option<Event> {
     match reading {
         Reading::Heading { degrees, true_north: true } => Some(Event::Heading { t_s, degrees }),
@@ -288,7 +291,8 @@ pub fn event(reading: Reading, t_s: f64) -> Option<Event> {
         }
         Reading::Position { lat_deg, lon_deg } => Some(Event::Position { t_s, lat_deg, lon_deg }),
         Reading::Fix { speed_kn, course_deg, .. } => event(Reading::Velocity { speed_kn, course_deg }, t_s),
-        Reading::Heading { true_north: false, .. } | Reading::RateOfTurn { .. } => None,
+        Reading::Heading { degrees, true_north: false } => Some(Event::MagneticHeading { t_s, degrees }),
+        Reading::RateOfTurn { .. } => None,
     }
 }
 
@@ -299,13 +303,17 @@ pub fn datagram_events(text: &str, t_s: f64, signs: &AttitudeSigns, stats: &mut 
     out.extend(read.into_iter().flat_map(|r| events(r, t_s)));
 }
 
-/// What a reading says as events: `event`'s one, and an RMC's position after its velocity.
+/// What a reading says as events: `event`'s one, and an RMC's position and magnetic
+/// variation after its velocity.
 pub fn events(reading: Reading, t_s: f64) -> impl Iterator<Item = Event> {
-    let position = match reading {
-        Reading::Fix { lat_deg, lon_deg, .. } => Some(Event::Position { t_s, lat_deg, lon_deg }),
-        _ => None,
+    let (position, variation) = match reading {
+        Reading::Fix { lat_deg, lon_deg, variation_deg, .. } => (
+            Some(Event::Position { t_s, lat_deg, lon_deg }),
+            variation_deg.map(|degrees| Event::Variation { t_s, degrees }),
+        ),
+        _ => (None, None),
     };
-    event(reading, t_s).into_iter().chain(position)
+    event(reading, t_s).into_iter().chain(position).chain(variation)
 }
 
 /// The events of an NMEA log file (see `LogParser`).
@@ -399,16 +407,19 @@ fn gll(t_s: f64, lat: f64, lon: f64) -> String {
     format!("GPGLL,{la},{ns},{lo},{ew},{},A,A", time_of_day(t_s))
 }
 
-/// The sentences that carry an event (HDT, VTG, GLL, Furuno attitude), for writing captures.
+/// The sentences that carry an event (HDT, HDG, VTG, GLL, Furuno attitude), for writing
+/// captures. A variation alone has no sentence of its own (RMC needs a fix): it is not carried.
 pub fn event_sentence(e: &Event) -> Option<String> {
     match e {
         Event::Heading { degrees, .. } => Some(sentence(&format!("HEHDT,{degrees:.2},T"))),
+        // HDG without deviation or variation: read back as a magnetic heading.
+        Event::MagneticHeading { degrees, .. } => Some(sentence(&format!("HCHDG,{degrees:.2},,,,"))),
         Event::Velocity { speed_mps, course_deg, .. } => {
             let kn = speed_mps * 3600.0 / 1852.0;
             Some(sentence(&format!("GPVTG,{course_deg:.2},T,,M,{kn:.3},N,{:.3},K,A", kn * 1.852)))
         }
         Event::Attitude(a) => Some(sentence(&format!("PFEC,GPatt,,{:.3},{:.3}", a.pitch_deg, a.roll_deg))),
         Event::Position { t_s, lat_deg, lon_deg } => Some(sentence(&gll(*t_s, *lat_deg, *lon_deg))),
-        Event::Sweep(_) | Event::Radar(_) => None,
+        Event::Sweep(_) | Event::Radar(_) | Event::Variation { .. } => None,
     }
 }

@@ -17,6 +17,9 @@
 //! kind 5  radar:    f64 time · f64 frequency Hz · f64 PRF Hz · f64 beamwidth degrees
 //! kind 6  source:   u8 has address (0/1) · u8 ipv4[4] · u16 port — the stream the sweeps
 //!                   after it came from (none before the first such record)
+//! kind 7  position: f64 time · f64 latitude · f64 longitude (degrees)
+//! kind 8  magnetic heading: f64 time · f64 degrees magnetic
+//! kind 9  variation: f64 time · f64 degrees east
 //! ```
 //!
 //! A reader skips (and counts) record kinds it does not know, so later minor additions stay
@@ -47,6 +50,8 @@ const VELOCITY: u8 = 4;
 const RADAR: u8 = 5;
 const SOURCE: u8 = 6;
 const POSITION: u8 = 7;
+const MAGNETIC_HEADING: u8 = 8;
+const VARIATION: u8 = 9;
 const FLAG_IQ: u8 = 1;
 const FLAG_MARKS: u8 = 2;
 /// Largest record accepted: a sweep of 65 536 samples with I/Q and marks fits.
@@ -123,6 +128,18 @@ impl<W: Write> Writer<W> {
                     b.extend_from_slice(&v.to_le_bytes());
                 }
                 HEADING
+            }
+            Event::MagneticHeading { t_s, degrees } => {
+                for v in [*t_s, *degrees] {
+                    b.extend_from_slice(&v.to_le_bytes());
+                }
+                MAGNETIC_HEADING
+            }
+            Event::Variation { t_s, degrees } => {
+                for v in [*t_s, *degrees] {
+                    b.extend_from_slice(&v.to_le_bytes());
+                }
+                VARIATION
             }
             Event::Velocity { t_s, speed_mps, course_deg } => {
                 for v in [*t_s, *speed_mps, *course_deg] {
@@ -454,6 +471,8 @@ fn decode(kind: u8, payload: &[u8]) -> Decoded {
         SWEEP => sweep(&mut f).map(Event::Sweep),
         ATTITUDE => (|| Some(Event::Attitude(Attitude { t_s: f.f64()?, roll_deg: f.f64()?, pitch_deg: f.f64()? })))(),
         HEADING => (|| Some(Event::Heading { t_s: f.f64()?, degrees: f.f64()? }))(),
+        MAGNETIC_HEADING => (|| Some(Event::MagneticHeading { t_s: f.f64()?, degrees: f.f64()? }))(),
+        VARIATION => (|| Some(Event::Variation { t_s: f.f64()?, degrees: f.f64()? }))(),
         VELOCITY => (|| Some(Event::Velocity { t_s: f.f64()?, speed_mps: f.f64()?, course_deg: f.f64()? }))(),
         POSITION => (|| Some(Event::Position { t_s: f.f64()?, lat_deg: f.f64()?, lon_deg: f.f64()? }))(),
         RADAR => (|| {
@@ -469,7 +488,10 @@ fn decode(kind: u8, payload: &[u8]) -> Decoded {
     let finite = |e: &Event| match e {
         Event::Sweep(_) => true,
         Event::Attitude(a) => [a.t_s, a.roll_deg, a.pitch_deg].iter().all(|v| v.is_finite()),
-        Event::Heading { t_s, degrees } => t_s.is_finite() && degrees.is_finite(),
+        Event::Heading { t_s, degrees } | Event::MagneticHeading { t_s, degrees } => {
+            t_s.is_finite() && degrees.is_finite()
+        }
+        Event::Variation { t_s, degrees } => t_s.is_finite() && degrees.abs() <= 180.0,
         Event::Velocity { t_s, speed_mps, course_deg } => [*t_s, *speed_mps, *course_deg].iter().all(|v| v.is_finite()),
         Event::Position { t_s, lat_deg, lon_deg } => t_s.is_finite() && lat_deg.abs() <= 90.0 && lon_deg.abs() <= 180.0,
         Event::Radar(r) => {

@@ -7,6 +7,7 @@ use super::common;
 
 use common::{flat, small_config};
 use radar_ppi::cpu::despeckle::despeckle;
+use radar_ppi::cpu::words::Words;
 use radar_ppi::layout::{DespeckleJob, NO_SLOT, Params, RASTER_VALID};
 use radar_ppi::plan::pack_samples;
 use radar_ppi::raster::{RasterGeometry, deg_to_fixed, fixed_to_deg};
@@ -19,14 +20,14 @@ fn despeckle_one(samples: &[u8], threshold: u32, n1: u32, n2: u32) -> Vec<u32> {
     config.despeckle.n2 = n2;
     // One ring per sample (scale 1): the output is the despeckled sweep itself.
     let params = Params { rings: samples.len() as u32, ..radar_ppi::ppi::params(&config) };
-    let mut out = vec![0; samples.len()];
+    let out = Words::zeroed(samples.len());
     despeckle(
         &params,
-        &[DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: NO_SLOT, scale: 1.0 }],
+        &[DespeckleJob::new(0, NO_SLOT, NO_SLOT, 1.0, samples.len() as u32)],
         &pack_samples(samples),
-        &mut out,
+        &out,
     );
-    out
+    out.to_vec()
 }
 
 #[test]
@@ -83,10 +84,10 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
     a[9] = 200; // alone in range and in azimuth
     let mut raw = pack_samples(&a);
     raw.extend(pack_samples(&b));
-    let mut out = vec![0; 2 * n];
-    despeckle(&params, &[DespeckleJob { slot: 0, prev_slot: NO_SLOT, next_slot: 1, scale: 1.0 }], &raw, &mut out);
-    assert_eq!(out[5], 200);
-    assert_eq!(out[9], 0);
+    let out = Words::zeroed(2 * n);
+    despeckle(&params, &[DespeckleJob::new(0, NO_SLOT, 1, 1.0, n as u32)], &raw, &out);
+    assert_eq!(out.get(5), 200);
+    assert_eq!(out.get(9), 0);
 }
 
 /// Value of the raster word at the pixel nearest (range, display angle), or None for no-data.

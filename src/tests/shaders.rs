@@ -3,7 +3,7 @@
 
 use radar_ppi::gpu::shaders::{STAGES, validate};
 use radar_ppi::layout::{
-    Autocorrelation, Chunk, DespeckleJob, Dwell, Group, Params, PulsePairParams, RedrawParams, Sector, TableEntry,
+    Autocorrelation, DespeckleJob, Dwell, Group, Params, PulsePairParams, RedrawParams, Sector, TileWork,
 };
 use std::mem::{offset_of, size_of};
 use wgpu::naga;
@@ -43,17 +43,72 @@ fn shared_structs_match_naga_layout() {
     check_layout!(
         "despeckle",
         Params,
-        [samples, sweep_words, size, interp, despeckle_mode, threshold, n1, n2, rings, trails, _pad1, _pad2]
+        [
+            samples,
+            sweep_words,
+            size,
+            interp,
+            despeckle_mode,
+            threshold,
+            n1,
+            n2,
+            rings,
+            trails,
+            motion,
+            origin_x,
+            origin_y,
+            prev_origin_x,
+            prev_origin_y,
+            ground_x,
+            ground_y,
+            prev_ground_x,
+            prev_ground_y,
+            _pad
+        ]
     );
-    check_layout!("despeckle", DespeckleJob, [slot, prev_slot, next_slot, scale]);
-    check_layout!("scan_convert", TableEntry, [pixel, angle, radius]);
-    check_layout!("scan_convert", Sector, [first, count, kind, beta, span, shift, divisions, weight, slot_a, slot_b]);
-    check_layout!("scan_convert", Chunk, [sector, start]);
-    check_layout!("scan_convert", Group, [first_chunk, chunk_count, _pad0, _pad1]);
+    check_layout!("despeckle", DespeckleJob, [slot, prev_slot, next_slot, scale, samples, _pad0, _pad1, _pad2]);
+    check_layout!(
+        "scan_convert",
+        Sector,
+        [start, reach, kind, beta, span, shift, divisions, weight, slot_a, slot_b, _pad0, _pad1]
+    );
+    check_layout!("scan_convert", Group, [first_sector, sector_count, first_tile, tile_count]);
+    check_layout!("scan_convert", TileWork, [tile, first, count, _pad]);
     check_layout!("full_redraw", RedrawParams, [spokes, samples, size, scale]);
     check_layout!("pulse_pair", PulsePairParams, [samples, slots, dwells, _pad]);
     check_layout!("pulse_pair", Dwell, [slot, cell, count, lag]);
     check_layout!("pulse_pair", Autocorrelation, [r0, r_re, r_im, products]);
+}
+
+/// A `u32` constant of a stage's WGSL, as naga evaluates it.
+fn wgsl_u32(stage: &str, name: &str) -> u32 {
+    let (module, _) = validate(stage).unwrap();
+    let constant = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name));
+    let (_, c) = constant.unwrap_or_else(|| panic!("const {name} not found in stage {stage}"));
+    match module.global_expressions[c.init] {
+        naga::Expression::Literal(naga::Literal::U32(v)) => v,
+        ref other => panic!("const {name} of {stage} is {other:?}, not a u32"),
+    }
+}
+
+#[test]
+fn shared_constants_match() {
+    use radar_ppi::layout::{
+        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, NO_SAMPLE, RASTER_VALID, TILE_H, TILE_PIXELS, TILE_W, WORKGROUP,
+    };
+    for (name, value) in [
+        ("GROUP_SECTORS", GROUP_SECTORS),
+        ("DISPATCH_TILES", DISPATCH_TILES),
+        ("DESPECKLE_JOBS", DESPECKLE_JOBS),
+        ("WORKGROUP", WORKGROUP),
+        ("TILE_W", TILE_W),
+        ("TILE_H", TILE_H),
+        ("TILE_PIXELS", TILE_PIXELS),
+        ("NO_SAMPLE", NO_SAMPLE),
+        ("RASTER_VALID", RASTER_VALID),
+    ] {
+        assert_eq!(wgsl_u32("scan_convert", name), value, "{name}");
+    }
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! snapshot comparison.
 #![allow(dead_code)] // each test binary uses its own subset
 
+pub mod damaged;
+
 use image::RgbaImage;
 use radar_ppi::gpu::GpuContext;
 use radar_ppi::{PpiConfig, Sweep};

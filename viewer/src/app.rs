@@ -3,6 +3,7 @@
 //! settings applied to it, the targets, the ship's motion, and the status figures.
 
 use crate::feed::{Batch, Feed, LiveFeed, SharedEngine, Speed, lock};
+use crate::heading::HeadingState;
 use crate::scales::{self, Units};
 use eframe::egui;
 use eframe::egui_wgpu::RenderState;
@@ -12,7 +13,7 @@ use radar_ppi::engine::{Engine, Ownship};
 use radar_ppi::motion::{Attitude, AttitudeSeries};
 use radar_ppi::ship::ShipModel;
 use radar_ppi::track::{Alarm, GuardZone, TrackReport, ZoneKind, ZoneReference};
-use radar_ppi::{Interpolation, Orientation, PaletteKind, PpiConfig, Sweep};
+use radar_ppi::{Interpolation, Motion, Orientation, PaletteKind, PpiConfig, Sweep};
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::MutexGuard;
 use std::time::Instant;
@@ -48,16 +49,42 @@ impl View {
 /// How far the course may turn from course-up's reference before the reference is reset.
 pub const COURSE_UP_RESET_DEG: f64 = 10.0;
 
-/// An electronic bearing line (true bearing, degrees) or variable range marker (metres).
+/// An electronic bearing line (bearing, degrees) or variable range marker (metres).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Marker {
     pub on: bool,
     pub value: f64,
+    /// EBL: the bearing is relative to the bow (°R), not true.
+    pub relative: bool,
+    /// EBL: a floating origin, metres east and north of own ship (None: from own ship).
+    pub origin: Option<[f64; 2]>,
+}
+
+impl Marker {
+    pub fn new(value: f64) -> Self {
+        Marker { on: false, value, relative: false, origin: None }
+    }
+
+    /// An EBL's true bearing with own ship's heading (a relative one needs it; without one
+    /// the picture is head-up and relative is what is drawn).
+    pub fn true_bearing(&self, heading_deg: Option<f64>) -> f64 {
+        match (self.relative, heading_deg) {
+            (true, Some(h)) => scales::wrap360(self.value + h),
+            _ => self.value,
+        }
+    }
+}
+
+/// A marker being dragged on the picture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Drag {
+    Ebl(usize),
+    Vrm(usize),
 }
 
 /// The settings a PPI is built from: units, scale, view, despeckle on, its level, n1, n2,
 /// interpolation.
-type PipelineKey = (Units, usize, View, bool, u8, u32, u32, Interpolation);
+type PipelineKey = (Units, usize, View, bool, u8, u32, u32, Interpolation, Motion);
 
 /// What the operator has set.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,10 +102,15 @@ pub struct Settings {
     pub interpolation: Interpolation,
     /// Trail time constant, seconds (0 = no trails).
     pub trails_s: f32,
+    /// Relative or true motion and trails (true ones in north-up and course-up only).
+    pub motion: Motion,
     pub doppler_overlay: bool,
     pub ebl: [Marker; 2],
     pub vrm: [Marker; 2],
     pub help: bool,
+    /// The side panels shown (each collapses to give the PPI the room).
+    pub show_controls: bool,
+    pub show_info: bool,
     pub tracking: TrackingSettings,
 }
 
@@ -136,10 +168,13 @@ impl Settings {
             n2: 1,
             interpolation: Interpolation::Linear,
             trails_s: 0.0,
+            motion: Motion::Relative,
             doppler_overlay: true,
-            ebl: [Marker { on: false, value: 45.0 }, Marker { on: false, value: 315.0 }],
-            vrm: [Marker { on: false, value: range / 2.0 }, Marker { on: false, value: range / 4.0 }],
+            ebl: [Marker::new(45.0), Marker::new(315.0)],
+            vrm: [Marker::new(range / 2.0), Marker::new(range / 4.0)],
             help: false,
+            show_controls: true,
+            show_info: true,
             tracking: TrackingSettings::default(),
         }
     }
@@ -159,6 +194,7 @@ impl Settings {
             self.n1,
             self.n2,
             self.interpolation,
+            self.motion,
         )
     }
 }
@@ -213,6 +249,14 @@ pub struct ViewerApp {
     /// The tracker's reports of its last scan, and its alarm list.
     pub tracks: Vec<TrackReport>,
     pub alarms: Vec<Alarm>,
+    /// Whether north-up fell back for want of heading, its north, and the alarms it raised.
+    pub heading: HeadingState,
+    /// The EBL or VRM the pointer is dragging.
+    pub dragging: Option<Drag>,
+    /// What the operator should know about their last acquisition (a click on empty water).
+    pub notice: Option<String>,
+    /// The tracker's failed manual acquisitions seen so far.
+    manual_failed: u64,
     pub selected_track: Option<u32>,
     /// The tracking settings last given to the tracker.
     applied_tracking: Option<TrackingSettings>,
@@ -271,6 +315,10 @@ impl ViewerApp {
             selected: None,
             tracks: Vec::new(),
             alarms: Vec::new(),
+            heading: HeadingState::default(),
+            notice: None,
+            manual_failed: 0,
+            dragging: None,
             selected_track: None,
             applied_tracking: None,
             show_invalid: false,
@@ -314,8 +362,11 @@ impl ViewerApp {
         engine.display().map_or(0, |p| p.counters().skipped()) + engine.sources().not_drawn()
     }
 
-    /// True bearing of the screen's up.
+    /// True bearing of the screen's up (the bow's, 0, relative, while the heading has failed).
     pub fn up_deg(&self) -> f64 {
+        if self.heading.failed {
+            return 0.0;
+        }
         match self.settings.view {
             View::NorthUp => 0.0,
             View::HeadUp => self.ownship.heading_deg.unwrap_or(0.0),
@@ -377,6 +428,7 @@ impl ViewerApp {
     /// Starts measuring a target at (range m, true bearing °); it appears in the table and
     /// is selected from the next scan on.
     pub fn acquire(&mut self, range_m: f64, bearing_deg: f64) {
+        self.notice = None;
         if let Some(note) = &self.doppler_note {
             // Nothing can measure it: the mark is kept with its position only.
             let id = OPERATOR_IDS + self.targets.keys().filter(|&&k| k >= OPERATOR_IDS).count() as u32;
@@ -413,6 +465,14 @@ impl ViewerApp {
         }
         self.tracks = tracker.reports().to_vec();
         self.alarms = tracker.alarms().list().to_vec();
+        // A click the tracker found no echo at within its three scans: say so, rather than
+        // leave a mark that looks tracked.
+        let failed = tracker.counters().manual_failed;
+        if failed > self.manual_failed {
+            self.notice =
+                Some("no echo where you clicked: nothing is tracked there (the mark only measures Doppler)".into());
+        }
+        self.manual_failed = failed;
         if self.selected_track.is_some_and(|id| self.tracks.iter().all(|t| t.id != id)) {
             self.selected_track = None;
         }
@@ -499,6 +559,14 @@ impl ViewerApp {
     fn take(&mut self, batch: Batch) {
         if let Some(o) = batch.ownship {
             self.ownship = o;
+        }
+        let (failed, radar_range) = {
+            let engine = self.engine();
+            (engine.heading_failed(), engine.radar_range_m())
+        };
+        self.heading.update(batch.heading_changes, failed, self.ownship.north);
+        if let Some(r) = radar_range {
+            self.radar_range_m = r as f64;
         }
         if let Some(t) = batch.shown_s {
             self.shown_s = t;
@@ -635,6 +703,7 @@ impl ViewerApp {
             config.despeckle.n1 = self.settings.n1;
             config.despeckle.n2 = self.settings.n2;
             config.trail_persistence = trails;
+            config.motion = self.settings.motion;
             engine.reconfigure_display(config, up).map_err(|e| e.to_string())?;
             self.built_with = Some(key);
         }

@@ -10,7 +10,7 @@
 //! changes its settings.
 
 use radar_ppi::doppler::processor::TargetRow;
-use radar_ppi::engine::{BowPass, Engine, Ownship};
+use radar_ppi::engine::{BowPass, Engine, HeadingChange, Ownship};
 use radar_ppi::ingest::event::Event;
 use radar_ppi::ingest::input::{Input, Poll};
 use radar_ppi::motion::Attitude;
@@ -36,6 +36,8 @@ pub struct Batch {
     pub rows: Vec<TargetRow>,
     /// Own ship as the sensors last said.
     pub ownship: Option<Ownship>,
+    /// The display fell back to head-up as the heading failed, or went back.
+    pub heading_changes: Vec<HeadingChange>,
 }
 
 impl Batch {
@@ -51,6 +53,7 @@ impl Batch {
         self.attitude.extend(other.attitude);
         self.rows.extend(other.rows);
         self.ownship = other.ownship.or(self.ownship);
+        self.heading_changes.extend(other.heading_changes);
     }
 }
 
@@ -149,6 +152,7 @@ impl Feed {
             out.shown_s = Some(t);
         }
         out.rows.extend(step.rows);
+        out.heading_changes.extend(step.heading_change);
         if let Some(bow) = step.bow {
             out.bows.push(bow);
             out.marks = Some(engine.radar_marks().to_vec());

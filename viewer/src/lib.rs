@@ -22,14 +22,24 @@
 //! running one.
 //!
 //! Modules: [`app`] (state and the frame), [`scope`] (the PPI and its overlays), [`panels`]
-//! (controls, targets, motion, status, help), [`feed`], [`scales`], [`options`].
+//! (controls, targets, motion, status, help), [`legend`], [`heading`] (a failed or magnetic
+//! heading as the operator is told of it), [`saved`] (settings kept between runs), [`feed`],
+//! [`scales`], [`options`].
 
 pub mod app;
 pub mod feed;
+pub mod heading;
+pub mod legend;
 pub mod options;
 pub mod panels;
+pub mod saved;
 pub mod scales;
 pub mod scope;
+
+/// Widths of the side panels, points: with the top and status bars, the PPI of a 1280×800
+/// window is at least 740 px across.
+const CONTROLS_WIDTH: f32 = 220.0;
+const INFO_WIDTH: f32 = 300.0;
 
 use app::ViewerApp;
 use eframe::egui;
@@ -47,31 +57,39 @@ impl ViewerApp {
         self.keys(ui.ctx());
         self.update_data();
         self.apply_theme(ui.ctx());
-        egui::Panel::top("source and display").show(ui, |ui| panels::top_bar(self, ui));
-        egui::Panel::bottom("status").show(ui, |ui| panels::status_bar(self, ui));
-        // Side panels of a fixed width: the PPI does not move as the table fills.
-        egui::Panel::left("controls").exact_size(250.0).show(ui, |ui| {
-            ui.spacing_mut().slider_width = 90.0;
-            egui::ScrollArea::vertical().id_salt("controls").show(ui, |ui| {
-                panels::controls(self, ui);
-                ui.separator();
-                panels::tracking_controls(self, ui);
+        // Slim bars: the height they leave is the PPI's.
+        let bar = egui::Frame::side_top_panel(ui.style()).inner_margin(egui::Margin::symmetric(6, 2));
+        egui::Panel::top("source and display").frame(bar).show(ui, |ui| panels::top_bar(self, ui));
+        egui::Panel::bottom("status").frame(bar).show(ui, |ui| panels::status_bar(self, ui));
+        // Side panels of a fixed width (the PPI does not move as the table fills), narrow
+        // enough that at 1280×800 the PPI is 740 px; each collapses from the top bar.
+        if self.settings.show_controls {
+            egui::Panel::left("controls").exact_size(CONTROLS_WIDTH).show(ui, |ui| {
+                ui.spacing_mut().slider_width = 80.0;
+                egui::ScrollArea::vertical().id_salt("controls").show(ui, |ui| {
+                    panels::controls(self, ui);
+                    ui.separator();
+                    panels::tracking_controls(self, ui);
+                });
             });
-        });
-        egui::Panel::right("targets and motion").exact_size(430.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().id_salt("right").show(ui, |ui| {
-                panels::tracks(self, ui);
-                ui.separator();
-                panels::targets(self, ui);
-                ui.separator();
-                panels::motion(self, ui);
+        }
+        if self.settings.show_info {
+            egui::Panel::right("targets and motion").exact_size(INFO_WIDTH).show(ui, |ui| {
+                egui::ScrollArea::both().id_salt("right").show(ui, |ui| {
+                    panels::tracks(self, ui);
+                    legend::legend(self, ui);
+                    ui.separator();
+                    panels::targets(self, ui);
+                    ui.separator();
+                    panels::motion(self, ui);
+                });
             });
-        });
+        }
         // No frame: the window's clear colour is the panel's background already, and on a
         // CPU rasteriser every layer of fill costs a pass over the pixels (lavapipe: ~30 %
         // of the frame at 1280×800).
-        egui::CentralPanel::no_frame().show(ui, |ui| scope::show(self, ui));
-        panels::help(self, ui.ctx());
+        let ppi = egui::CentralPanel::no_frame().show(ui, |ui| scope::show(self, ui)).response.rect;
+        panels::help(self, ui.ctx(), ppi);
     }
 
     /// The keys of `panels::KEYS`, taken before any widget can see them (space would press
@@ -111,7 +129,26 @@ impl ViewerApp {
             _ => egui::Visuals::dark(),
         };
         if self.settings.palette == PaletteKind::Night {
-            visuals.override_text_color = Some(egui::Color32::from_rgb(170, 70, 40));
+            // Everything in dim reds no brighter than the picture (scope::NIGHT_MAX_LUMINANCE).
+            let text = egui::Color32::from_rgb(200, 80, 45);
+            visuals.override_text_color = Some(text);
+            for w in [
+                &mut visuals.widgets.noninteractive,
+                &mut visuals.widgets.inactive,
+                &mut visuals.widgets.hovered,
+                &mut visuals.widgets.active,
+                &mut visuals.widgets.open,
+            ] {
+                w.fg_stroke.color = text;
+                w.bg_stroke.color = scope::tone(PaletteKind::Night, w.bg_stroke.color);
+                w.bg_fill = scope::tone(PaletteKind::Night, w.bg_fill);
+                w.weak_bg_fill = scope::tone(PaletteKind::Night, w.weak_bg_fill);
+            }
+            visuals.selection.bg_fill = egui::Color32::from_rgb(90, 25, 10);
+            visuals.selection.stroke.color = text;
+            visuals.hyperlink_color = text;
+            visuals.warn_fg_color = text;
+            visuals.error_fg_color = text;
         }
         ctx.set_visuals(visuals);
     }
@@ -197,6 +234,8 @@ pub struct Window {
     shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     /// What went wrong writing the screenshot, for main to report.
     pub outcome: Arc<Mutex<Option<Result<(), String>>>>,
+    /// Save the settings for the next run (not in a scripted one).
+    pub keep_settings: bool,
 }
 
 impl Window {
@@ -209,11 +248,18 @@ impl Window {
             requested: false,
             shot: Default::default(),
             outcome: Default::default(),
+            keep_settings: false,
         }
     }
 }
 
 impl eframe::App for Window {
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if self.keep_settings {
+            saved::save(storage, &self.app.settings);
+        }
+    }
+
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
     }

@@ -32,6 +32,8 @@ fn main() -> ExitCode {
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size(options.window.0).with_title("radar-ppi"),
         renderer: eframe::Renderer::Wgpu,
+        // The window's size is --window's: only the operator's settings are kept (saved.rs).
+        persist_window: false,
         wgpu_options: egui_wgpu::WgpuConfiguration {
             wgpu_setup: egui_wgpu::WgpuSetup::CreateNew(setup),
             ..Default::default()
@@ -46,8 +48,10 @@ fn main() -> ExitCode {
         native,
         Box::new(move |cc| {
             let rs = cc.wgpu_render_state.as_ref().ok_or("eframe started without its wgpu renderer")?;
-            let app = viewer_of(started, &options, rs, None)?;
+            let mut app = viewer_of(started, &options, rs, None)?;
+            options.restore(cc.storage, &mut app.settings);
             let mut window = Window::new(app, screenshot);
+            window.keep_settings = options.keeps_settings();
             if options.stats {
                 window.stats = Some((options.frames, Default::default()));
             }

@@ -42,10 +42,15 @@ pub struct ViewOptions {
     /// How fast a recording or scenario plays.
     #[arg(long, value_enum, default_value = "1")]
     speed: SpeedArg,
-    #[arg(long, default_value = "day", value_parser = ["day", "dusk", "night"])]
-    palette: String,
-    #[arg(long, default_value = "north-up", value_parser = ["north-up", "head-up", "course-up"])]
-    orientation: String,
+    /// The palette (default: the one saved last, else day).
+    #[arg(long, value_parser = ["day", "dusk", "night"])]
+    palette: Option<String>,
+    /// The orientation (default: the one saved last, else north-up).
+    #[arg(long, value_parser = ["north-up", "head-up", "course-up"])]
+    orientation: Option<String>,
+    /// Start from the defaults, not from the settings saved when the viewer last closed.
+    #[arg(long)]
+    pub fresh: bool,
     /// The ship's outline (and lever arm) from an OBJ model.
     #[arg(long, value_name = "MODEL.obj")]
     pub ship: Option<PathBuf>,
@@ -114,14 +119,32 @@ impl ViewOptions {
     }
 
     pub fn palette(&self) -> PaletteKind {
-        self.palette.parse().unwrap_or(PaletteKind::Day)
+        self.palette.as_deref().and_then(|p| p.parse().ok()).unwrap_or(PaletteKind::Day)
     }
 
     pub fn view(&self) -> View {
-        match self.orientation.as_str() {
-            "head-up" => View::HeadUp,
-            "course-up" => View::CourseUp,
+        match self.orientation.as_deref() {
+            Some("head-up") => View::HeadUp,
+            Some("course-up") => View::CourseUp,
             _ => View::NorthUp,
+        }
+    }
+
+    /// Whether settings are kept between runs: not for a scripted run (a screenshot, the
+    /// frame statistics: they must not depend on what an operator left), nor with --fresh.
+    pub fn keeps_settings(&self) -> bool {
+        !self.fresh && self.screenshot.is_none() && !self.stats
+    }
+
+    /// The settings saved last, then what this command line says over them.
+    pub fn restore(&self, storage: Option<&dyn eframe::Storage>, settings: &mut crate::app::Settings) {
+        let Some(storage) = storage.filter(|_| self.keeps_settings()) else { return };
+        crate::saved::restore(storage, settings);
+        if self.palette.is_some() {
+            settings.palette = self.palette();
+        }
+        if self.orientation.is_some() {
+            settings.view = self.view();
         }
     }
 
@@ -242,7 +265,13 @@ pub fn viewer_of(
     let adapter = gpu.describe();
     let mut config = PpiConfig::new(512, 1.0, 1);
     config.palette = options.palette();
-    let setup = DisplaySetup { config, range_from_input: true, backend: DisplayBackend::Gpu(Box::new(gpu)) };
+    // North-up falls back to head-up while the heading has failed, with an alarm.
+    let setup = DisplaySetup {
+        config,
+        range_from_input: true,
+        backend: DisplayBackend::Gpu(Box::new(gpu)),
+        auto_orientation: true,
+    };
     let config = EngineConfig { source: options.input.radar, doppler, tracking: Some(tracking), ..Default::default() };
     let engine = Engine::new(config);
     let mut feed = Feed::new(input, engine.with_display(setup), first);

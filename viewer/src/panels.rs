@@ -6,11 +6,17 @@
 use crate::app::{MOTION_WINDOW_S, View, ViewerApp};
 use crate::feed::Speed;
 use crate::scales::{self, Units};
+use crate::scope;
 use eframe::egui::{self, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 use radar_ppi::motion::{along_azimuth, antenna_velocity};
 use radar_ppi::track::{ZoneKind, ZoneReference};
-use radar_ppi::{Interpolation, PaletteKind};
+use radar_ppi::{Interpolation, Motion, PaletteKind};
+
+/// Unacknowledged alarms, and a failed heading (dimmed at night, as everything is).
+fn alarm_red(app: &ViewerApp) -> egui::Color32 {
+    scope::tone(app.settings.palette, egui::Color32::from_rgb(255, 90, 60))
+}
 
 /// The keys, for the help overlay (and the README).
 pub const KEYS: [(&str, &str); 6] = [
@@ -48,6 +54,10 @@ pub fn top_bar(app: &mut ViewerApp, ui: &mut egui::Ui) {
         }
         let s = scales::scale(app.settings.units, app.settings.scale);
         ui.label(format!("rings {}", scales::range_text(app.settings.units, s.ring_m)));
+        if app.radar_range_m > 0.0 {
+            ui.label(format!("radar {}", scales::range_text(app.settings.units, app.radar_range_m)))
+                .on_hover_text("the range the radar itself is set to");
+        }
         let metric = app.settings.units == Units::Metric;
         if ui.selectable_label(metric, "km").on_hover_text("metric range scales").clicked() {
             let range = app.settings.range_m();
@@ -57,17 +67,23 @@ pub fn top_bar(app: &mut ViewerApp, ui: &mut egui::Ui) {
                 .unwrap_or(0);
         }
         ui.separator();
-        egui::ComboBox::from_label("Orientation").selected_text(app.settings.view.name()).show_ui(ui, |ui| {
+        let drawn = app.heading.orientation_text(app.settings.view.name());
+        egui::ComboBox::from_label("Up").selected_text(drawn).show_ui(ui, |ui| {
             for v in [View::NorthUp, View::HeadUp, View::CourseUp] {
                 ui.selectable_value(&mut app.settings.view, v, v.name());
             }
         });
-        egui::ComboBox::from_label("Palette").selected_text(palette_name(app.settings.palette)).show_ui(ui, |ui| {
+        if app.heading.failed {
+            ui.label(RichText::new("HEADING FAILED: head-up, bearings relative").strong().color(alarm_red(app)));
+        }
+        egui::ComboBox::from_label("Colours").selected_text(palette_name(app.settings.palette)).show_ui(ui, |ui| {
             for p in [PaletteKind::Day, PaletteKind::Dusk, PaletteKind::Night] {
                 ui.selectable_value(&mut app.settings.palette, p, palette_name(p));
             }
         });
         ui.separator();
+        ui.toggle_value(&mut app.settings.show_controls, "Controls").on_hover_text("show or hide the controls");
+        ui.toggle_value(&mut app.settings.show_info, "Info").on_hover_text("show or hide tracks, targets, motion");
         ui.toggle_value(&mut app.settings.help, "Help (h)");
     });
 }
@@ -100,14 +116,45 @@ pub fn controls(app: &mut ViewerApp, ui: &mut egui::Ui) {
         }
     });
     ui.add(egui::Slider::new(&mut s.trails_s, 0.0..=30.0).text("Trails (s)").suffix(" s"));
+    ui.horizontal(|ui| {
+        ui.label("Motion:").on_hover_text("true trails and true motion need north-up or course-up");
+        // The standard's names: relative motion with relative or true trails, true motion.
+        for (m, name, what) in [
+            (Motion::Relative, "RM(R)", "relative motion, relative trails"),
+            (Motion::TrueTrails, "RM(T)", "relative motion, true trails"),
+            (Motion::True, "TM", "true motion: own ship moves across the picture"),
+        ] {
+            ui.radio_value(&mut s.motion, m, name).on_hover_text(what);
+        }
+    });
     ui.checkbox(&mut s.doppler_overlay, "Doppler overlay");
     ui.separator();
     ui.heading("Markers");
     let range = s.range_m();
+    let unit = app.heading.bearing_unit(app.ownship.heading_deg.is_some());
+    let heading = app.ownship.heading_deg;
     for k in 0..2 {
         ui.horizontal(|ui| {
-            ui.checkbox(&mut s.ebl[k].on, format!("EBL{}", k + 1));
-            ui.add_enabled(s.ebl[k].on, egui::Slider::new(&mut s.ebl[k].value, 0.0..=359.9).text("°T"));
+            let e = &mut s.ebl[k];
+            ui.checkbox(&mut e.on, format!("EBL{}", k + 1));
+            let was = e.relative;
+            ui.toggle_value(&mut e.relative, "R").on_hover_text("bearing relative to the bow");
+            // The line stays where it is: its bearing is read the other way.
+            if let (true, Some(h)) = (e.relative != was, heading) {
+                e.value = scales::wrap360(if e.relative { e.value - h } else { e.value + h });
+            }
+            let mut float = e.origin.is_some();
+            if ui
+                .toggle_value(&mut float, "F")
+                .on_hover_text("floating origin: right-click the picture to place it")
+                .changed()
+            {
+                e.origin = float.then_some([0.0, 0.0]);
+            }
+            let shown = if e.relative { "°R" } else { unit };
+            // Narrower than the others: the row holds the R and F switches too.
+            ui.spacing_mut().slider_width = 40.0;
+            ui.add_enabled(e.on, egui::Slider::new(&mut e.value, 0.0..=359.9).text(shown));
         });
     }
     for k in 0..2 {
@@ -115,8 +162,13 @@ pub fn controls(app: &mut ViewerApp, ui: &mut egui::Ui) {
             ui.checkbox(&mut s.vrm[k].on, format!("VRM{}", k + 1));
             // A range the user set stays when the scale changes (MSC.192(79)): the slider
             // keeps a value beyond it, the picture just does not reach it.
-            let slider = egui::Slider::new(&mut s.vrm[k].value, 0.0..=range).clamping(egui::SliderClamping::Edits);
-            ui.add_enabled(s.vrm[k].on, slider.text("m"));
+            // In the scale's own unit (NM, or km), as the range scale reads.
+            let units = s.units;
+            let slider = egui::Slider::new(&mut s.vrm[k].value, 0.0..=range)
+                .clamping(egui::SliderClamping::Edits)
+                .custom_formatter(move |v, _| scales::range_text(units, v))
+                .custom_parser(move |t| scales::parse_range(units, t));
+            ui.add_enabled(s.vrm[k].on, slider.text("range"));
         });
     }
 }
@@ -169,6 +221,9 @@ pub fn tracks(app: &mut ViewerApp, ui: &mut egui::Ui) {
             app.cancel_tracks(true);
         }
     });
+    if let Some(n) = &app.notice {
+        ui.label(RichText::new(n).color(alarm_red(app)));
+    }
     alarm_list(app, ui);
 }
 
@@ -207,11 +262,12 @@ fn data_block(app: &ViewerApp, ui: &mut egui::Ui) {
     let units = app.settings.units;
     if let Some(t) = app.selected_track.and_then(|id| app.tracks.iter().find(|t| t.id == id)) {
         let text = format!(
-            "Track {:02} {}: {} {:05.1}°T, course {:05.1}° {} kn, CPA {:.2} NM in {:.1} min",
+            "Track {:02} {}: {} {:05.1}{}, course {:05.1}° {} kn, CPA {:.2} NM in {:.1} min",
             t.id,
             t.state.name(),
             scales::range_text(units, t.range_m),
             t.bearing_deg,
+            app.heading.bearing_unit(app.ownship.heading_deg.is_some()),
             t.course_deg,
             scales::knots(t.speed_mps),
             t.cpa_m / 1852.0,
@@ -223,23 +279,35 @@ fn data_block(app: &ViewerApp, ui: &mut egui::Ui) {
     }
 }
 
-/// The alarms, newest first, unacknowledged in red with their Ack; Ack all.
+/// The alarms, newest first, unacknowledged in red with their Ack; Ack all. The heading's
+/// (lost, back) come first: the picture's orientation depends on them.
 fn alarm_list(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    let red = alarm_red(app);
     ui.horizontal(|ui| {
-        let open = app.alarms.iter().filter(|a| !a.acknowledged).count();
+        let open = app.alarms.iter().filter(|a| !a.acknowledged).count() + app.heading.unacknowledged();
         ui.label(RichText::new(format!("Alarms ({open} unacknowledged)")).strong());
         if ui.add_enabled(open > 0, egui::Button::new("Ack all")).clicked() {
             app.acknowledge(None);
+            app.heading.acknowledge_all();
         }
     });
     let mut ack = None;
     egui::ScrollArea::vertical().id_salt("alarms").max_height(80.0).show(ui, |ui| {
+        for h in app.heading.alarms.iter_mut().rev() {
+            ui.horizontal(|ui| {
+                let text = RichText::new(format!("{:>7.1} s  HDG: {}", h.change.t_s, h.change));
+                ui.label(if h.acknowledged { text } else { text.color(red) });
+                if !h.acknowledged && ui.small_button("Ack").clicked() {
+                    h.acknowledged = true;
+                }
+            });
+        }
         for a in app.alarms.iter().rev() {
             ui.horizontal(|ui| {
                 let text = format!("{:>7.1} s  {:02} {}: {}", a.time_s, a.track, a.kind.name(), a.detail);
                 let text = match a.acknowledged {
                     true => RichText::new(text),
-                    false => RichText::new(text).color(egui::Color32::from_rgb(255, 90, 60)),
+                    false => RichText::new(text).color(red),
                 };
                 ui.label(text);
                 if !a.acknowledged && ui.small_button("Ack").clicked() {
@@ -302,7 +370,16 @@ pub fn targets(app: &mut ViewerApp, ui: &mut egui::Ui) {
     }
 }
 
+/// The motion plots' series colours (egui_plot's own are too bright at night).
+const SERIES: [egui::Color32; 4] = [
+    egui::Color32::from_rgb(220, 80, 60),
+    egui::Color32::from_rgb(70, 130, 220),
+    egui::Color32::from_rgb(140, 180, 60),
+    egui::Color32::from_rgb(190, 90, 200),
+];
+
 pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
+    let c = SERIES.map(|s| scope::tone(app.settings.palette, s));
     ui.heading("Ship motion");
     let now = app.attitude.back().map_or(0.0, |a| a.t_s);
     let from = now - MOTION_WINDOW_S;
@@ -317,10 +394,10 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
         })
         .collect();
     motion_plot("attitude", 130.0).show(ui, |p| {
-        p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()));
-        p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()));
-        p.points(Points::new("roll readings", raw_roll).radius(2.0));
-        p.points(Points::new("pitch readings", raw_pitch).radius(2.0));
+        p.line(Line::new("roll °", curve.iter().map(|(t, a)| [*t, a.roll_deg]).collect::<PlotPoints>()).color(c[0]));
+        p.line(Line::new("pitch °", curve.iter().map(|(t, a)| [*t, a.pitch_deg]).collect::<PlotPoints>()).color(c[1]));
+        p.points(Points::new("roll readings", raw_roll).radius(2.0).color(c[2]));
+        p.points(Points::new("pitch readings", raw_pitch).radius(2.0).color(c[3]));
     });
     // The antenna's velocity about the centre of gravity (body axes), and towards the
     // selected target.
@@ -332,11 +409,11 @@ pub fn motion(app: &ViewerApp, ui: &mut egui::Ui) {
         .collect();
     let target_azimuth = app.selected.and_then(|id| app.targets.get(&id)).map(|t| t.azimuth_deg);
     motion_plot("antenna velocity", 110.0).show(ui, |p| {
-        p.line(Line::new("vx fwd m/s", velocity.iter().map(|(t, v)| [*t, v.x]).collect::<PlotPoints>()));
-        p.line(Line::new("vy stbd m/s", velocity.iter().map(|(t, v)| [*t, v.y]).collect::<PlotPoints>()));
+        p.line(Line::new("vx fwd m/s", velocity.iter().map(|(t, v)| [*t, v.x]).collect::<PlotPoints>()).color(c[0]));
+        p.line(Line::new("vy stbd m/s", velocity.iter().map(|(t, v)| [*t, v.y]).collect::<PlotPoints>()).color(c[1]));
         if let Some(az) = target_azimuth {
             let along: PlotPoints = velocity.iter().map(|(t, v)| [*t, along_azimuth(*v, az)]).collect();
-            p.line(Line::new("towards selected m/s", along));
+            p.line(Line::new("towards selected m/s", along).color(c[2]));
         }
     });
     // The state of the latest scan (the same for all its targets), and why, when it is not
@@ -380,12 +457,17 @@ pub fn status_bar(app: &ViewerApp, ui: &mut egui::Ui) {
         ui.label(format!("dropped {}", app.dropped_sweeps() + app.ingest_bad)).on_hover_text(&app.ingest_summary);
         if let Some((range, bearing)) = app.cursor {
             ui.separator();
-            ui.label(format!("cursor {} {bearing:05.1}°T", scales::range_text(app.settings.units, range)));
+            let unit = app.heading.bearing_unit(app.ownship.heading_deg.is_some());
+            ui.label(format!("cursor {} {bearing:05.1}{unit}", scales::range_text(app.settings.units, range)));
         }
         // Each as soon as it is known, whatever its source (the spokes' own heading included).
-        if let Some(h) = app.ownship.heading_deg {
+        if app.heading.failed {
             ui.separator();
-            ui.label(format!("HDG {h:05.1}°"));
+            ui.colored_label(alarm_red(app), "HDG FAIL");
+        } else if let Some(h) = app.ownship.heading_deg {
+            ui.separator();
+            let north = if app.heading.north == Some(radar_ppi::engine::North::Magnetic) { "°M" } else { "°T" };
+            ui.label(format!("HDG {h:05.1}{north}"));
         }
         if let (Some(c), Some(s)) = (app.ownship.course_deg, app.ownship.speed_mps) {
             ui.label(format!("COG {c:05.1}° SOG {:.1} kn", s / scales::KNOT));
@@ -396,14 +478,16 @@ pub fn status_bar(app: &ViewerApp, ui: &mut egui::Ui) {
         }
         if let Some(e) = &app.error {
             ui.separator();
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
+            ui.colored_label(alarm_red(app), e);
         }
     });
 }
 
-pub fn help(app: &mut ViewerApp, ctx: &egui::Context) {
+/// The keys, over the PPI's top-left corner: never over the controls.
+pub fn help(app: &mut ViewerApp, ctx: &egui::Context, ppi: egui::Rect) {
     let mut open = app.settings.help;
-    egui::Window::new("Keys").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {
+    let window = egui::Window::new("Keys").open(&mut open).collapsible(false).resizable(false);
+    window.fixed_pos(ppi.left_top() + egui::vec2(8.0, 8.0)).show(ctx, |ui| {
         egui::Grid::new("keys").show(ui, |ui| {
             for (key, what) in KEYS {
                 ui.label(RichText::new(key).monospace().strong());

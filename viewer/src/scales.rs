@@ -41,10 +41,22 @@ pub fn scale(units: Units, index: usize) -> Scale {
     Scale { range_m: range * unit, ring_m: ring * unit }
 }
 
-/// The scale to start with for a radar reaching `radar_range_m`: the shortest that shows
-/// nearly all of it.
+/// The scale to start with for a radar reaching `radar_range_m`: the nearest to it (by
+/// ratio), so the picture is neither mostly empty beyond the radar's range nor cut far short
+/// of it (a 13.75 NM radar opens on 12 NM, not on 24 NM with 43 % of the radius empty).
 pub fn initial_index(units: Units, radar_range_m: f64) -> usize {
-    (0..SCALES).find(|&k| scale(units, k).range_m >= 0.9 * radar_range_m).unwrap_or(SCALES - 1)
+    let off = |k: usize| (scale(units, k).range_m / radar_range_m).ln().abs();
+    (0..SCALES).min_by(|&a, &b| off(a).total_cmp(&off(b))).unwrap_or(SCALES - 1)
+}
+
+/// A range typed in the scale's unit ("1.2" NM, "0.8" km), in metres.
+pub fn parse_range(units: Units, text: &str) -> Option<f64> {
+    let v: f64 = text.trim().trim_end_matches(|c: char| c.is_alphabetic() || c == ' ').trim().parse().ok()?;
+    let unit = match units {
+        Units::Nautical => NM,
+        Units::Metric => 1000.0,
+    };
+    (v.is_finite() && v >= 0.0).then_some(v * unit)
 }
 
 /// A range for a label: "0.75 NM", "1.5 km", "250 m".
@@ -120,6 +132,9 @@ mod tests {
             }
         }
         assert_eq!(initial_index(Units::Nautical, 3000.0), 3, "1.5 NM for a 3 km radar");
+        assert_eq!(initial_index(Units::Nautical, 13.75 * NM), 6, "12 NM for a 13.75 NM radar");
+        assert_eq!(parse_range(Units::Nautical, "1.5 NM"), Some(1.5 * NM));
+        assert_eq!(parse_range(Units::Metric, "0.8"), Some(800.0));
         assert_eq!(ring_text(Units::Nautical, 0.25 * NM), "0.25");
         assert_eq!(ring_text(Units::Metric, 2000.0), "2");
         assert_eq!(range_text(Units::Metric, 250.0), "250 m");

@@ -73,7 +73,8 @@ fn range_keys_and_buttons_change_the_scale() {
     assert_eq!(h.state().settings.range_m(), 1.5 * 1852.0);
     // A VRM the operator set at 1.2 NM stays there through every scale change (MSC.192(79):
     // a range set by the user does not change automatically), though 0.5 NM cannot show it.
-    h.state_mut().settings.vrm[0] = radar_ppi_viewer::app::Marker { on: true, value: 1.2 * 1852.0 };
+    h.state_mut().settings.vrm[0] =
+        radar_ppi_viewer::app::Marker { on: true, ..radar_ppi_viewer::app::Marker::new(1.2 * 1852.0) };
     h.key_press(egui::Key::Plus);
     h.run_steps(1);
     assert_eq!(h.state().settings.range_m(), 3.0 * 1852.0, "+ is a longer range");
@@ -184,6 +185,14 @@ fn clicking_acquires_a_target_and_selects_it_in_the_table_and_on_the_ppi() {
     let row = h.state().targets.get(&acquired).expect("the acquired target is measured").clone();
     eprintln!("acquired at {range} m {bearing}°: row at {:.1} m {:.2}°", row.range_m, row.bearing_deg);
     assert!((row.range_m - range).abs() < 30.0 && ((row.bearing_deg - bearing + 540.0) % 360.0 - 180.0).abs() < 2.0);
+    // Nothing to track there: within the tracker's three scans the operator is told so.
+    for _ in 0..60 {
+        if h.state().notice.is_some() {
+            break;
+        }
+        h.step();
+    }
+    assert!(h.query_by_label_contains("no echo where you clicked").is_some(), "{:?}", h.state().notice);
     // It is in the Doppler table as the operator's first mark; a row clicked there is selected.
     assert!(h.query_by_label("M1").is_some());
     let first = h.state().targets.values().find(|t| t.valid).unwrap().id;
@@ -216,6 +225,10 @@ fn help_lists_the_keys() {
     for (key, what) in radar_ppi_viewer::panels::KEYS {
         assert!(h.query_by_label(key).is_some() && h.query_by_label(what).is_some(), "{key}: {what}");
     }
+    // Over the picture, not over the controls beside it.
+    let help = h.get_by_label("step one rotation (pauses)").rect();
+    let controls = h.get_all_by_label("Gain threshold").map(|n| n.rect().right()).fold(0.0, f32::max);
+    assert!(help.left() > controls, "help at {help:?}, controls to {controls}");
     h.snapshot_options("help", &SnapshotOptions::new().threshold(1.0));
 }
 
@@ -329,4 +342,156 @@ fn a_guard_zone_alarm_is_listed_acknowledged_and_its_tracks_cancelled() {
 /// Whether the status bar reads "HDG …°".
 fn app_heading_shown(h: &Harness<'static, ViewerApp>) -> bool {
     h.state().ownship.heading_deg.is_some() && h.query_all_by_label_contains("HDG ").next().is_some()
+}
+
+/// The BR24 capture has no heading at all: north-up (the default) falls back to head-up at
+/// once, says so in red beside the orientation, lists the alarm to acknowledge and reads
+/// bearings as relative; the 4G capture's magnetic heading is drawn said to be magnetic.
+#[test]
+fn a_failed_heading_is_an_alarm_and_a_magnetic_one_is_labelled_magnetic() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.5, &["--input", &capture("br24_davy.pcapng.gz")]);
+    h.run_steps(6);
+    assert!(h.state().heading.failed);
+    assert_eq!(h.state().settings.view, View::NorthUp, "the operator's choice stands");
+    assert!(h.query_by_label_contains("HEADING FAILED: head-up, bearings relative").is_some());
+    assert!(h.query_by_label_contains("HDG FAIL").is_some());
+    assert!(h.query_by_label_contains("HDG: no heading").is_some(), "the alarm is listed");
+    assert_eq!(h.state().heading.unacknowledged(), 1);
+    h.get_by_label("Ack all").click();
+    h.run_steps(2);
+    assert_eq!(h.state().heading.unacknowledged(), 0);
+
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.5, &["--input", &capture("4g-heading.pcap.gz")]);
+    h.run_steps(6);
+    assert!(!h.state().heading.failed);
+    assert_eq!(h.state().heading.orientation_text("north-up"), "north-up (magnetic)");
+    let hdg = format!("HDG {:05.1}°M", h.state().ownship.heading_deg.unwrap());
+    assert!(h.query_by_label(&hdg).is_some(), "{hdg} in the status bar");
+}
+
+/// The night palette dims everything: no pixel of the whole screen (picture, overlays,
+/// symbols, text, plots) brighter than the night palette's own strongest echo
+/// (`NIGHT_MAX_LUMINANCE`, relative luminance); and in the day palette the labels on the
+/// picture reach WCAG AA contrast (4.5:1) on their backing.
+#[test]
+fn night_is_all_dim_and_day_labels_are_readable() {
+    use radar_ppi_viewer::scope::{NIGHT_MAX_LUMINANCE, luminance, overlay_colour};
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.25, &["--palette", "night"]);
+    until_targets(&mut h, 80);
+    h.run_steps(2);
+    let image = h.render().expect("the screen");
+    let (worst, at) = image
+        .enumerate_pixels()
+        .map(|(x, y, p)| (luminance(egui::Color32::from_rgb(p[0], p[1], p[2])), (x, y)))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
+    assert!(worst <= NIGHT_MAX_LUMINANCE, "a pixel of luminance {worst:.3} at {at:?}");
+    for palette in [radar_ppi::PaletteKind::Day, radar_ppi::PaletteKind::Dusk, radar_ppi::PaletteKind::Night] {
+        let [r, g, b, _] = radar_ppi::palette::palette(palette)[0].to_le_bytes();
+        let (text, back) = (luminance(overlay_colour(palette)), luminance(egui::Color32::from_rgb(r, g, b)));
+        let contrast = (text.max(back) + 0.05) / (text.min(back) + 0.05);
+        assert!(contrast >= 4.5, "{palette:?}: labels at {contrast:.1}:1");
+    }
+}
+
+/// At 1280×800 with both side panels open the PPI is at least 740 px across; with the
+/// controls collapsed it grows no smaller (the picture takes what the panels give up).
+#[test]
+fn at_1280_by_800_the_ppi_is_740_px_and_panels_collapse() {
+    let Some(rs) = render_state() else { return };
+    let args: Vec<String> = Vec::new();
+    let options = ViewOptions::parse(&args).unwrap();
+    let app = viewer(&options, &rs, Some(0.25)).unwrap();
+    // The harness keeps an 8 px margin round the app: 16 px more is a 1280×800 window.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1296.0, 816.0))
+        .renderer(WgpuTestRenderer::from_render_state(rs.clone()))
+        .build_ui_state(|ui, app: &mut ViewerApp| app.ui_contents(ui), app);
+    h.run_steps(4);
+    let across = 2.0 * h.state().last_scope.unwrap().radius;
+    assert!(across >= 740.0, "the PPI is {across} px across: {:?}", h.state().last_scope);
+    assert!(h.query_all_by_label("Gain threshold").next().is_some(), "the controls are open");
+    h.get_by_label("Controls").click();
+    h.run_steps(2);
+    assert!(h.query_all_by_label("Gain threshold").next().is_none(), "the controls collapsed");
+    assert!(2.0 * h.state().last_scope.unwrap().radius >= across);
+}
+
+/// The legend names every symbol the PPI draws.
+#[test]
+fn the_legend_explains_every_symbol() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.25, &[]);
+    h.run_steps(2);
+    h.get_by_label("Legend").click();
+    h.run_steps(2);
+    for what in [
+        "own ship, heading line",
+        "track acquiring",
+        "track, with its true or relative vector",
+        "track inside the CPA/TCPA limits (alarm)",
+        "track lost",
+        "selected track or target",
+        "Doppler target approaching 10 kn",
+        "operator's mark (clicked, no echo tracked)",
+        "EBL1 / VRM1",
+        "guard zone",
+        "echo, weak to strong",
+        "trail (where an echo was)",
+    ] {
+        assert!(h.query_by_label(what).is_some(), "'{what}' in the legend");
+    }
+}
+
+/// Presses at `from`, moves to `to` in steps, releases.
+fn drag(h: &mut Harness<'static, ViewerApp>, from: egui::Pos2, to: egui::Pos2) {
+    let button = |h: &mut Harness<'static, ViewerApp>, pos, pressed| {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        })
+    };
+    h.hover_at(from);
+    button(h, from, true);
+    h.run_steps(1);
+    for k in 1..=6 {
+        h.hover_at(from + (to - from) * (k as f32 / 6.0));
+        h.run_steps(1);
+    }
+    button(h, to, false);
+    h.run_steps(1);
+}
+
+/// EBLs and VRMs are set by dragging them on the picture; an EBL can read relative to the
+/// bow (its line stays put, its bearing reads the other way) and float from another origin.
+#[test]
+fn markers_are_dragged_on_the_picture_and_ebls_read_true_or_relative() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 0.25, &[]);
+    h.run_steps(3);
+    h.get_by_label("EBL1").click();
+    h.get_by_label("VRM1").click();
+    h.run_steps(2);
+    let scope = h.state().last_scope.unwrap();
+    let range = scope.range_m;
+    // EBL1 from 045° to 100°, at two thirds of the radius (clear of the VRM at half of it).
+    drag(&mut h, scope.point(range * 0.66, 45.0), scope.point(range * 0.66, 100.0));
+    let ebl = h.state().settings.ebl[0].value;
+    assert!((ebl - 100.0).abs() < 1.0, "EBL1 at {ebl}°");
+    // VRM1 from half the range out to 0.8 of it, on a bearing no EBL is on.
+    drag(&mut h, scope.point(range * 0.5, 200.0), scope.point(range * 0.8, 200.0));
+    let vrm = h.state().settings.vrm[0].value;
+    assert!((vrm / range - 0.8).abs() < 0.02, "VRM1 at {vrm} m of {range}");
+    // Relative: the line stays on 100° true, its bearing reads 100° − heading.
+    let heading = h.state().ownship.heading_deg.unwrap();
+    h.get_all_by_label("R").next().unwrap().click(); // EBL1's
+    h.run_steps(2);
+    let m = h.state().settings.ebl[0];
+    assert!(m.relative && (m.value - (100.0 - heading).rem_euclid(360.0)).abs() < 1.0, "{m:?}");
+    assert!((m.true_bearing(Some(heading)) - ebl).abs() < 1e-6);
 }

@@ -1,0 +1,42 @@
+// A thread's pixel: pixel `lid` (row by row) of the tile at column `tx`, row `ty` of tiles:
+// where it is, whether its centre is inside the range circle, its ring (⌊r⌋, in integers) and,
+// inside, its angle from the tiled pixel table. Imported by scan_convert and colorize (each
+// declares `params` and imports place); binding 4 of group 0. CPU twin: src/cpu/tile.rs.
+
+@group(0) @binding(4) var<storage, read> angles: array<u32>;
+
+struct TilePixel {
+    inside: bool,
+    x: u32,
+    y: u32,
+    angle: u32,
+    ring: u32,
+}
+
+// ⌊√q⌋ exactly: the f32 root is within one of it.
+fn isqrt(q: u32) -> u32 {
+    var s = u32(sqrt(f32(q)));
+    if s * s > q {
+        s -= 1u;
+    }
+    if (s + 1u) * (s + 1u) <= q {
+        s += 1u;
+    }
+    return s;
+}
+
+fn tile_pixel(tx: u32, ty: u32, lid: u32) -> TilePixel {
+    var t: TilePixel;
+    t.x = tx * TILE_W + lid % TILE_W;
+    t.y = ty * TILE_H + lid / TILE_W;
+    // q = 4r² (place.wgsl): inside is r < size/2 (past the raster's edge is outside too), and
+    // the ring ⌊r⌋ = ⌊⌊√q⌋ / 2⌋.
+    let q = four_r2(t.x, t.y, 0, 0);
+    t.inside = q < params.size * params.size;
+    if t.inside {
+        t.ring = isqrt(q) / 2u;
+        let across = (params.size + TILE_W - 1u) / TILE_W;
+        t.angle = angles[(ty * across + tx) * TILE_PIXELS + lid];
+    }
+    return t;
+}
