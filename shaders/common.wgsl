@@ -30,6 +30,7 @@ const DESPECKLE_RANGE_AZIMUTH: u32 = 2u;
 // 256 trail colours follow it.
 const PALETTE_NO_DATA: u32 = 256u;
 const PALETTE_TRAILS: u32 = 257u;
+const PALETTE_VEC4S: u32 = 129u;
 // A raster word: amplitude in bits 0-7, RASTER_VALID, the trail level in bits 16-23.
 const TRAIL_SHIFT: u32 = 16u;
 

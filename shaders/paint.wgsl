@@ -3,19 +3,25 @@
 // repaints after a palette change); bindings 8 and 9 of group 0.
 
 // 256 amplitude colours, the no-data colour, 256 trail colours; RGBA8 packed low byte first
-// (sRGB-encoded). A trail stronger than the pixel's echo shows in the trail colours.
-@group(0) @binding(8) var<storage, read> palette: array<u32>;
+// (sRGB-encoded), four to a vec4. A trail stronger than the pixel's echo shows in the trail
+// colours. A uniform buffer: lavapipe reads one almost for free, where a storage word costs a
+// load per lane (docs/BENCHMARKS.md).
+@group(0) @binding(8) var<uniform> palette: array<vec4<u32>, PALETTE_VEC4S>;
 @group(0) @binding(9) var out_image: texture_storage_2d<rgba8unorm, write>;
 
+fn colour(i: u32) -> u32 {
+    return palette[i / 4u][i % 4u];
+}
+
 fn paint(x: u32, y: u32, word: u32) {
-    var colour = palette[PALETTE_NO_DATA];
+    var rgba = colour(PALETTE_NO_DATA);
     if (word & RASTER_VALID) != 0u {
         let trail = (word >> TRAIL_SHIFT) & 0xFFu;
         if trail > (word & 0xFFu) {
-            colour = palette[PALETTE_TRAILS + trail];
+            rgba = colour(PALETTE_TRAILS + trail);
         } else {
-            colour = palette[word & 0xFFu];
+            rgba = colour(word & 0xFFu);
         }
     }
-    textureStore(out_image, vec2<i32>(i32(x), i32(y)), unpack4x8unorm(colour));
+    textureStore(out_image, vec2<i32>(i32(x), i32(y)), unpack4x8unorm(rgba));
 }

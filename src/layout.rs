@@ -108,6 +108,10 @@ pub const TILE_PIXELS: u32 = TILE_W * TILE_H;
 /// WebGPU's 64 KiB default; `GROUP_SECTORS`, `DISPATCH_TILES` in common.wgsl).
 pub const GROUP_SECTORS: u32 = 1024;
 pub const DISPATCH_TILES: u32 = 4096;
+
+/// The palette as shaders bind it: a uniform buffer of vec4s, four entries to each, the last
+/// padded (`PALETTE_VEC4S` in common.wgsl).
+pub const PALETTE_VEC4S: u32 = (crate::palette::PALETTE_LEN as u32).div_ceil(4);
 /// A group's sectors and a dispatch's tiles start at a multiple of this many entries, so their
 /// windows' byte offsets are multiples of 256, the largest uniform offset alignment WebGPU allows.
 pub const WINDOW_STEP: usize = 16;

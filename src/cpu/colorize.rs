@@ -2,10 +2,10 @@
 //! shaders/paint.wgsl (a raster word through the palette into the image).
 
 use super::place::place;
-use super::tile::tile_pixel;
+use super::tile::tile_pixels;
 use super::words::Words;
 use super::words::dispatch;
-use crate::layout::{Params, RASTER_VALID, TILE_PIXELS, TRAIL_SHIFT};
+use crate::layout::{Params, RASTER_VALID, TRAIL_SHIFT};
 use crate::palette::{NO_DATA, TRAILS};
 use crate::raster::PixelTable;
 
@@ -29,16 +29,15 @@ pub fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &[
     let (across, down) = table.grid();
     dispatch(down, 2, |ty| {
         for tx in 0..across {
-            for lid in 0..TILE_PIXELS {
-                let t = tile_pixel(params, table, tx, ty, lid);
+            tile_pixels(params, table, tx, ty, |t| {
                 if !t.inside {
-                    continue;
+                    return;
                 }
                 let p = place(params, t.x, t.y);
                 if p.inside {
                     paint(palette, image, params.size, p.x, p.y, raster.get((p.y * params.size + p.x) as usize));
                 }
-            }
+            });
         }
     });
 }

@@ -1,16 +1,15 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
-//! tile by tile, each pixel of a tile finding its sector, painted as it is written (with its
-//! trail when trails are on), drawn where true motion places it, its trail from the ground
-//! memory with true trails.
+//! tile by tile, each pixel of a tile finding its sector (trying the previous pixel's before
+//! the search), painted as it is written (with its trail when trails are on), drawn where true
+//! motion places it, its trail from the ground memory with true trails.
 
 use super::colorize::paint;
 use super::place::{ground_cell, place};
-use super::tile::tile_pixel;
+use super::tile::tile_pixels;
 use super::words::Words;
 use super::words::dispatch;
 use crate::layout::{
-    Group, MOTION_TRUE_TRAILS, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TILE_PIXELS, TRAIL_SHIFT,
-    TileWork,
+    Group, MOTION_TRUE_TRAILS, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TRAIL_SHIFT, TileWork,
 };
 use crate::raster::PixelTable;
 
@@ -137,18 +136,25 @@ pub fn scan_convert(
 ) {
     dispatch(group.tile_count, PARALLEL_TILES, |wid| {
         let w = &tiles[wid as usize];
-        for lid in 0..TILE_PIXELS {
-            let t = tile_pixel(params, table, w.tile & 0xFFFF, w.tile >> 16, lid);
+        // The previous pixel's sector, which holds most pixels' angles too: a group's sectors
+        // do not overlap, so one that holds the angle is the one the search would find.
+        let mut last: Option<u32> = None;
+        tile_pixels(params, table, w.tile & 0xFFFF, w.tile >> 16, |t| {
             if !t.inside {
-                continue;
+                return;
             }
-            let Some(index) = sector_of(group, sectors, w, t.angle) else {
-                continue;
+            let index = match last.filter(|&k| sectors[k as usize].holds(t.angle)) {
+                Some(k) => k,
+                None => match sector_of(group, sectors, w, t.angle) {
+                    Some(k) => k,
+                    None => return,
+                },
             };
+            last = Some(index);
             let s = &sectors[index as usize];
             let p = place(params, t.x, t.y);
             if !p.inside {
-                continue;
+                return;
             }
             let mut word = 0;
             if s.kind != SECTOR_NO_DATA {
@@ -164,6 +170,6 @@ pub fn scan_convert(
             }
             raster.set(at, word);
             paint(palette, image, params.size, p.x, p.y, word);
-        }
+        });
     });
 }

@@ -1,5 +1,6 @@
-//! CPU twin of shaders/tile.wgsl: a thread's pixel of its tile — where it is, whether it is
-//! inside the range circle, its ring in integers and its angle from the tiled pixel table.
+//! CPU twin of shaders/tile.wgsl: a tile's pixels as its threads find them — where each is,
+//! whether it is inside the range circle, its ring in integers and its angle from the tiled
+//! pixel table — walked row by row, so the ring is stepped rather than rooted.
 
 use super::place::four_r2;
 use crate::layout::{Params, TILE_H, TILE_PIXELS, TILE_W};
@@ -25,18 +26,68 @@ pub fn isqrt(q: u32) -> u32 {
     s
 }
 
-pub fn tile_pixel(params: &Params, table: &PixelTable, tx: u32, ty: u32, lid: u32) -> TilePixel {
-    let x = tx * TILE_W + lid % TILE_W;
-    let y = ty * TILE_H + lid / TILE_W;
-    // q = 4r² (place.rs): inside is r < size/2 (past the raster's edge is outside too), and the
-    // ring ⌊r⌋ = ⌊⌊√q⌋ / 2⌋.
-    let q = four_r2(params, x, y, 0, 0);
-    let inside = q < params.size * params.size;
-    let (mut angle, mut ring) = (0, 0);
-    if inside {
-        ring = isqrt(q) / 2;
-        let across = params.size.div_ceil(TILE_W);
-        angle = table.angles[((ty * across + tx) * TILE_PIXELS + lid) as usize];
+/// The tile's pixels in `lid` order, each as tile.wgsl's `tile_pixel` finds it, the ring
+/// stepped along each row instead of a square root a pixel (the root was a quarter of the CPU
+/// scan conversion's time). Neighbours' rings differ by at most one, and the step keeps
+/// 4·ring² ≤ q < 4·(ring + 1)², which is ⌊⌊√q⌋ / 2⌋ exactly.
+pub fn tile_pixels(params: &Params, table: &PixelTable, tx: u32, ty: u32, mut pixel: impl FnMut(TilePixel)) {
+    let across = params.size.div_ceil(TILE_W);
+    let first = (ty * across + tx) * TILE_PIXELS;
+    for row in 0..TILE_H {
+        let y = ty * TILE_H + row;
+        let mut ring = 0;
+        for col in 0..TILE_W {
+            let x = tx * TILE_W + col;
+            // q = 4r² (place.rs): inside is r < size/2 (past the raster's edge is outside too).
+            let q = four_r2(params, x, y, 0, 0);
+            if col == 0 {
+                ring = isqrt(q) / 2;
+            } else {
+                ring = step_ring(ring, q);
+            }
+            let inside = q < params.size * params.size;
+            let mut t = TilePixel { inside, x, y, angle: 0, ring: 0 };
+            if inside {
+                t.ring = ring;
+                t.angle = table.angles[(first + row * TILE_W + col) as usize];
+            }
+            pixel(t);
+        }
     }
-    TilePixel { inside, x, y, angle, ring }
+}
+
+/// ⌊√q / 2⌋ from a neighbour's.
+fn step_ring(mut ring: u32, q: u32) -> u32 {
+    while 4 * (ring + 1) * (ring + 1) <= q {
+        ring += 1;
+    }
+    while 4 * ring * ring > q {
+        ring -= 1;
+    }
+    ring
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::RasterGeometry;
+
+    /// The stepped ring is the shader's ⌊⌊√q⌋ / 2⌋ at every pixel, odd and even sizes.
+    #[test]
+    fn stepped_rings_are_the_square_roots() {
+        for size in [1, 2, 15, 16, 17, 255, 512, 1001] {
+            let geometry = RasterGeometry { size, display_range_m: 1000.0 };
+            let table = PixelTable::new(&geometry);
+            let params = Params { size, ..bytemuck::Zeroable::zeroed() };
+            let (across, down) = table.grid();
+            for ty in 0..down {
+                for tx in 0..across {
+                    tile_pixels(&params, &table, tx, ty, |t| {
+                        let want = isqrt(four_r2(&params, t.x, t.y, 0, 0)) / 2;
+                        assert!(!t.inside || t.ring == want, "size {size} pixel ({}, {})", t.x, t.y);
+                    });
+                }
+            }
+        }
+    }
 }

@@ -13,7 +13,8 @@ use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
 use crate::layout::{
-    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, Params, Sector, TileWork, WORKGROUP,
+    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, PALETTE_VEC4S, Params, Sector, TileWork,
+    WORKGROUP,
 };
 use crate::plan::{BatchPlan, Planner};
 use crate::raster::PixelTable;
@@ -159,6 +160,13 @@ pub(crate) fn storage_buffer(device: &wgpu::Device, label: &str, contents: &[u8]
     })
 }
 
+/// The palette as the shaders' uniform array of vec4s holds it (the last one padded).
+fn padded_palette(palette: &[u32]) -> Vec<u32> {
+    let mut words = palette.to_vec();
+    words.resize(PALETTE_VEC4S as usize * 4, 0);
+    words
+}
+
 /// A uniform buffer the staging belt fills.
 fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
@@ -229,7 +237,11 @@ impl GpuBackend {
         let table_buf = storage_buffer(device, "pixel table", cast_slice(&table.angles));
         let raster = storage_buffer(device, "raster", &zeros((size * size * 4) as usize));
         let ground = storage_buffer(device, "ground memory", &zeros(crate::layout::ground_words(&params) * 4));
-        let palette_buf = storage_buffer(device, "palette", cast_slice(palette));
+        let palette_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("palette"),
+            contents: cast_slice(&padded_palette(palette)),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
         let texture = image_texture(device, size);
         let view = texture.create_view(&Default::default());
         // Uniform windows at each dispatch's dynamic offsets.
@@ -269,7 +281,7 @@ impl GpuBackend {
                 layout_entry(5, storage(true)),
                 layout_entry(6, storage(false)),
                 layout_entry(7, storage(false)),
-                layout_entry(8, storage(true)),
+                layout_entry(8, uniform(false)),
                 layout_entry(9, image_binding()),
             ],
             vec![
@@ -292,7 +304,7 @@ impl GpuBackend {
                 layout_entry(0, uniform(false)),
                 layout_entry(4, storage(true)),
                 layout_entry(6, storage(true)),
-                layout_entry(8, storage(true)),
+                layout_entry(8, uniform(false)),
                 layout_entry(9, image_binding()),
             ],
             vec![
@@ -310,7 +322,7 @@ impl GpuBackend {
                 layout_entry(0, uniform(false)),
                 layout_entry(6, storage(false)),
                 layout_entry(7, storage(false)),
-                layout_entry(8, storage(true)),
+                layout_entry(8, uniform(false)),
                 layout_entry(9, image_binding()),
             ],
             vec![
@@ -478,7 +490,7 @@ impl GpuBackend {
 
     fn encode_recolor(&mut self, palette: &[u32]) {
         let mut encoder = self.begin("recolor");
-        self.stage(&mut encoder, Target::Palette, 0, cast_slice(palette));
+        self.stage(&mut encoder, Target::Palette, 0, cast_slice(&padded_palette(palette)));
         {
             let mut pass = encoder
                 .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("recolor"), timestamp_writes: None });

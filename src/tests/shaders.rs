@@ -94,7 +94,8 @@ fn wgsl_u32(stage: &str, name: &str) -> u32 {
 #[test]
 fn shared_constants_match() {
     use radar_ppi::layout::{
-        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, NO_SAMPLE, RASTER_VALID, TILE_H, TILE_PIXELS, TILE_W, WORKGROUP,
+        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, NO_SAMPLE, PALETTE_VEC4S, RASTER_VALID, TILE_H, TILE_PIXELS,
+        TILE_W, WORKGROUP,
     };
     for (name, value) in [
         ("GROUP_SECTORS", GROUP_SECTORS),
@@ -106,6 +107,7 @@ fn shared_constants_match() {
         ("TILE_PIXELS", TILE_PIXELS),
         ("NO_SAMPLE", NO_SAMPLE),
         ("RASTER_VALID", RASTER_VALID),
+        ("PALETTE_VEC4S", PALETTE_VEC4S),
     ] {
         assert_eq!(wgsl_u32("scan_convert", name), value, "{name}");
     }
