@@ -237,7 +237,7 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
     }
     let (from_s, until_s) = chosen.as_ref().map_or((None, None), |c| (c.start_s, c.end_s));
     let rows = draw(&mut input, &mut engine, Span { rotations, from_s, until_s, deadline })?;
-    eprintln!("{}", input.stats().summary());
+    eprintln!("{}", input.summary());
     if let Some(c) = &chosen {
         eprintln!("{}", c.describe());
     }
@@ -472,7 +472,7 @@ fn write_out(
         }
     }
     bar.finish_and_clear();
-    eprintln!("{}", input.stats().summary());
+    eprintln!("{}", input.summary());
     let sources = engine.sources().summary();
     if !sources.is_empty() {
         eprintln!("{sources}");
@@ -517,7 +517,7 @@ fn doppler(a: DopplerArgs) -> Result<(), Failure> {
             let replay = replay.map_err(|e| run_err(format!("the {kind}: {e}")))?;
             eprintln!(
                 "{}; {} sweeps without I/Q refused, {} attitude readings refused",
-                input.stats().summary(),
+                input.summary(),
                 replay.refused,
                 replay.attitude_refused
             );
@@ -615,7 +615,7 @@ fn track(a: TrackArgs) -> Result<(), Failure> {
     let step = engine.finish().map_err(run_err)?;
     let Some(stage) = engine.tracking() else { return Err(run_err("no tracking")) };
     out.step(&step, stage.tracker().own());
-    eprintln!("{}", input.stats().summary());
+    eprintln!("{}", input.summary());
     eprintln!("{}", stage_summary(stage, &out));
     Ok(())
 }

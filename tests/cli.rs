@@ -79,6 +79,15 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
 }
 
 #[test]
+fn a_scenario_render_reports_a_simulated_input_not_a_fault() {
+    let png = temp_png("simulated.png");
+    let (code, _, err) = radar_ppi(&["render", "--scenario", &harbour(), "--out", &png, "--size", "64"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.lines().any(|l| l == "input: simulated, nothing read"), "{err}");
+    assert!(err.contains("drawn, 0 skipped"), "{err}");
+}
+
+#[test]
 fn a_missing_scenario_names_the_file() {
     let (code, _, err) = radar_ppi(&["render", "--scenario", "no/such.toml", "--out", &temp_png("y.png")]);
     assert_eq!(code, 1);

@@ -321,6 +321,15 @@ impl Input {
         }
     }
 
+    /// The one-line summary of what was read and skipped, for stderr: a scenario with no log
+    /// merged in reads nothing, which is no fault to report.
+    pub fn summary(&self) -> String {
+        if matches!(self.kind, InputKind::Scenario) && self.log.is_none() {
+            return "input: simulated, nothing read".into();
+        }
+        self.stats().summary()
+    }
+
     /// What every parser read and skipped so far.
     pub fn stats(&self) -> IngestStats {
         let mut stats = match &self.stream {
