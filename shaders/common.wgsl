@@ -1,4 +1,4 @@
-// Shared structs and constants. Each mirrors a type in src/layout.rs; tests/shaders.rs checks
+// Shared structs and constants. Each mirrors a type in src/layout.rs; src/tests/shaders.rs checks
 // the two layouts against each other through naga.
 
 const WORKGROUP: u32 = 256u;

@@ -1,6 +1,7 @@
 // Colour after interpolation: a raster word through the palette into the display texture.
-// Imported by scan_convert (which paints each pixel as it writes it) and colorize (which
-// repaints after a palette change); bindings 8 and 9 of group 0.
+// Imported by scan_convert (which paints each pixel as it writes it), colorize (which
+// repaints after a palette change) and motion (which blanks what true motion uncovers);
+// bindings 8 and 9 of group 0.
 
 // 256 amplitude colours, the no-data colour, 256 trail colours; RGBA8 packed low byte first
 // (sRGB-encoded), four to a vec4. A trail stronger than the pixel's echo shows in the trail

@@ -26,12 +26,14 @@
 //!    the neighbouring sweeps) are all below it becomes the smaller adjacent sample.
 //! 4. **scan_convert** (`shaders/scan_convert.wgsl` ↔ `cpu::scan_convert`): each pixel of a
 //!    listed tile finds the sector holding its own angle (pixels no sector holds are left
-//!    alone, so a tile on a sector's edge costs only its test), quantises its angle to the δ grid from β (δ = one pixel of arc at the display
-//!    edge), i = round((θ−β)/δ) of N = ⌈(α−β)/δ⌉, and takes b + i·(a−b)/N of the two despeckled
-//!    sweeps (or the conventional hold, or the average), in integer arithmetic.
-//! 5. **colorize** (`shaders/colorize.wgsl` ↔ `cpu::colorize`): the same pixels, raster word
-//!    to palette colour, into an Rgba8Unorm texture (gamma-encoded values) the caller samples
-//!    or reads back.
+//!    alone, so a tile on a sector's edge costs only its test), quantises its angle to the δ
+//!    grid from β (δ = one pixel of arc at the display edge), i = round((θ−β)/δ) of
+//!    N = ⌈(α−β)/δ⌉, and takes b + i·(a−b)/N of the two despeckled sweeps (or the
+//!    conventional hold, or the average), in integer arithmetic; the word goes into the raster
+//!    and, through the palette (`shaders/paint.wgsl`), into an Rgba8Unorm texture
+//!    (gamma-encoded values) the caller samples or reads back.
+//! 5. **colorize** (`shaders/colorize.wgsl` ↔ `cpu::colorize`): only after a palette change,
+//!    every raster word through the new palette into the texture.
 //!
 //! Only the new sweeps, the sector list and the tile list travel to the GPU per batch; the raster is never
 //! re-uploaded or redrawn whole. Because angles are fixed point (2³² per turn) and the

@@ -274,7 +274,7 @@ impl Planner {
     }
 
     /// Plans a batch from the front of `sweeps` (at most `max_batch` of them, fewer when the
-    /// batch reaches the chunk limit, as after a heading jump). Returns the plan and how many
+    /// batch reaches the tile limit, as after a heading jump). Returns the plan and how many
     /// sweeps it consumed.
     pub fn plan(&mut self, table: &PixelTable, sweeps: &[Sweep]) -> (BatchPlan, usize) {
         let limit = Self::tile_limit(table) as usize;

@@ -14,6 +14,10 @@ use crate::raster::{PixelTable, RasterGeometry};
 use crate::sweep::Sweep;
 use image::RgbaImage;
 
+/// The largest ground displacement `set_motion` takes, pixels: a pixel index plus it, and
+/// the difference of two, stay inside i32.
+const GROUND_LIMIT_PX: i32 = 1 << 29;
+
 /// Why a display could not be built or changed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PpiError {
@@ -98,7 +102,8 @@ impl Ppi {
     /// east, y south in the picture's frame; true trails). A move of a pixel or more runs the
     /// motion pass (true motion blanks what the radar no longer covers; true trails forget the
     /// ground that came into view) before the next sweep is drawn. Relative motion ignores
-    /// both. Origins farther off than the raster's size are held at that.
+    /// both. Origins farther off than the raster's size are held at that, displacements
+    /// beyond ±2²⁹ px (so the shaders' pixel and difference arithmetic cannot overflow).
     pub fn set_motion(&mut self, origin_px: [i32; 2], ground_px: [i32; 2]) {
         let limit = self.config.size as i32;
         let origin = match self.config.motion {
@@ -106,7 +111,7 @@ impl Ppi {
             _ => [0, 0],
         };
         let ground = match self.config.motion {
-            Motion::TrueTrails => ground_px,
+            Motion::TrueTrails => ground_px.map(|v| v.clamp(-GROUND_LIMIT_PX, GROUND_LIMIT_PX)),
             _ => [0, 0],
         };
         let p = &self.params;
@@ -269,7 +274,7 @@ impl Ppi {
         }
     }
 
-    /// The despeckled sweep ring, slot-major (`samples` words a slot): for comparing stages.
+    /// The despeckled sweep ring, slot-major (one word a raster ring, `rings` a slot): for comparing stages.
     pub fn despeckled(&self) -> Result<Vec<u32>, GpuError> {
         match &self.backend {
             Backend::Cpu(b) => Ok(b.despeckled()),

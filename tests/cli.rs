@@ -71,6 +71,7 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
         ("--despeckle", "maybe", "[possible values: on, off]"),
         ("--backend", "fpga", "[possible values: auto, gpu, cpu]"),
         ("--size", "8", "size must be 16..=4096"),
+        ("--start", "5", "--start needs --input FILE"),
     ] {
         let (code, _, err) = radar_ppi(&["render", "--scenario", &s, "--out", &temp_png("x.png"), flag, value]);
         assert_eq!(code, 2, "{flag} {value}: {err}");

@@ -7,8 +7,8 @@ use crate::config::DespeckleConfig;
 use crate::layout::{DespeckleJob, NO_SAMPLE, NO_SLOT, Params};
 use crate::plan::pack_samples;
 
-const DESPECKLE_OFF: u32 = 0;
-const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
+pub(crate) const DESPECKLE_OFF: u32 = 0;
+pub(crate) const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
 
 fn raw_sample(params: &Params, raw: &[u32], slot: u32, n: u32) -> u32 {
     let word = raw[(slot * params.sweep_words + n / 4) as usize];

@@ -7,7 +7,7 @@ use super::place::{covered, wrap};
 use super::words::Words;
 use crate::layout::{MOTION_TRUE_TRAILS, Params};
 
-const MOTION_TRUE: u32 = 2;
+pub(crate) const MOTION_TRUE: u32 = 2;
 
 // Whether slot s (of n, wrapping) is among those the offset passed over from `before` to `after`:
 // [min, max) wrapped, or all of them after a move of n or more.

@@ -16,8 +16,8 @@ use crate::raster::PixelTable;
 /// Tiles from which a dispatch runs on every core (about 10 ms of work on one).
 const PARALLEL_TILES: u32 = 1024;
 
-const INTERP_HOLD: u32 = 1;
-const INTERP_AVERAGE: u32 = 2;
+pub(crate) const INTERP_HOLD: u32 = 1;
+pub(crate) const INTERP_AVERAGE: u32 = 2;
 
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
 fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Words) -> u32 {

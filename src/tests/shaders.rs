@@ -108,6 +108,12 @@ fn shared_constants_match() {
         ("NO_SAMPLE", NO_SAMPLE),
         ("RASTER_VALID", RASTER_VALID),
         ("PALETTE_VEC4S", PALETTE_VEC4S),
+        // The CPU twins' own names for the shaders' mode constants.
+        ("INTERP_HOLD", radar_ppi::cpu::scan_convert::INTERP_HOLD),
+        ("INTERP_AVERAGE", radar_ppi::cpu::scan_convert::INTERP_AVERAGE),
+        ("MOTION_TRUE", radar_ppi::cpu::motion::MOTION_TRUE),
+        ("DESPECKLE_OFF", radar_ppi::cpu::despeckle::DESPECKLE_OFF),
+        ("DESPECKLE_RANGE_AZIMUTH", radar_ppi::cpu::despeckle::DESPECKLE_RANGE_AZIMUTH),
     ] {
         assert_eq!(wgsl_u32("scan_convert", name), value, "{name}");
     }

@@ -83,7 +83,7 @@ pub enum Drag {
 }
 
 /// The settings a PPI is built from: units, scale, view, despeckle on, its level, n1, n2,
-/// interpolation.
+/// interpolation, motion.
 type PipelineKey = (Units, usize, View, bool, u8, u32, u32, Interpolation, Motion);
 
 /// What the operator has set.

@@ -62,6 +62,11 @@ fn main_screen_snapshot() {
     for label in ["1.5 NM", "Targets", "Ship motion", "Gain threshold", "clocked by frames"] {
         assert!(h.query_all_by_label_contains(label).next().is_some(), "'{label}' on screen");
     }
+    // The radar's own range beside the scale, and a scale that fits it (MSC.192(79) scales).
+    let app = h.state();
+    let radar = format!("radar {}", radar_ppi_viewer::scales::range_text(app.settings.units, app.radar_range_m));
+    assert!(h.query_by_label(&radar).is_some(), "'{radar}' on screen");
+    assert!(app.settings.range_m() <= app.radar_range_m * 1.5, "the scale fits the radar's range");
     h.snapshot_options("main_screen", &SnapshotOptions::new().threshold(1.0));
 }
 
@@ -337,6 +342,24 @@ fn a_guard_zone_alarm_is_listed_acknowledged_and_its_tracks_cancelled() {
     h.get_by_label("Cancel all").click();
     h.run_steps(12);
     assert!(h.state().tracks.is_empty(), "{:?}", h.state().tracks);
+}
+
+/// A replay that has ended says so in the status bar (instead of a lag that would grow
+/// without end), and the picture stays.
+#[test]
+fn the_end_of_a_replay_is_said() {
+    let Some(rs) = render_state() else { return };
+    let mut h = harness(&rs, 5.0, &["--input", &capture("halo-velocitytrack-away.pcap.gz")]);
+    for _ in 0..200 {
+        if h.state().finished {
+            break;
+        }
+        h.step();
+    }
+    assert!(h.state().finished, "the capture ended within 1000 s of frames");
+    h.run_steps(2);
+    assert!(h.query_by_label("end of input").is_some(), "the status bar says the input ended");
+    assert!(h.state().engine().display().is_some(), "the picture stays");
 }
 
 /// Whether the status bar reads "HDG …°".
