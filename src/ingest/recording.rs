@@ -118,45 +118,31 @@ impl<W: Write> Writer<W> {
                 SWEEP
             }
             Event::Attitude(a) => {
-                for v in [a.t_s, a.roll_deg, a.pitch_deg] {
-                    b.extend_from_slice(&v.to_le_bytes());
-                }
+                put_f64s(b, &[a.t_s, a.roll_deg, a.pitch_deg]);
                 ATTITUDE
             }
             Event::Heading { t_s, degrees } => {
-                for v in [*t_s, *degrees] {
-                    b.extend_from_slice(&v.to_le_bytes());
-                }
+                put_f64s(b, &[*t_s, *degrees]);
                 HEADING
             }
             Event::MagneticHeading { t_s, degrees } => {
-                for v in [*t_s, *degrees] {
-                    b.extend_from_slice(&v.to_le_bytes());
-                }
+                put_f64s(b, &[*t_s, *degrees]);
                 MAGNETIC_HEADING
             }
             Event::Variation { t_s, degrees } => {
-                for v in [*t_s, *degrees] {
-                    b.extend_from_slice(&v.to_le_bytes());
-                }
+                put_f64s(b, &[*t_s, *degrees]);
                 VARIATION
             }
             Event::Velocity { t_s, speed_mps, course_deg } => {
-                for v in [*t_s, *speed_mps, *course_deg] {
-                    b.extend_from_slice(&v.to_le_bytes());
-                }
+                put_f64s(b, &[*t_s, *speed_mps, *course_deg]);
                 VELOCITY
             }
             Event::Radar(r) => {
-                for v in [r.t_s, r.frequency_hz, r.prf_hz, r.beamwidth_deg] {
-                    b.extend_from_slice(&v.to_le_bytes());
-                }
+                put_f64s(b, &[r.t_s, r.frequency_hz, r.prf_hz, r.beamwidth_deg]);
                 RADAR
             }
             Event::Position { t_s, lat_deg, lon_deg } => {
-                for v in [*t_s, *lat_deg, *lon_deg] {
-                    b.extend_from_slice(&v.to_le_bytes());
-                }
+                put_f64s(b, &[*t_s, *lat_deg, *lon_deg]);
                 POSITION
             }
         };
@@ -389,6 +375,13 @@ impl<R: Read> Reader<R> {
         let record = (self.buf[0], self.buf[5..5 + len].to_vec());
         self.consume(5 + len);
         Some(record)
+    }
+}
+
+/// Appends values as little-endian f64s: every record but a sweep and a source is these alone.
+fn put_f64s(b: &mut Vec<u8>, values: &[f64]) {
+    for v in values {
+        b.extend_from_slice(&v.to_le_bytes());
     }
 }
 
