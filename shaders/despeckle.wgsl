@@ -25,66 +25,97 @@ fn raw_sample(slot: u32, n: u32) -> u32 {
     return (word >> (8u * (n % 4u))) & 0xFFu;
 }
 
+// The window and the mode, fixed when the pipeline is built (src/gpu/backend.rs passes the
+// display's n1, n2 and despeckle mode, the Params fields the CPU twin reads): loops of a
+// constant count are unrolled and a mode's unused reads compiled out. lavapipe runs every branch of a
+// shader for every thread and every load in it for every lane, and a loop of a count that
+// differs by thread costs more than its loads (docs/BENCHMARKS.md).
+override DESPECKLE_N1: u32 = 1u;
+override DESPECKLE_N2: u32 = 1u;
+override DESPECKLE_MODE: u32 = DESPECKLE_RANGE;
+
+// Sample n despeckled: it and its window, the adjacent samples always read (a solitary
+// sample becomes the smaller of them); past either end of the sweep there is nothing (0).
 fn despeckle_sample(job: DespeckleJob, n: u32) -> u32 {
+    let last = job.samples - 1u;
     let v = raw_sample(job.slot, n);
-    if params.despeckle_mode == DESPECKLE_OFF || v < params.threshold {
+    // Most samples are below the threshold: done (a GPU thread's early exit; lavapipe reads
+    // on anyway, but the window's reads are unrolled and cheap).
+    if DESPECKLE_MODE == DESPECKLE_OFF || v < params.threshold {
         return v;
     }
-    for (var k = 1u; k <= params.n1; k++) {
-        if k <= n && raw_sample(job.slot, n - k) >= params.threshold {
-            return v;
-        }
-    }
-    for (var k = 1u; k <= params.n2; k++) {
-        if n + k < job.samples && raw_sample(job.slot, n + k) >= params.threshold {
-            return v;
-        }
-    }
-    if params.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
-        if job.prev_slot != NO_SLOT && raw_sample(job.prev_slot, n) >= params.threshold {
-            return v;
-        }
-        if job.next_slot != NO_SLOT && raw_sample(job.next_slot, n) >= params.threshold {
-            return v;
-        }
-    }
-    // Solitary: the smaller adjacent sample; past either end of the sweep there is nothing (0).
     var left = 0u;
     var right = 0u;
-    if n > 0u {
-        left = raw_sample(job.slot, n - 1u);
+    var neighbour = false;
+    for (var k = 1u; k <= max(DESPECKLE_N1, 1u); k++) {
+        // Read at the clamped index by every lane, used where it is in the sweep.
+        let s = raw_sample(job.slot, max(n, k) - k);
+        if k <= n {
+            if k == 1u {
+                left = s;
+            }
+            neighbour = neighbour || (k <= DESPECKLE_N1 && s >= params.threshold);
+        }
     }
-    if n + 1u < job.samples {
-        right = raw_sample(job.slot, n + 1u);
+    for (var k = 1u; k <= max(DESPECKLE_N2, 1u); k++) {
+        let s = raw_sample(job.slot, min(n + k, last));
+        if n + k <= last {
+            if k == 1u {
+                right = s;
+            }
+            neighbour = neighbour || (k <= DESPECKLE_N2 && s >= params.threshold);
+        }
+    }
+    if DESPECKLE_MODE == DESPECKLE_RANGE_AZIMUTH {
+        if job.prev_slot != NO_SLOT && raw_sample(job.prev_slot, n) >= params.threshold {
+            neighbour = true;
+        }
+        if job.next_slot != NO_SLOT && raw_sample(job.next_slot, n) >= params.threshold {
+            neighbour = true;
+        }
+    }
+    if neighbour {
+        return v;
     }
     return min(left, right);
 }
 
-// The strongest sample whose cell meets ring ρ.
-fn peak(job: DespeckleJob, ring: u32, first: u32) -> u32 {
-    let end = min(max(u32(ceil(f32(ring + 1u) * job.scale)), first + 1u), job.samples);
-    var out = 0u;
-    for (var n = first; n < end; n++) {
-        out = max(out, despeckle_sample(job, n));
+// Ring ρ from the samples that feed it, lo … hi, despeckled in one loop: where several samples
+// fall in the ring (scale ≥ 1) the strongest whose cell meets it; where one sample spans more
+// than a ring, the two nearest sample centres' values interpolated at the ring's centre. That
+// centre, ρ + ½, is at (ρ + ½)·scale − ½ in sample centres; in 1/256 of a sample it is one
+// product, (2ρ + 1)·scale·128, so no fused multiply-add can round it otherwise than the CPU
+// twin does (the ×128 is exact).
+fn resampled(job: DespeckleJob, ring: u32, first: u32) -> u32 {
+    let magnified = job.scale < 1.0;
+    var lo = first;
+    var hi = min(max(u32(ceil(f32(ring + 1u) * job.scale)), first + 1u), job.samples) - 1u;
+    var f = 0u;
+    if magnified {
+        let t = u32(f32(2u * ring + 1u) * job.scale * 128.0);
+        var at = 0u;
+        if t > 128u {
+            at = t - 128u;
+        }
+        lo = min(at >> 8u, job.samples - 1u);
+        hi = min(lo + 1u, job.samples - 1u);
+        f = at & 0xFFu;
     }
-    return out;
-}
-
-// The ring's centre ρ + ½ is at (ρ + ½)·scale − ½ in sample centres; in 1/256 of a sample it
-// is one product, (2ρ + 1)·scale·128, so no fused multiply-add can round it otherwise than the
-// CPU twin does (the ×128 is exact).
-fn interpolated(job: DespeckleJob, ring: u32) -> u32 {
-    let t = u32(f32(2u * ring + 1u) * job.scale * 128.0);
-    var at = 0u;
-    if t > 128u {
-        at = t - 128u;
+    var strongest = 0u;
+    var v0 = 0u;
+    var v1 = 0u;
+    for (var n = lo; n <= hi; n++) {
+        let v = despeckle_sample(job, n);
+        strongest = max(strongest, v);
+        if n == lo {
+            v0 = v;
+        }
+        v1 = v;
     }
-    let n0 = min(at >> 8u, job.samples - 1u);
-    let n1 = min(n0 + 1u, job.samples - 1u);
-    let f = at & 0xFFu;
-    let v0 = despeckle_sample(job, n0);
-    let v1 = despeckle_sample(job, n1);
-    return (v0 * (256u - f) + v1 * f + 128u) >> 8u;
+    if magnified {
+        return (v0 * (256u - f) + v1 * f + 128u) >> 8u;
+    }
+    return strongest;
 }
 
 @compute @workgroup_size(256)
@@ -97,11 +128,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let first = u32(f32(ring) * job.scale);
     var out = NO_SAMPLE;
     if first < job.samples {
-        if job.scale < 1.0 {
-            out = interpolated(job, ring);
-        } else {
-            out = peak(job, ring, first);
-        }
+        out = resampled(job, ring, first);
     }
     despeckled[job.slot * params.rings + ring] = out;
 }

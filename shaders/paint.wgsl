@@ -14,15 +14,14 @@ fn colour(i: u32) -> u32 {
     return palette[i / 4u][i % 4u];
 }
 
+// The colour's index is chosen first and the palette read once: lavapipe reads every load
+// written in a shader for every lane, whichever branch the lane takes (docs/BENCHMARKS.md).
 fn paint(x: u32, y: u32, word: u32) {
-    var rgba = colour(PALETTE_NO_DATA);
+    var i = PALETTE_NO_DATA;
     if (word & RASTER_VALID) != 0u {
+        let level = word & 0xFFu;
         let trail = (word >> TRAIL_SHIFT) & 0xFFu;
-        if trail > (word & 0xFFu) {
-            rgba = colour(PALETTE_TRAILS + trail);
-        } else {
-            rgba = colour(word & 0xFFu);
-        }
+        i = select(level, PALETTE_TRAILS + trail, trail > level);
     }
-    textureStore(out_image, vec2<i32>(i32(x), i32(y)), unpack4x8unorm(rgba));
+    textureStore(out_image, vec2<i32>(i32(x), i32(y)), unpack4x8unorm(colour(i)));
 }

@@ -9,8 +9,16 @@
 
 // a mod n, in [0, n) for any a (WGSL's % keeps the sign of a).
 fn wrap(a: i32, n: u32) -> u32 {
-    let m = i32(n);
-    return u32(((a % m) + m) % m);
+    let r = a % i32(n);
+    return u32(select(r, r + i32(n), r < 0));
+}
+
+// (p + a) mod n for a pixel p < n: a, the same for every thread, reduced first, then one
+// conditional subtraction. A `%` of a value that differs between threads is a scalar division
+// a lane on lavapipe.
+fn offset_wrap(p: u32, a: i32, n: u32) -> u32 {
+    let v = p + wrap(a, n);
+    return select(v, v - n, v >= n);
 }
 
 struct Place {
@@ -32,8 +40,8 @@ fn place(px: u32, py: u32) -> Place {
 
 // The ground memory's cell of a table pixel (true trails).
 fn ground_cell(px: u32, py: u32) -> u32 {
-    let gx = wrap(i32(px) + params.ground_x, params.size);
-    let gy = wrap(i32(py) + params.ground_y, params.size);
+    let gx = offset_wrap(px, params.ground_x, params.size);
+    let gy = offset_wrap(py, params.ground_y, params.size);
     return gy * params.size + gx;
 }
 

@@ -149,12 +149,19 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
         word = interpolate(s, t.angle, t.ring);
     }
     let at = p.y * params.size + p.x;
-    if params.motion == MOTION_TRUE_TRAILS {
-        let g = ground_cell(t.x, t.y);
-        word = with_trail(word, ground[g]);
-        ground[g] = word;
+    // The trail's memory: the ground cell (true trails) or the pixel itself.
+    let true_trails = params.motion == MOTION_TRUE_TRAILS;
+    var g = 0u;
+    var old = 0u;
+    if true_trails {
+        g = ground_cell(t.x, t.y);
+        old = ground[g];
     } else if params.trails != 0u {
-        word = with_trail(word, raster[at]);
+        old = raster[at];
+    }
+    word = with_trail(word, old);
+    if true_trails {
+        ground[g] = word;
     }
     raster[at] = word;
     paint(p.x, p.y, word);

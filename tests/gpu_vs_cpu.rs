@@ -90,6 +90,25 @@ fn stages_agree_along_azimuth_despeckle_and_heading_jumps() {
     assert!(cpu.counters().gaps_no_data >= 1 && cpu.counters().backward_swings >= 1, "{}", cpu.counters().summary());
 }
 
+/// The despeckle window and mode are the shader's pipeline constants: displays of different
+/// windows on one device each get their own pipeline, and each agrees with the CPU reference
+/// (one built with another display's constants would not).
+#[test]
+fn each_despeckle_window_gets_its_own_pipeline_and_agrees() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    for (n1, n2, along_azimuth, enabled) in
+        [(0, 4, false, true), (3, 0, true, true), (16, 16, false, true), (1, 1, false, false)]
+    {
+        let mut c = config(&s, 128);
+        c.despeckle.n1 = n1;
+        c.despeckle.n2 = n2;
+        c.despeckle.along_azimuth = along_azimuth;
+        c.despeckle.enabled = enabled;
+        compare(&ctx, &s, c, 1);
+    }
+}
+
 #[test]
 fn stages_agree_when_the_display_range_is_shorter_and_longer_than_the_radar() {
     let Some(ctx) = gpu() else { return };

@@ -10,17 +10,15 @@ use crate::palette::{NO_DATA, TRAILS};
 use crate::raster::PixelTable;
 
 /// `image` holds a pixel a word (RGBA8, low byte first, as the palette), `size` to a row.
+/// The colour's index chosen first, the palette read once (as the shader does).
 pub fn paint(palette: &[u32], image: &Words, size: u32, x: u32, y: u32, word: u32) {
-    let mut colour = palette[NO_DATA];
+    let mut i = NO_DATA;
     if word & RASTER_VALID != 0 {
-        let trail = (word >> TRAIL_SHIFT) & 0xFF;
-        if trail > word & 0xFF {
-            colour = palette[TRAILS + trail as usize];
-        } else {
-            colour = palette[(word & 0xFF) as usize];
-        }
+        let level = (word & 0xFF) as usize;
+        let trail = ((word >> TRAIL_SHIFT) & 0xFF) as usize;
+        i = if trail > level { TRAILS + trail } else { level };
     }
-    image.set((y * size + x) as usize, colour);
+    image.set((y * size + x) as usize, palette[i]);
 }
 
 /// Repaints every pixel the table draws, a tile at a time (the shader's grid of workgroups, on

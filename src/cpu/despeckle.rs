@@ -15,66 +15,87 @@ fn raw_sample(params: &Params, raw: &[u32], slot: u32, n: u32) -> u32 {
     (word >> (8 * (n % 4))) & 0xFF
 }
 
+// Sample n despeckled: it and its window, the adjacent samples always read (a solitary sample
+// becomes the smaller of them); past either end of the sweep there is nothing (0). The shader
+// has n1, n2 and the mode as pipeline constants; here they are the Params' fields.
 fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
+    let last = job.samples - 1;
     let v = raw_sample(params, raw, job.slot, n);
+    // Most samples are below the threshold: done.
     if params.despeckle_mode == DESPECKLE_OFF || v < params.threshold {
         return v;
     }
-    for k in 1..=params.n1 {
-        if k <= n && raw_sample(params, raw, job.slot, n - k) >= params.threshold {
-            return v;
+    let mut left = 0;
+    let mut right = 0;
+    let mut neighbour = false;
+    for k in 1..=params.n1.max(1) {
+        // Read at the clamped index (as every lane of the shader does), used where it is in the sweep.
+        let s = raw_sample(params, raw, job.slot, n.max(k) - k);
+        if k <= n {
+            if k == 1 {
+                left = s;
+            }
+            neighbour = neighbour || (k <= params.n1 && s >= params.threshold);
         }
     }
-    for k in 1..=params.n2 {
-        if n + k < job.samples && raw_sample(params, raw, job.slot, n + k) >= params.threshold {
-            return v;
+    for k in 1..=params.n2.max(1) {
+        let s = raw_sample(params, raw, job.slot, (n + k).min(last));
+        if n + k <= last {
+            if k == 1 {
+                right = s;
+            }
+            neighbour = neighbour || (k <= params.n2 && s >= params.threshold);
         }
     }
     if params.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
         if job.prev_slot != NO_SLOT && raw_sample(params, raw, job.prev_slot, n) >= params.threshold {
-            return v;
+            neighbour = true;
         }
         if job.next_slot != NO_SLOT && raw_sample(params, raw, job.next_slot, n) >= params.threshold {
-            return v;
+            neighbour = true;
         }
     }
-    // Solitary: the smaller adjacent sample; past either end of the sweep there is nothing (0).
-    let mut left = 0;
-    let mut right = 0;
-    if n > 0 {
-        left = raw_sample(params, raw, job.slot, n - 1);
-    }
-    if n + 1 < job.samples {
-        right = raw_sample(params, raw, job.slot, n + 1);
+    if neighbour {
+        return v;
     }
     left.min(right)
 }
 
-// The strongest sample whose cell meets ring ρ.
-fn peak(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first: u32) -> u32 {
-    let end = (((ring + 1) as f32 * job.scale).ceil() as u32).max(first + 1).min(job.samples);
-    let mut out = 0;
-    for n in first..end {
-        out = out.max(despeckle_sample(params, raw, job, n));
+// Ring ρ from the samples that feed it, lo ..= hi: the strongest whose cell meets the ring
+// (scale ≥ 1), or the two nearest sample centres interpolated at the ring's centre. That
+// centre, ρ + ½, is at (ρ + ½)·scale − ½ in sample centres; in 1/256 of a sample it is one
+// product, (2ρ + 1)·scale·128, so no fused multiply-add can round it otherwise than the shader
+// does (the ×128 is exact).
+fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first: u32) -> u32 {
+    let magnified = job.scale < 1.0;
+    let mut lo = first;
+    let mut hi = (((ring + 1) as f32 * job.scale).ceil() as u32).max(first + 1).min(job.samples) - 1;
+    let mut f = 0;
+    if magnified {
+        let t = ((2 * ring + 1) as f32 * job.scale * 128.0) as u32;
+        let mut at = 0;
+        if t > 128 {
+            at = t - 128;
+        }
+        lo = (at >> 8).min(job.samples - 1);
+        hi = (lo + 1).min(job.samples - 1);
+        f = at & 0xFF;
     }
-    out
-}
-
-// The ring's centre ρ + ½ is at (ρ + ½)·scale − ½ in sample centres; in 1/256 of a sample it
-// is one product, (2ρ + 1)·scale·128, so no fused multiply-add can round it otherwise than the
-// shader does (the ×128 is exact).
-fn interpolated(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32) -> u32 {
-    let t = ((2 * ring + 1) as f32 * job.scale * 128.0) as u32;
-    let mut at = 0;
-    if t > 128 {
-        at = t - 128;
+    let mut strongest = 0;
+    let mut v0 = 0;
+    let mut v1 = 0;
+    for n in lo..=hi {
+        let v = despeckle_sample(params, raw, job, n);
+        strongest = strongest.max(v);
+        if n == lo {
+            v0 = v;
+        }
+        v1 = v;
     }
-    let n0 = (at >> 8).min(job.samples - 1);
-    let n1 = (n0 + 1).min(job.samples - 1);
-    let f = at & 0xFF;
-    let v0 = despeckle_sample(params, raw, job, n0);
-    let v1 = despeckle_sample(params, raw, job, n1);
-    (v0 * (256 - f) + v1 * f + 128) >> 8
+    if magnified {
+        return (v0 * (256 - f) + v1 * f + 128) >> 8;
+    }
+    strongest
 }
 
 /// Jobs from which despeckle runs on every core.
@@ -89,11 +110,7 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
             let first = (ring as f32 * job.scale) as u32;
             let mut out = NO_SAMPLE;
             if first < job.samples {
-                if job.scale < 1.0 {
-                    out = interpolated(params, raw, job, ring);
-                } else {
-                    out = peak(params, raw, job, ring, first);
-                }
+                out = resampled(params, raw, job, ring, first);
             }
             despeckled.set((job.slot * params.rings + ring) as usize, out);
         }

@@ -5,8 +5,15 @@ use crate::layout::Params;
 
 /// a mod n, in [0, n) for any a.
 pub fn wrap(a: i32, n: u32) -> u32 {
-    let m = n as i32;
-    (((a % m) + m) % m) as u32
+    let r = a % n as i32;
+    (if r < 0 { r + n as i32 } else { r }) as u32
+}
+
+/// (p + a) mod n for a pixel p < n: a reduced first, then one conditional subtraction (the
+/// shader's way to keep a per-thread division out).
+fn offset_wrap(p: u32, a: i32, n: u32) -> u32 {
+    let v = p + wrap(a, n);
+    if v >= n { v - n } else { v }
 }
 
 pub struct Place {
@@ -24,8 +31,8 @@ pub fn place(params: &Params, px: u32, py: u32) -> Place {
 
 /// The ground memory's cell of a table pixel (true trails).
 pub fn ground_cell(params: &Params, px: u32, py: u32) -> u32 {
-    let gx = wrap(px as i32 + params.ground_x, params.size);
-    let gy = wrap(py as i32 + params.ground_y, params.size);
+    let gx = offset_wrap(px, params.ground_x, params.size);
+    let gy = offset_wrap(py, params.ground_y, params.size);
     gy * params.size + gx
 }
 

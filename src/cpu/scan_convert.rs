@@ -161,12 +161,19 @@ pub fn scan_convert(
                 word = interpolate(params, s, t.angle, t.ring, despeckled);
             }
             let at = (p.y * params.size + p.x) as usize;
-            if params.motion == MOTION_TRUE_TRAILS {
-                let g = ground_cell(params, t.x, t.y) as usize;
-                word = with_trail(params, word, ground.get(g));
-                ground.set(g, word);
+            // The trail's memory: the ground cell (true trails) or the pixel itself.
+            let true_trails = params.motion == MOTION_TRUE_TRAILS;
+            let mut g = 0;
+            let mut old = 0;
+            if true_trails {
+                g = ground_cell(params, t.x, t.y) as usize;
+                old = ground.get(g);
             } else if params.trails != 0 {
-                word = with_trail(params, word, raster.get(at));
+                old = raster.get(at);
+            }
+            word = with_trail(params, word, old);
+            if true_trails {
+                ground.set(g, word);
             }
             raster.set(at, word);
             paint(palette, image, params.size, p.x, p.y, word);

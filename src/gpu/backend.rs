@@ -122,8 +122,21 @@ pub(crate) fn pipeline(
     entries: &[wgpu::BindGroupLayoutEntry],
     resources: Vec<wgpu::BindingResource<'_>>,
 ) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
+    specialised(ctx, stage, &[], entries, resources)
+}
+
+/// `pipeline` with the shader's pipeline-overridable `constants` set (built once per device for
+/// each set of values).
+pub(crate) fn specialised(
+    ctx: &GpuContext,
+    stage: &'static str,
+    constants: &[(&str, f64)],
+    entries: &[wgpu::BindGroupLayoutEntry],
+    resources: Vec<wgpu::BindingResource<'_>>,
+) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
     let device = &ctx.device;
-    let (bgl, pipeline) = ctx.pipeline(stage, entries, |bgl| {
+    let key = format!("{stage} {constants:?}");
+    let (bgl, pipeline) = ctx.pipeline(key, stage, entries, |bgl| {
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(stage),
             bind_group_layouts: &[Some(bgl)],
@@ -135,7 +148,7 @@ pub(crate) fn pipeline(
             layout: Some(&layout),
             module: &module,
             entry_point: Some("main"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             cache: None,
         })
     });
@@ -253,9 +266,15 @@ impl GpuBackend {
             })
         };
 
-        let despeckle = pipeline(
+        // The window and mode as pipeline constants (despeckle.wgsl says why).
+        let despeckle = specialised(
             ctx,
             "despeckle",
+            &[
+                ("DESPECKLE_N1", params.n1 as f64),
+                ("DESPECKLE_N2", params.n2 as f64),
+                ("DESPECKLE_MODE", params.despeckle_mode as f64),
+            ],
             &[
                 layout_entry(0, uniform(false)),
                 layout_entry(1, uniform(true)),

@@ -26,10 +26,11 @@ pub struct GpuContext {
     pipelines: PipelineCache,
 }
 
-/// The compute pipelines built on a device, by stage: a display built again (another range,
-/// size or orientation) binds its new buffers to them instead of compiling the shaders anew.
+/// The compute pipelines built on a device, by stage and pipeline constants: a display built
+/// again (another range, size or orientation) binds its new buffers to them instead of
+/// compiling the shaders anew.
 #[derive(Clone, Default)]
-struct PipelineCache(Arc<Mutex<HashMap<&'static str, (wgpu::BindGroupLayout, wgpu::ComputePipeline)>>>);
+struct PipelineCache(Arc<Mutex<HashMap<String, (wgpu::BindGroupLayout, wgpu::ComputePipeline)>>>);
 
 impl std::fmt::Debug for PipelineCache {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -117,21 +118,24 @@ impl GpuContext {
         GpuContext { device, queue, adapter_info, pipelines: PipelineCache::default() }
     }
 
-    /// Compute pipelines built on this device so far (each stage once, however many displays).
+    /// Compute pipelines built on this device so far (each stage once for each set of its
+    /// pipeline constants, however many displays).
     pub fn pipelines_built(&self) -> usize {
         self.pipelines.0.lock().map_or(0, |m| m.len())
     }
 
-    /// The pipeline of `stage` with its bind group layout, built at its first use.
+    /// The pipeline `key` names (its stage and constants) with its bind group layout, built at
+    /// its first use.
     pub(crate) fn pipeline(
         &self,
+        key: String,
         stage: &'static str,
         entries: &[wgpu::BindGroupLayoutEntry],
         build: impl FnOnce(&wgpu::BindGroupLayout) -> wgpu::ComputePipeline,
     ) -> (wgpu::BindGroupLayout, wgpu::ComputePipeline) {
         let mut cache = self.pipelines.0.lock().unwrap_or_else(|e| e.into_inner());
         cache
-            .entry(stage)
+            .entry(key)
             .or_insert_with(|| {
                 let bgl = self
                     .device
