@@ -9,7 +9,8 @@ use super::tile::tile_pixels;
 use super::words::Words;
 use super::words::dispatch;
 use crate::layout::{
-    Group, MOTION_TRUE_TRAILS, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TRAIL_SHIFT, TileWork,
+    Group, MOTION_TRUE_TRAILS, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TILE_H, TILE_W, TRAIL_SHIFT,
+    TileWork,
 };
 use crate::raster::PixelTable;
 
@@ -118,6 +119,22 @@ fn sector_of(g: &Group, sectors: &[Sector], w: &TileWork, angle: u32) -> Option<
     (rel.wrapping_sub(s.start.wrapping_sub(start)) <= s.reach).then_some(index)
 }
 
+/// Touches the first word each row of tile (tx, ty) is drawn to in `words`, before the tile
+/// is drawn (CPU only: a GPU hides memory latency with other threads). In a display paced at
+/// 20 fps every frame's pixels are cold, and a tile's rows lie a raster row apart, where the
+/// CPU's prefetcher cannot guess them; touched first, their cache misses overlap instead of
+/// stalling the drawing row after row (about 5 % of the paced CPU cost, docs/BENCHMARKS.md).
+fn touch_rows(params: &Params, tx: u32, ty: u32, words: &[&Words]) {
+    for row in 0..TILE_H {
+        let p = place(params, tx * TILE_W, ty * TILE_H + row);
+        if p.inside {
+            for w in words {
+                w.touch((p.y * params.size + p.x) as usize);
+            }
+        }
+    }
+}
+
 /// One dispatch: `sectors` and `tiles` are its windows of the batch's lists (from the
 /// group's first sector and first tile on), as the shader binds them; its workgroups on all
 /// cores when there are many (each writes its own tile's pixels).
@@ -136,6 +153,7 @@ pub fn scan_convert(
 ) {
     dispatch(group.tile_count, PARALLEL_TILES, |wid| {
         let w = &tiles[wid as usize];
+        touch_rows(params, w.tile & 0xFFFF, w.tile >> 16, &[raster, image]);
         // The previous pixel's sector, which holds most pixels' angles too: a group's sectors
         // do not overlap, so one that holds the angle is the one the search would find.
         let mut last: Option<u32> = None;
