@@ -84,7 +84,8 @@ impl Default for DespeckleConfig {
 }
 
 impl DespeckleConfig {
-    /// Largest n1/n2 accepted: the shader loops over the window per sample.
+    /// Largest n1/n2 accepted: the shader reads the whole window per sample (unrolled, the
+    /// window being a pipeline constant).
     pub const MAX_WINDOW: u32 = 16;
 
     /// The mode code the shaders use (see `DESPECKLE_*` in shaders/common.wgsl).

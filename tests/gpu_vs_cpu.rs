@@ -97,16 +97,21 @@ fn stages_agree_along_azimuth_despeckle_and_heading_jumps() {
 fn each_despeckle_window_gets_its_own_pipeline_and_agrees() {
     let Some(ctx) = gpu() else { return };
     let s = scenario("harbour");
-    for (n1, n2, along_azimuth, enabled) in
-        [(0, 4, false, true), (3, 0, true, true), (16, 16, false, true), (1, 1, false, false)]
-    {
-        let mut c = config(&s, 128);
-        c.despeckle.n1 = n1;
-        c.despeckle.n2 = n2;
-        c.despeckle.along_azimuth = along_azimuth;
-        c.despeckle.enabled = enabled;
-        compare(&ctx, &s, c, 1);
+    let windows = [(0, 4, false, true), (3, 0, true, true), (16, 16, false, true), (1, 1, false, false)];
+    for (n1, n2, along_azimuth, enabled) in windows {
+        // At one sample a ring or more, and magnified (a sample spanning several rings).
+        for range in [s.radar.range_m as f32, s.radar.range_m as f32 / 4.0] {
+            let mut c = config(&s, 128);
+            c.display_range_m = range;
+            c.despeckle.n1 = n1;
+            c.despeckle.n2 = n2;
+            c.despeckle.along_azimuth = along_azimuth;
+            c.despeckle.enabled = enabled;
+            compare(&ctx, &s, c, 1);
+        }
     }
+    // Despeckle once a window; scan_convert, colorize and motion once.
+    assert_eq!(ctx.pipelines_built(), windows.len() + 3);
 }
 
 #[test]

@@ -474,6 +474,8 @@ impl GpuBackend {
 
     /// New shader constants (trails switched); the next batch runs with them.
     pub fn set_params(&mut self, params: Params) {
+        let window = |p: &Params| (p.n1, p.n2, p.despeckle_mode);
+        debug_assert_eq!(window(&params), window(&self.params), "the despeckle window is the pipeline's constant");
         self.params = params;
         self.queue.write_buffer(&self.params_buf, 0, bytes_of(&params));
     }
