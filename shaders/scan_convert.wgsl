@@ -24,6 +24,16 @@
 @group(0) @binding(6) var<storage, read_write> raster: array<u32>;
 @group(0) @binding(7) var<storage, read_write> ground: array<u32>;
 
+// The display's interpolation and motion, and whether trails are on, fixed when the pipeline is
+// built (src/gpu/backend.rs passes the Params fields the CPU twin reads; a display keeps a
+// pipeline with trails and one without, and set_trails picks). lavapipe runs every branch of a
+// shader for every thread and every load in it for every lane (docs/BENCHMARKS.md): the
+// interpolations and motions a display does not use, and the trail's reads while trails are
+// off, are compiled out.
+override SCAN_INTERP: u32 = INTERP_LINEAR;
+override SCAN_MOTION: u32 = MOTION_RELATIVE;
+override SCAN_TRAILS: bool = false;
+
 // Sector m of the tile's run: the group's sector w.first + m, wrapping past its last.
 fn run_sector(w: TileWork, m: u32) -> u32 {
     var k = w.first + m;
@@ -85,7 +95,7 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     }
     let n = s.divisions;
     var v: u32;
-    switch params.interp {
+    switch SCAN_INTERP {
         case INTERP_HOLD: {
             v = select(b, a, i == n);
         }
@@ -107,10 +117,10 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     return RASTER_VALID | v;
 }
 
-// Trails: where the new word is weaker than what this pixel showed a rotation ago (its level
+// Trails (on): where the new word is weaker than what this pixel showed a rotation ago (its level
 // or its trail), it keeps that, faded by the persistence, as its trail.
 fn with_trail(word: u32, old: u32) -> u32 {
-    if params.trails == 0u || (word & RASTER_VALID) == 0u {
+    if (word & RASTER_VALID) == 0u {
         return word;
     }
     var old_level = 0u;
@@ -150,16 +160,20 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     }
     let at = p.y * params.size + p.x;
     // The trail's memory: the ground cell (true trails) or the pixel itself.
-    let true_trails = params.motion == MOTION_TRUE_TRAILS;
+    let true_trails = SCAN_MOTION == MOTION_TRUE_TRAILS;
     var g = 0u;
-    var old = 0u;
     if true_trails {
         g = ground_cell(t.x, t.y);
-        old = ground[g];
-    } else if params.trails != 0u {
-        old = raster[at];
     }
-    word = with_trail(word, old);
+    if SCAN_TRAILS {
+        var old: u32;
+        if true_trails {
+            old = ground[g];
+        } else {
+            old = raster[at];
+        }
+        word = with_trail(word, old);
+    }
     if true_trails {
         ground[g] = word;
     }

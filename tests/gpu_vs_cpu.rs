@@ -10,7 +10,7 @@ mod common;
 
 use common::{check_gpu_against_snapshot, check_snapshot, gpu, repo};
 use radar_ppi::gpu::GpuContext;
-use radar_ppi::{Interpolation, Orientation, PaletteKind, Ppi, PpiConfig, Scenario, Simulator};
+use radar_ppi::{Interpolation, Motion, Orientation, PaletteKind, Ppi, PpiConfig, Scenario, Simulator};
 
 /// Renders `rotations` of a scenario on a fresh display, the circle closed by one more sweep.
 fn render(mut ppi: Ppi, scenario: &Scenario, rotations: u64) -> Ppi {
@@ -110,8 +110,8 @@ fn each_despeckle_window_gets_its_own_pipeline_and_agrees() {
             compare(&ctx, &s, c, 1);
         }
     }
-    // Despeckle once a window; scan_convert, colorize and motion once.
-    assert_eq!(ctx.pipelines_built(), windows.len() + 3);
+    // Despeckle once a window; scan_convert with trails and without, colorize and motion once.
+    assert_eq!(ctx.pipelines_built(), windows.len() + 4);
 }
 
 #[test]
@@ -221,6 +221,53 @@ fn stages_agree_with_trails_on_a_moving_scene() {
 }
 
 #[test]
+fn trails_switched_on_and_off_while_drawing_agree() {
+    // The GPU draws with one scan_convert pipeline without trails and one with them, each
+    // built for the display's interpolation and motion, and set_trails picks between them:
+    // each switch must take effect from the next sweep drawn, in every motion (true trails
+    // keep the ground memory with trails off too, so switching them on finds it).
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    let cases = [
+        (Motion::Relative, Interpolation::Linear),
+        (Motion::TrueTrails, Interpolation::Linear),
+        (Motion::TrueTrails, Interpolation::Hold),
+        (Motion::True, Interpolation::Average),
+    ];
+    for (motion, interp) in cases {
+        let mut config = config(&s, 160);
+        config.motion = motion;
+        config.interpolation = interp;
+        let mut displays = [Ppi::new_cpu(config.clone()).unwrap(), Ppi::new_gpu(config, &ctx).unwrap()];
+        let mut sims = [Simulator::new(s.clone()), Simulator::new(s.clone())];
+        let per = sims[0].sweeps_per_rotation();
+        let mut k = 0;
+        for (persistence, rotations) in [(0.0, 1.0), (0.8, 2.0), (0.0, 0.3), (0.5, 0.5)] {
+            for (ppi, sim) in displays.iter_mut().zip(&mut sims) {
+                ppi.set_trails(persistence).unwrap();
+                // Own ship moves between batches (true motion and true trails follow it).
+                for step in 0..4 {
+                    let m = k + step;
+                    ppi.set_motion([m / 3, -m / 2], [m, -2 * m]);
+                    ppi.push(&sim.take((per as f64 * rotations / 4.0) as u64));
+                }
+                ppi.flush();
+            }
+            k += 4;
+            let [cpu, gpu] = &displays;
+            let raster = cpu.raster().unwrap();
+            let case = format!("{motion:?} {interp:?}, trails {persistence}");
+            assert_eq!(gpu.raster().unwrap(), raster, "{case}: raster");
+            assert_eq!(gpu.image().unwrap(), cpu.image().unwrap(), "{case}: picture");
+            if persistence == 0.8 {
+                let trails = raster.iter().filter(|w| *w >> 16 != 0).count();
+                assert!(trails > 20, "{case}: the moving vessels leave trails once they are on ({trails} pixels)");
+            }
+        }
+    }
+}
+
+#[test]
 fn a_display_built_again_reuses_the_devices_pipelines_and_redraws_its_history() {
     let Some(ctx) = common::gpu() else { return };
     use radar_ppi::cli::{ScenarioRun, scenario_input};
@@ -234,7 +281,7 @@ fn a_display_built_again_reuses_the_devices_pipelines_and_redraws_its_history() 
     }
     engine.finish().unwrap();
     let built = ctx.pipelines_built();
-    assert_eq!(built, 4, "despeckle, scan_convert, colorize, motion");
+    assert_eq!(built, 5, "despeckle, scan_convert with trails and without, colorize, motion");
     // Half the range, another size, head-up: a new display on the same pipelines, with the
     // rotation it keeps drawn again at once.
     let mut config = engine.display().unwrap().config().clone();

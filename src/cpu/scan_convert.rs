@@ -43,6 +43,7 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
         b = a;
     }
     let n = s.divisions;
+    // The GPU's pipeline constant SCAN_INTERP.
     let v = match params.interp {
         INTERP_HOLD => {
             if i == n {
@@ -69,10 +70,10 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
     RASTER_VALID | v
 }
 
-// Trails: where the new word is weaker than what this pixel showed a rotation ago (its level
-// or its trail), it keeps that, faded by the persistence, as its trail.
+// Trails (on): where the new word is weaker than what this pixel showed a rotation ago (its
+// level or its trail), it keeps that, faded by the persistence, as its trail.
 fn with_trail(params: &Params, word: u32, old: u32) -> u32 {
-    if params.trails == 0 || word & RASTER_VALID == 0 {
+    if word & RASTER_VALID == 0 {
         return word;
     }
     let mut old_level = 0;
@@ -182,14 +183,14 @@ pub fn scan_convert(
             // The trail's memory: the ground cell (true trails) or the pixel itself.
             let true_trails = params.motion == MOTION_TRUE_TRAILS;
             let mut g = 0;
-            let mut old = 0;
             if true_trails {
                 g = ground_cell(params, t.x, t.y) as usize;
-                old = ground.get(g);
-            } else if params.trails != 0 {
-                old = raster.get(at);
             }
-            word = with_trail(params, word, old);
+            // The GPU's pipeline constant SCAN_TRAILS.
+            if params.trails != 0 {
+                let old = if true_trails { ground.get(g) } else { raster.get(at) };
+                word = with_trail(params, word, old);
+            }
             if true_trails {
                 ground.set(g, word);
             }

@@ -59,7 +59,8 @@ pub struct GpuBackend {
     texture: wgpu::Texture,
     belt: wgpu::util::StagingBelt,
     despeckle: (wgpu::ComputePipeline, wgpu::BindGroup),
-    scan_convert: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// Without trails and with them (`params.trails` picks).
+    scan_convert: [(wgpu::ComputePipeline, wgpu::BindGroup); 2],
     colorize: (wgpu::ComputePipeline, wgpu::BindGroup),
     motion: (wgpu::ComputePipeline, wgpu::BindGroup),
     /// The first error the device reported while drawing, until taken.
@@ -288,34 +289,44 @@ impl GpuBackend {
                 despeckled.as_entire_binding(),
             ],
         );
-        let scan_convert = pipeline(
-            ctx,
-            "scan_convert",
-            &[
-                layout_entry(0, uniform(false)),
-                layout_entry(1, uniform(true)),
-                layout_entry(2, uniform(true)),
-                layout_entry(3, uniform(true)),
-                layout_entry(4, storage(true)),
-                layout_entry(5, storage(true)),
-                layout_entry(6, storage(false)),
-                layout_entry(7, storage(false)),
-                layout_entry(8, uniform(false)),
-                layout_entry(9, image_binding()),
-            ],
-            vec![
-                params_buf.as_entire_binding(),
-                window(&groups, size_of::<Group>()),
-                window(&sectors, GROUP_SECTORS as usize * size_of::<Sector>()),
-                window(&tiles, DISPATCH_TILES as usize * size_of::<TileWork>()),
-                table_buf.as_entire_binding(),
-                despeckled.as_entire_binding(),
-                raster.as_entire_binding(),
-                ground.as_entire_binding(),
-                palette_buf.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&view),
-            ],
-        );
+        // Interpolation, motion and trails on or off as pipeline constants (scan_convert.wgsl
+        // says why): a pipeline with trails and one without, `record` binding the one the
+        // params' trails ask for.
+        let scan_convert = [false, true].map(|trails| {
+            specialised(
+                ctx,
+                "scan_convert",
+                &[
+                    ("SCAN_INTERP", params.interp as f64),
+                    ("SCAN_MOTION", params.motion as f64),
+                    ("SCAN_TRAILS", trails as u32 as f64),
+                ],
+                &[
+                    layout_entry(0, uniform(false)),
+                    layout_entry(1, uniform(true)),
+                    layout_entry(2, uniform(true)),
+                    layout_entry(3, uniform(true)),
+                    layout_entry(4, storage(true)),
+                    layout_entry(5, storage(true)),
+                    layout_entry(6, storage(false)),
+                    layout_entry(7, storage(false)),
+                    layout_entry(8, uniform(false)),
+                    layout_entry(9, image_binding()),
+                ],
+                vec![
+                    params_buf.as_entire_binding(),
+                    window(&groups, size_of::<Group>()),
+                    window(&sectors, GROUP_SECTORS as usize * size_of::<Sector>()),
+                    window(&tiles, DISPATCH_TILES as usize * size_of::<TileWork>()),
+                    table_buf.as_entire_binding(),
+                    despeckled.as_entire_binding(),
+                    raster.as_entire_binding(),
+                    ground.as_entire_binding(),
+                    palette_buf.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&view),
+                ],
+            )
+        });
         let colorize = pipeline(
             ctx,
             "colorize",
@@ -465,8 +476,9 @@ impl GpuBackend {
                 if g.tile_count == 0 {
                     continue;
                 }
-                pass.set_pipeline(&self.scan_convert.0);
-                pass.set_bind_group(0, &self.scan_convert.1, &offset);
+                let (pipeline, bind_group) = &self.scan_convert[(self.params.trails != 0) as usize];
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, bind_group, &offset);
                 pass.dispatch_workgroups(g.tile_count, 1, 1);
             }
         }
@@ -474,8 +486,8 @@ impl GpuBackend {
 
     /// New shader constants (trails switched); the next batch runs with them.
     pub fn set_params(&mut self, params: Params) {
-        let window = |p: &Params| (p.n1, p.n2, p.despeckle_mode);
-        debug_assert_eq!(window(&params), window(&self.params), "the despeckle window is the pipeline's constant");
+        let constants = |p: &Params| (p.n1, p.n2, p.despeckle_mode, p.interp, p.motion);
+        assert_eq!(constants(&params), constants(&self.params), "the pipelines' constants");
         self.params = params;
         self.queue.write_buffer(&self.params_buf, 0, bytes_of(&params));
     }
