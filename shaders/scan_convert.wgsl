@@ -26,10 +26,10 @@
 
 // The display's interpolation and motion, and whether trails are on, fixed when the pipeline is
 // built (src/gpu/backend.rs passes the Params fields the CPU twin reads; a display keeps a
-// pipeline with trails and one without, and set_trails picks). lavapipe runs every branch of a
-// shader for every thread and every load in it for every lane (docs/BENCHMARKS.md): the
-// interpolations and motions a display does not use, and the trail's reads while trails are
-// off, are compiled out.
+// pipeline with trails and one without, and each batch binds the one its params' trails ask
+// for). lavapipe runs every branch of a shader for every thread and every load in it for every
+// lane (docs/BENCHMARKS.md): the interpolations and motions a display does not use, and the
+// trail's reads while trails are off, are compiled out.
 override SCAN_INTERP: u32 = INTERP_LINEAR;
 override SCAN_MOTION: u32 = MOTION_RELATIVE;
 override SCAN_TRAILS: bool = false;
