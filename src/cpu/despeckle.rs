@@ -61,6 +61,15 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
     left.min(right)
 }
 
+/// WGSL's u32(ceil(x)), saturating as it does: the integer part, and one more where x has a
+/// fraction. Without SSE4.1 (x86-64's baseline) `f32::ceil` is a call into libm, about a tenth
+/// of despeckle's time. Exact: x's integer part is an f32 (below 2²⁴ every integer is; above,
+/// x is itself an integer).
+fn ceil_u32(x: f32) -> u32 {
+    let t = x as u32;
+    if (t as f32) < x { t.saturating_add(1) } else { t }
+}
+
 // Ring ρ from the samples that feed it, lo ..= hi: the strongest whose cell meets the ring
 // (scale ≥ 1), or the two nearest sample centres interpolated at the ring's centre. That
 // centre, ρ + ½, is at (ρ + ½)·scale − ½ in sample centres; in 1/256 of a sample it is one
@@ -69,7 +78,7 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
 fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first: u32) -> u32 {
     let magnified = job.scale < 1.0;
     let mut lo = first;
-    let mut hi = (((ring + 1) as f32 * job.scale).ceil() as u32).max(first + 1).min(job.samples) - 1;
+    let mut hi = ceil_u32((ring + 1) as f32 * job.scale).max(first + 1).min(job.samples) - 1;
     let mut f = 0;
     if magnified {
         let t = ((2 * ring + 1) as f32 * job.scale * 128.0) as u32;
@@ -136,4 +145,20 @@ pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
     let job = DespeckleJob::new(0, NO_SLOT, NO_SLOT, 1.0, n);
     despeckle(&params, &[job], &pack_samples(amplitude), &out);
     out.to_vec().into_iter().map(|v| v as u8).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ceil_u32;
+
+    /// The integer ceiling is the float one: every 251st f32 (every exponent, both signs, NaNs
+    /// and infinities) and the edges where the integer part stops being exact.
+    #[test]
+    fn ceil_u32_is_ceil() {
+        let edges = [0.0, -0.0, 0.5, 1.0, 1.000_000_1, 16_777_215.5, 16_777_216.0, 4_294_967_040.0, 4.3e9, -2.5];
+        let strided = (0..=u32::MAX).step_by(251).map(f32::from_bits);
+        for x in edges.into_iter().chain(strided) {
+            assert_eq!(ceil_u32(x), x.ceil() as u32, "x = {x:e} ({:#x})", x.to_bits());
+        }
+    }
 }

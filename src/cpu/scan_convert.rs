@@ -1,6 +1,6 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
-//! tile by tile, each pixel of a tile finding its sector (trying the previous pixel's before
-//! the search), painted as it is written (with its trail when trails are on), drawn where true
+//! tile by tile, each pixel of a tile finding its sector (trying the previous pixel's and its
+//! neighbours', and whether the angle is past the run, before the search), painted as it is written (with its trail when trails are on), drawn where true
 //! motion places it, its trail from the ground memory with true trails.
 
 use super::colorize::paint;
@@ -120,6 +120,44 @@ fn sector_of(g: &Group, sectors: &[Sector], w: &TileWork, angle: u32) -> Option<
     (rel.wrapping_sub(s.start.wrapping_sub(start)) <= s.reach).then_some(index)
 }
 
+// The sector holding `angle` among the previous pixel's sector `last` and the two beside it in
+// the tile's run (CPU only: along a row the angle moves through the run a sector at a time).
+// The run's sectors do not overlap, so one that holds the angle is the one the search finds.
+fn nearby_sector(g: &Group, sectors: &[Sector], w: &TileWork, last: Option<u32>, angle: u32) -> Option<u32> {
+    let k = last?;
+    let m = if k >= w.first { k - w.first } else { k + g.sector_count - w.first };
+    [m, m + 1, m.wrapping_sub(1)]
+        .into_iter()
+        .filter(|&c| c < w.count)
+        .map(|c| run_sector(g, w, c))
+        .find(|&c| sectors[c as usize].holds(angle))
+}
+
+// Whether `angle` lies past the tile's whole run, where the search would find nothing (CPU
+// only: of the pixels a display's frame visits, about a quarter lie in tiles on the batch's
+// edges but outside it).
+// Relative to the run's first sector's start, the run ends where its last sector does.
+fn beyond_run(g: &Group, sectors: &[Sector], w: &TileWork, angle: u32) -> bool {
+    if w.count == 0 {
+        return true;
+    }
+    let start = sectors[run_sector(g, w, 0) as usize].start;
+    let last = &sectors[run_sector(g, w, w.count - 1) as usize];
+    angle.wrapping_sub(start).wrapping_sub(1) > last.start.wrapping_sub(start).wrapping_add(last.reach)
+}
+
+// The run's sector holding `angle` (none where none does): `last` and its neighbours first,
+// then an angle past the run turned away, then the shader's search.
+fn find_sector(g: &Group, sectors: &[Sector], w: &TileWork, last: Option<u32>, angle: u32) -> Option<u32> {
+    if let Some(k) = nearby_sector(g, sectors, w, last, angle) {
+        return Some(k);
+    }
+    if beyond_run(g, sectors, w, angle) {
+        return None;
+    }
+    sector_of(g, sectors, w, angle)
+}
+
 /// Touches the first word each row of tile (tx, ty) is drawn to in `words`, before the tile
 /// is drawn (CPU only: a GPU hides memory latency with other threads). In a display paced at
 /// 20 fps every frame's pixels are cold, and a tile's rows lie a raster row apart, where the
@@ -155,19 +193,14 @@ pub fn scan_convert(
     dispatch(group.tile_count, PARALLEL_TILES, |wid| {
         let w = &tiles[wid as usize];
         touch_rows(params, w.tile & 0xFFFF, w.tile >> 16, &[raster, image]);
-        // The previous pixel's sector, which holds most pixels' angles too: a group's sectors
-        // do not overlap, so one that holds the angle is the one the search would find.
+        // The previous pixel's sector: it or one beside it holds nine in ten pixels' angles.
         let mut last: Option<u32> = None;
         tile_pixels(params, table, w.tile & 0xFFFF, w.tile >> 16, |t| {
             if !t.inside {
                 return;
             }
-            let index = match last.filter(|&k| sectors[k as usize].holds(t.angle)) {
-                Some(k) => k,
-                None => match sector_of(group, sectors, w, t.angle) {
-                    Some(k) => k,
-                    None => return,
-                },
+            let Some(index) = find_sector(group, sectors, w, last, t.angle) else {
+                return;
             };
             last = Some(index);
             let s = &sectors[index as usize];
@@ -198,4 +231,41 @@ pub fn scan_convert(
             paint(palette, image, params.size, p.x, p.y, word);
         });
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bytemuck::Zeroable;
+
+    /// The shortcuts find what the shader's search finds: for a run that wraps past the group's
+    /// last sector and crosses angle 0, with a gap between two sectors, at every sector's edges
+    /// (one unit either side) and between, from every previous pixel's sector and from none.
+    #[test]
+    fn shortcuts_find_the_sector_the_search_finds() {
+        // (start, reach): the arc (start, start + reach + 1], sorted clockwise from the first.
+        let arcs = [(1000, 499), (1500, 999), (9000, 99), (u32::MAX - 2000, 1500), (u32::MAX - 499, 1200)];
+        let sectors: Vec<Sector> =
+            arcs.iter().map(|&(start, reach)| Sector { start, reach, ..Sector::zeroed() }).collect();
+        let g = Group { sector_count: 5, tile_count: 1, ..Group::zeroed() };
+        for (first, count) in [(3, 4), (0, 5), (2, 1), (4, 3), (1, 0)] {
+            let w = TileWork { first, count, ..TileWork::zeroed() };
+            let edges = arcs.iter().flat_map(|&(start, reach)| [start, start.wrapping_add(reach).wrapping_add(1)]);
+            let angles: Vec<u32> = edges
+                .flat_map(|e| [e.wrapping_sub(1), e, e.wrapping_add(1), e.wrapping_add(250)])
+                .chain((0..64).map(|k| k << 26))
+                .collect();
+            let lasts = (0..count).map(|m| Some(run_sector(&g, &w, m))).chain([None]);
+            for last in lasts {
+                for &angle in &angles {
+                    let want = sector_of(&g, &sectors, &w, angle);
+                    assert_eq!(
+                        find_sector(&g, &sectors, &w, last, angle),
+                        want,
+                        "run {first}+{count}, last {last:?}, angle {angle}"
+                    );
+                }
+            }
+        }
+    }
 }

@@ -56,15 +56,12 @@ pub fn tile_pixels(params: &Params, table: &PixelTable, tx: u32, ty: u32, mut pi
     }
 }
 
-/// ⌊√q / 2⌋ from a neighbour's.
-fn step_ring(mut ring: u32, q: u32) -> u32 {
-    while 4 * (ring + 1) * (ring + 1) <= q {
-        ring += 1;
-    }
-    while 4 * ring * ring > q {
-        ring -= 1;
-    }
-    ring
+/// ⌊√q / 2⌋ from a neighbour's, which differs from it by at most one: both tests are made and
+/// added, without a branch (which way the ring steps is the CPU's hardest guess in the walk).
+fn step_ring(ring: u32, q: u32) -> u32 {
+    let up = (4 * (ring + 1) * (ring + 1) <= q) as u32;
+    let down = (4 * ring * ring > q) as u32;
+    ring + up - down
 }
 
 #[cfg(test)]
