@@ -1,7 +1,8 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
 //! tile by tile, each pixel of a tile finding its sector (trying the previous pixel's and its
-//! neighbours', and whether the angle is past the run, before the search), painted as it is written (with its trail when trails are on), drawn where true
-//! motion places it, its trail from the ground memory with true trails.
+//! neighbours', and whether the angle is past the run, before the search), painted as it is
+//! written (with its trail when trails are on), drawn where true motion places it, its trail
+//! from the ground memory with true trails.
 
 use super::colorize::paint;
 use super::place::{ground_cell, place};
@@ -135,8 +136,8 @@ fn nearby_sector(g: &Group, sectors: &[Sector], w: &TileWork, last: Option<u32>,
 
 // Whether `angle` lies past the tile's whole run, where the search would find nothing (CPU
 // only: of the pixels a display's frame visits, about a quarter lie in tiles on the batch's
-// edges but outside it).
-// Relative to the run's first sector's start, the run ends where its last sector does.
+// edges but outside it). Measured from the run's first sector's start, the run ends where its
+// last sector does.
 fn beyond_run(g: &Group, sectors: &[Sector], w: &TileWork, angle: u32) -> bool {
     if w.count == 0 {
         return true;
@@ -193,7 +194,8 @@ pub fn scan_convert(
     dispatch(group.tile_count, PARALLEL_TILES, |wid| {
         let w = &tiles[wid as usize];
         touch_rows(params, w.tile & 0xFFFF, w.tile >> 16, &[raster, image]);
-        // The previous pixel's sector: it or one beside it holds nine in ten pixels' angles.
+        // The previous pixel's sector: it or one beside it holds the angle of nine in ten of the
+        // pixels that have a sector.
         let mut last: Option<u32> = None;
         tile_pixels(params, table, w.tile & 0xFFFF, w.tile >> 16, |t| {
             if !t.inside {
