@@ -9,6 +9,8 @@ const TILE_PIXELS: u32 = TILE_W * TILE_H;
 // The uniform windows of one scan_convert dispatch (layout::GROUP_SECTORS, DISPATCH_TILES).
 const GROUP_SECTORS: u32 = 1024u;
 const DISPATCH_TILES: u32 = 4096u;
+// The uniform window of a group's sector lookup table (layout::LUT_BINS).
+const LUT_BINS: u32 = 4096u;
 // The uniform window of one despeckle dispatch (layout::DESPECKLE_JOBS).
 const DESPECKLE_JOBS: u32 = 2048u;
 const NO_SLOT: u32 = 0xFFFFFFFFu;
@@ -88,9 +90,9 @@ struct Sector {
 
 struct TileWork {
     tile: u32,
-    first: u32,
-    count: u32,
-    _pad: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct Group {
@@ -98,6 +100,10 @@ struct Group {
     sector_count: u32,
     first_tile: u32,
     tile_count: u32,
+    first_lut: u32,
+    lut_bins: u32,
+    lut_shift: u32,
+    _pad: u32,
 }
 
 struct RedrawParams {

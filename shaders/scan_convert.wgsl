@@ -1,16 +1,17 @@
 // Azimuth-interpolated scan conversion (seed 002). A workgroup a tile of the raster that the
 // group's sectors cross, a thread a pixel of it: the pixel finds the sector holding its own
-// angle (a binary search of the few the planner found meeting the tile), and that angle,
-// quantised to the δ grid from β, picks the drawn sweep i of N, whose data is b + i·(a−b)/N
-// (linear), b (hold) or (a+b)/2 (average), in integers so the CPU twin
+// angle (its angle's bin of the group's lookup table names the sector to start from), and that
+// angle, quantised to the δ grid from β, picks the drawn sweep i of N, whose data is
+// b + i·(a−b)/N (linear), b (hold) or (a+b)/2 (average), in integers so the CPU twin
 // (src/cpu/scan_convert.rs) agrees bit for bit. A pixel no sector holds is left as it is. The
 // word is kept in the raster and painted into the display texture at once, with its trail if
 // trails are on (one pass instead of two). In true motion the pixel is drawn off the centre as
 // place.wgsl says; with true trails its trail comes from the ground memory.
 //
-// The dispatch's sectors and tiles are uniform buffers, windows of the batch's lists at the
-// dispatch's dynamic offsets: lavapipe reads a uniform buffer almost for free, while every
-// word a thread reads from a storage buffer costs it a scalar load per lane (docs/BENCHMARKS.md).
+// The dispatch's sectors, tiles and lookup table are uniform buffers, windows of the batch's
+// lists at the dispatch's dynamic offsets: lavapipe reads a uniform buffer almost for free,
+// while every word a thread reads from a storage buffer costs it a scalar load per lane
+// (docs/BENCHMARKS.md).
 //#import common
 //#import tile
 //#import place
@@ -23,6 +24,7 @@
 @group(0) @binding(5) var<storage, read> despeckled: array<u32>;
 @group(0) @binding(6) var<storage, read_write> raster: array<u32>;
 @group(0) @binding(7) var<storage, read_write> ground: array<u32>;
+@group(0) @binding(10) var<uniform> lut: array<vec4<u32>, LUT_BINS / 4u>;
 
 // The display's interpolation and motion, and whether trails are on, fixed when the pipeline is
 // built (src/gpu/backend.rs passes the Params fields the CPU twin reads; a display keeps a
@@ -34,41 +36,31 @@ override SCAN_INTERP: u32 = INTERP_LINEAR;
 override SCAN_MOTION: u32 = MOTION_RELATIVE;
 override SCAN_TRAILS: bool = false;
 
-// Sector m of the tile's run: the group's sector w.first + m, wrapping past its last.
-fn run_sector(w: TileWork, m: u32) -> u32 {
-    var k = w.first + m;
-    if k >= dispatch_group.sector_count {
-        k -= dispatch_group.sector_count;
-    }
-    return k;
-}
-
-// The sector of the tile's run holding `angle` (`found` false where none does). Clockwise
-// from the run's first sector's start, the last sector starting at or before the angle is the
-// only one that can hold it. The loop runs ⌈log2 count⌉ times for every thread alike.
+// The group's sector holding `angle` (`found` false where none does). Clockwise from the
+// group's first sector's start, the last sector starting at or before the angle is the only
+// one that can hold it: the one the angle's bin of the lookup table names, or one of the few
+// after it (src/plan.rs, `lookup_table`). The table replaced a binary search of the tile's run
+// of sectors, whose loop of ⌈log2 count⌉ turns cost a rotation on lavapipe 10 % more
+// (docs/BENCHMARKS.md).
 struct Found {
     found: bool,
     index: u32,
 }
 
-fn sector_of(w: TileWork, angle: u32) -> Found {
-    var f: Found;
-    if w.count == 0u {
-        return f;
-    }
-    let start = sectors[run_sector(w, 0u)].start;
+fn sector_of(angle: u32) -> Found {
+    let start = sectors[0].start;
     let rel = angle - start - 1u;
-    var base = 0u;
-    var len = w.count;
-    while len > 1u {
-        let half = len / 2u;
-        if sectors[run_sector(w, base + half)].start - start <= rel {
-            base += half;
+    let bin = min(rel >> dispatch_group.lut_shift, dispatch_group.lut_bins - 1u);
+    var m = lut[bin / 4u][bin % 4u];
+    loop {
+        if m + 1u >= dispatch_group.sector_count || sectors[m + 1u].start - start > rel {
+            break;
         }
-        len -= half;
+        m += 1u;
     }
-    f.index = run_sector(w, base);
-    f.found = rel - (sectors[f.index].start - start) <= sectors[f.index].reach;
+    var f: Found;
+    f.index = m;
+    f.found = rel - (sectors[m].start - start) <= sectors[m].reach;
     return f;
 }
 
@@ -145,7 +137,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     if !t.inside {
         return;
     }
-    let f = sector_of(w, t.angle);
+    let f = sector_of(t.angle);
     if !f.found {
         return;
     }

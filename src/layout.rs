@@ -109,6 +109,13 @@ pub const TILE_PIXELS: u32 = TILE_W * TILE_H;
 pub const GROUP_SECTORS: u32 = 1024;
 pub const DISPATCH_TILES: u32 = 4096;
 
+/// Most bins in a group's sector lookup table: the window of the batch's tables a dispatch
+/// binds as a uniform buffer (16 KiB; `LUT_BINS` in common.wgsl). A group has eight bins a
+/// sector, at least `LUT_STEP` and at most this.
+pub const LUT_BINS: u32 = 4096;
+/// Each group's table starts at a multiple of this many words (256 bytes, as `WINDOW_STEP`).
+pub const LUT_STEP: usize = 64;
+
 /// The palette as shaders bind it: a uniform buffer of vec4s, four entries to each, the last
 /// padded (`PALETTE_VEC4S` in common.wgsl).
 pub const PALETTE_VEC4S: u32 = (crate::palette::PALETTE_LEN as u32).div_ceil(4);
@@ -155,17 +162,15 @@ impl Sector {
     }
 }
 
-/// One workgroup of a group: the tile at column `tile & 0xFFFF`, row `tile >> 16` of tiles,
-/// and the run of the group's sectors that may hold its pixels' angles: `count` of them from
-/// the group's sector `first` on, wrapping past the group's last to its first. A pixel
-/// searches this run, not the group's every sector.
+/// One workgroup of a group: the tile at column `tile & 0xFFFF`, row `tile >> 16` of tiles
+/// (padded to the 16 bytes of a uniform array's element).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
 pub struct TileWork {
     pub tile: u32,
-    pub first: u32,
-    pub count: u32,
-    pub _pad: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 /// One dispatch: sectors `first_sector .. + sector_count`, none overlapping another and
@@ -180,6 +185,12 @@ pub struct Group {
     pub sector_count: u32,
     pub first_tile: u32,
     pub tile_count: u32,
+    /// The group's sector lookup table: `lut_bins` words of the batch's tables from
+    /// `first_lut` on, bin b for the angles b·2^`lut_shift` on past the first sector's start.
+    pub first_lut: u32,
+    pub lut_bins: u32,
+    pub lut_shift: u32,
+    pub _pad: u32,
 }
 
 /// Constants of the full-redraw baseline (benchmark only; shaders/full_redraw.wgsl).

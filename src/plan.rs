@@ -13,19 +13,20 @@
 //! * the very first sweep: its own δ-wide sector.
 //!
 //! A sweep's time is judged against a clock that one damaged timestamp cannot move
-//! (`Planner::clock`). Sectors of one dispatch group never overlap, so their pixels can be written in parallel in
-//! any order; a sector that overlaps one already in the group starts the next group, which the
-//! backends run after it: a later sweep always wins. Each group lists the raster tiles its
-//! sectors cross (`PixelTable::tiles_meeting`), one workgroup a tile, and keeps its sectors
-//! sorted clockwise so a pixel finds its own by a binary search. Bad sweeps are counted and
-//! skipped here, before any backend sees them.
+//! (`Planner::clock`). Sectors of one dispatch group never overlap, so their pixels can be
+//! written in parallel in any order; a sector that overlaps one already in the group starts the
+//! next group, which the backends run after it: a later sweep always wins. Each group lists the
+//! raster tiles its sectors cross (`PixelTable::tiles_meeting`), one workgroup a tile, and
+//! keeps its sectors sorted clockwise, with a table from angle to sector (`lookup_table`)
+//! through which a pixel finds its own. Bad sweeps are counted and skipped here, before any
+//! backend sees them.
 
 use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
 use crate::layout::{
-    DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, NO_SLOT, SECTOR_INTERPOLATE, SECTOR_NO_DATA, Sector, TileWork,
-    WINDOW_STEP,
+    DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, SECTOR_INTERPOLATE,
+    SECTOR_NO_DATA, Sector, TileWork, WINDOW_STEP,
 };
-use crate::raster::{PixelTable, RasterGeometry, TileArc, deg_to_fixed};
+use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
 use bytemuck::Zeroable;
 
@@ -94,8 +95,11 @@ pub struct BatchPlan {
     pub uploads: Vec<Upload>,
     pub jobs: Vec<DespeckleJob>,
     pub sectors: Vec<Sector>,
-    /// The tiles of each group in turn, with their sector runs.
+    /// The tiles of each group in turn.
     pub tiles: Vec<TileWork>,
+    /// Each group's sector lookup table (`Group::first_lut`), each starting at a multiple of
+    /// `LUT_STEP`.
+    pub luts: Vec<u32>,
     pub groups: Vec<Group>,
 }
 
@@ -134,7 +138,7 @@ impl BatchPlan {
             self.sectors.resize(self.sectors.len().next_multiple_of(WINDOW_STEP), Sector::zeroed());
             self.tiles.resize(self.tiles.len().next_multiple_of(WINDOW_STEP), TileWork::zeroed());
             let (first_sector, first_tile) = (self.sectors.len() as u32, self.tiles.len() as u32);
-            self.groups.push(Group { first_sector, sector_count: 0, first_tile, tile_count: 0 });
+            self.groups.push(Group { first_sector, first_tile, ..Group::zeroed() });
             marks.next(table.tiles() as usize);
         }
         self.sectors.push(sector);
@@ -145,18 +149,16 @@ impl BatchPlan {
         group.tile_count += (self.tiles.len() - before) as u32;
     }
 
-    /// Sorts each group's sectors clockwise from its first, gives each of its tiles the run of
-    /// them it meets (for the shaders' binary search), and cuts a group of more tiles than a
-    /// dispatch takes into several dispatches.
-    fn finish(&mut self, table: &PixelTable) {
+    /// Sorts each group's sectors clockwise from its first and makes its lookup table, and cuts
+    /// a group of more tiles than a dispatch takes into several dispatches.
+    fn finish(&mut self) {
         let mut dispatches = Vec::with_capacity(self.groups.len());
-        for g in &self.groups {
+        for g in &mut self.groups {
             let group = &mut self.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
             let start = group[0].start;
             group.sort_unstable_by_key(|s| s.start.wrapping_sub(start));
-            for work in &mut self.tiles[g.first_tile as usize..(g.first_tile + g.tile_count) as usize] {
-                (work.first, work.count) = table.arc(work.tile).map_or((0, 0), |arc| run(group, arc));
-            }
+            g.first_lut = self.luts.len() as u32;
+            (g.lut_bins, g.lut_shift) = lookup_table(group, &mut self.luts);
             for from in (0..g.tile_count).step_by(DISPATCH_TILES as usize) {
                 let tile_count = (g.tile_count - from).min(DISPATCH_TILES);
                 dispatches.push(Group { first_tile: g.first_tile + from, tile_count, ..*g });
@@ -164,6 +166,31 @@ impl BatchPlan {
         }
         self.groups = dispatches;
     }
+}
+
+/// Appends the lookup table of a group's `sectors` (disjoint, sorted clockwise from the first,
+/// whose start is the origin) to `out`; returns its bins and shift. Bin b holds the last sector
+/// starting at or before b·2^shift past the origin, so the sector an angle's bin names, or one
+/// of the few after it, is the last one starting at or before the angle: the only one that can
+/// hold it. Eight bins a sector and a shift that spreads the group's arc over them leave a
+/// step or none to take where the sectors are spaced about evenly, as a rotation's are; where
+/// they crowd, the pixel takes more.
+pub(crate) fn lookup_table(sectors: &[Sector], out: &mut Vec<u32>) -> (u32, u32) {
+    // A multiple of LUT_STEP, so the next group's table starts at one too.
+    let bins = (8 * sectors.len()).next_multiple_of(LUT_STEP).min(LUT_BINS as usize);
+    let origin = sectors[0].start;
+    let last = sectors[sectors.len() - 1];
+    let extent = last.start.wrapping_sub(origin) as u64 + last.reach as u64 + 1;
+    // extent ≤ 2³² and bins ≥ 64: a shift of 26 at most.
+    let shift = (0..32).find(|&s| extent >> s < bins as u64).unwrap_or(31);
+    let mut m = 0;
+    for b in 0..bins as u64 {
+        while m + 1 < sectors.len() && (sectors[m + 1].start.wrapping_sub(origin) as u64) <= b << shift {
+            m += 1;
+        }
+        out.push(m as u32);
+    }
+    (bins as u32, shift)
 }
 
 /// An accepted sweep as the planner remembers it.
@@ -267,6 +294,12 @@ impl Planner {
         2 * WINDOW_STEP as u32 * (max_batch + 1) + GROUP_SECTORS
     }
 
+    /// Lookup-table words a batch may hold: at most two sectors a sweep, each perhaps a group of
+    /// its own, whose table is eight words a sector rounded up to `LUT_STEP`.
+    pub fn lut_capacity(max_batch: u32) -> u32 {
+        LUT_STEP as u32 * 2 * (max_batch + 1)
+    }
+
     /// Dispatches a batch may hold: one a group (at most one a sector) and one more for each
     /// `DISPATCH_TILES` tiles.
     pub fn dispatch_capacity(max_batch: u32, table: &PixelTable) -> u32 {
@@ -308,7 +341,7 @@ impl Planner {
                 self.draw(table, &mut plan, placed);
             }
         }
-        plan.finish(table);
+        plan.finish();
         (plan, consumed)
     }
 
@@ -319,7 +352,7 @@ impl Planner {
             plan.jobs.push(DespeckleJob::new(p.slot, p.prev_slot, NO_SLOT, p.scale, p.samples));
             self.draw(table, &mut plan, p);
         }
-        plan.finish(table);
+        plan.finish();
         plan
     }
 
@@ -429,25 +462,6 @@ impl Planner {
     }
 }
 
-/// The run of `sectors` (disjoint, sorted clockwise from the first) that may hold an angle of
-/// `arc`: (first, count), wrapping past the last to the first.
-fn run(sectors: &[Sector], arc: TileArc) -> (u32, u32) {
-    let n = sectors.len() as u32;
-    let origin = sectors[0].start;
-    // Angles as the shader compares them: rel = angle − origin − 1; sector k starts at lo_k.
-    let lo = |k: u32| sectors[k as usize].start.wrapping_sub(origin);
-    let last_at_or_before = |rel: u32| sectors.partition_point(|s| s.start.wrapping_sub(origin) <= rel) as u32 - 1;
-    let r0 = arc.start.wrapping_sub(origin).wrapping_sub(1);
-    let mut first = last_at_or_before(r0);
-    if r0 - lo(first) > sectors[first as usize].reach {
-        first += 1; // the arc begins in the gap after that sector
-    }
-    let end = last_at_or_before(r0.wrapping_add(arc.extent));
-    let passes_origin = r0 as u64 + arc.extent as u64 >= 1 << 32;
-    let count = if passes_origin { n - first + end + 1 } else { (end + 1).saturating_sub(first) };
-    (first % n, count.min(n))
-}
-
 /// The arc (from, to] as a sector's (from, reach); none when it is empty.
 fn arc(from: u32, to: u32) -> Option<(u32, u32)> {
     (from != to).then(|| (from, to.wrapping_sub(from) - 1))
@@ -516,17 +530,18 @@ mod tests {
     use super::*;
     use crate::layout::TILE_PIXELS;
 
-    /// A pixel's sector as the shaders find it: through its tile's entry in the group, then
-    /// among the run of sectors the planner gave that tile.
+    /// A pixel's sector as the shaders find it: its tile listed in the group, then the group's
+    /// lookup table.
     fn through_tiles(plan: &BatchPlan, g: &Group, tile: u32, angle: u32) -> Option<usize> {
         let group = &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
         let tiles = &plan.tiles[g.first_tile as usize..(g.first_tile + g.tile_count) as usize];
-        let w = tiles.iter().find(|w| w.tile == tile)?;
-        (0..w.count).map(|m| ((w.first + m) % g.sector_count) as usize).find(|&k| group[k].holds(angle))
+        tiles.iter().find(|w| w.tile == tile)?;
+        let lut = &plan.luts[g.first_lut as usize..(g.first_lut + g.lut_bins) as usize];
+        crate::cpu::scan_convert::sector_of(g, group, lut, angle).map(|k| k as usize)
     }
 
     /// Random arcs — narrow and wide, across 0°, the whole turn — through the planner's tile
-    /// lists and sector runs: every pixel inside the circle is found in exactly the sector
+    /// lists and lookup tables: every pixel inside the circle is found in exactly the sector
     /// that holds its angle (so none is missed and none written that no sector holds), and
     /// each group's sectors are sorted and its tiles listed once.
     #[test]
@@ -555,7 +570,7 @@ mod tests {
                     plan.push_sector(s, &table, &mut marks);
                     at = at.wrapping_add(width).wrapping_add((next() % 3 * 5000) as u32);
                 }
-                plan.finish(&table);
+                plan.finish();
                 for g in &plan.groups {
                     let group = &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
                     let key = |s: &Sector| s.start.wrapping_sub(group[0].start);

@@ -13,6 +13,7 @@
 //! every quantisation step bit for bit.
 
 use crate::layout::{TILE_H, TILE_PIXELS, TILE_W, TileWork};
+use bytemuck::Zeroable;
 
 /// Fixed-point units per turn.
 pub(crate) const TURN: f64 = 4_294_967_296.0;
@@ -93,9 +94,9 @@ const BIN_SHIFT: u32 = 32 - BIN_BITS;
 /// The closed arc [start, start + extent] (fixed point, wrapping) holding the angles of every
 /// pixel of a tile that is inside the range circle.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct TileArc {
-    pub start: u32,
-    pub extent: u32,
+struct TileArc {
+    start: u32,
+    extent: u32,
 }
 
 impl TileArc {
@@ -211,8 +212,7 @@ impl PixelTable {
     }
 
     /// Appends to `out` the tiles holding a pixel whose angle may lie in the closed arc
-    /// [first, first + reach] and not yet marked `stamp` in `seen`, marking them (their
-    /// sector runs are left for the planner).
+    /// [first, first + reach] and not yet marked `stamp` in `seen`, marking them.
     pub fn tiles_meeting(&self, first: u32, reach: u32, seen: &mut [u32], stamp: u32, out: &mut Vec<TileWork>) {
         for b in bins_of(first, reach) {
             let (lo, hi) = (self.bin_start[b as usize] as usize, self.bin_start[b as usize + 1] as usize);
@@ -222,20 +222,11 @@ impl PixelTable {
                     seen[t] = stamp;
                     out.push(TileWork {
                         tile: (tile % self.across) | ((tile / self.across) << 16),
-                        first: 0,
-                        count: 0,
-                        _pad: 0,
+                        ..TileWork::zeroed()
                     });
                 }
             }
         }
-    }
-
-    /// The arc of a listed tile (`TileWork::tile`); none for a tile without a pixel inside
-    /// the circle, which is never listed.
-    pub fn arc(&self, tile: u32) -> Option<TileArc> {
-        let index = (tile >> 16) * self.across + (tile & 0xFFFF);
-        self.arcs.get(index as usize).copied().flatten()
     }
 }
 

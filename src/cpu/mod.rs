@@ -62,6 +62,7 @@ impl CpuBackend {
                 group,
                 &plan.sectors[group.first_sector as usize..],
                 &plan.tiles[group.first_tile as usize..],
+                &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
                 table,
                 &self.despeckled,
                 &self.raster,

@@ -1,8 +1,7 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
-//! tile by tile, each pixel of a tile finding its sector (trying the previous pixel's and its
-//! neighbours', and whether the angle is past the run, before the search), painted as it is
-//! written (with its trail when trails are on), drawn where true motion places it, its trail
-//! from the ground memory with true trails.
+//! tile by tile, each pixel of a tile finding its sector through the group's lookup table,
+//! painted as it is written (with its trail when trails are on), drawn where true motion
+//! places it, its trail from the ground memory with true trails.
 
 use super::colorize::paint;
 use super::place::{ground_cell, place};
@@ -22,6 +21,7 @@ pub(crate) const INTERP_HOLD: u32 = 1;
 pub(crate) const INTERP_AVERAGE: u32 = 2;
 
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
+#[inline(always)] // in the pixel loop, as `sector_of` says
 fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Words) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle.wrapping_sub(s.beta);
@@ -89,74 +89,25 @@ fn with_trail(params: &Params, word: u32, old: u32) -> u32 {
     word
 }
 
-// Sector m of the tile's run: the group's sector w.first + m, wrapping past its last.
-fn run_sector(g: &Group, w: &TileWork, m: u32) -> u32 {
-    let mut k = w.first + m;
-    if k >= g.sector_count {
-        k -= g.sector_count;
-    }
-    k
-}
-
-// The sector of the tile's run holding `angle` (none where none does). Clockwise from the
-// run's first sector's start, the last sector starting at or before the angle is the only one
-// that can hold it. The loop runs ⌈log2 count⌉ times for every thread alike.
-fn sector_of(g: &Group, sectors: &[Sector], w: &TileWork, angle: u32) -> Option<u32> {
-    if w.count == 0 {
-        return None;
-    }
-    let start = sectors[run_sector(g, w, 0) as usize].start;
+// The group's sector holding `angle` (none where none does). Clockwise from the group's first
+// sector's start, the last sector starting at or before the angle is the only one that can
+// hold it: the one the angle's bin of the lookup table `lut` names, or one of the few after it.
+// Inlined, with `interpolate`, into the pixel loop: left to the compiler, both became calls,
+// 15 % of a paced frame.
+#[inline(always)]
+pub(crate) fn sector_of(g: &Group, sectors: &[Sector], lut: &[u32], angle: u32) -> Option<u32> {
+    let start = sectors[0].start;
     let rel = angle.wrapping_sub(start).wrapping_sub(1);
-    let mut base = 0;
-    let mut len = w.count;
-    while len > 1 {
-        let half = len / 2;
-        if sectors[run_sector(g, w, base + half) as usize].start.wrapping_sub(start) <= rel {
-            base += half;
+    let bin = (rel >> g.lut_shift).min(g.lut_bins - 1);
+    let mut m = lut[bin as usize];
+    loop {
+        if m + 1 >= g.sector_count || sectors[(m + 1) as usize].start.wrapping_sub(start) > rel {
+            break;
         }
-        len -= half;
+        m += 1;
     }
-    let index = run_sector(g, w, base);
-    let s = &sectors[index as usize];
-    (rel.wrapping_sub(s.start.wrapping_sub(start)) <= s.reach).then_some(index)
-}
-
-// The sector holding `angle` among the previous pixel's sector `last` and the two beside it in
-// the tile's run (CPU only: along a row the angle moves through the run a sector at a time).
-// The run's sectors do not overlap, so one that holds the angle is the one the search finds.
-fn nearby_sector(g: &Group, sectors: &[Sector], w: &TileWork, last: Option<u32>, angle: u32) -> Option<u32> {
-    let k = last?;
-    let m = if k >= w.first { k - w.first } else { k + g.sector_count - w.first };
-    [m, m + 1, m.wrapping_sub(1)]
-        .into_iter()
-        .filter(|&c| c < w.count)
-        .map(|c| run_sector(g, w, c))
-        .find(|&c| sectors[c as usize].holds(angle))
-}
-
-// Whether `angle` lies past the tile's whole run, where the search would find nothing (CPU
-// only: of the pixels a display's frame visits, about a quarter lie in tiles on the batch's
-// edges but outside it). Measured from the run's first sector's start, the run ends where its
-// last sector does.
-fn beyond_run(g: &Group, sectors: &[Sector], w: &TileWork, angle: u32) -> bool {
-    if w.count == 0 {
-        return true;
-    }
-    let start = sectors[run_sector(g, w, 0) as usize].start;
-    let last = &sectors[run_sector(g, w, w.count - 1) as usize];
-    angle.wrapping_sub(start).wrapping_sub(1) > last.start.wrapping_sub(start).wrapping_add(last.reach)
-}
-
-// The run's sector holding `angle` (none where none does): `last` and its neighbours first,
-// then an angle past the run turned away, then the shader's search.
-fn find_sector(g: &Group, sectors: &[Sector], w: &TileWork, last: Option<u32>, angle: u32) -> Option<u32> {
-    if let Some(k) = nearby_sector(g, sectors, w, last, angle) {
-        return Some(k);
-    }
-    if beyond_run(g, sectors, w, angle) {
-        return None;
-    }
-    sector_of(g, sectors, w, angle)
+    let s = &sectors[m as usize];
+    (rel.wrapping_sub(s.start.wrapping_sub(start)) <= s.reach).then_some(m)
 }
 
 /// Touches the first word each row of tile (tx, ty) is drawn to in `words`, before the tile
@@ -184,6 +135,7 @@ pub fn scan_convert(
     group: &Group,
     sectors: &[Sector],
     tiles: &[TileWork],
+    lut: &[u32],
     table: &PixelTable,
     despeckled: &Words,
     raster: &Words,
@@ -194,17 +146,13 @@ pub fn scan_convert(
     dispatch(group.tile_count, PARALLEL_TILES, |wid| {
         let w = &tiles[wid as usize];
         touch_rows(params, w.tile & 0xFFFF, w.tile >> 16, &[raster, image]);
-        // The previous pixel's sector: it or one beside it holds the angle of nine in ten of the
-        // pixels that have a sector.
-        let mut last: Option<u32> = None;
         tile_pixels(params, table, w.tile & 0xFFFF, w.tile >> 16, |t| {
             if !t.inside {
                 return;
             }
-            let Some(index) = find_sector(group, sectors, w, last, t.angle) else {
+            let Some(index) = sector_of(group, sectors, lut, t.angle) else {
                 return;
             };
-            last = Some(index);
             let s = &sectors[index as usize];
             let p = place(params, t.x, t.y);
             if !p.inside {
@@ -240,33 +188,43 @@ mod tests {
     use super::*;
     use bytemuck::Zeroable;
 
-    /// The shortcuts find what the shader's search finds: for a run that wraps past the group's
-    /// last sector and crosses angle 0, with a gap between two sectors, at every sector's edges
-    /// (one unit either side) and between, from every previous pixel's sector and from none.
+    fn sectors_of(arcs: &[(u32, u32)]) -> Vec<Sector> {
+        arcs.iter().map(|&(start, reach)| Sector { start, reach, ..Sector::zeroed() }).collect()
+    }
+
+    /// A group as the planner makes it: its sectors and lookup table.
+    fn group_of(sectors: &[Sector]) -> (Group, Vec<u32>) {
+        let mut lut = Vec::new();
+        let (lut_bins, lut_shift) = crate::plan::lookup_table(sectors, &mut lut);
+        (Group { sector_count: sectors.len() as u32, tile_count: 1, lut_bins, lut_shift, ..Group::zeroed() }, lut)
+    }
+
+    /// Each sector's edges, one unit either side and a little inside, and angles round the turn.
+    fn angles_near(sectors: &[Sector]) -> Vec<u32> {
+        let edges = sectors.iter().flat_map(|s| [s.start, s.start.wrapping_add(s.reach).wrapping_add(1)]);
+        edges
+            .flat_map(|e| [e.wrapping_sub(1), e, e.wrapping_add(1), e.wrapping_add(5)])
+            .chain((0..256).map(|k| k << 24))
+            .collect()
+    }
+
+    /// The lookup table finds the one sector holding an angle, or none, for groups spaced
+    /// evenly round the whole turn, crossing angle 0 with gaps, one sector alone, and fifty
+    /// narrow sectors crowded into one bin before a wide one (where the walk takes many steps).
     #[test]
-    fn shortcuts_find_the_sector_the_search_finds() {
+    fn the_lookup_finds_the_sector_holding_the_angle() {
+        let step = 1u32 << 21; // 2048 sectors round the turn
+        let turn: Vec<(u32, u32)> = (0..2048).map(|k| (k * step + 7, step - 1)).collect();
+        let mut crowded: Vec<(u32, u32)> = (0..50).map(|k| (100 + 10 * k, 9)).collect();
+        crowded.push((600, 1 << 31));
         // (start, reach): the arc (start, start + reach + 1], sorted clockwise from the first.
-        let arcs = [(1000, 499), (1500, 999), (9000, 99), (u32::MAX - 2000, 1500), (u32::MAX - 499, 1200)];
-        let sectors: Vec<Sector> =
-            arcs.iter().map(|&(start, reach)| Sector { start, reach, ..Sector::zeroed() }).collect();
-        let g = Group { sector_count: 5, tile_count: 1, ..Group::zeroed() };
-        for (first, count) in [(3, 4), (0, 5), (2, 1), (4, 3), (1, 0)] {
-            let w = TileWork { first, count, ..TileWork::zeroed() };
-            let edges = arcs.iter().flat_map(|&(start, reach)| [start, start.wrapping_add(reach).wrapping_add(1)]);
-            let angles: Vec<u32> = edges
-                .flat_map(|e| [e.wrapping_sub(1), e, e.wrapping_add(1), e.wrapping_add(250)])
-                .chain((0..64).map(|k| k << 26))
-                .collect();
-            let lasts = (0..count).map(|m| Some(run_sector(&g, &w, m))).chain([None]);
-            for last in lasts {
-                for &angle in &angles {
-                    let want = sector_of(&g, &sectors, &w, angle);
-                    assert_eq!(
-                        find_sector(&g, &sectors, &w, last, angle),
-                        want,
-                        "run {first}+{count}, last {last:?}, angle {angle}"
-                    );
-                }
+        let across_0 = [(1000, 499), (1500, 999), (9000, 99), (u32::MAX - 2000, 1500), (u32::MAX - 499, 1200)];
+        for arcs in [&turn[..], &across_0[..], &across_0[2..3], &crowded[..]] {
+            let sectors = sectors_of(arcs);
+            let (g, lut) = group_of(&sectors);
+            for angle in angles_near(&sectors) {
+                let want = sectors.iter().position(|s| s.holds(angle)).map(|k| k as u32);
+                assert_eq!(sector_of(&g, &sectors, &lut, angle), want, "{} sectors, angle {angle}", arcs.len());
             }
         }
     }

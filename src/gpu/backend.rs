@@ -13,8 +13,8 @@ use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
 use crate::layout::{
-    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, PALETTE_VEC4S, Params, Sector, TileWork,
-    WORKGROUP,
+    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, PALETTE_VEC4S, Params, Sector,
+    TileWork, WORKGROUP,
 };
 use crate::plan::{BatchPlan, Planner};
 use crate::raster::PixelTable;
@@ -32,6 +32,7 @@ enum Target {
     Sectors,
     Tiles,
     Groups,
+    Luts,
     Palette,
 }
 
@@ -45,6 +46,7 @@ pub struct GpuBackend {
     max_jobs: u32,
     max_sectors: u32,
     max_tiles: u32,
+    max_luts: u32,
     /// Tiles across and down the raster: colorize's grid of workgroups.
     grid: (u32, u32),
     group_stride: u64,
@@ -53,6 +55,7 @@ pub struct GpuBackend {
     sectors: wgpu::Buffer,
     tiles: wgpu::Buffer,
     groups: wgpu::Buffer,
+    luts: wgpu::Buffer,
     despeckled: wgpu::Buffer,
     raster: wgpu::Buffer,
     palette: wgpu::Buffer,
@@ -225,8 +228,10 @@ impl GpuBackend {
         let max_jobs = max_batch + 1;
         let max_sectors = Planner::sector_capacity(max_batch);
         let max_tiles = Planner::tile_capacity(table);
+        let max_luts = Planner::lut_capacity(max_batch);
         let max_dispatches = Planner::dispatch_capacity(max_batch, table);
-        let group_stride = device.limits().min_uniform_buffer_offset_alignment.max(16) as u64;
+        let alignment = device.limits().min_uniform_buffer_offset_alignment.max(16) as u64;
+        let group_stride = (size_of::<Group>() as u64).next_multiple_of(alignment);
 
         let params_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("params"),
@@ -247,6 +252,9 @@ impl GpuBackend {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        // Whole windows, so the last table's binding stays inside the buffer.
+        let lut_words = max_luts + LUT_BINS;
+        let luts = uniform_buffer(device, "sector lookup tables", lut_words as u64 * 4);
         let tiles = uniform_buffer(device, "tiles", max_tiles as u64 * size_of::<TileWork>() as u64);
         let table_buf = storage_buffer(device, "pixel table", cast_slice(&table.angles));
         let raster = storage_buffer(device, "raster", &zeros((size * size * 4) as usize));
@@ -312,6 +320,7 @@ impl GpuBackend {
                     layout_entry(7, storage(false)),
                     layout_entry(8, uniform(false)),
                     layout_entry(9, image_binding()),
+                    layout_entry(10, uniform(true)),
                 ],
                 vec![
                     params_buf.as_entire_binding(),
@@ -324,6 +333,7 @@ impl GpuBackend {
                     ground.as_entire_binding(),
                     palette_buf.as_entire_binding(),
                     wgpu::BindingResource::TextureView(&view),
+                    window(&luts, LUT_BINS as usize * 4),
                 ],
             )
         });
@@ -373,6 +383,7 @@ impl GpuBackend {
             max_jobs,
             max_sectors,
             max_tiles,
+            max_luts,
             grid: table.grid(),
             group_stride,
             raw,
@@ -380,6 +391,7 @@ impl GpuBackend {
             sectors,
             tiles,
             groups,
+            luts,
             despeckled,
             raster,
             palette: palette_buf,
@@ -449,7 +461,8 @@ impl GpuBackend {
         assert!(
             plan.jobs.len() as u32 <= self.max_jobs
                 && plan.sectors.len() as u32 <= self.max_sectors
-                && plan.tiles.len() as u32 <= self.max_tiles,
+                && plan.tiles.len() as u32 <= self.max_tiles
+                && plan.luts.len() as u32 <= self.max_luts,
             "planner bounds"
         );
         let bytes = self.params.sweep_words as u64 * 4;
@@ -472,6 +485,7 @@ impl GpuBackend {
                     (i as u64 * self.group_stride) as u32,
                     g.first_sector * size_of::<Sector>() as u32,
                     g.first_tile * size_of::<TileWork>() as u32,
+                    g.first_lut * 4,
                 ];
                 if g.tile_count == 0 {
                     continue;
@@ -558,6 +572,7 @@ impl GpuBackend {
             Target::Raw => &self.raw,
             Target::Jobs => &self.jobs,
             Target::Sectors => &self.sectors,
+            Target::Luts => &self.luts,
             Target::Tiles => &self.tiles,
             Target::Groups => &self.groups,
             Target::Palette => &self.palette,
@@ -575,6 +590,7 @@ impl GpuBackend {
             staged[at..at + size_of::<Group>()].copy_from_slice(bytes_of(g));
         }
         self.stage(encoder, Target::Groups, 0, &staged);
+        self.stage(encoder, Target::Luts, 0, cast_slice(&plan.luts));
     }
 
     pub fn adapter_name(&self) -> &str {

@@ -72,8 +72,12 @@ fn shared_structs_match_naga_layout() {
         Sector,
         [start, reach, kind, beta, span, shift, divisions, weight, slot_a, slot_b, _pad0, _pad1]
     );
-    check_layout!("scan_convert", Group, [first_sector, sector_count, first_tile, tile_count]);
-    check_layout!("scan_convert", TileWork, [tile, first, count, _pad]);
+    check_layout!(
+        "scan_convert",
+        Group,
+        [first_sector, sector_count, first_tile, tile_count, first_lut, lut_bins, lut_shift, _pad]
+    );
+    check_layout!("scan_convert", TileWork, [tile, _pad0, _pad1, _pad2]);
     check_layout!("full_redraw", RedrawParams, [spokes, samples, size, scale]);
     check_layout!("pulse_pair", PulsePairParams, [samples, slots, dwells, _pad]);
     check_layout!("pulse_pair", Dwell, [slot, cell, count, lag]);
@@ -94,12 +98,13 @@ fn wgsl_u32(stage: &str, name: &str) -> u32 {
 #[test]
 fn shared_constants_match() {
     use radar_ppi::layout::{
-        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, NO_SAMPLE, PALETTE_VEC4S, RASTER_VALID, TILE_H, TILE_PIXELS,
-        TILE_W, WORKGROUP,
+        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, LUT_BINS, NO_SAMPLE, PALETTE_VEC4S, RASTER_VALID, TILE_H,
+        TILE_PIXELS, TILE_W, WORKGROUP,
     };
     for (name, value) in [
         ("GROUP_SECTORS", GROUP_SECTORS),
         ("DISPATCH_TILES", DISPATCH_TILES),
+        ("LUT_BINS", LUT_BINS),
         ("DESPECKLE_JOBS", DESPECKLE_JOBS),
         ("WORKGROUP", WORKGROUP),
         ("TILE_W", TILE_W),
