@@ -181,7 +181,7 @@ pub(crate) fn lookup_table(sectors: &[Sector], out: &mut Vec<u32>) -> (u32, u32)
     let origin = sectors[0].start;
     let last = sectors[sectors.len() - 1];
     let extent = last.start.wrapping_sub(origin) as u64 + last.reach as u64 + 1;
-    // extent ≤ 2³² and bins ≥ 64: a shift of 26 at most.
+    // extent ≤ 2³² and bins ≥ 64: a shift of 27 at most (2³² >> 26 is 64 itself).
     let shift = (0..32).find(|&s| extent >> s < bins as u64).unwrap_or(31);
     let mut m = 0;
     for b in 0..bins as u64 {
