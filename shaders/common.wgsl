@@ -11,8 +11,10 @@ const GROUP_SECTORS: u32 = 1024u;
 const DISPATCH_TILES: u32 = 4096u;
 // The uniform window of a group's sector lookup table (layout::LUT_BINS).
 const LUT_BINS: u32 = 4096u;
-// The uniform window of one despeckle dispatch (layout::DESPECKLE_JOBS).
+// The uniform windows of one despeckle dispatch: its jobs, and the raw ring in vec4s (64 KiB)
+// (layout::DESPECKLE_JOBS, RAW_WINDOW_WORDS).
 const DESPECKLE_JOBS: u32 = 2048u;
+const RAW_WINDOW_VEC4S: u32 = 4096u;
 const NO_SLOT: u32 = 0xFFFFFFFFu;
 // A despeckled ring value beyond the sweep's last sample (real values are 0-255).
 const NO_SAMPLE: u32 = 0xFFFFFFFFu;
@@ -63,14 +65,15 @@ struct Params {
 }
 
 struct DespeckleJob {
+    // Its despeckled slot; it and its neighbours in the raw window from raw_base (NO_SLOT: none).
     slot: u32,
-    prev_slot: u32,
-    next_slot: u32,
+    raw_slot: u32,
+    raw_prev: u32,
+    raw_next: u32,
     scale: f32,
     samples: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
+    raw_base: u32,
+    _pad: u32,
 }
 
 struct Sector {

@@ -19,9 +19,24 @@
 @group(0) @binding(1) var<uniform> jobs: array<DespeckleJob, DESPECKLE_JOBS>;
 @group(0) @binding(2) var<storage, read> raw: array<u32>;
 @group(0) @binding(3) var<storage, read_write> despeckled: array<u32>;
+// The raw ring again, as a uniform window from the dispatch's raw_base: each sample a thread
+// reads from the storage buffer costs lavapipe a scalar load per lane, from a uniform buffer
+// almost nothing (docs/BENCHMARKS.md).
+@group(0) @binding(4) var<uniform> raw_window: array<vec4<u32>, RAW_WINDOW_VEC4S>;
 
-fn raw_sample(slot: u32, n: u32) -> u32 {
-    let word = raw[slot * params.sweep_words + n / 4u];
+// Whether the window holds the dispatch's sweeps (src/gpu/backend.rs: sweeps of more than
+// 21 844 samples are read from the storage buffer, the window too small for three of them).
+override DESPECKLE_RAW_WINDOW: bool = true;
+
+// Sample n of the job's window slot `slot`: the same word either way.
+fn raw_sample(job: DespeckleJob, slot: u32, n: u32) -> u32 {
+    var word: u32;
+    if DESPECKLE_RAW_WINDOW {
+        let i = slot * params.sweep_words + n / 4u;
+        word = raw_window[i / 4u][i % 4u];
+    } else {
+        word = raw[(job.raw_base + slot) * params.sweep_words + n / 4u];
+    }
     return (word >> (8u * (n % 4u))) & 0xFFu;
 }
 
@@ -38,7 +53,7 @@ override DESPECKLE_MODE: u32 = DESPECKLE_RANGE;
 // sample becomes the smaller of them); past either end of the sweep there is nothing (0).
 fn despeckle_sample(job: DespeckleJob, n: u32) -> u32 {
     let last = job.samples - 1u;
-    let v = raw_sample(job.slot, n);
+    let v = raw_sample(job, job.raw_slot, n);
     // Most samples are below the threshold: done (a GPU thread's early exit; lavapipe reads
     // on anyway, but the window's reads are unrolled and cheap).
     if DESPECKLE_MODE == DESPECKLE_OFF || v < params.threshold {
@@ -49,7 +64,7 @@ fn despeckle_sample(job: DespeckleJob, n: u32) -> u32 {
     var neighbour = false;
     for (var k = 1u; k <= max(DESPECKLE_N1, 1u); k++) {
         // Read at the clamped index by every lane, used where it is in the sweep.
-        let s = raw_sample(job.slot, max(n, k) - k);
+        let s = raw_sample(job, job.raw_slot, max(n, k) - k);
         if k <= n {
             if k == 1u {
                 left = s;
@@ -58,7 +73,7 @@ fn despeckle_sample(job: DespeckleJob, n: u32) -> u32 {
         }
     }
     for (var k = 1u; k <= max(DESPECKLE_N2, 1u); k++) {
-        let s = raw_sample(job.slot, min(n + k, last));
+        let s = raw_sample(job, job.raw_slot, min(n + k, last));
         if n + k <= last {
             if k == 1u {
                 right = s;
@@ -67,10 +82,10 @@ fn despeckle_sample(job: DespeckleJob, n: u32) -> u32 {
         }
     }
     if DESPECKLE_MODE == DESPECKLE_RANGE_AZIMUTH {
-        if job.prev_slot != NO_SLOT && raw_sample(job.prev_slot, n) >= params.threshold {
+        if job.raw_prev != NO_SLOT && raw_sample(job, job.raw_prev, n) >= params.threshold {
             neighbour = true;
         }
-        if job.next_slot != NO_SLOT && raw_sample(job.next_slot, n) >= params.threshold {
+        if job.raw_next != NO_SLOT && raw_sample(job, job.raw_next, n) >= params.threshold {
             neighbour = true;
         }
     }

@@ -34,7 +34,7 @@ pub fn ground_words(params: &Params) -> usize {
 pub struct Params {
     /// Samples per sweep.
     pub samples: u32,
-    /// u32 words per packed raw sweep (4 samples a word, low byte first).
+    /// u32 words of a raw ring slot (`raw_slot_words`: 4 samples a word, low byte first).
     pub sweep_words: u32,
     /// Raster width in pixels (the raster is square).
     pub size: u32,
@@ -67,29 +67,68 @@ pub struct Params {
     pub _pad: u32,
 }
 
-/// One sweep to despeckle: where it and its azimuth neighbours sit in the ring.
+/// One sweep to despeckle: where its rings go, and where it and its azimuth neighbours sit in
+/// its dispatch's window of the raw ring.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct DespeckleJob {
+    /// Its slot of the despeckled ring.
     pub slot: u32,
-    /// Previous sweep's slot, or `NO_SLOT` (only read in along-azimuth mode).
-    pub prev_slot: u32,
-    /// Next sweep's slot, or `NO_SLOT`.
-    pub next_slot: u32,
+    /// It, the previous sweep and the next (`NO_SLOT` for none; only read in along-azimuth
+    /// mode) as slots of the raw window, counted from `raw_base`.
+    pub raw_slot: u32,
+    pub raw_prev: u32,
+    pub raw_next: u32,
     /// Ring radius (pixels) → sample index for this sweep's range.
     pub scale: f32,
     /// The sweep's own sample count: beyond it the ring holds padding, drawn as no data.
     pub samples: u32,
+    /// The raw ring's slot where its dispatch's window starts (`plan::JobGroup`).
+    pub raw_base: u32,
     /// A uniform array's elements are 16-byte aligned.
-    pub _pad0: u32,
-    pub _pad1: u32,
-    pub _pad2: u32,
+    pub _pad: u32,
 }
 
 impl DespeckleJob {
+    /// A job for the sweep in raw slot `slot` (its despeckled slot too) and its neighbours,
+    /// before the planner places it in a window (`raw_base` 0).
     pub fn new(slot: u32, prev_slot: u32, next_slot: u32, scale: f32, samples: u32) -> Self {
-        DespeckleJob { slot, prev_slot, next_slot, scale, samples, _pad0: 0, _pad1: 0, _pad2: 0 }
+        DespeckleJob {
+            slot,
+            raw_slot: slot,
+            raw_prev: prev_slot,
+            raw_next: next_slot,
+            scale,
+            samples,
+            raw_base: 0,
+            _pad: 0,
+        }
     }
+}
+
+/// u32 words of a raw ring slot for `samples` samples a sweep: four to a word, padded to a
+/// multiple of 256 bytes so that every slot can start a uniform window.
+pub fn raw_slot_words(samples: u32) -> u32 {
+    samples.div_ceil(4).next_multiple_of(64)
+}
+
+/// Words of the raw ring of a display whose planner has `ring_capacity` slots: those, the
+/// copies of slots 0 and 1 after them (`Planner::copy_first_slots`), and as many more as
+/// keep a window starting at any slot inside the buffer.
+pub fn raw_ring_words(params: &Params, ring_capacity: u32) -> usize {
+    ((ring_capacity + raw_window_slots(params).unwrap_or(2)) * params.sweep_words) as usize
+}
+
+/// The raw ring as despeckle binds it: a uniform window of this many u32 words (64 KiB) from
+/// its dispatch's `raw_base` (`RAW_WINDOW_VEC4S` vec4s in common.wgsl).
+pub const RAW_WINDOW_WORDS: u32 = 16384;
+
+/// Consecutive raw slots the uniform window holds, where it holds a sweep and both its
+/// neighbours; `None` for sweeps too long for that (more than 21 844 samples), which
+/// despeckle reads from the storage buffer instead.
+pub fn raw_window_slots(params: &Params) -> Option<u32> {
+    let slots = RAW_WINDOW_WORDS / params.sweep_words.max(1);
+    (slots >= 3).then_some(slots)
 }
 
 /// Despeckle jobs in one despeckle dispatch: the window of the job list it binds as a uniform

@@ -1,6 +1,7 @@
 //! The planner: turns a stream of sweeps into the work of one batch, the same for both backends.
 //!
-//! For every accepted sweep it picks a ring slot, a despeckle job, and the sectors (arcs of
+//! For every accepted sweep it picks a ring slot, a despeckle job (in a `JobGroup` whose sweeps
+//! lie in one window of the raw ring, as a GPU dispatch binds it), and the sectors (arcs of
 //! pixel angles) that the sweep rewrites (seed 002: the interpolated sweeps between
 //! the previous real sweep at β and this one at α):
 //!
@@ -24,7 +25,7 @@
 use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
 use crate::layout::{
     DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, SECTOR_INTERPOLATE,
-    SECTOR_NO_DATA, Sector, TileWork, WINDOW_STEP,
+    SECTOR_NO_DATA, Sector, TileWork, WINDOW_STEP, raw_slot_words, raw_window_slots,
 };
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
@@ -81,11 +82,22 @@ impl SweepCounters {
 
 /// Raw sweeps for consecutive ring slots from `slot` on: samples packed four to a u32, low
 /// byte first, `sweep_words` words a sweep. Slots run round the ring in order, so a batch has
-/// one run, or two where it wraps: one copy each.
+/// one run, or two where it wraps, each one copy; and the copies of slots 0 and 1 after the
+/// ring's last slot (`Planner::copy_first_slots`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Upload {
     pub slot: u32,
     pub words: Vec<u32>,
+}
+
+/// Consecutive despeckle jobs, `first_job .. + job_count`, whose sweeps and neighbours all lie
+/// in the raw ring's window from slot `raw_base` (`layout::raw_window_slots` slots; after the
+/// ring's last slot it holds copies of slots 0 and 1): one GPU dispatch binds that window.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct JobGroup {
+    pub first_job: u32,
+    pub job_count: u32,
+    pub raw_base: u32,
 }
 
 /// The work of one batch, in execution order: uploads, despeckle jobs, then the groups, each
@@ -94,6 +106,8 @@ pub struct Upload {
 pub struct BatchPlan {
     pub uploads: Vec<Upload>,
     pub jobs: Vec<DespeckleJob>,
+    /// The jobs in groups of one raw window each.
+    pub job_groups: Vec<JobGroup>,
     pub sectors: Vec<Sector>,
     /// The tiles of each group in turn.
     pub tiles: Vec<TileWork>,
@@ -238,6 +252,9 @@ pub struct Planner {
     /// The last real sweep drawn: β for the next sector.
     drawn: Option<Placed>,
     last_slot: u32,
+    /// Raw slots a despeckle dispatch's window holds (unbounded where the GPU reads the
+    /// storage buffer instead).
+    raw_window: u32,
     counters: SweepCounters,
     marks: Marks,
 }
@@ -251,6 +268,7 @@ impl Planner {
             delta: geometry.delta(),
             shift: geometry.delta_shift(),
             capacity: Self::ring_capacity(config),
+            raw_window: raw_window_slots(&crate::ppi::params(config)).unwrap_or(u32::MAX),
             next_slot: 0,
             last_time: None,
             candidate_time: None,
@@ -322,7 +340,7 @@ impl Planner {
             let Some(placed) = self.accept(sweep) else {
                 continue;
             };
-            let width = self.config.samples.div_ceil(4) as usize;
+            let width = raw_slot_words(self.config.samples) as usize;
             match plan.uploads.last_mut() {
                 Some(run) if placed.slot > 0 => pack_slot(&mut run.words, &sweep.amplitude, width),
                 _ => {
@@ -333,23 +351,68 @@ impl Planner {
             }
             if self.config.despeckle.along_azimuth {
                 if let Some(p) = self.pending.replace(placed) {
-                    plan.jobs.push(DespeckleJob::new(p.slot, p.prev_slot, placed.slot, p.scale, p.samples));
+                    self.push_job(&mut plan, DespeckleJob::new(p.slot, p.prev_slot, placed.slot, p.scale, p.samples));
                     self.draw(table, &mut plan, p);
                 }
             } else {
-                plan.jobs.push(DespeckleJob::new(placed.slot, NO_SLOT, NO_SLOT, placed.scale, placed.samples));
+                self.push_job(
+                    &mut plan,
+                    DespeckleJob::new(placed.slot, NO_SLOT, NO_SLOT, placed.scale, placed.samples),
+                );
                 self.draw(table, &mut plan, placed);
             }
         }
+        self.copy_first_slots(&mut plan);
         plan.finish();
         (plan, consumed)
+    }
+
+    /// Uploads slots 0 and 1 a second time, after the ring's last slot, where the batch has
+    /// them: a sweep's neighbours across the ring's end are then consecutive slots, so a job
+    /// there reads them through one window like any other (`push_job`).
+    fn copy_first_slots(&self, plan: &mut BatchPlan) {
+        let width = raw_slot_words(self.config.samples) as usize;
+        let mut copies = Vec::new();
+        for run in &plan.uploads {
+            for (i, words) in run.words.chunks(width).enumerate() {
+                let slot = run.slot + i as u32;
+                if slot < 2 {
+                    copies.push(Upload { slot: self.capacity + slot, words: words.to_vec() });
+                }
+            }
+        }
+        plan.uploads.extend(copies);
+    }
+
+    /// Adds a job to the batch's last job group, or a new one where its window does not hold
+    /// the job's sweep and neighbours; its slots become the window's.
+    fn push_job(&self, plan: &mut BatchPlan, mut job: DespeckleJob) {
+        // Its first slot, and the others after it: past the ring's end they are the copies.
+        let first = if job.raw_prev == NO_SLOT { job.raw_slot } else { job.raw_prev };
+        let after = |s: u32| if s == NO_SLOT || s >= first { s } else { s + self.capacity };
+        let (slot, prev, next) = (after(job.raw_slot), after(job.raw_prev), after(job.raw_next));
+        let last = if next == NO_SLOT { slot } else { next };
+        let holds = |g: &&mut JobGroup| first >= g.raw_base && last - g.raw_base < self.raw_window;
+        let group = match plan.job_groups.last_mut().filter(holds) {
+            Some(g) => g,
+            None => {
+                plan.job_groups.push(JobGroup { first_job: plan.jobs.len() as u32, job_count: 0, raw_base: first });
+                plan.job_groups.last_mut().expect("a group was just pushed")
+            }
+        };
+        let base = group.raw_base;
+        let in_window = |s: u32| if s == NO_SLOT { s } else { s - base };
+        (job.raw_slot, job.raw_prev, job.raw_next, job.raw_base) =
+            (in_window(slot), in_window(prev), in_window(next), base);
+        group.job_count += 1;
+        plan.jobs.push(job);
     }
 
     /// Draws the sweep still waiting for a successor (along-azimuth mode); empty otherwise.
     pub fn flush(&mut self, table: &PixelTable) -> BatchPlan {
         let mut plan = BatchPlan::default();
         if let Some(p) = self.pending.take() {
-            plan.jobs.push(DespeckleJob::new(p.slot, p.prev_slot, NO_SLOT, p.scale, p.samples));
+            self.push_job(&mut plan, DespeckleJob::new(p.slot, p.prev_slot, NO_SLOT, p.scale, p.samples));
             self.draw(table, &mut plan, p);
         }
         plan.finish();

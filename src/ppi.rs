@@ -49,7 +49,7 @@ pub struct Ppi {
 pub(crate) fn params(config: &PpiConfig) -> Params {
     Params {
         samples: config.samples,
-        sweep_words: config.samples.div_ceil(4),
+        sweep_words: crate::layout::raw_slot_words(config.samples),
         size: config.size,
         interp: config.interpolation.code(),
         despeckle_mode: config.despeckle.mode(),

@@ -327,3 +327,42 @@ fn recorded_into_the_callers_encoder_the_picture_is_the_same() {
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     assert!(cpu.push_encoded(&mut encoder, &sweeps[..1]).is_err(), "the CPU reference has no encoder to record into");
 }
+
+/// Sweeps too long for despeckle's uniform window of the raw ring (more than 21 844 samples)
+/// are read from the storage buffer: the GPU still agrees with the CPU reference, along
+/// azimuth too, round the ring's end.
+#[test]
+fn stages_agree_for_sweeps_too_long_for_the_raw_window() {
+    let Some(ctx) = gpu() else { return };
+    let samples = 30_000;
+    // The display's 48 rings over the first 20 m: about 12 samples a ring.
+    let mut c = PpiConfig::new(96, 20.0, samples as u32);
+    c.despeckle.along_azimuth = true;
+    c.max_batch = 16;
+    let mut seed = 0x9E37_79B9u32;
+    let sweeps: Vec<radar_ppi::Sweep> = (0..60)
+        .map(|i| {
+            let amplitude = (0..samples)
+                .map(|_| {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 17;
+                    seed ^= seed << 5;
+                    // Mostly weak, a strong sample in about one of sixteen.
+                    if seed.is_multiple_of(16) { 200 } else { (seed % 24) as u8 }
+                })
+                .collect();
+            let mut s = common::flat(i as f64 * 0.01, i as f32 * 2.0, 0.0, 0, 0);
+            s.amplitude = amplitude;
+            s
+        })
+        .collect();
+    let [mut cpu, mut gpu] = [Ppi::new_cpu(c.clone()).unwrap(), Ppi::new_gpu(c, &ctx).unwrap()];
+    for chunk in sweeps.chunks(7) {
+        cpu.push(chunk);
+        gpu.push(chunk);
+    }
+    cpu.flush();
+    gpu.flush();
+    assert_eq!(gpu.despeckled().unwrap(), cpu.despeckled().unwrap(), "despeckle");
+    assert_eq!(gpu.raster().unwrap(), cpu.raster().unwrap(), "scan_convert");
+}

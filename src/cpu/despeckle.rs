@@ -10,8 +10,10 @@ use crate::plan::pack_samples;
 pub(crate) const DESPECKLE_OFF: u32 = 0;
 pub(crate) const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
 
-fn raw_sample(params: &Params, raw: &[u32], slot: u32, n: u32) -> u32 {
-    let word = raw[(slot * params.sweep_words + n / 4) as usize];
+// Sample n of the job's window slot `slot`, read as the shader's storage variant reads it (its
+// uniform window starts at raw_base, so it reads the same word).
+fn raw_sample(params: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u32) -> u32 {
+    let word = raw[((job.raw_base + slot) * params.sweep_words + n / 4) as usize];
     (word >> (8 * (n % 4))) & 0xFF
 }
 
@@ -20,7 +22,7 @@ fn raw_sample(params: &Params, raw: &[u32], slot: u32, n: u32) -> u32 {
 // has n1, n2 and the mode as pipeline constants; here they are the Params' fields.
 fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
     let last = job.samples - 1;
-    let v = raw_sample(params, raw, job.slot, n);
+    let v = raw_sample(params, raw, job, job.raw_slot, n);
     // Most samples are below the threshold: done.
     if params.despeckle_mode == DESPECKLE_OFF || v < params.threshold {
         return v;
@@ -30,7 +32,7 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
     let mut neighbour = false;
     for k in 1..=params.n1.max(1) {
         // Read at the clamped index (as every lane of the shader does), used where it is in the sweep.
-        let s = raw_sample(params, raw, job.slot, n.max(k) - k);
+        let s = raw_sample(params, raw, job, job.raw_slot, n.max(k) - k);
         if k <= n {
             if k == 1 {
                 left = s;
@@ -39,7 +41,7 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
         }
     }
     for k in 1..=params.n2.max(1) {
-        let s = raw_sample(params, raw, job.slot, (n + k).min(last));
+        let s = raw_sample(params, raw, job, job.raw_slot, (n + k).min(last));
         if n + k <= last {
             if k == 1 {
                 right = s;
@@ -48,10 +50,10 @@ fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) ->
         }
     }
     if params.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
-        if job.prev_slot != NO_SLOT && raw_sample(params, raw, job.prev_slot, n) >= params.threshold {
+        if job.raw_prev != NO_SLOT && raw_sample(params, raw, job, job.raw_prev, n) >= params.threshold {
             neighbour = true;
         }
-        if job.next_slot != NO_SLOT && raw_sample(params, raw, job.next_slot, n) >= params.threshold {
+        if job.raw_next != NO_SLOT && raw_sample(params, raw, job, job.raw_next, n) >= params.threshold {
             neighbour = true;
         }
     }

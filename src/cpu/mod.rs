@@ -40,7 +40,7 @@ impl CpuBackend {
         let size = params.size;
         CpuBackend {
             params,
-            raw: vec![0; (ring_capacity * params.sweep_words) as usize],
+            raw: vec![0; crate::layout::raw_ring_words(&params, ring_capacity)],
             despeckled: Words::zeroed((ring_capacity * params.rings) as usize),
             raster: Words::zeroed((size * size) as usize),
             ground: Words::zeroed(crate::layout::ground_words(&params)),

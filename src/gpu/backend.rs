@@ -13,12 +13,12 @@ use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
 use crate::layout::{
-    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, PALETTE_VEC4S, Params, Sector,
-    TileWork, WORKGROUP,
+    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, PALETTE_VEC4S, Params,
+    RAW_WINDOW_WORDS, Sector, TileWork, WORKGROUP,
 };
-use crate::plan::{BatchPlan, Planner};
+use crate::plan::{BatchPlan, JobGroup, Planner};
 use crate::raster::PixelTable;
-use bytemuck::{bytes_of, cast_slice};
+use bytemuck::{Zeroable, bytes_of, cast_slice};
 use image::RgbaImage;
 use wgpu::util::DeviceExt;
 
@@ -44,6 +44,8 @@ pub struct GpuBackend {
     params_buf: wgpu::Buffer,
     size: u32,
     max_jobs: u32,
+    /// Whether despeckle reads the raw ring through its uniform window (`layout::raw_window_slots`).
+    raw_window: bool,
     max_sectors: u32,
     max_tiles: u32,
     max_luts: u32,
@@ -73,6 +75,10 @@ pub struct GpuBackend {
     recall_pending: bool,
 }
 
+/// Each despeckle dispatch's jobs start at a multiple of this many (256 bytes, the largest
+/// uniform offset alignment WebGPU allows).
+const JOB_STEP: u32 = 256 / size_of::<DespeckleJob>() as u32;
+
 /// Refuses a display whose buffers or texture exceed the device's limits, naming the limit.
 fn check_limits(device: &wgpu::Device, params: &Params, ring: u32, table: &PixelTable) -> Result<(), GpuError> {
     let max_2d = device.limits().max_texture_dimension_2d;
@@ -87,7 +93,7 @@ fn check_limits(device: &wgpu::Device, params: &Params, ring: u32, table: &Pixel
     check_binding(device, "the raster", words(params.size as u64 * params.size as u64))?;
     check_binding(device, "the pixel table", std::mem::size_of_val(&table.angles[..]) as u64)?;
     check_binding(device, "the despeckled sweep ring", words(ring as u64 * params.rings as u64))?;
-    check_binding(device, "the raw sweep ring", words(ring as u64 * params.sweep_words as u64))
+    check_binding(device, "the raw sweep ring", words(crate::layout::raw_ring_words(params, ring) as u64))
 }
 
 pub(crate) fn layout_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
@@ -239,12 +245,18 @@ impl GpuBackend {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let zeros = |n: usize| vec![0u8; n.max(4)];
-        let raw = storage_buffer(device, "raw ring", &zeros((ring_capacity * params.sweep_words * 4) as usize));
+        // Read by despeckle as a storage buffer or through a uniform window (despeckle.wgsl).
+        let raw_bytes = crate::layout::raw_ring_words(&params, ring_capacity) * 4;
+        let raw = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("raw ring"),
+            contents: &zeros(raw_bytes),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
         let despeckled = storage_buffer(device, "despeckled ring", &zeros((ring_capacity * params.rings * 4) as usize));
-        // Whole windows, so the last one's binding stays inside the buffer.
-        let job_windows = max_jobs.div_ceil(DESPECKLE_JOBS) as u64;
-        let jobs =
-            uniform_buffer(device, "jobs", job_windows * (DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()) as u64);
+        // Each group's jobs at an aligned offset (at worst a group a job), and a whole window
+        // past the last, so its binding stays inside the buffer.
+        let job_slots = JOB_STEP * max_jobs + DESPECKLE_JOBS;
+        let jobs = uniform_buffer(device, "jobs", (job_slots as usize * size_of::<DespeckleJob>()) as u64);
         let sectors = uniform_buffer(device, "sectors", max_sectors as u64 * size_of::<Sector>() as u64);
         let groups = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("groups"),
@@ -283,18 +295,22 @@ impl GpuBackend {
                 ("DESPECKLE_N1", params.n1 as f64),
                 ("DESPECKLE_N2", params.n2 as f64),
                 ("DESPECKLE_MODE", params.despeckle_mode as f64),
+                ("DESPECKLE_RAW_WINDOW", crate::layout::raw_window_slots(&params).is_some() as u32 as f64),
             ],
             &[
                 layout_entry(0, uniform(false)),
                 layout_entry(1, uniform(true)),
                 layout_entry(2, storage(true)),
                 layout_entry(3, storage(false)),
+                layout_entry(4, uniform(true)),
             ],
             vec![
                 params_buf.as_entire_binding(),
                 window(&jobs, DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()),
                 raw.as_entire_binding(),
                 despeckled.as_entire_binding(),
+                // Sweeps too long for the window read the storage buffer: a smaller window then.
+                window(&raw, (RAW_WINDOW_WORDS as usize * 4).min(raw_bytes)),
             ],
         );
         // Interpolation, motion and trails on or off as pipeline constants (scan_convert.wgsl
@@ -381,6 +397,7 @@ impl GpuBackend {
             params_buf,
             size,
             max_jobs,
+            raw_window: crate::layout::raw_window_slots(&params).is_some(),
             max_sectors,
             max_tiles,
             max_luts,
@@ -460,6 +477,7 @@ impl GpuBackend {
     fn record(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &BatchPlan) {
         assert!(
             plan.jobs.len() as u32 <= self.max_jobs
+                && plan.job_groups.len() as u32 <= self.max_jobs
                 && plan.sectors.len() as u32 <= self.max_sectors
                 && plan.tiles.len() as u32 <= self.max_tiles
                 && plan.luts.len() as u32 <= self.max_luts,
@@ -469,16 +487,19 @@ impl GpuBackend {
         for run in &plan.uploads {
             self.stage(encoder, Target::Raw, run.slot as u64 * bytes, cast_slice(&run.words));
         }
-        self.stage(encoder, Target::Jobs, 0, cast_slice(&plan.jobs));
+        let despeckles = self.stage_jobs(encoder, plan);
         self.stage_sectors(encoder, plan);
         {
             let mut pass = encoder
                 .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("batch"), timestamp_writes: None });
-            for (k, window) in plan.jobs.chunks(DESPECKLE_JOBS as usize).enumerate() {
-                let offset = (k * DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()) as u32;
+            for d in despeckles {
+                // The sweeps' window of the raw ring (from slot 0 where despeckle reads the
+                // storage buffer instead, so the binding stays inside the buffer).
+                let raw_base = if self.raw_window { d.raw_base } else { 0 };
+                let offset = [d.first_job * size_of::<DespeckleJob>() as u32, raw_base * bytes as u32];
                 pass.set_pipeline(&self.despeckle.0);
-                pass.set_bind_group(0, &self.despeckle.1, &[offset]);
-                pass.dispatch_workgroups(self.params.rings.div_ceil(WORKGROUP), window.len() as u32, 1);
+                pass.set_bind_group(0, &self.despeckle.1, &offset);
+                pass.dispatch_workgroups(self.params.rings.div_ceil(WORKGROUP), d.job_count, 1);
             }
             for (i, g) in plan.groups.iter().enumerate() {
                 let offset = [
@@ -578,6 +599,24 @@ impl GpuBackend {
             Target::Palette => &self.palette,
         };
         self.belt.write_buffer(encoder, buffer, offset, size).copy_from_slice(data);
+    }
+
+    /// The jobs of a plan, each group's (at most `DESPECKLE_JOBS` a dispatch) from an aligned
+    /// offset; returns the despeckle dispatches, their first job counted in the staged list.
+    fn stage_jobs(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &BatchPlan) -> Vec<JobGroup> {
+        let mut staged = Vec::with_capacity(plan.jobs.len() + JOB_STEP as usize * plan.job_groups.len());
+        let mut dispatches = Vec::with_capacity(plan.job_groups.len());
+        for g in &plan.job_groups {
+            let jobs = &plan.jobs[g.first_job as usize..(g.first_job + g.job_count) as usize];
+            for chunk in jobs.chunks(DESPECKLE_JOBS as usize) {
+                staged.resize(staged.len().next_multiple_of(JOB_STEP as usize), DespeckleJob::zeroed());
+                let first_job = staged.len() as u32;
+                dispatches.push(JobGroup { first_job, job_count: chunk.len() as u32, raw_base: g.raw_base });
+                staged.extend_from_slice(chunk);
+            }
+        }
+        self.stage(encoder, Target::Jobs, 0, cast_slice(&staged));
+        dispatches
     }
 
     /// The sector, tile and group lists of a plan (each group at its dynamic-offset stride).

@@ -76,7 +76,8 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
     let n = 16;
     let mut config = PpiConfig::new(64, 1000.0, n as u32);
     config.despeckle.along_azimuth = true;
-    let params = Params { rings: n as u32, ..radar_ppi::ppi::params(&config) };
+    // Two sweeps packed back to back, as their slots here.
+    let params = Params { rings: n as u32, sweep_words: (n as u32).div_ceil(4), ..radar_ppi::ppi::params(&config) };
     let mut a = vec![0u8; n];
     let mut b = vec![0u8; n];
     a[5] = 200; // alone in range, but the next sweep has the same cell strong
@@ -505,4 +506,40 @@ fn gain_hides_weak_echoes_and_keeps_strong_ones_without_redrawing() {
     assert_eq!(pixel(&ppi, 530.0), [200, 200, 200, 255], "the echo stays");
     ppi.set_gain(0);
     assert_eq!(pixel(&ppi, 300.0), [10, 10, 10, 255], "the raster kept the weak echo");
+}
+
+/// Along-azimuth despeckle finds each sweep's neighbours across the ring's end too, where the
+/// GPU reads slots 0 and 1 through their copies after the ring's last slot: a strong cell
+/// alone in range is kept exactly where the previous or the next sweep has it strong, on both
+/// backends, sweep by sweep round a small ring (nine slots, 40 sweeps).
+#[test]
+fn along_azimuth_neighbours_are_found_across_the_ring_end() {
+    let n = 32;
+    let mut config = small_config(2 * n as u32, n as u32);
+    config.despeckle.enabled = true;
+    config.despeckle.along_azimuth = true;
+    config.max_batch = 5;
+    let cap = radar_ppi::plan::Planner::ring_capacity(&config) as usize;
+    let mut displays = vec![Ppi::new_cpu(config.clone()).unwrap()];
+    if let Some(ctx) = common::gpu() {
+        displays.push(Ppi::new_gpu(config.clone(), &ctx).unwrap());
+    }
+    // Strong at cell 10 in the sweeps in slots 0 and 8 (each kept by the other, across the
+    // ring's end), 3 and 4 (kept), and 6 (alone: removed).
+    let strong = |i: usize| [0, 3, 4, 6, cap - 1].contains(&(i % cap));
+    let sweep = |i: usize| {
+        let mut s = flat(i as f64 * 0.01, i as f32 * 0.5, 0.0, n, 0);
+        s.amplitude[10] = if strong(i) { 200 } else { 0 };
+        s
+    };
+    for ppi in &mut displays {
+        for j in 0..40 {
+            ppi.push(&[sweep(j)]);
+            // Sweep j − 1 has its successor now: it is despeckled, in its slot.
+            let Some(i) = j.checked_sub(1) else { continue };
+            let kept = strong(i) && ((i > 0 && strong(i - 1)) || strong(j));
+            let got = ppi.despeckled().unwrap()[(i % cap) * n + 10];
+            assert_eq!(got, if kept { 200 } else { 0 }, "sweep {i} in slot {} ({})", i % cap, ppi.backend_name());
+        }
+    }
 }

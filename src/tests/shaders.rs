@@ -66,7 +66,7 @@ fn shared_structs_match_naga_layout() {
             _pad
         ]
     );
-    check_layout!("despeckle", DespeckleJob, [slot, prev_slot, next_slot, scale, samples, _pad0, _pad1, _pad2]);
+    check_layout!("despeckle", DespeckleJob, [slot, raw_slot, raw_prev, raw_next, scale, samples, raw_base, _pad]);
     check_layout!(
         "scan_convert",
         Sector,
@@ -98,14 +98,15 @@ fn wgsl_u32(stage: &str, name: &str) -> u32 {
 #[test]
 fn shared_constants_match() {
     use radar_ppi::layout::{
-        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, LUT_BINS, NO_SAMPLE, PALETTE_VEC4S, RASTER_VALID, TILE_H,
-        TILE_PIXELS, TILE_W, WORKGROUP,
+        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, LUT_BINS, NO_SAMPLE, PALETTE_VEC4S, RASTER_VALID,
+        RAW_WINDOW_WORDS, TILE_H, TILE_PIXELS, TILE_W, WORKGROUP,
     };
     for (name, value) in [
         ("GROUP_SECTORS", GROUP_SECTORS),
         ("DISPATCH_TILES", DISPATCH_TILES),
         ("LUT_BINS", LUT_BINS),
         ("DESPECKLE_JOBS", DESPECKLE_JOBS),
+        ("RAW_WINDOW_VEC4S", RAW_WINDOW_WORDS / 4),
         ("WORKGROUP", WORKGROUP),
         ("TILE_W", TILE_W),
         ("TILE_H", TILE_H),
