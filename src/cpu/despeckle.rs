@@ -11,7 +11,9 @@ pub(crate) const DESPECKLE_OFF: u32 = 0;
 pub(crate) const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
 
 // Sample n of the job's window slot `slot`, read as the shader's storage variant reads it (its
-// uniform window starts at raw_base, so it reads the same word).
+// uniform window starts at raw_base, so it reads the same word). Inlined: with the job an
+// argument the compiler left it a call, and a paced frame cost 3 % more.
+#[inline(always)]
 fn raw_sample(params: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u32) -> u32 {
     let word = raw[((job.raw_base + slot) * params.sweep_words + n / 4) as usize];
     (word >> (8 * (n % 4))) & 0xFF
