@@ -25,7 +25,7 @@
 @group(0) @binding(4) var<uniform> raw_window: array<vec4<u32>, RAW_WINDOW_VEC4S>;
 
 // Whether the window holds the dispatch's sweeps (src/gpu/backend.rs: sweeps of more than
-// 21 844 samples are read from the storage buffer, the window too small for three of them).
+// 21 760 samples are read from the storage buffer, the window too small for three of them).
 override DESPECKLE_RAW_WINDOW: bool = true;
 
 // Sample n of the job's window slot `slot`: the same word either way.

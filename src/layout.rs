@@ -124,7 +124,7 @@ pub fn raw_ring_words(params: &Params, ring_capacity: u32) -> usize {
 pub const RAW_WINDOW_WORDS: u32 = 16384;
 
 /// Consecutive raw slots the uniform window holds, where it holds a sweep and both its
-/// neighbours; `None` for sweeps too long for that (more than 21 844 samples), which
+/// neighbours; `None` for sweeps too long for that (more than 21 760 samples), which
 /// despeckle reads from the storage buffer instead.
 pub fn raw_window_slots(params: &Params) -> Option<u32> {
     let slots = RAW_WINDOW_WORDS / params.sweep_words.max(1);
@@ -276,4 +276,19 @@ pub struct Autocorrelation {
     pub r_im: f32,
     /// L, the products summed (0 when M < Δm + 1: no estimate).
     pub products: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The raw window holds 64 slots of the bench's 1024-sample sweeps, and a sweep and both its
+    /// neighbours up to 21 760 samples (slots padded to 5 440 words), not one sample more.
+    #[test]
+    fn the_raw_window_holds_three_sweeps_up_to_21_760_samples() {
+        let slots = |samples| raw_window_slots(&Params { sweep_words: raw_slot_words(samples), ..Zeroable::zeroed() });
+        assert_eq!(slots(1024), Some(64));
+        assert_eq!(slots(21_760), Some(3));
+        assert_eq!(slots(21_761), None);
+    }
 }

@@ -328,7 +328,7 @@ fn recorded_into_the_callers_encoder_the_picture_is_the_same() {
     assert!(cpu.push_encoded(&mut encoder, &sweeps[..1]).is_err(), "the CPU reference has no encoder to record into");
 }
 
-/// Sweeps too long for despeckle's uniform window of the raw ring (more than 21 844 samples)
+/// Sweeps too long for despeckle's uniform window of the raw ring (more than 21 760 samples)
 /// are read from the storage buffer: the GPU still agrees with the CPU reference, along
 /// azimuth too, round the ring's end.
 #[test]
