@@ -15,9 +15,10 @@ const LUT_BINS: u32 = 4096u;
 // (layout::DESPECKLE_JOBS, RAW_WINDOW_WORDS).
 const DESPECKLE_JOBS: u32 = 2048u;
 const RAW_WINDOW_VEC4S: u32 = 4096u;
+// The uniform window of the despeckled ring one scan_convert dispatch reads, in vec4s (64 KiB;
+// layout::DESPECKLED_WINDOW_WORDS).
+const DESPECKLED_VEC4S: u32 = 4096u;
 const NO_SLOT: u32 = 0xFFFFFFFFu;
-// A despeckled ring value beyond the sweep's last sample (real values are 0-255).
-const NO_SAMPLE: u32 = 0xFFFFFFFFu;
 const RASTER_VALID: u32 = 0x100u;
 const SECTOR_INTERPOLATE: u32 = 0u;
 const SECTOR_NO_DATA: u32 = 1u;
@@ -61,7 +62,8 @@ struct Params {
     ground_y: i32,
     prev_ground_x: i32,
     prev_ground_y: i32,
-    _pad: u32,
+    // u32 words of a despeckled slot: its rings a byte each, four to a word.
+    slot_words: u32,
 }
 
 struct DespeckleJob {
@@ -85,10 +87,11 @@ struct Sector {
     shift: u32,
     divisions: u32,
     weight: u32,
+    // Despeckled slots from the group's first_slot, and the rings each sweep's samples reach.
     slot_a: u32,
     slot_b: u32,
-    _pad0: u32,
-    _pad1: u32,
+    rings_a: u32,
+    rings_b: u32,
 }
 
 struct TileWork {
@@ -106,7 +109,8 @@ struct Group {
     first_lut: u32,
     lut_bins: u32,
     lut_shift: u32,
-    _pad: u32,
+    // The despeckled window's first slot.
+    first_slot: u32,
 }
 
 struct RedrawParams {

@@ -9,8 +9,8 @@
 // sample cell; where one sample spans more than a ring (magnified), the value at the ring's
 // centre interpolated linearly between the two nearest sample centres, so a magnified echo
 // has a smooth edge instead of steps (with scan_convert's azimuth interpolation: bilinear in
-// polar). scan_convert reads one word per sweep per pixel. One thread per ring of each job's
-// sweep.
+// polar). scan_convert reads one word per sweep per pixel. One thread per four rings of each
+// job's sweep.
 //#import common
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -133,17 +133,22 @@ fn resampled(job: DespeckleJob, ring: u32, first: u32) -> u32 {
     return strongest;
 }
 
+// Four rings a thread, one word of the despeckled slot: scan_convert reads the ring as a uniform
+// window, which holds four times the slots packed, and a thread stores a word, not four. A
+// ring past the sweep's samples is 0 (the sector's rings_a, rings_b say where they end).
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let ring = id.x;
-    if ring >= params.rings {
+    if id.x >= params.slot_words {
         return;
     }
     let job = jobs[id.y];
-    let first = u32(f32(ring) * job.scale);
-    var out = NO_SAMPLE;
-    if first < job.samples {
-        out = resampled(job, ring, first);
+    var word = 0u;
+    for (var k = 0u; k < 4u; k++) {
+        let ring = 4u * id.x + k;
+        let first = u32(f32(ring) * job.scale);
+        if ring < params.rings && first < job.samples {
+            word |= resampled(job, ring, first) << (8u * k);
+        }
     }
-    despeckled[job.slot * params.rings + ring] = out;
+    despeckled[job.slot * params.slot_words + id.x] = word;
 }

@@ -8,9 +8,10 @@
 // trails are on (one pass instead of two). In true motion the pixel is drawn off the centre as
 // place.wgsl says; with true trails its trail comes from the ground memory.
 //
-// The dispatch's sectors, tiles and lookup table are uniform buffers, windows of the batch's
-// lists at the dispatch's dynamic offsets: lavapipe reads a uniform buffer almost for free,
-// while every word a thread reads from a storage buffer costs it a scalar load per lane
+// The dispatch's sectors, tiles and lookup table, and the despeckled sweeps its sectors read,
+// are uniform buffers, windows of the batch's lists and of the despeckled ring at the
+// dispatch's dynamic offsets: lavapipe reads a uniform buffer almost for free, while every
+// word a thread reads from a storage buffer costs it a scalar load per lane
 // (docs/BENCHMARKS.md).
 //#import common
 //#import tile
@@ -21,7 +22,9 @@
 @group(0) @binding(1) var<uniform> dispatch_group: Group;
 @group(0) @binding(2) var<uniform> sectors: array<Sector, GROUP_SECTORS>;
 @group(0) @binding(3) var<uniform> tiles: array<TileWork, DISPATCH_TILES>;
-@group(0) @binding(5) var<storage, read> despeckled: array<u32>;
+// The group's window of the despeckled ring, from its first slot (uniform too: two storage
+// words a pixel cost a rotation on lavapipe about as much as the rest of its reads).
+@group(0) @binding(5) var<uniform> despeckled: array<vec4<u32>, DESPECKLED_VEC4S>;
 @group(0) @binding(6) var<storage, read_write> raster: array<u32>;
 @group(0) @binding(7) var<storage, read_write> ground: array<u32>;
 @group(0) @binding(10) var<uniform> lut: array<vec4<u32>, LUT_BINS / 4u>;
@@ -64,6 +67,12 @@ fn sector_of(angle: u32) -> Found {
     return f;
 }
 
+// Ring `ring` of the window's slot `slot`: a byte of its word.
+fn despeckled_ring(slot: u32, ring: u32) -> u32 {
+    let w = slot * params.slot_words + ring / 4u;
+    return (despeckled[w / 4u][w % 4u] >> (8u * (ring % 4u))) & 0xFFu;
+}
+
 fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle - s.beta;
@@ -74,15 +83,18 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
         i = (d >> s.shift) + ((d >> (s.shift - 1u)) & 1u);
         i = min(i, s.divisions - 1u);
     }
-    var a = despeckled[s.slot_a * params.rings + ring];
-    var b = despeckled[s.slot_b * params.rings + ring];
-    if a == NO_SAMPLE && b == NO_SAMPLE {
+    var a = despeckled_ring(s.slot_a, ring);
+    var b = despeckled_ring(s.slot_b, ring);
+    // Past a sweep's samples it has no data: the other's is drawn, or none.
+    let has_a = ring < s.rings_a;
+    let has_b = ring < s.rings_b;
+    if !has_a && !has_b {
         return 0u;
     }
-    if a == NO_SAMPLE {
+    if !has_a {
         a = b;
     }
-    if b == NO_SAMPLE {
+    if !has_b {
         b = a;
     }
     let n = s.divisions;

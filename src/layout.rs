@@ -8,8 +8,6 @@ use bytemuck::{Pod, Zeroable};
 
 /// Sentinel ring slot: "no neighbouring sweep" for along-azimuth despeckle.
 pub const NO_SLOT: u32 = u32::MAX;
-/// A despeckled ring value beyond the sweep's last sample (real values are 0–255).
-pub const NO_SAMPLE: u32 = u32::MAX;
 /// Raster word flag: the pixel holds data (bits 0–7 are the amplitude). A word without it is no-data.
 pub const RASTER_VALID: u32 = 0x100;
 /// Where a raster word keeps its trail level (bits 16–23).
@@ -26,6 +24,30 @@ pub const MOTION_TRUE_TRAILS: u32 = 1;
 /// (the shaders never touch it then, and a display should not carry 16 MiB it does not use).
 pub fn ground_words(params: &Params) -> usize {
     if params.motion == MOTION_TRUE_TRAILS { (params.size as usize).pow(2) } else { 1 }
+}
+
+/// Consecutive slots of the despeckled ring that the GPU's uniform window holds: a group's
+/// sectors read no others (the CPU twin, whose window is the rest of the ring, any).
+pub fn window_slots(params: &Params) -> u32 {
+    DESPECKLED_WINDOW_WORDS / params.slot_words
+}
+
+/// Words of the despeckled ring of a display whose planner has `ring_capacity` slots: those,
+/// the copy of slot 0 after them (`Planner::push_job`), and a window's worth more, so that the window
+/// of a group starting at any slot stays inside the buffer.
+pub fn despeckled_words(params: &Params, ring_capacity: u32) -> usize {
+    ((ring_capacity + 1) * params.slot_words + DESPECKLED_WINDOW_WORDS) as usize
+}
+
+/// The despeckled ring's slots `0 .. ring_capacity` from its words: `rings` bytes a slot, a
+/// ring a byte (0 past the sweep's samples).
+pub fn despeckled_rings(params: &Params, ring_capacity: u32, words: &[u32]) -> Vec<u8> {
+    let stride = params.slot_words as usize;
+    words
+        .chunks(stride)
+        .take(ring_capacity as usize)
+        .flat_map(|slot| slot.iter().flat_map(|w| w.to_le_bytes()).take(params.rings as usize))
+        .collect()
 }
 
 /// Per-pipeline constants (uniform).
@@ -64,7 +86,8 @@ pub struct Params {
     pub ground_y: i32,
     pub prev_ground_x: i32,
     pub prev_ground_y: i32,
-    pub _pad: u32,
+    /// u32 words of a despeckled slot (`slot_words`): its rings a byte each, four to a word.
+    pub slot_words: u32,
 }
 
 /// One sweep to despeckle: where its rings go, and where it and its azimuth neighbours sit in
@@ -131,6 +154,16 @@ pub fn raw_window_slots(params: &Params) -> Option<u32> {
     (slots >= 3).then_some(slots)
 }
 
+/// u32 words of a despeckled slot: `rings` bytes, four to a word, low byte first, padded to a
+/// multiple of 256 bytes (at least that) so that every slot can start a uniform window.
+pub fn slot_words(rings: u32) -> u32 {
+    rings.div_ceil(4).max(1).next_multiple_of(64)
+}
+
+/// The despeckled ring as scan_convert binds it: a uniform window of this many u32 words
+/// (64 KiB) from its group's first slot (`DESPECKLED_VEC4S` vec4s in common.wgsl).
+pub const DESPECKLED_WINDOW_WORDS: u32 = 16384;
+
 /// Despeckle jobs in one despeckle dispatch: the window of the job list it binds as a uniform
 /// buffer (64 KiB; `DESPECKLE_JOBS` in common.wgsl).
 pub const DESPECKLE_JOBS: u32 = 2048;
@@ -187,11 +220,14 @@ pub struct Sector {
     pub divisions: u32,
     /// round(2¹⁶ / N): interpolated sweep i weighs a by i·weight / 2¹⁶.
     pub weight: u32,
+    /// The despeckled slots of the sweeps a and b, each counted from the group's
+    /// `first_slot`.
     pub slot_a: u32,
     pub slot_b: u32,
-    /// A uniform array's elements are 16-byte aligned.
-    pub _pad0: u32,
-    pub _pad1: u32,
+    /// The rings of a's and b's sweeps that their samples reach: beyond, that sweep has no
+    /// data (the other's is drawn, or none where neither reaches).
+    pub rings_a: u32,
+    pub rings_b: u32,
 }
 
 impl Sector {
@@ -229,7 +265,9 @@ pub struct Group {
     pub first_lut: u32,
     pub lut_bins: u32,
     pub lut_shift: u32,
-    pub _pad: u32,
+    /// The group's window of the despeckled ring starts at this slot: it holds the slots
+    /// `first_slot` .. + `DESPECKLED_WINDOW_WORDS` / `slot_words`, those of all its sectors.
+    pub first_slot: u32,
 }
 
 /// Constants of the full-redraw baseline (benchmark only; shaders/full_redraw.wgsl).

@@ -1,4 +1,5 @@
-//! The planner: turns a stream of sweeps into the work of one batch, the same for both backends.
+//! The planner: turns a stream of sweeps into the work of one batch, the same for both backends
+//! but for where the GPU's window of the despeckled ring cuts a group of sectors (`SlotRing`).
 //!
 //! For every accepted sweep it picks a ring slot, a despeckle job (in a `JobGroup` whose sweeps
 //! lie in one window of the raw ring, as a GPU dispatch binds it), and the sectors (arcs of
@@ -23,6 +24,7 @@
 //! backend sees them.
 
 use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
+use crate::cpu::despeckle::rings_reached;
 use crate::layout::{
     DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, SECTOR_INTERPOLATE,
     SECTOR_NO_DATA, Sector, TileWork, WINDOW_STEP, raw_slot_words, raw_window_slots,
@@ -117,6 +119,15 @@ pub struct BatchPlan {
     pub groups: Vec<Group>,
 }
 
+/// The despeckled ring as groups read it: `capacity` slots and slot 0's copy after them, a
+/// group's sectors all within a window of `window` consecutive slots from its first. A window
+/// holding the whole ring and the copy (the CPU twin's) starts at slot 0 for every group.
+#[derive(Clone, Copy)]
+struct SlotRing {
+    capacity: u32,
+    window: u32,
+}
+
 /// The tiles the open group has listed already: those with `seen[t] == stamp`. Each group
 /// takes a new stamp, so nothing is cleared between groups.
 #[derive(Default)]
@@ -141,20 +152,30 @@ impl BatchPlan {
         self.uploads.is_empty() && self.jobs.is_empty() && self.sectors.is_empty()
     }
 
-    fn push_sector(&mut self, sector: Sector, table: &PixelTable, marks: &mut Marks) {
-        let full_or_overlapping = self.groups.last().is_none_or(|g| {
+    fn push_sector(&mut self, mut sector: Sector, table: &PixelTable, marks: &mut Marks, ring: SlotRing) {
+        // The sweeps' slots as a window holds them: slot 0 after the ring's last is its copy.
+        let b = sector.slot_b;
+        let a = if sector.slot_a < b { sector.slot_a + ring.capacity } else { sector.slot_a };
+        let new_group = self.groups.last().is_none_or(|g| {
             let group = &self.sectors[g.first_sector as usize..];
             g.sector_count == GROUP_SECTORS
+                || b < g.first_slot
+                || a - g.first_slot >= ring.window
                 || group.iter().any(|s| s.holds(sector.start.wrapping_add(1)) || sector.holds(s.start.wrapping_add(1)))
         });
-        if full_or_overlapping {
+        if new_group {
             // Each group's sectors and tiles start a uniform window (filler between them).
             self.sectors.resize(self.sectors.len().next_multiple_of(WINDOW_STEP), Sector::zeroed());
             self.tiles.resize(self.tiles.len().next_multiple_of(WINDOW_STEP), TileWork::zeroed());
             let (first_sector, first_tile) = (self.sectors.len() as u32, self.tiles.len() as u32);
-            self.groups.push(Group { first_sector, first_tile, ..Group::zeroed() });
+            // A window holding the whole ring (the CPU twin's) starts at slot 0: its groups are
+            // not cut where the ring wraps.
+            let first_slot = if ring.window > ring.capacity { 0 } else { b };
+            self.groups.push(Group { first_sector, first_tile, first_slot, ..Group::zeroed() });
             marks.next(table.tiles() as usize);
         }
+        let first_slot = self.groups.last().expect("a group was just ensured").first_slot;
+        (sector.slot_a, sector.slot_b) = (a - first_slot, b - first_slot);
         self.sectors.push(sector);
         let before = self.tiles.len();
         table.tiles_meeting(sector.start.wrapping_add(1), sector.reach, &mut marks.seen, marks.stamp, &mut self.tiles);
@@ -220,6 +241,8 @@ struct Placed {
     scale: f32,
     /// Its own sample count.
     samples: u32,
+    /// The raster rings its samples reach (`rings_reached`).
+    rings: u32,
     /// Slot of the sweep accepted before this one, for along-azimuth despeckle.
     prev_slot: u32,
 }
@@ -255,12 +278,16 @@ pub struct Planner {
     /// Raw slots a despeckle dispatch's window holds (unbounded where the GPU reads the
     /// storage buffer instead).
     raw_window: u32,
+    /// Slots of the despeckled ring a group's sectors may span (`SlotRing::window`).
+    window_slots: u32,
     counters: SweepCounters,
     marks: Marks,
 }
 
 impl Planner {
-    pub fn new(config: &PpiConfig) -> Self {
+    /// A planner for a display whose backend reads at most `window_slots` consecutive slots
+    /// of the despeckled ring in one dispatch (`layout::window_slots`).
+    pub fn new(config: &PpiConfig, window_slots: u32) -> Self {
         let geometry = RasterGeometry { size: config.size, display_range_m: config.display_range_m };
         Planner {
             config: config.clone(),
@@ -269,6 +296,7 @@ impl Planner {
             shift: geometry.delta_shift(),
             capacity: Self::ring_capacity(config),
             raw_window: raw_window_slots(&crate::ppi::params(config)).unwrap_or(u32::MAX),
+            window_slots,
             next_slot: 0,
             last_time: None,
             candidate_time: None,
@@ -385,7 +413,8 @@ impl Planner {
     }
 
     /// Adds a job to the batch's last job group, or a new one where its window does not hold
-    /// the job's sweep and neighbours; its slots become the window's.
+    /// the job's sweep and neighbours; its slots become the window's. For slot 0, a second job
+    /// writes its copy.
     fn push_job(&self, plan: &mut BatchPlan, mut job: DespeckleJob) {
         // Its first slot, and the others after it: past the ring's end they are the copies.
         let first = if job.raw_prev == NO_SLOT { job.raw_slot } else { job.raw_prev };
@@ -406,6 +435,13 @@ impl Planner {
             (in_window(slot), in_window(prev), in_window(next), base);
         group.job_count += 1;
         plan.jobs.push(job);
+        // Slot 0's despeckled rings a second time, after the ring's last slot: scan_convert reads
+        // a group's sweeps through one window of consecutive slots too, and the sector from the
+        // ring's last slot to slot 0 reads this copy (`BatchPlan::push_sector`).
+        if job.slot == 0 {
+            group.job_count += 1;
+            plan.jobs.push(DespeckleJob { slot: self.capacity, ..job });
+        }
     }
 
     /// Draws the sweep still waiting for a successor (along-azimuth mode); empty otherwise.
@@ -458,14 +494,16 @@ impl Planner {
         let slot = self.next_slot;
         self.next_slot = (self.next_slot + 1) % self.capacity;
         let antenna_deg = sweep.azimuth_deg as f64;
+        // Its own scale: sample n of its N at n·L/N of its own L (the ring pads the rest).
+        let scale = self.geometry.sample_scale(sweep.amplitude.len() as u32, sweep.range_m);
         let placed = Placed {
             slot,
             display: deg_to_fixed(antenna_deg + heading_deg),
             antenna_deg,
             heading_deg,
-            // Its own scale: sample n of its N at n·L/N of its own L (the ring pads the rest).
-            scale: self.geometry.sample_scale(sweep.amplitude.len() as u32, sweep.range_m),
+            scale,
             samples: sweep.amplitude.len() as u32,
+            rings: rings_reached(scale, sweep.amplitude.len() as u32, self.config.size / 2),
             prev_slot: self.last_slot,
         };
         self.last_slot = slot;
@@ -493,9 +531,10 @@ impl Planner {
     fn draw(&mut self, table: &PixelTable, plan: &mut BatchPlan, a: Placed) {
         let (delta, shift) = (self.delta, self.shift);
         let marks = &mut self.marks;
+        let ring = SlotRing { capacity: self.capacity, window: self.window_slots };
         let mut push = |plan: &mut BatchPlan, arc: Option<(u32, u32)>, kind, beta, span, divisions, b: &Placed| {
             if let Some((from, reach)) = arc {
-                plan.push_sector(sector(from, reach, kind, beta, span, shift, divisions, &a, b), table, marks);
+                plan.push_sector(sector(from, reach, kind, beta, span, shift, divisions, &a, b), table, marks, ring);
             }
         };
         let from = a.display.wrapping_sub(delta);
@@ -553,8 +592,8 @@ fn sector(
         weight: (65536 + divisions / 2) / divisions,
         slot_a: a.slot,
         slot_b: b.slot,
-        _pad0: 0,
-        _pad1: 0,
+        rings_a: a.rings,
+        rings_b: b.rings,
     }
 }
 
@@ -630,7 +669,7 @@ mod tests {
                     };
                     let kind = if width == u32::MAX { SECTOR_NO_DATA } else { SECTOR_INTERPOLATE };
                     let s = Sector { start: at, reach: width - 1, kind, ..Sector::zeroed() };
-                    plan.push_sector(s, &table, &mut marks);
+                    plan.push_sector(s, &table, &mut marks, SlotRing { capacity: 4, window: 2 });
                     at = at.wrapping_add(width).wrapping_add((next() % 3 * 5000) as u32);
                 }
                 plan.finish();

@@ -57,6 +57,7 @@ pub(crate) fn params(config: &PpiConfig) -> Params {
         n1: config.despeckle.n1,
         n2: config.despeckle.n2,
         rings: config.size / 2,
+        slot_words: crate::layout::slot_words(config.size / 2),
         trails: config.trails_code(),
         motion: config.motion.code(),
         // Own ship at the centre until `Ppi::set_motion` moves it.
@@ -93,7 +94,14 @@ impl Ppi {
     }
 
     fn with_backend(config: PpiConfig, table: PixelTable, backend: Backend) -> Self {
-        Ppi { planner: Planner::new(&config), params: params(&config), config, table, backend }
+        let params = params(&config);
+        // The GPU reads a group's despeckled sweeps through a uniform window; the CPU twin's
+        // window is the rest of the ring, so its groups are not cut into more dispatches.
+        let window_slots = match backend {
+            Backend::Cpu(_) => u32::MAX,
+            Backend::Gpu(_) => crate::layout::window_slots(&params),
+        };
+        Ppi { planner: Planner::new(&config, window_slots), params, config, table, backend }
     }
 
     /// Own ship's place for true motion and true trails (`PpiConfig::motion`): `origin_px`,
@@ -274,8 +282,9 @@ impl Ppi {
         }
     }
 
-    /// The despeckled sweep ring, slot-major (one word a raster ring, `rings` a slot): for comparing stages.
-    pub fn despeckled(&self) -> Result<Vec<u32>, GpuError> {
+    /// The despeckled sweep ring, slot-major (a byte a raster ring, `rings` a slot; 0 past a
+    /// sweep's samples): for comparing stages.
+    pub fn despeckled(&self) -> Result<Vec<u8>, GpuError> {
         match &self.backend {
             Backend::Cpu(b) => Ok(b.despeckled()),
             Backend::Gpu(b) => b.read_despeckled(),

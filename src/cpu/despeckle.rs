@@ -4,7 +4,7 @@
 
 use super::words::{Words, dispatch};
 use crate::config::DespeckleConfig;
-use crate::layout::{DespeckleJob, NO_SAMPLE, NO_SLOT, Params};
+use crate::layout::{DespeckleJob, NO_SLOT, Params};
 use crate::plan::pack_samples;
 
 pub(crate) const DESPECKLE_OFF: u32 = 0;
@@ -114,20 +114,38 @@ fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first:
 /// Jobs from which despeckle runs on every core.
 const PARALLEL_JOBS: u32 = 128;
 
-/// Runs every job: `despeckled[slot·rings + ρ]` for each ring ρ of each job's sweep (many jobs
-/// on all cores, as the shader's rows of workgroups; each writes its own slot).
+/// Runs every job: word w of its despeckled slot packs rings 4w … 4w + 3 of its sweep, a byte each,
+/// 0 past the sweep's samples (many jobs on all cores, as the shader's rows of workgroups;
+/// each writes its own slot).
 pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled: &Words) {
     dispatch(jobs.len() as u32, PARALLEL_JOBS, |k| {
         let job = &jobs[k as usize];
-        for ring in 0..params.rings {
-            let first = (ring as f32 * job.scale) as u32;
-            let mut out = NO_SAMPLE;
-            if first < job.samples {
-                out = resampled(params, raw, job, ring, first);
+        for w in 0..params.slot_words {
+            let mut word = 0;
+            for k in 0..4 {
+                let ring = 4 * w + k;
+                let first = (ring as f32 * job.scale) as u32;
+                if ring < params.rings && first < job.samples {
+                    word |= resampled(params, raw, job, ring, first) << (8 * k);
+                }
             }
-            despeckled.set((job.slot * params.rings + ring) as usize, out);
+            despeckled.set((job.slot * params.slot_words + w) as usize, word);
         }
     });
+}
+
+/// The rings of a sweep of `samples` samples at `scale` that its samples reach, of `rings`:
+/// those whose first sample, ⌊ρ·scale⌋ in f32 as despeckle takes it, is one of the sweep's.
+/// ⌊ρ·scale⌋ never falls as ρ grows, so they are the rings below the first that misses.
+pub(crate) fn rings_reached(scale: f32, samples: u32, rings: u32) -> u32 {
+    let reaches = |ring: u32| ((ring as f32 * scale) as u32) < samples;
+    let (mut lo, mut hi) = (0, rings);
+    // Invariant: rings below lo reach, rings from hi on do not.
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if reaches(mid) { lo = mid + 1 } else { hi = mid }
+    }
+    lo
 }
 
 /// One sweep despeckled along range on its own, at its own sample count (no raster, no
@@ -142,18 +160,37 @@ pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
         n1: d.n1,
         n2: d.n2,
         rings: n,
+        slot_words: n.div_ceil(4),
         // No raster: no trails, no own-ship offsets.
         ..bytemuck::Zeroable::zeroed()
     };
-    let out = Words::zeroed(n as usize);
+    let out = Words::zeroed(params.slot_words as usize);
     let job = DespeckleJob::new(0, NO_SLOT, NO_SLOT, 1.0, n);
     despeckle(&params, &[job], &pack_samples(amplitude), &out);
-    out.to_vec().into_iter().map(|v| v as u8).collect()
+    out.to_vec().into_iter().flat_map(u32::to_le_bytes).take(n as usize).collect()
 }
 
 #[cfg(test)]
 mod tests {
-    use super::ceil_u32;
+    use super::{ceil_u32, rings_reached};
+
+    /// The rings a sweep reaches are the rings whose first sample, as despeckle takes it, is
+    /// one of the sweep's: counted ring by ring, at scales either side of one and on the edge.
+    #[test]
+    fn rings_reached_are_the_rings_with_a_sample() {
+        for scale in [0.001f32, 0.37, 1.0, 1.5, 3.999, 4.0, 1e6] {
+            for samples in [1, 7, 1024] {
+                for rings in [0, 1, 100, 2048] {
+                    let want = (0..rings).filter(|&r| ((r as f32 * scale) as u32) < samples).count() as u32;
+                    assert_eq!(
+                        rings_reached(scale, samples, rings),
+                        want,
+                        "scale {scale} samples {samples} rings {rings}"
+                    );
+                }
+            }
+        }
+    }
 
     /// The integer ceiling is the float one: every 251st f32 (every exponent, both signs, NaNs
     /// and infinities) and the edges where the integer part stops being exact.

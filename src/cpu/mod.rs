@@ -25,6 +25,7 @@ use words::Words;
 /// The CPU backend's buffers: the same ones the GPU backend allocates.
 pub(crate) struct CpuBackend {
     params: Params,
+    ring_capacity: u32,
     raw: Vec<u32>,
     despeckled: Words,
     raster: Words,
@@ -40,8 +41,9 @@ impl CpuBackend {
         let size = params.size;
         CpuBackend {
             params,
+            ring_capacity,
             raw: vec![0; crate::layout::raw_ring_words(&params, ring_capacity)],
-            despeckled: Words::zeroed((ring_capacity * params.rings) as usize),
+            despeckled: Words::zeroed(crate::layout::despeckled_words(&params, ring_capacity)),
             raster: Words::zeroed((size * size) as usize),
             ground: Words::zeroed(crate::layout::ground_words(&params)),
             palette,
@@ -64,7 +66,7 @@ impl CpuBackend {
                 &plan.tiles[group.first_tile as usize..],
                 &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
                 table,
-                &self.despeckled,
+                &self.despeckled.window((group.first_slot * self.params.slot_words) as usize),
                 &self.raster,
                 &self.ground,
                 &self.palette,
@@ -98,9 +100,9 @@ impl CpuBackend {
         RgbaImage::from_raw(size, size, bytes).expect("a size² image holds size² pixels")
     }
 
-    /// The despeckled ring, slot-major.
-    pub fn despeckled(&self) -> Vec<u32> {
-        self.despeckled.to_vec()
+    /// The despeckled ring, slot-major, a ring a byte.
+    pub fn despeckled(&self) -> Vec<u8> {
+        crate::layout::despeckled_rings(&self.params, self.ring_capacity, &self.despeckled.to_vec())
     }
 
     /// Raster words (bit 8 = data, bits 0–7 amplitude), row-major: for tests and measurement.

@@ -6,11 +6,10 @@
 use super::colorize::paint;
 use super::place::{ground_cell, place};
 use super::tile::tile_pixels;
-use super::words::Words;
 use super::words::dispatch;
+use super::words::{Window, Words};
 use crate::layout::{
-    Group, MOTION_TRUE_TRAILS, NO_SAMPLE, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TILE_H, TILE_W, TRAIL_SHIFT,
-    TileWork,
+    Group, MOTION_TRUE_TRAILS, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TILE_H, TILE_W, TRAIL_SHIFT, TileWork,
 };
 use crate::raster::PixelTable;
 
@@ -20,9 +19,16 @@ const PARALLEL_TILES: u32 = 1024;
 pub(crate) const INTERP_HOLD: u32 = 1;
 pub(crate) const INTERP_AVERAGE: u32 = 2;
 
+// Ring `ring` of the window's slot `slot`: a byte of its word.
+#[inline(always)]
+fn despeckled_ring(params: &Params, window: &Window, slot: u32, ring: u32) -> u32 {
+    let w = slot * params.slot_words + ring / 4;
+    (window.get(w as usize) >> (8 * (ring % 4))) & 0xFF
+}
+
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
 #[inline(always)] // in the pixel loop, as `sector_of` says
-fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Words) -> u32 {
+fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Window) -> u32 {
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle.wrapping_sub(s.beta);
     // δ is a power of two: i = round(d / δ) by shifts.
@@ -32,15 +38,18 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
         i = (d >> s.shift) + ((d >> (s.shift - 1)) & 1);
         i = i.min(s.divisions - 1);
     }
-    let mut a = despeckled.get((s.slot_a * params.rings + ring) as usize);
-    let mut b = despeckled.get((s.slot_b * params.rings + ring) as usize);
-    if a == NO_SAMPLE && b == NO_SAMPLE {
+    let mut a = despeckled_ring(params, despeckled, s.slot_a, ring);
+    let mut b = despeckled_ring(params, despeckled, s.slot_b, ring);
+    // Past a sweep's samples it has no data: the other's is drawn, or none.
+    let has_a = ring < s.rings_a;
+    let has_b = ring < s.rings_b;
+    if !has_a && !has_b {
         return 0;
     }
-    if a == NO_SAMPLE {
+    if !has_a {
         a = b;
     }
-    if b == NO_SAMPLE {
+    if !has_b {
         b = a;
     }
     let n = s.divisions;
@@ -137,7 +146,7 @@ pub fn scan_convert(
     tiles: &[TileWork],
     lut: &[u32],
     table: &PixelTable,
-    despeckled: &Words,
+    despeckled: &Window,
     raster: &Words,
     ground: &Words,
     palette: &[u32],

@@ -13,8 +13,8 @@ use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
 use crate::layout::{
-    DESPECKLE_JOBS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, PALETTE_VEC4S, Params,
-    RAW_WINDOW_WORDS, Sector, TileWork, WORKGROUP,
+    DESPECKLE_JOBS, DESPECKLED_WINDOW_WORDS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS,
+    PALETTE_VEC4S, Params, RAW_WINDOW_WORDS, Sector, TileWork, WORKGROUP,
 };
 use crate::plan::{BatchPlan, JobGroup, Planner};
 use crate::raster::PixelTable;
@@ -43,6 +43,8 @@ pub struct GpuBackend {
     params: Params,
     params_buf: wgpu::Buffer,
     size: u32,
+    /// The planner's slots (the despeckled ring holds a copy of slot 0 and a window more).
+    ring_capacity: u32,
     max_jobs: u32,
     /// Whether despeckle reads the raw ring through its uniform window (`layout::raw_window_slots`).
     raw_window: bool,
@@ -92,7 +94,7 @@ fn check_limits(device: &wgpu::Device, params: &Params, ring: u32, table: &Pixel
     // The raster, and the ground memory of the same size.
     check_binding(device, "the raster", words(params.size as u64 * params.size as u64))?;
     check_binding(device, "the pixel table", std::mem::size_of_val(&table.angles[..]) as u64)?;
-    check_binding(device, "the despeckled sweep ring", words(ring as u64 * params.rings as u64))?;
+    check_binding(device, "the despeckled sweep ring", words(crate::layout::despeckled_words(params, ring) as u64))?;
     check_binding(device, "the raw sweep ring", words(crate::layout::raw_ring_words(params, ring) as u64))
 }
 
@@ -231,7 +233,8 @@ impl GpuBackend {
         let scope = ErrorScope::push(&ctx.device);
         let device = &ctx.device;
         let size = params.size;
-        let max_jobs = max_batch + 1;
+        // A job a sweep, the pending one, and slot 0's copy (`Planner::push_job`).
+        let max_jobs = max_batch + 2;
         let max_sectors = Planner::sector_capacity(max_batch);
         let max_tiles = Planner::tile_capacity(table);
         let max_luts = Planner::lut_capacity(max_batch);
@@ -252,7 +255,12 @@ impl GpuBackend {
             contents: &zeros(raw_bytes),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let despeckled = storage_buffer(device, "despeckled ring", &zeros((ring_capacity * params.rings * 4) as usize));
+        // Written by despeckle, read by scan_convert as a uniform window.
+        let despeckled = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("despeckled ring"),
+            contents: &zeros(crate::layout::despeckled_words(&params, ring_capacity) * 4),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_SRC,
+        });
         // Each group's jobs at an aligned offset (at worst a group a job), and a whole window
         // past the last, so its binding stays inside the buffer.
         let job_slots = JOB_STEP * max_jobs + DESPECKLE_JOBS;
@@ -331,7 +339,7 @@ impl GpuBackend {
                     layout_entry(2, uniform(true)),
                     layout_entry(3, uniform(true)),
                     layout_entry(4, storage(true)),
-                    layout_entry(5, storage(true)),
+                    layout_entry(5, uniform(true)),
                     layout_entry(6, storage(false)),
                     layout_entry(7, storage(false)),
                     layout_entry(8, uniform(false)),
@@ -344,7 +352,7 @@ impl GpuBackend {
                     window(&sectors, GROUP_SECTORS as usize * size_of::<Sector>()),
                     window(&tiles, DISPATCH_TILES as usize * size_of::<TileWork>()),
                     table_buf.as_entire_binding(),
-                    despeckled.as_entire_binding(),
+                    window(&despeckled, DESPECKLED_WINDOW_WORDS as usize * 4),
                     raster.as_entire_binding(),
                     ground.as_entire_binding(),
                     palette_buf.as_entire_binding(),
@@ -396,6 +404,7 @@ impl GpuBackend {
             params,
             params_buf,
             size,
+            ring_capacity,
             max_jobs,
             raw_window: crate::layout::raw_window_slots(&params).is_some(),
             max_sectors,
@@ -499,13 +508,14 @@ impl GpuBackend {
                 let offset = [d.first_job * size_of::<DespeckleJob>() as u32, raw_base * bytes as u32];
                 pass.set_pipeline(&self.despeckle.0);
                 pass.set_bind_group(0, &self.despeckle.1, &offset);
-                pass.dispatch_workgroups(self.params.rings.div_ceil(WORKGROUP), d.job_count, 1);
+                pass.dispatch_workgroups(self.params.slot_words.div_ceil(WORKGROUP), d.job_count, 1);
             }
             for (i, g) in plan.groups.iter().enumerate() {
                 let offset = [
                     (i as u64 * self.group_stride) as u32,
                     g.first_sector * size_of::<Sector>() as u32,
                     g.first_tile * size_of::<TileWork>() as u32,
+                    g.first_slot * self.params.slot_words * 4,
                     g.first_lut * 4,
                 ];
                 if g.tile_count == 0 {
@@ -651,10 +661,10 @@ impl GpuBackend {
         Ok(cast_slice(&bytes).to_vec())
     }
 
-    /// The despeckled ring, slot-major.
-    pub fn read_despeckled(&self) -> Result<Vec<u32>, GpuError> {
+    /// The despeckled ring, slot-major, a ring a byte.
+    pub fn read_despeckled(&self) -> Result<Vec<u8>, GpuError> {
         let bytes = readback::read_buffer(&self.device, &self.queue, &self.despeckled, self.despeckled.size())?;
-        Ok(cast_slice(&bytes).to_vec())
+        Ok(crate::layout::despeckled_rings(&self.params, self.ring_capacity, cast_slice(&bytes)))
     }
 
     /// Blocks until the submitted batches are done.

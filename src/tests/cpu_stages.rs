@@ -18,16 +18,17 @@ fn despeckle_one(samples: &[u8], threshold: u32, n1: u32, n2: u32) -> Vec<u32> {
     config.despeckle.threshold = threshold as u8;
     config.despeckle.n1 = n1;
     config.despeckle.n2 = n2;
-    // One ring per sample (scale 1): the output is the despeckled sweep itself.
-    let params = Params { rings: samples.len() as u32, ..radar_ppi::ppi::params(&config) };
-    let out = Words::zeroed(samples.len());
-    despeckle(
-        &params,
-        &[DespeckleJob::new(0, NO_SLOT, NO_SLOT, 1.0, samples.len() as u32)],
-        &pack_samples(samples),
-        &out,
-    );
-    out.to_vec()
+    // One ring per sample (scale 1): the output is the despeckled sweep itself, a byte a ring.
+    let n = samples.len() as u32;
+    let params = Params { rings: n, slot_words: n.div_ceil(4), ..radar_ppi::ppi::params(&config) };
+    let out = Words::zeroed(params.slot_words as usize);
+    despeckle(&params, &[DespeckleJob::new(0, NO_SLOT, NO_SLOT, 1.0, n)], &pack_samples(samples), &out);
+    ring_bytes(&out).into_iter().take(samples.len()).map(u32::from).collect()
+}
+
+/// A despeckled slot's rings, a byte each, from its words.
+fn ring_bytes(words: &Words) -> Vec<u8> {
+    words.to_vec().into_iter().flat_map(u32::to_le_bytes).collect()
 }
 
 #[test]
@@ -77,7 +78,8 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
     let mut config = PpiConfig::new(64, 1000.0, n as u32);
     config.despeckle.along_azimuth = true;
     // Two sweeps packed back to back, as their slots here.
-    let params = Params { rings: n as u32, sweep_words: (n as u32).div_ceil(4), ..radar_ppi::ppi::params(&config) };
+    let words = (n as u32).div_ceil(4);
+    let params = Params { rings: n as u32, sweep_words: words, slot_words: words, ..radar_ppi::ppi::params(&config) };
     let mut a = vec![0u8; n];
     let mut b = vec![0u8; n];
     a[5] = 200; // alone in range, but the next sweep has the same cell strong
@@ -85,10 +87,10 @@ fn along_azimuth_keeps_a_sample_backed_by_the_next_sweep() {
     a[9] = 200; // alone in range and in azimuth
     let mut raw = pack_samples(&a);
     raw.extend(pack_samples(&b));
-    let out = Words::zeroed(2 * n);
+    let out = Words::zeroed(2 * words as usize);
     despeckle(&params, &[DespeckleJob::new(0, NO_SLOT, 1, 1.0, n as u32)], &raw, &out);
-    assert_eq!(out.get(5), 200);
-    assert_eq!(out.get(9), 0);
+    assert_eq!(ring_bytes(&out)[5], 200);
+    assert_eq!(ring_bytes(&out)[9], 0);
 }
 
 /// Value of the raster word at the pixel nearest (range, display angle), or None for no-data.

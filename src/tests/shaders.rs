@@ -63,19 +63,19 @@ fn shared_structs_match_naga_layout() {
             ground_y,
             prev_ground_x,
             prev_ground_y,
-            _pad
+            slot_words
         ]
     );
     check_layout!("despeckle", DespeckleJob, [slot, raw_slot, raw_prev, raw_next, scale, samples, raw_base, _pad]);
     check_layout!(
         "scan_convert",
         Sector,
-        [start, reach, kind, beta, span, shift, divisions, weight, slot_a, slot_b, _pad0, _pad1]
+        [start, reach, kind, beta, span, shift, divisions, weight, slot_a, slot_b, rings_a, rings_b]
     );
     check_layout!(
         "scan_convert",
         Group,
-        [first_sector, sector_count, first_tile, tile_count, first_lut, lut_bins, lut_shift, _pad]
+        [first_sector, sector_count, first_tile, tile_count, first_lut, lut_bins, lut_shift, first_slot]
     );
     check_layout!("scan_convert", TileWork, [tile, _pad0, _pad1, _pad2]);
     check_layout!("full_redraw", RedrawParams, [spokes, samples, size, scale]);
@@ -98,7 +98,7 @@ fn wgsl_u32(stage: &str, name: &str) -> u32 {
 #[test]
 fn shared_constants_match() {
     use radar_ppi::layout::{
-        DESPECKLE_JOBS, DISPATCH_TILES, GROUP_SECTORS, LUT_BINS, NO_SAMPLE, PALETTE_VEC4S, RASTER_VALID,
+        DESPECKLE_JOBS, DESPECKLED_WINDOW_WORDS, DISPATCH_TILES, GROUP_SECTORS, LUT_BINS, PALETTE_VEC4S, RASTER_VALID,
         RAW_WINDOW_WORDS, TILE_H, TILE_PIXELS, TILE_W, WORKGROUP,
     };
     for (name, value) in [
@@ -111,7 +111,7 @@ fn shared_constants_match() {
         ("TILE_W", TILE_W),
         ("TILE_H", TILE_H),
         ("TILE_PIXELS", TILE_PIXELS),
-        ("NO_SAMPLE", NO_SAMPLE),
+        ("DESPECKLED_VEC4S", DESPECKLED_WINDOW_WORDS / 4),
         ("RASTER_VALID", RASTER_VALID),
         ("PALETTE_VEC4S", PALETTE_VEC4S),
         // The CPU twins' own names for the shaders' mode constants.
