@@ -22,8 +22,8 @@
 @group(0) @binding(1) var<uniform> dispatch_group: Group;
 @group(0) @binding(2) var<uniform> sectors: array<Sector, GROUP_SECTORS>;
 @group(0) @binding(3) var<uniform> tiles: array<TileWork, DISPATCH_TILES>;
-// The group's window of the despeckled ring, from its first slot (uniform too: two storage
-// words a pixel cost a rotation on lavapipe about as much as the rest of its reads).
+// The group's window of the despeckled ring, from its first slot (uniform too: read from the
+// storage buffer, the two words a pixel cost a rotation on lavapipe about 45 ms).
 @group(0) @binding(5) var<uniform> despeckled: array<vec4<u32>, DESPECKLED_VEC4S>;
 @group(0) @binding(6) var<storage, read_write> raster: array<u32>;
 @group(0) @binding(7) var<storage, read_write> ground: array<u32>;
