@@ -155,7 +155,7 @@ impl BatchPlan {
     fn push_sector(&mut self, mut sector: Sector, table: &PixelTable, marks: &mut Marks, ring: SlotRing) {
         // The sweeps' slots as a window holds them: slot 0 after the ring's last is its copy.
         let b = sector.slot_b;
-        let a = if sector.slot_a < b { sector.slot_a + ring.capacity } else { sector.slot_a };
+        let a = onward(sector.slot_a, b, ring.capacity);
         let new_group = self.groups.last().is_none_or(|g| {
             let group = &self.sectors[g.first_sector as usize..];
             g.sector_count == GROUP_SECTORS
@@ -418,7 +418,7 @@ impl Planner {
     fn push_job(&self, plan: &mut BatchPlan, mut job: DespeckleJob) {
         // Its first slot, and the others after it: past the ring's end they are the copies.
         let first = if job.raw_prev == NO_SLOT { job.raw_slot } else { job.raw_prev };
-        let after = |s: u32| if s == NO_SLOT || s >= first { s } else { s + self.capacity };
+        let after = |s: u32| if s == NO_SLOT { s } else { onward(s, first, self.capacity) };
         let (slot, prev, next) = (after(job.raw_slot), after(job.raw_prev), after(job.raw_next));
         let last = if next == NO_SLOT { slot } else { next };
         let holds = |g: &&mut JobGroup| first >= g.raw_base && last - g.raw_base < self.raw_window;
@@ -562,6 +562,12 @@ impl Planner {
         }
         self.drawn = Some(a);
     }
+}
+
+/// Slot `slot` counted on round the ring from slot `from`: itself, or past the ring's last slot
+/// where it wrapped (where slots 0 and 1 have their copies).
+fn onward(slot: u32, from: u32, capacity: u32) -> u32 {
+    if slot >= from { slot } else { slot + capacity }
 }
 
 /// The arc (from, to] as a sector's (from, reach); none when it is empty.

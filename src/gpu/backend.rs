@@ -250,6 +250,7 @@ impl GpuBackend {
         let zeros = |n: usize| vec![0u8; n.max(4)];
         // Read by despeckle as a storage buffer or through a uniform window (despeckle.wgsl).
         let raw_bytes = crate::layout::raw_ring_words(&params, ring_capacity) * 4;
+        let raw_window = crate::layout::raw_window_slots(&params).is_some();
         let raw = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("raw ring"),
             contents: &zeros(raw_bytes),
@@ -303,7 +304,7 @@ impl GpuBackend {
                 ("DESPECKLE_N1", params.n1 as f64),
                 ("DESPECKLE_N2", params.n2 as f64),
                 ("DESPECKLE_MODE", params.despeckle_mode as f64),
-                ("DESPECKLE_RAW_WINDOW", crate::layout::raw_window_slots(&params).is_some() as u32 as f64),
+                ("DESPECKLE_RAW_WINDOW", raw_window as u32 as f64),
             ],
             &[
                 layout_entry(0, uniform(false)),
@@ -406,7 +407,7 @@ impl GpuBackend {
             size,
             ring_capacity,
             max_jobs,
-            raw_window: crate::layout::raw_window_slots(&params).is_some(),
+            raw_window,
             max_sectors,
             max_tiles,
             max_luts,
