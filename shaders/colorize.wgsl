@@ -10,7 +10,8 @@
 
 @compute @workgroup_size(TILE_PIXELS)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
-    let t = tile_pixel(wid.x, wid.y, lid);
+    // A repaint finds no sector: no angle.
+    let t = tile_pixel(wid.x, wid.y, lid, 0u);
     if !t.inside {
         return;
     }

@@ -2,10 +2,12 @@
 // the two layouts against each other through naga.
 
 const WORKGROUP: u32 = 256u;
-// Scan conversion's tiles of the raster, one workgroup each (layout::TILE_W, TILE_H).
+// Scan conversion's tiles of the raster, one workgroup each, a thread four pixels of a row
+// (layout::TILE_W, TILE_H; the threads are the shaders' own).
 const TILE_W: u32 = 16u;
 const TILE_H: u32 = 16u;
 const TILE_PIXELS: u32 = TILE_W * TILE_H;
+const TILE_THREADS: u32 = TILE_PIXELS / 4u;
 // The uniform windows of one scan_convert dispatch (layout::GROUP_SECTORS, DISPATCH_TILES).
 const GROUP_SECTORS: u32 = 1024u;
 const DISPATCH_TILES: u32 = 4096u;

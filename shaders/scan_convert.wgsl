@@ -1,5 +1,6 @@
 // Azimuth-interpolated scan conversion (seed 002). A workgroup a tile of the raster that the
-// group's sectors cross, a thread a pixel of it: the pixel finds the sector holding its own
+// group's sectors cross, a thread four neighbouring pixels of a row of it: each pixel finds the
+// sector holding its own
 // angle (its angle's bin of the group's lookup table names the sector to start from), and that
 // angle, quantised to the δ grid from β, picks the drawn sweep i of N, whose data is
 // b + i·(a−b)/N (linear), b (hold) or (a+b)/2 (average), in integers so the CPU twin
@@ -139,13 +140,9 @@ fn with_trail(word: u32, old: u32) -> u32 {
     return word;
 }
 
-@compute @workgroup_size(TILE_PIXELS)
-fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
-    if wid.x >= dispatch_group.tile_count {
-        return;
-    }
-    let w = tiles[wid.x];
-    let t = tile_pixel(w.tile & 0xFFFFu, w.tile >> 16u, lid);
+// Pixel k of tile (tx, ty), `angle` its entry of the table, drawn (or left as it is).
+fn draw(tx: u32, ty: u32, k: u32, angle: u32) {
+    let t = tile_pixel(tx, ty, k, angle);
     if !t.inside {
         return;
     }
@@ -183,4 +180,21 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     }
     raster[at] = word;
     paint(p.x, p.y, word);
+}
+
+// A thread draws pixels 4·lid … 4·lid + 3 of its tile, written out rather than looped: on
+// lavapipe the loop cost more than the four calls (docs/BENCHMARKS.md).
+@compute @workgroup_size(TILE_THREADS)
+fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
+    if wid.x >= dispatch_group.tile_count {
+        return;
+    }
+    let w = tiles[wid.x];
+    let tx = w.tile & 0xFFFFu;
+    let ty = w.tile >> 16u;
+    let a = tile_angles(tx, ty, lid);
+    draw(tx, ty, 4u * lid, a.x);
+    draw(tx, ty, 4u * lid + 1u, a.y);
+    draw(tx, ty, 4u * lid + 2u, a.z);
+    draw(tx, ty, 4u * lid + 3u, a.w);
 }

@@ -169,8 +169,9 @@ pub const DESPECKLED_WINDOW_WORDS: u32 = 16384;
 pub const DESPECKLE_JOBS: u32 = 2048;
 
 /// Scan conversion's tiles: a workgroup owns a tile of `TILE_W` × `TILE_H` raster pixels
-/// (`TILE_PIXELS` threads, one a pixel, row by row), so neighbouring threads read neighbouring
-/// table entries and write neighbouring pixels of a row (`TILE_W`, `TILE_H` in common.wgsl).
+/// (a quarter as many threads, each four neighbouring pixels of a row), so neighbouring threads
+/// read neighbouring table entries and write neighbouring pixels of a row (`TILE_W`, `TILE_H`
+/// in common.wgsl).
 pub const TILE_W: u32 = 16;
 pub const TILE_H: u32 = 16;
 pub const TILE_PIXELS: u32 = TILE_W * TILE_H;

@@ -1,6 +1,7 @@
 //! CPU twin of shaders/tile.wgsl: a tile's pixels as its threads find them — where each is,
 //! whether it is inside the range circle, its ring in integers and its angle from the tiled
-//! pixel table — walked row by row, so the ring is stepped rather than rooted.
+//! pixel table (a shader thread reads four pixels' angles at once, `tile_angles`; here each
+//! pixel reads its own) — walked row by row, so the ring is stepped rather than rooted.
 
 use super::place::four_r2;
 use crate::layout::{Params, TILE_H, TILE_PIXELS, TILE_W};
@@ -26,7 +27,7 @@ pub fn isqrt(q: u32) -> u32 {
     s
 }
 
-/// The tile's pixels in `lid` order, each as tile.wgsl's `tile_pixel` finds it, the ring
+/// The tile's pixels row by row (the shader's pixel k), each as tile.wgsl's `tile_pixel` finds it, the ring
 /// stepped along each row instead of a square root a pixel (the root was a sixth to a quarter
 /// of the CPU scan conversion's time). Neighbours' rings differ by at most one, and the step keeps
 /// 4·ring² ≤ q < 4·(ring + 1)², which is ⌊⌊√q⌋ / 2⌋ exactly.

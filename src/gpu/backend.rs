@@ -365,16 +365,15 @@ impl GpuBackend {
         let colorize = pipeline(
             ctx,
             "colorize",
+            // No pixel table: a repaint reads no angle.
             &[
                 layout_entry(0, uniform(false)),
-                layout_entry(4, storage(true)),
                 layout_entry(6, storage(true)),
                 layout_entry(8, uniform(false)),
                 layout_entry(9, image_binding()),
             ],
             vec![
                 params_buf.as_entire_binding(),
-                table_buf.as_entire_binding(),
                 raster.as_entire_binding(),
                 palette_buf.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&view),
