@@ -1,13 +1,12 @@
 // Azimuth-interpolated scan conversion (seed 002). A workgroup a tile of the raster that the
-// group's sectors cross, a thread four neighbouring pixels of a row of it: each pixel finds the
-// sector holding its own
-// angle (its angle's bin of the group's lookup table names the sector to start from), and that
-// angle, quantised to the δ grid from β, picks the drawn sweep i of N, whose data is
-// b + i·(a−b)/N (linear), b (hold) or (a+b)/2 (average), in integers so the CPU twin
-// (src/cpu/scan_convert.rs) agrees bit for bit. A pixel no sector holds is left as it is. The
-// word is kept in the raster and painted into the display texture at once, with its trail if
-// trails are on (one pass instead of two). In true motion the pixel is drawn off the centre as
-// place.wgsl says; with true trails its trail comes from the ground memory.
+// group's sectors cross, a thread four neighbouring pixels of a row of it: each pixel finds
+// the sector holding its own angle (its angle's bin of the group's lookup table names the
+// sector to start from), and that angle, quantised to the δ grid from β, picks the drawn sweep
+// i of N, whose data is b + i·(a−b)/N (linear), b (hold) or (a+b)/2 (average), in integers so
+// the CPU twin (src/cpu/scan_convert.rs) agrees bit for bit. A pixel no sector holds is left as
+// it is. The word is kept in the raster and painted into the display texture at once, with its
+// trail if trails are on (one pass instead of two). In true motion the pixel is drawn off the
+// centre as place.wgsl says; with true trails its trail comes from the ground memory.
 //
 // The dispatch's sectors, tiles and lookup table, and the despeckled sweeps its sectors read,
 // are uniform buffers, windows of the batch's lists and of the despeckled ring at the

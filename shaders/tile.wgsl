@@ -1,8 +1,9 @@
 // A tile's pixels: pixel `k` (row by row) of the tile at column `tx`, row `ty` of tiles —
 // where it is, whether its centre is inside the range circle, its ring (⌊r⌋, in integers) and,
 // inside, its angle from the tiled pixel table, read four pixels at a time (`tile_angles`).
-// Imported by scan_convert and colorize (each declares `params` and imports place); binding 4
-// of group 0. CPU twin: src/cpu/tile.rs.
+// Imported by scan_convert and colorize (each declares `params` and imports place); the table
+// is binding 4 of group 0, which colorize, reading no angle, leaves unbound. CPU twin:
+// src/cpu/tile.rs.
 
 @group(0) @binding(4) var<storage, read> angles: array<vec4<u32>>;
 

@@ -27,10 +27,10 @@ pub fn isqrt(q: u32) -> u32 {
     s
 }
 
-/// The tile's pixels row by row (the shader's pixel k), each as tile.wgsl's `tile_pixel` finds it, the ring
-/// stepped along each row instead of a square root a pixel (the root was a sixth to a quarter
-/// of the CPU scan conversion's time). Neighbours' rings differ by at most one, and the step keeps
-/// 4·ring² ≤ q < 4·(ring + 1)², which is ⌊⌊√q⌋ / 2⌋ exactly.
+/// The tile's pixels row by row (the shader's pixel k), each as tile.wgsl's `tile_pixel` finds
+/// it, the ring stepped along each row instead of a square root a pixel (the root was a sixth
+/// to a quarter of the CPU scan conversion's time). Neighbours' rings differ by at most one,
+/// and the step keeps 4·ring² ≤ q < 4·(ring + 1)², which is ⌊⌊√q⌋ / 2⌋ exactly.
 pub fn tile_pixels(params: &Params, table: &PixelTable, tx: u32, ty: u32, mut pixel: impl FnMut(TilePixel)) {
     let across = params.size.div_ceil(TILE_W);
     let first = (ty * across + tx) * TILE_PIXELS;
