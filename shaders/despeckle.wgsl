@@ -95,6 +95,32 @@ fn despeckle_sample(job: DespeckleJob, n: u32) -> u32 {
     return min(left, right);
 }
 
+// The most samples a ring of the batch takes, fixed when the pipeline is built
+// (src/gpu/backend.rs picks the pipeline for each batch from `BatchPlan::ring_samples`), so
+// the loop over a ring's samples has a constant count and is unrolled; 0 for a loop of each
+// ring's own count, where that is more than the backend unrolls. A loop of a count that
+// differs by thread cost lavapipe about 11 ms a 2048² rotation (docs/BENCHMARKS.md).
+override DESPECKLE_RING_SAMPLES: u32 = 0u;
+
+// The samples of a ring taken so far: the strongest, the first (v0) and the last (v1).
+struct Peak {
+    strongest: u32,
+    v0: u32,
+    v1: u32,
+}
+
+// Sample n of the ring's lo … hi taken into `p`.
+fn taken(p: Peak, job: DespeckleJob, n: u32, lo: u32) -> Peak {
+    var q = p;
+    let v = despeckle_sample(job, n);
+    q.strongest = max(q.strongest, v);
+    if n == lo {
+        q.v0 = v;
+    }
+    q.v1 = v;
+    return q;
+}
+
 // Ring ρ from the samples that feed it, lo … hi, despeckled in one loop: where several samples
 // fall in the ring (scale ≥ 1) the strongest whose cell meets it; where one sample spans more
 // than a ring, the two nearest sample centres' values interpolated at the ring's centre. That
@@ -116,21 +142,22 @@ fn resampled(job: DespeckleJob, ring: u32, first: u32) -> u32 {
         hi = min(lo + 1u, job.samples - 1u);
         f = at & 0xFFu;
     }
-    var strongest = 0u;
-    var v0 = 0u;
-    var v1 = 0u;
-    for (var n = lo; n <= hi; n++) {
-        let v = despeckle_sample(job, n);
-        strongest = max(strongest, v);
-        if n == lo {
-            v0 = v;
+    var p: Peak;
+    if DESPECKLE_RING_SAMPLES == 0u {
+        for (var n = lo; n <= hi; n++) {
+            p = taken(p, job, n, lo);
         }
-        v1 = v;
+    } else {
+        for (var j = 0u; j < DESPECKLE_RING_SAMPLES; j++) {
+            if lo + j <= hi {
+                p = taken(p, job, lo + j, lo);
+            }
+        }
     }
     if magnified {
-        return (v0 * (256u - f) + v1 * f + 128u) >> 8u;
+        return (p.v0 * (256u - f) + p.v1 * f + 128u) >> 8u;
     }
-    return strongest;
+    return p.strongest;
 }
 
 // Four rings a thread, one word of the despeckled slot: scan_convert reads the ring as a uniform

@@ -24,7 +24,7 @@
 //! backend sees them.
 
 use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
-use crate::cpu::despeckle::rings_reached;
+use crate::cpu::despeckle::{ring_samples, rings_reached};
 use crate::layout::{
     DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, SECTOR_INTERPOLATE,
     SECTOR_NO_DATA, Sector, TileWork, WINDOW_STEP, raw_slot_words, raw_window_slots,
@@ -117,6 +117,9 @@ pub struct BatchPlan {
     /// `LUT_STEP`.
     pub luts: Vec<u32>,
     pub groups: Vec<Group>,
+    /// The most samples a ring of any of the batch's sweeps takes (`ring_samples`): the GPU's
+    /// despeckle unrolls its loop over a ring's samples to this count.
+    pub ring_samples: u32,
 }
 
 /// The despeckled ring as groups read it: `capacity` slots and slot 0's copy after them, a
@@ -243,6 +246,8 @@ struct Placed {
     samples: u32,
     /// The raster rings its samples reach (`rings_reached`).
     rings: u32,
+    /// The most samples one of its rings takes (`ring_samples`).
+    ring_samples: u32,
     /// Slot of the sweep accepted before this one, for along-azimuth despeckle.
     prev_slot: u32,
 }
@@ -282,6 +287,9 @@ pub struct Planner {
     window_slots: u32,
     counters: SweepCounters,
     marks: Marks,
+    /// `ring_samples` of the last scale and sample count seen (a stream's sweeps share them,
+    /// and working it out takes a pass over the rings).
+    last_feed: Option<(u32, u32, u32)>,
 }
 
 impl Planner {
@@ -306,6 +314,7 @@ impl Planner {
             last_slot: NO_SLOT,
             counters: SweepCounters::default(),
             marks: Marks::default(),
+            last_feed: None,
         }
     }
 
@@ -379,13 +388,18 @@ impl Planner {
             }
             if self.config.despeckle.along_azimuth {
                 if let Some(p) = self.pending.replace(placed) {
-                    self.push_job(&mut plan, DespeckleJob::new(p.slot, p.prev_slot, placed.slot, p.scale, p.samples));
+                    self.push_job(
+                        &mut plan,
+                        DespeckleJob::new(p.slot, p.prev_slot, placed.slot, p.scale, p.samples),
+                        p.ring_samples,
+                    );
                     self.draw(table, &mut plan, p);
                 }
             } else {
                 self.push_job(
                     &mut plan,
                     DespeckleJob::new(placed.slot, NO_SLOT, NO_SLOT, placed.scale, placed.samples),
+                    placed.ring_samples,
                 );
                 self.draw(table, &mut plan, placed);
             }
@@ -415,7 +429,8 @@ impl Planner {
     /// Adds a job to the batch's last job group, or a new one where its window does not hold
     /// the job's sweep and neighbours; its slots become the window's. For slot 0, a second job
     /// writes its copy.
-    fn push_job(&self, plan: &mut BatchPlan, mut job: DespeckleJob) {
+    fn push_job(&self, plan: &mut BatchPlan, mut job: DespeckleJob, ring_samples: u32) {
+        plan.ring_samples = plan.ring_samples.max(ring_samples);
         // Its first slot, and the others after it: past the ring's end they are the copies.
         let first = if job.raw_prev == NO_SLOT { job.raw_slot } else { job.raw_prev };
         let after = |s: u32| if s == NO_SLOT { s } else { onward(s, first, self.capacity) };
@@ -448,7 +463,11 @@ impl Planner {
     pub fn flush(&mut self, table: &PixelTable) -> BatchPlan {
         let mut plan = BatchPlan::default();
         if let Some(p) = self.pending.take() {
-            self.push_job(&mut plan, DespeckleJob::new(p.slot, p.prev_slot, NO_SLOT, p.scale, p.samples));
+            self.push_job(
+                &mut plan,
+                DespeckleJob::new(p.slot, p.prev_slot, NO_SLOT, p.scale, p.samples),
+                p.ring_samples,
+            );
             self.draw(table, &mut plan, p);
         }
         plan.finish();
@@ -496,6 +515,8 @@ impl Planner {
         let antenna_deg = sweep.azimuth_deg as f64;
         // Its own scale: sample n of its N at n·L/N of its own L (the ring pads the rest).
         let scale = self.geometry.sample_scale(sweep.amplitude.len() as u32, sweep.range_m);
+        let samples = sweep.amplitude.len() as u32;
+        let ring_samples = self.ring_samples(scale, samples);
         let placed = Placed {
             slot,
             display: deg_to_fixed(antenna_deg + heading_deg),
@@ -503,11 +524,24 @@ impl Planner {
             heading_deg,
             scale,
             samples: sweep.amplitude.len() as u32,
-            rings: rings_reached(scale, sweep.amplitude.len() as u32, self.config.size / 2),
+            rings: rings_reached(scale, samples, self.config.size / 2),
+            ring_samples,
             prev_slot: self.last_slot,
         };
         self.last_slot = slot;
         Some(placed)
+    }
+
+    /// `ring_samples` at a sweep's scale and sample count, worked out again only when they change.
+    fn ring_samples(&mut self, scale: f32, samples: u32) -> u32 {
+        match self.last_feed {
+            Some((bits, n, k)) if bits == scale.to_bits() && n == samples => k,
+            _ => {
+                let k = ring_samples(scale, samples, self.config.size / 2);
+                self.last_feed = Some((scale.to_bits(), samples, k));
+                k
+            }
+        }
     }
 
     /// Judges a sweep's time against the clock. One damaged timestamp must not become the

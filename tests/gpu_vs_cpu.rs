@@ -110,8 +110,9 @@ fn each_despeckle_window_gets_its_own_pipeline_and_agrees() {
             compare(&ctx, &s, c, 1);
         }
     }
-    // Despeckle once a window; scan_convert with trails and without, colorize and motion once.
-    assert_eq!(ctx.pipelines_built(), windows.len() + 4);
+    // Despeckle five times a window (its loop over a ring's samples unrolled to 1, 2, 4 and 8,
+    // and the loop); scan_convert with trails and without, colorize and motion once.
+    assert_eq!(ctx.pipelines_built(), 5 * windows.len() + 4);
 }
 
 #[test]
@@ -121,6 +122,24 @@ fn stages_agree_when_the_display_range_is_shorter_and_longer_than_the_radar() {
     for range in [1200.0, 4500.0] {
         let mut c = config(&s, 160);
         c.display_range_m = range;
+        compare(&ctx, &s, c, 1);
+    }
+}
+
+/// The GPU's despeckle unrolls its loop over a ring's samples to 1, 2, 4 or 8 (the fewest
+/// enough for the batch), or keeps the loop past 8: at scales that take each of them —
+/// harbour's 1024 samples over 3000 m on 128 rings, so a display range of 375 m is one sample
+/// a ring — the GPU agrees with the CPU's loop. A count too small for a scale (one sample
+/// read where a ring takes three) would drop the strongest of them.
+#[test]
+fn despeckle_agrees_at_every_unrolled_count_and_the_loop() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    // Samples a ring: 1; 0.5 (magnified, 2 read); 2.5 (3, the count of 4); 5 (up to 6, of 8);
+    // 12 (13: the loop).
+    for scale in [1.0, 0.5, 2.5, 5.0, 12.0] {
+        let mut c = config(&s, 256);
+        c.display_range_m = scale * 375.0;
         compare(&ctx, &s, c, 1);
     }
 }
@@ -281,7 +300,7 @@ fn a_display_built_again_reuses_the_devices_pipelines_and_redraws_its_history() 
     }
     engine.finish().unwrap();
     let built = ctx.pipelines_built();
-    assert_eq!(built, 5, "despeckle, scan_convert with trails and without, colorize, motion");
+    assert_eq!(built, 9, "despeckle's five, scan_convert with trails and without, colorize, motion");
     // Half the range, another size, head-up: a new display on the same pipelines, with the
     // rotation it keeps drawn again at once.
     let mut config = engine.display().unwrap().config().clone();

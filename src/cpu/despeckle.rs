@@ -74,39 +74,67 @@ fn ceil_u32(x: f32) -> u32 {
     if (t as f32) < x { t.saturating_add(1) } else { t }
 }
 
-// Ring ρ from the samples that feed it, lo ..= hi: the strongest whose cell meets the ring
-// (scale ≥ 1), or the two nearest sample centres interpolated at the ring's centre. That
-// centre, ρ + ½, is at (ρ + ½)·scale − ½ in sample centres; in 1/256 of a sample it is one
-// product, (2ρ + 1)·scale·128, so no fused multiply-add can round it otherwise than the shader
-// does (the ×128 is exact).
-fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first: u32) -> u32 {
-    let magnified = job.scale < 1.0;
+/// The samples that feed ring ρ of a sweep of `samples` at `scale`: lo ..= hi, and where one
+/// sample spans more than a ring (magnified), the ring centre's place between lo and hi in
+/// 1/256 of a sample. That centre, ρ + ½, is at (ρ + ½)·scale − ½ in sample centres; in 1/256
+/// of a sample it is one product, (2ρ + 1)·scale·128, so no fused multiply-add can round it
+/// otherwise than the shader does (the ×128 is exact). `first` is ⌊ρ·scale⌋, below `samples`.
+struct Feed {
+    lo: u32,
+    hi: u32,
+    f: u32,
+    magnified: bool,
+}
+
+fn feed(scale: f32, samples: u32, ring: u32, first: u32) -> Feed {
+    let magnified = scale < 1.0;
     let mut lo = first;
-    let mut hi = ceil_u32((ring + 1) as f32 * job.scale).max(first + 1).min(job.samples) - 1;
+    let mut hi = ceil_u32((ring + 1) as f32 * scale).max(first + 1).min(samples) - 1;
     let mut f = 0;
     if magnified {
-        let t = ((2 * ring + 1) as f32 * job.scale * 128.0) as u32;
+        let t = ((2 * ring + 1) as f32 * scale * 128.0) as u32;
         let mut at = 0;
         if t > 128 {
             at = t - 128;
         }
-        lo = (at >> 8).min(job.samples - 1);
-        hi = (lo + 1).min(job.samples - 1);
+        lo = (at >> 8).min(samples - 1);
+        hi = (lo + 1).min(samples - 1);
         f = at & 0xFF;
     }
+    Feed { lo, hi, f, magnified }
+}
+
+/// The most samples any of a sweep's `rings` takes (hi − lo + 1): the GPU backend runs each
+/// batch on the despeckle pipeline whose loop over a ring's samples is unrolled to the fewest
+/// enough for the batch's sweeps (`DESPECKLE_RING_SAMPLES`).
+pub(crate) fn ring_samples(scale: f32, samples: u32, rings: u32) -> u32 {
+    let reached = rings_reached(scale, samples, rings);
+    (0..reached)
+        .map(|ring| {
+            let Feed { lo, hi, .. } = feed(scale, samples, ring, (ring as f32 * scale) as u32);
+            hi - lo + 1
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+// Ring ρ from the samples that feed it, despeckled in one loop: the strongest whose cell meets
+// the ring (scale ≥ 1), or the two nearest sample centres interpolated at the ring's centre.
+fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first: u32) -> u32 {
+    let c = feed(job.scale, job.samples, ring, first);
     let mut strongest = 0;
     let mut v0 = 0;
     let mut v1 = 0;
-    for n in lo..=hi {
+    for n in c.lo..=c.hi {
         let v = despeckle_sample(params, raw, job, n);
         strongest = strongest.max(v);
-        if n == lo {
+        if n == c.lo {
             v0 = v;
         }
         v1 = v;
     }
-    if magnified {
-        return (v0 * (256 - f) + v1 * f + 128) >> 8;
+    if c.magnified {
+        return (v0 * (256 - c.f) + v1 * c.f + 128) >> 8;
     }
     strongest
 }
@@ -172,7 +200,7 @@ pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
 
 #[cfg(test)]
 mod tests {
-    use super::{ceil_u32, rings_reached};
+    use super::{ceil_u32, ring_samples, rings_reached};
 
     /// The rings a sweep reaches are the rings whose first sample, as despeckle takes it, is
     /// one of the sweep's: counted ring by ring, at scales either side of one and on the edge.
@@ -190,6 +218,17 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Ring ρ covers samples [ρ·s, (ρ + 1)·s): at a whole scale it takes exactly s cells (its
+    /// edges on theirs), at 2.5 three (a ring starting on a cell's edge), magnified the two
+    /// nearest centres, and at one sample a ring one.
+    #[test]
+    fn ring_samples_are_the_cells_a_ring_meets() {
+        for (scale, want) in [(1.0, 1), (0.5, 2), (0.25, 2), (2.0, 2), (2.5, 3), (8.0, 8)] {
+            assert_eq!(ring_samples(scale, 1 << 16, 1024), want, "scale {scale}");
+        }
+        assert_eq!(ring_samples(1.0, 0, 1024), 0, "no samples, no ring");
     }
 
     /// The integer ceiling is the float one: every 251st f32 (every exponent, both signs, NaNs

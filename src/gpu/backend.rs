@@ -65,7 +65,9 @@ pub struct GpuBackend {
     palette: wgpu::Buffer,
     texture: wgpu::Texture,
     belt: wgpu::util::StagingBelt,
-    despeckle: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// Despeckle's pipelines by their `DESPECKLE_RING_SAMPLES`: `RING_SAMPLES_UNROLLED` in
+    /// turn, then the loop (`despeckle_for` picks one a batch).
+    despeckle: Vec<(u32, wgpu::ComputePipeline, wgpu::BindGroup)>,
     /// Without trails and with them (`params.trails` picks).
     scan_convert: [(wgpu::ComputePipeline, wgpu::BindGroup); 2],
     colorize: (wgpu::ComputePipeline, wgpu::BindGroup),
@@ -75,6 +77,61 @@ pub struct GpuBackend {
     /// Batches were recorded into a caller's encoder: their upload buffers come back at the
     /// next call.
     recall_pending: bool,
+}
+
+/// A uniform window of `bytes` of `buffer`, bound at each dispatch's dynamic offset.
+fn window(buffer: &wgpu::Buffer, bytes: usize) -> wgpu::BindingResource<'_> {
+    wgpu::BindingResource::Buffer(wgpu::BufferBinding { buffer, offset: 0, size: NonZeroU64::new(bytes as u64) })
+}
+
+/// The counts to which despeckle's loop over a ring's samples is unrolled, a pipeline each,
+/// built with the display (a range changed later compiles nothing): one sample a ring (a sweep
+/// at the raster's own scale), two (magnified), four, eight; past eight, a scale of more than
+/// about seven samples a ring, a pipeline with the loop. A pipeline unrolled to more samples
+/// than a ring takes reads the spare ones masked off, so a count for every scale would cost
+/// more pipelines for little.
+const RING_SAMPLES_UNROLLED: [u32; 4] = [1, 2, 4, 8];
+
+/// Despeckle's pipelines, one for each of `RING_SAMPLES_UNROLLED` and the loop (0), with the
+/// window and mode as pipeline constants too (despeckle.wgsl says why).
+fn despeckle_pipelines(
+    ctx: &GpuContext,
+    params: &Params,
+    raw_window: bool,
+    buffers: [&wgpu::Buffer; 4],
+) -> Vec<(u32, wgpu::ComputePipeline, wgpu::BindGroup)> {
+    let [params_buf, jobs, raw, despeckled] = buffers;
+    let counts = RING_SAMPLES_UNROLLED.into_iter().chain([0]);
+    let pipeline = |k: u32| {
+        let (pipeline, bind_group) = specialised(
+            ctx,
+            "despeckle",
+            &[
+                ("DESPECKLE_N1", params.n1 as f64),
+                ("DESPECKLE_N2", params.n2 as f64),
+                ("DESPECKLE_MODE", params.despeckle_mode as f64),
+                ("DESPECKLE_RAW_WINDOW", raw_window as u32 as f64),
+                ("DESPECKLE_RING_SAMPLES", k as f64),
+            ],
+            &[
+                layout_entry(0, uniform(false)),
+                layout_entry(1, uniform(true)),
+                layout_entry(2, storage(true)),
+                layout_entry(3, storage(false)),
+                layout_entry(4, uniform(true)),
+            ],
+            vec![
+                params_buf.as_entire_binding(),
+                window(jobs, DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()),
+                raw.as_entire_binding(),
+                despeckled.as_entire_binding(),
+                // Sweeps too long for the window read the storage buffer: a smaller window then.
+                window(raw, (RAW_WINDOW_WORDS as usize * 4).min(raw.size() as usize)),
+            ],
+        );
+        (k, pipeline, bind_group)
+    };
+    counts.map(pipeline).collect()
 }
 
 /// Each despeckle dispatch's jobs start at a multiple of this many (256 bytes, the largest
@@ -287,41 +344,8 @@ impl GpuBackend {
         });
         let texture = image_texture(device, size);
         let view = texture.create_view(&Default::default());
-        // Uniform windows at each dispatch's dynamic offsets.
-        let window = |buffer, bytes: usize| {
-            wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                buffer,
-                offset: 0,
-                size: NonZeroU64::new(bytes as u64),
-            })
-        };
 
-        // The window and mode as pipeline constants (despeckle.wgsl says why).
-        let despeckle = specialised(
-            ctx,
-            "despeckle",
-            &[
-                ("DESPECKLE_N1", params.n1 as f64),
-                ("DESPECKLE_N2", params.n2 as f64),
-                ("DESPECKLE_MODE", params.despeckle_mode as f64),
-                ("DESPECKLE_RAW_WINDOW", raw_window as u32 as f64),
-            ],
-            &[
-                layout_entry(0, uniform(false)),
-                layout_entry(1, uniform(true)),
-                layout_entry(2, storage(true)),
-                layout_entry(3, storage(false)),
-                layout_entry(4, uniform(true)),
-            ],
-            vec![
-                params_buf.as_entire_binding(),
-                window(&jobs, DESPECKLE_JOBS as usize * size_of::<DespeckleJob>()),
-                raw.as_entire_binding(),
-                despeckled.as_entire_binding(),
-                // Sweeps too long for the window read the storage buffer: a smaller window then.
-                window(&raw, (RAW_WINDOW_WORDS as usize * 4).min(raw_bytes)),
-            ],
-        );
+        let despeckle = despeckle_pipelines(ctx, &params, raw_window, [&params_buf, &jobs, &raw, &despeckled]);
         // Interpolation, motion and trails on or off as pipeline constants (scan_convert.wgsl
         // says why): a pipeline with trails and one without, `record` binding the one the
         // params' trails ask for.
@@ -501,13 +525,14 @@ impl GpuBackend {
         {
             let mut pass = encoder
                 .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("batch"), timestamp_writes: None });
+            let (_, despeckle, despeckle_bind) = self.despeckle_for(plan.ring_samples);
             for d in despeckles {
                 // The sweeps' window of the raw ring (from slot 0 where despeckle reads the
                 // storage buffer instead, so the binding stays inside the buffer).
                 let raw_base = if self.raw_window { d.raw_base } else { 0 };
                 let offset = [d.first_job * size_of::<DespeckleJob>() as u32, raw_base * bytes as u32];
-                pass.set_pipeline(&self.despeckle.0);
-                pass.set_bind_group(0, &self.despeckle.1, &offset);
+                pass.set_pipeline(despeckle);
+                pass.set_bind_group(0, despeckle_bind, &offset);
                 pass.dispatch_workgroups(self.params.slot_words.div_ceil(WORKGROUP), d.job_count, 1);
             }
             for (i, g) in plan.groups.iter().enumerate() {
@@ -527,6 +552,13 @@ impl GpuBackend {
                 pass.dispatch_workgroups(g.tile_count, 1, 1);
             }
         }
+    }
+
+    /// Despeckle's pipeline for a batch whose rings take at most `ring_samples` samples each:
+    /// the one unrolled to the fewest that are enough, or the loop past them all.
+    fn despeckle_for(&self, ring_samples: u32) -> &(u32, wgpu::ComputePipeline, wgpu::BindGroup) {
+        let unrolled = self.despeckle.iter().find(|d| d.0 >= ring_samples.max(1));
+        unrolled.unwrap_or(&self.despeckle[RING_SAMPLES_UNROLLED.len()])
     }
 
     /// New shader constants (trails switched); the next batch runs with them.
