@@ -523,7 +523,7 @@ impl Planner {
             antenna_deg,
             heading_deg,
             scale,
-            samples: sweep.amplitude.len() as u32,
+            samples,
             rings: rings_reached(scale, samples, self.config.size / 2),
             ring_samples,
             prev_slot: self.last_slot,

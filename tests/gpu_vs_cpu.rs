@@ -135,8 +135,8 @@ fn stages_agree_when_the_display_range_is_shorter_and_longer_than_the_radar() {
 fn despeckle_agrees_at_every_unrolled_count_and_the_loop() {
     let Some(ctx) = gpu() else { return };
     let s = scenario("harbour");
-    // Samples a ring: 1; 0.5 (magnified, 2 read); 2.5 (3, the count of 4); 5 (up to 6, of 8);
-    // 12 (13: the loop).
+    // Samples a ring, and the count that takes them: 1 (1); 0.5, magnified (2 read: 2); 2.5
+    // (3: 4); 5 (5 or 6, as f32 rounds the scale: 8); 12 (12 or 13: the loop).
     for scale in [1.0, 0.5, 2.5, 5.0, 12.0] {
         let mut c = config(&s, 256);
         c.display_range_m = scale * 375.0;
