@@ -6,10 +6,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
 cargo build --release --locked --workspace
-./target/release/radar-ppi render --scenario assets/scenarios/harbour.toml --out ppi.png --palette day "$@"
+# Wherever cargo builds.
+bin="${CARGO_TARGET_DIR:-target}/release/radar-ppi"
+"$bin" render --scenario assets/scenarios/harbour.toml --out ppi.png --palette day "$@"
 if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
-    exec ./target/release/radar-ppi view
+    exec "$bin" view
 else
-    echo "no display: for the viewer run ./target/release/radar-ppi view where there is one, or" \
-        "xvfb-run -a ./target/release/radar-ppi view --screenshot view.png --frames 120"
+    echo "no display: for the viewer run $bin view where there is one, or" \
+        "xvfb-run -a $bin view --screenshot view.png --frames 120"
 fi

@@ -6,8 +6,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
 cargo build --release --locked --workspace
-# Which adapter the GPU tests will get (their own output is captured when they pass).
-./target/release/radar-ppi adapter || echo "no GPU adapter: GPU tests will skip (or fail under RADAR_PPI_REQUIRE_GPU=1)"
+# Which adapter the GPU tests will get (their own output is captured when they pass), from
+# wherever cargo builds.
+"${CARGO_TARGET_DIR:-target}/release/radar-ppi" adapter || echo "no GPU adapter: GPU tests will skip (or fail under RADAR_PPI_REQUIRE_GPU=1)"
 cargo test --release --locked --workspace "$@"
 # The parsers' tests again in the dev profile, where integer overflow panics instead of
 # wrapping: a count taken from input that could wrap fails here.
