@@ -22,8 +22,6 @@ const RAW_WINDOW_VEC4S: u32 = 4096u;
 const DESPECKLED_VEC4S: u32 = 4096u;
 const NO_SLOT: u32 = 0xFFFFFFFFu;
 const RASTER_VALID: u32 = 0x100u;
-const SECTOR_INTERPOLATE: u32 = 0u;
-const SECTOR_NO_DATA: u32 = 1u;
 const INTERP_LINEAR: u32 = 0u;
 const INTERP_HOLD: u32 = 1u;
 const INTERP_AVERAGE: u32 = 2u;
@@ -83,17 +81,15 @@ struct DespeckleJob {
 struct Sector {
     start: u32,
     reach: u32,
-    kind: u32,
-    beta: u32,
-    span: u32,
-    shift: u32,
+    nearer_a: u32,
     divisions: u32,
-    weight: u32,
-    // Despeckled slots from the group's first_slot, and the rings each sweep's samples reach.
-    slot_a: u32,
-    slot_b: u32,
-    rings_a: u32,
-    rings_b: u32,
+    // round(2^16 / N) in bits 0–16, log2 δ in bits 24–31.
+    weight_shift: u32,
+    // Despeckled slots from the group's first_slot, and the rings each sweep's samples reach
+    // (none for a gap in the data): a's in bits 0–15, b's in bits 16–31.
+    slots: u32,
+    rings: u32,
+    _pad: u32,
 }
 
 struct TileWork {

@@ -74,20 +74,12 @@ fn despeckled_ring(slot: u32, ring: u32) -> u32 {
 }
 
 fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
-    // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
-    let d = angle - s.beta;
-    // δ is a power of two: i = round(d / δ) by shifts.
-    let last = (s.divisions - 1u) << s.shift;
-    var i = s.divisions;
-    if 2u * d < last + s.span {
-        i = (d >> s.shift) + ((d >> (s.shift - 1u)) & 1u);
-        i = min(i, s.divisions - 1u);
-    }
-    var a = despeckled_ring(s.slot_a, ring);
-    var b = despeckled_ring(s.slot_b, ring);
-    // Past a sweep's samples it has no data: the other's is drawn, or none.
-    let has_a = ring < s.rings_a;
-    let has_b = ring < s.rings_b;
+    var a = despeckled_ring(s.slots & 0xFFFFu, ring);
+    var b = despeckled_ring(s.slots >> 16u, ring);
+    // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
+    // reach no ring).
+    let has_a = ring < (s.rings & 0xFFFFu);
+    let has_b = ring < (s.rings >> 16u);
     if !has_a && !has_b {
         return 0u;
     }
@@ -96,6 +88,16 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     }
     if !has_b {
         b = a;
+    }
+    // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
+    let d = angle - s.start;
+    let weight = s.weight_shift & 0x1FFFFu;
+    let shift = s.weight_shift >> 24u;
+    // δ is a power of two: i = round(d / δ) by shifts.
+    var i = s.divisions;
+    if 2u * d < s.nearer_a {
+        i = (d >> shift) + ((d >> (shift - 1u)) & 1u);
+        i = min(i, s.divisions - 1u);
     }
     let n = s.divisions;
     var v: u32;
@@ -114,7 +116,7 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
         }
         default: {
             // b + i·(a−b)/N in 16-bit fixed point, kept between a and b.
-            let t = i32(b) + (((i32(a) - i32(b)) * i32(i * s.weight) + 32768) >> 16u);
+            let t = i32(b) + (((i32(a) - i32(b)) * i32(i * weight) + 32768) >> 16u);
             v = u32(clamp(t, i32(min(a, b)), i32(max(a, b))));
         }
     }
@@ -154,10 +156,7 @@ fn draw(tx: u32, ty: u32, k: u32, angle: u32) {
     if !p.inside {
         return;
     }
-    var word = 0u;
-    if s.kind != SECTOR_NO_DATA {
-        word = interpolate(s, t.angle, t.ring);
-    }
+    var word = interpolate(s, t.angle, t.ring);
     let at = p.y * params.size + p.x;
     // The trail's memory: the ground cell (true trails) or the pixel itself.
     let true_trails = SCAN_MOTION == MOTION_TRUE_TRAILS;

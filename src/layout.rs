@@ -12,9 +12,6 @@ pub const NO_SLOT: u32 = u32::MAX;
 pub const RASTER_VALID: u32 = 0x100;
 /// Where a raster word keeps its trail level (bits 16–23).
 pub const TRAIL_SHIFT: u32 = 16;
-/// Sector kinds.
-pub const SECTOR_INTERPOLATE: u32 = 0;
-pub const SECTOR_NO_DATA: u32 = 1;
 /// Threads per workgroup in every 1-D pass (`WORKGROUP` in common.wgsl).
 pub const WORKGROUP: u32 = 256;
 /// `Params::motion` with true trails: the only mode that reads the ground memory.
@@ -199,36 +196,47 @@ pub const WINDOW_STEP: usize = 16;
 /// The pixels written from one pair of real sweeps: those whose angle lies in the arc
 /// (`start`, `start` + `reach` + 1].
 ///
-/// Drawn sweeps stand at β, β+δ, …, β+(N−1)δ and α = β + span; a pixel takes the nearest one,
-/// i, and its data comes from the sweeps in `slot_b` (i = 0) and `slot_a` (i = N) as the
-/// interpolation mode says.
+/// Drawn sweeps stand at β, β+δ, …, β+(N−1)δ and α = β + span, where β is the arc's start (the
+/// planner starts every sector at its earlier real sweep b) and δ = 2^shift; a pixel takes the
+/// nearest one, i, and its data comes from the sweeps in slot b (i = 0) and slot a (i = N) as
+/// the interpolation mode says. Eight words, two fields to a word where both fit: each word a
+/// shader thread reads from the sector costs lavapipe about 1 ms a 2048² rotation
+/// (docs/BENCHMARKS.md), and a pixel reads seven where it read twelve.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct Sector {
-    /// The arc's start, exclusive, fixed point.
+    /// The arc's start, exclusive, fixed point (2³² = 360°): β, the display azimuth of b.
     pub start: u32,
     /// The arc's width less one unit, so a whole turn (2³²) fits.
     pub reach: u32,
-    /// `SECTOR_INTERPOLATE` or `SECTOR_NO_DATA`.
-    pub kind: u32,
-    /// Display azimuth of the previous real sweep, fixed point (2³² = 360°).
-    pub beta: u32,
-    /// α − β, fixed point: the real sweep a is drawn at β + span, not at β + N·δ.
-    pub span: u32,
-    /// log2 of the angular step δ between drawn sweeps (fixed point).
-    pub shift: u32,
+    /// (N−1)·δ + span, wrapping: a pixel whose 2·(angle − β) is at least this is nearer α
+    /// than any interpolated sweep, and takes a.
+    pub nearer_a: u32,
     /// N: the number of divisions between the two real sweeps (N − 1 interpolated sweeps).
     pub divisions: u32,
-    /// round(2¹⁶ / N): interpolated sweep i weighs a by i·weight / 2¹⁶.
-    pub weight: u32,
-    /// The despeckled slots of the sweeps a and b, each counted from the group's
-    /// `first_slot`.
-    pub slot_a: u32,
-    pub slot_b: u32,
-    /// The rings of a's and b's sweeps that their samples reach: beyond, that sweep has no
-    /// data (the other's is drawn, or none where neither reaches).
-    pub rings_a: u32,
-    pub rings_b: u32,
+    /// round(2¹⁶ / N) in bits 0–16 (interpolated sweep i weighs a by i·weight / 2¹⁶), and
+    /// log2 δ in bits 24–31 (`weight_shift`).
+    pub weight_shift: u32,
+    /// The despeckled slots of a (bits 0–15) and b (bits 16–31), each counted from the
+    /// group's `first_slot` (`pair`).
+    pub slots: u32,
+    /// The rings of a's (bits 0–15) and b's (bits 16–31) sweeps that their samples reach:
+    /// beyond, that sweep has no data (the other's is drawn, or none where neither reaches).
+    /// Both 0 for a gap in the data, a sector drawn as no data.
+    pub rings: u32,
+    pub _pad: u32,
+}
+
+/// Two 16-bit fields in a word, `low` in bits 0–15 (`Sector::slots`, `Sector::rings`): slots
+/// are below `PpiConfig::max_batch` + 5 and rings at most half a raster's side, both far
+/// below 2¹⁶.
+pub fn pair(low: u32, high: u32) -> u32 {
+    low | (high << 16)
+}
+
+/// `Sector::weight_shift` of N divisions and a step δ = 2^shift.
+pub fn weight_shift(divisions: u32, shift: u32) -> u32 {
+    ((65536 + divisions / 2) / divisions) | (shift << 24)
 }
 
 impl Sector {

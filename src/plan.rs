@@ -26,8 +26,8 @@
 use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
 use crate::cpu::despeckle::{ring_samples, rings_reached};
 use crate::layout::{
-    DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, SECTOR_INTERPOLATE,
-    SECTOR_NO_DATA, Sector, TileWork, WINDOW_STEP, raw_slot_words, raw_window_slots,
+    DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, Sector, TileWork, WINDOW_STEP,
+    pair, raw_slot_words, raw_window_slots, weight_shift,
 };
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
@@ -157,8 +157,8 @@ impl BatchPlan {
 
     fn push_sector(&mut self, mut sector: Sector, table: &PixelTable, marks: &mut Marks, ring: SlotRing) {
         // The sweeps' slots as a window holds them: slot 0 after the ring's last is its copy.
-        let b = sector.slot_b;
-        let a = onward(sector.slot_a, b, ring.capacity);
+        let b = sector.slots >> 16;
+        let a = onward(sector.slots & 0xFFFF, b, ring.capacity);
         let new_group = self.groups.last().is_none_or(|g| {
             let group = &self.sectors[g.first_sector as usize..];
             g.sector_count == GROUP_SECTORS
@@ -178,7 +178,7 @@ impl BatchPlan {
             marks.next(table.tiles() as usize);
         }
         let first_slot = self.groups.last().expect("a group was just ensured").first_slot;
-        (sector.slot_a, sector.slot_b) = (a - first_slot, b - first_slot);
+        sector.slots = pair(a - first_slot, b - first_slot);
         self.sectors.push(sector);
         let before = self.tiles.len();
         table.tiles_meeting(sector.start.wrapping_add(1), sector.reach, &mut marks.seen, marks.stamp, &mut self.tiles);
@@ -566,15 +566,16 @@ impl Planner {
         let (delta, shift) = (self.delta, self.shift);
         let marks = &mut self.marks;
         let ring = SlotRing { capacity: self.capacity, window: self.window_slots };
-        let mut push = |plan: &mut BatchPlan, arc: Option<(u32, u32)>, kind, beta, span, divisions, b: &Placed| {
+        // Each sector starts at its β: `from` for a's own, b's azimuth for the others.
+        let mut push = |plan: &mut BatchPlan, arc: Option<(u32, u32)>, data, span, divisions, b: &Placed| {
             if let Some((from, reach)) = arc {
-                plan.push_sector(sector(from, reach, kind, beta, span, shift, divisions, &a, b), table, marks, ring);
+                plan.push_sector(sector(from, reach, data, span, shift, divisions, &a, b), table, marks, ring);
             }
         };
         let from = a.display.wrapping_sub(delta);
         let own = arc(from, a.display);
         match self.drawn {
-            None => push(plan, own, SECTOR_INTERPOLATE, from, delta, 1, &a),
+            None => push(plan, own, true, delta, 1, &a),
             Some(b) => {
                 let forward = wrap180(a.antenna_deg - b.antenna_deg) + wrap180(a.heading_deg - b.heading_deg);
                 let span = a.display.wrapping_sub(b.display);
@@ -582,15 +583,15 @@ impl Planner {
                     if forward < 0.0 {
                         self.counters.backward_swings += 1;
                     }
-                    push(plan, own, SECTOR_INTERPOLATE, from, delta, 1, &a);
+                    push(plan, own, true, delta, 1, &a);
                 } else if forward > self.config.max_gap_deg as f64 {
                     self.counters.gaps_no_data += 1;
                     let gap = if forward >= 360.0 { Some((b.display, u32::MAX)) } else { arc(b.display, from) };
-                    push(plan, gap, SECTOR_NO_DATA, b.display, span, 1, &b);
-                    push(plan, own, SECTOR_INTERPOLATE, from, delta, 1, &a);
+                    push(plan, gap, false, span, 1, &b);
+                    push(plan, own, true, delta, 1, &a);
                 } else {
                     let divisions = span.div_ceil(delta);
-                    push(plan, arc(b.display, a.display), SECTOR_INTERPOLATE, b.display, span, divisions, &b);
+                    push(plan, arc(b.display, a.display), true, span, divisions, &b);
                 }
             }
         }
@@ -609,31 +610,20 @@ fn arc(from: u32, to: u32) -> Option<(u32, u32)> {
     (from != to).then(|| (from, to.wrapping_sub(from) - 1))
 }
 
+/// The sector (from, from + reach + 1] between real sweeps b and a, at β = `from`; drawn as no
+/// data (its sweeps reaching no ring) where `data` is false.
 #[allow(clippy::too_many_arguments)]
-fn sector(
-    from: u32,
-    reach: u32,
-    kind: u32,
-    beta: u32,
-    span: u32,
-    shift: u32,
-    divisions: u32,
-    a: &Placed,
-    b: &Placed,
-) -> Sector {
+fn sector(from: u32, reach: u32, data: bool, span: u32, shift: u32, divisions: u32, a: &Placed, b: &Placed) -> Sector {
+    let rings = if data { pair(a.rings, b.rings) } else { 0 };
     Sector {
         start: from,
         reach,
-        kind,
-        beta,
-        span,
-        shift,
+        nearer_a: ((divisions - 1) << shift).wrapping_add(span),
         divisions,
-        weight: (65536 + divisions / 2) / divisions,
-        slot_a: a.slot,
-        slot_b: b.slot,
-        rings_a: a.rings,
-        rings_b: b.rings,
+        weight_shift: weight_shift(divisions, shift),
+        slots: pair(a.slot, b.slot),
+        rings,
+        _pad: 0,
     }
 }
 
@@ -707,8 +697,7 @@ mod tests {
                         2 => (next() % (1 << 31)) as u32 + 1,
                         _ => u32::MAX,
                     };
-                    let kind = if width == u32::MAX { SECTOR_NO_DATA } else { SECTOR_INTERPOLATE };
-                    let s = Sector { start: at, reach: width - 1, kind, ..Sector::zeroed() };
+                    let s = Sector { start: at, reach: width - 1, ..Sector::zeroed() };
                     plan.push_sector(s, &table, &mut marks, SlotRing { capacity: 4, window: 2 });
                     at = at.wrapping_add(width).wrapping_add((next() % 3 * 5000) as u32);
                 }

@@ -8,9 +8,7 @@ use super::place::{ground_cell, place};
 use super::tile::tile_pixels;
 use super::words::dispatch;
 use super::words::{Window, Words};
-use crate::layout::{
-    Group, MOTION_TRUE_TRAILS, Params, RASTER_VALID, SECTOR_NO_DATA, Sector, TILE_H, TILE_W, TRAIL_SHIFT, TileWork,
-};
+use crate::layout::{Group, MOTION_TRUE_TRAILS, Params, RASTER_VALID, Sector, TILE_H, TILE_W, TRAIL_SHIFT, TileWork};
 use crate::raster::PixelTable;
 
 /// Tiles from which a dispatch runs on every core (about 10 ms of work on one).
@@ -29,20 +27,12 @@ fn despeckled_ring(params: &Params, window: &Window, slot: u32, ring: u32) -> u3
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
 #[inline(always)] // in the pixel loop, as `sector_of` says
 fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Window) -> u32 {
-    // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
-    let d = angle.wrapping_sub(s.beta);
-    // δ is a power of two: i = round(d / δ) by shifts.
-    let last = (s.divisions - 1) << s.shift;
-    let mut i = s.divisions;
-    if 2 * d < last + s.span {
-        i = (d >> s.shift) + ((d >> (s.shift - 1)) & 1);
-        i = i.min(s.divisions - 1);
-    }
-    let mut a = despeckled_ring(params, despeckled, s.slot_a, ring);
-    let mut b = despeckled_ring(params, despeckled, s.slot_b, ring);
-    // Past a sweep's samples it has no data: the other's is drawn, or none.
-    let has_a = ring < s.rings_a;
-    let has_b = ring < s.rings_b;
+    let mut a = despeckled_ring(params, despeckled, s.slots & 0xFFFF, ring);
+    let mut b = despeckled_ring(params, despeckled, s.slots >> 16, ring);
+    // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
+    // reach no ring).
+    let has_a = ring < (s.rings & 0xFFFF);
+    let has_b = ring < (s.rings >> 16);
     if !has_a && !has_b {
         return 0;
     }
@@ -51,6 +41,16 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
     }
     if !has_b {
         b = a;
+    }
+    // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
+    let d = angle.wrapping_sub(s.start);
+    let weight = s.weight_shift & 0x1FFFF;
+    let shift = s.weight_shift >> 24;
+    // δ is a power of two: i = round(d / δ) by shifts.
+    let mut i = s.divisions;
+    if 2 * d < s.nearer_a {
+        i = (d >> shift) + ((d >> (shift - 1)) & 1);
+        i = i.min(s.divisions - 1);
     }
     let n = s.divisions;
     // The GPU's pipeline constant SCAN_INTERP.
@@ -73,7 +73,7 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
         }
         _ => {
             // b + i·(a−b)/N in 16-bit fixed point, kept between a and b.
-            let t = b as i32 + (((a as i32 - b as i32) * (i * s.weight) as i32 + 32768) >> 16);
+            let t = b as i32 + (((a as i32 - b as i32) * (i * weight) as i32 + 32768) >> 16);
             t.clamp(a.min(b) as i32, a.max(b) as i32) as u32
         }
     };
@@ -167,10 +167,7 @@ pub fn scan_convert(
             if !p.inside {
                 return;
             }
-            let mut word = 0;
-            if s.kind != SECTOR_NO_DATA {
-                word = interpolate(params, s, t.angle, t.ring, despeckled);
-            }
+            let mut word = interpolate(params, s, t.angle, t.ring, despeckled);
             let at = (p.y * params.size + p.x) as usize;
             // The trail's memory: the ground cell (true trails) or the pixel itself.
             let true_trails = params.motion == MOTION_TRUE_TRAILS;

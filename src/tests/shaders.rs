@@ -67,11 +67,7 @@ fn shared_structs_match_naga_layout() {
         ]
     );
     check_layout!("despeckle", DespeckleJob, [slot, raw_slot, raw_prev, raw_next, scale, samples, raw_base, _pad]);
-    check_layout!(
-        "scan_convert",
-        Sector,
-        [start, reach, kind, beta, span, shift, divisions, weight, slot_a, slot_b, rings_a, rings_b]
-    );
+    check_layout!("scan_convert", Sector, [start, reach, nearer_a, divisions, weight_shift, slots, rings, _pad]);
     check_layout!(
         "scan_convert",
         Group,
