@@ -64,6 +64,7 @@ struct Params {
     prev_ground_y: i32,
     // u32 words of a despeckled slot: its rings a byte each, four to a word.
     slot_words: u32,
+    odd_slots: u32,
 }
 
 struct DespeckleJob {

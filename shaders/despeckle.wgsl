@@ -160,6 +160,13 @@ fn resampled(job: DespeckleJob, ring: u32, first: u32) -> u32 {
     return p.strongest;
 }
 
+// The word where despeckled slot `slot`'s rings begin: the even slots fill the ring's first
+// half, the odd its second, from params.odd_slots (src/layout.rs, `despeckled_slot`), so that
+// scan_convert reads a sector's two sweeps, one even and one odd, through two windows.
+fn despeckled_slot(slot: u32) -> u32 {
+    return (slot & 1u) * params.odd_slots + (slot >> 1u) * params.slot_words;
+}
+
 // Four rings a thread, one word of the despeckled slot: scan_convert reads the ring as a uniform
 // window, which holds four times the slots packed, and a thread stores a word, not four. A
 // ring past the sweep's samples is 0 (the sector's rings_a, rings_b say where they end).
@@ -177,5 +184,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             word |= resampled(job, ring, first) << (8u * k);
         }
     }
-    despeckled[job.slot * params.slot_words + id.x] = word;
+    despeckled[despeckled_slot(job.slot) + id.x] = word;
 }

@@ -22,9 +22,14 @@
 @group(0) @binding(1) var<uniform> dispatch_group: Group;
 @group(0) @binding(2) var<uniform> sectors: array<Sector, GROUP_SECTORS>;
 @group(0) @binding(3) var<uniform> tiles: array<TileWork, DISPATCH_TILES>;
-// The group's window of the despeckled ring, from its first slot (uniform too: read from the
-// storage buffer, the two words a pixel cost a rotation on lavapipe about 45 ms).
-@group(0) @binding(5) var<uniform> despeckled: array<vec4<u32>, DESPECKLED_VEC4S>;
+// The group's windows of the despeckled ring: every other slot from its first slot (its even
+// slots, counted from there), and every other from the next (its odd). Uniform too: read from
+// the storage buffer, the two words a pixel cost a rotation on lavapipe about 45 ms. A
+// sector's two sweeps are consecutive slots, one in each window, so a pixel reads each window
+// once, and a group may span twice the slots one 64 KiB window holds (src/layout.rs,
+// `despeckled_half_words`).
+@group(0) @binding(5) var<uniform> despeckled_even: array<vec4<u32>, DESPECKLED_VEC4S>;
+@group(0) @binding(11) var<uniform> despeckled_odd: array<vec4<u32>, DESPECKLED_VEC4S>;
 @group(0) @binding(6) var<storage, read_write> raster: array<u32>;
 @group(0) @binding(7) var<storage, read_write> ground: array<u32>;
 @group(0) @binding(10) var<uniform> lut: array<vec4<u32>, LUT_BINS / 4u>;
@@ -67,15 +72,23 @@ fn sector_of(angle: u32) -> Found {
     return f;
 }
 
-// Ring `ring` of the window's slot `slot`: a byte of its word.
-fn despeckled_ring(slot: u32, ring: u32) -> u32 {
-    let w = slot * params.slot_words + ring / 4u;
-    return (despeckled[w / 4u][w % 4u] >> (8u * (ring % 4u))) & 0xFFu;
+// The word of ring `ring` of a window's slot `slot`, and the ring's byte of it.
+fn ring_word(slot: u32, ring: u32) -> u32 {
+    return slot * params.slot_words + ring / 4u;
+}
+
+fn ring_byte(word: u32, ring: u32) -> u32 {
+    return (word >> (8u * (ring % 4u))) & 0xFFu;
 }
 
 fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
-    var a = despeckled_ring(s.slots & 0xFFFFu, ring);
-    var b = despeckled_ring(s.slots >> 16u, ring);
+    // The even sweep's ring and the odd sweep's, each from its window (`Sector::slots`).
+    let e = ring_word(s.slots & 0x7FFFu, ring);
+    let o = ring_word((s.slots >> 16u) & 0x7FFFu, ring);
+    let even = ring_byte(despeckled_even[e / 4u][e % 4u], ring);
+    let odd = ring_byte(despeckled_odd[o / 4u][o % 4u], ring);
+    var a = select(even, odd, (s.slots & 0x8000u) != 0u);
+    var b = select(even, odd, (s.slots >> 31u) != 0u);
     // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
     // reach no ring).
     let has_a = ring < (s.rings & 0xFFFFu);

@@ -23,28 +23,42 @@ pub fn ground_words(params: &Params) -> usize {
     if params.motion == MOTION_TRUE_TRAILS { (params.size as usize).pow(2) } else { 1 }
 }
 
-/// Consecutive slots of the despeckled ring that the GPU's uniform window holds: a group's
-/// sectors read no others (the CPU twin, whose window is the rest of the ring, any).
+/// Consecutive slots of the despeckled ring that the GPU's two uniform windows hold, from a
+/// group's first slot: a group's sectors read no others (the CPU twin, whose windows are the rest
+/// of the ring, any).
 pub fn window_slots(params: &Params) -> u32 {
-    DESPECKLED_WINDOW_WORDS / params.slot_words
+    2 * (DESPECKLED_WINDOW_WORDS / params.slot_words)
 }
 
-/// Words of the despeckled ring of a display whose planner has `ring_capacity` slots: those,
-/// the copy of slot 0 after them (`Planner::push_job`), and a window's worth more, so that the window
-/// of a group starting at any slot stays inside the buffer.
+/// Words of each half of the despeckled ring of a display whose planner has `ring_capacity`
+/// slots: the even slots in the first half, the odd in the second (`despeckled_slot`), among
+/// them the copy of slot 0 after the last (`Planner::push_job`), and a window's worth more, so
+/// that a group's window from any slot stays inside its half. A sector's two sweeps are
+/// consecutive slots, one even and one odd, so a pixel reads each from its own window, and
+/// a group spans twice the slots one 64 KiB window holds (docs/BENCHMARKS.md).
+pub fn despeckled_half_words(slot_words: u32, ring_capacity: u32) -> u32 {
+    (ring_capacity + 2) / 2 * slot_words + DESPECKLED_WINDOW_WORDS
+}
+
+/// Words of the despeckled ring: its two halves.
 pub fn despeckled_words(params: &Params, ring_capacity: u32) -> usize {
-    ((ring_capacity + 1) * params.slot_words + DESPECKLED_WINDOW_WORDS) as usize
+    2 * despeckled_half_words(params.slot_words, ring_capacity) as usize
+}
+
+/// The word where despeckled slot `slot`'s rings begin: its place among the even or the odd
+/// slots (`Params::odd_slots`). despeckle.wgsl's `despeckled_slot`.
+pub fn despeckled_slot(params: &Params, slot: u32) -> u32 {
+    (slot & 1) * params.odd_slots + (slot >> 1) * params.slot_words
 }
 
 /// The despeckled ring's slots `0 .. ring_capacity` from its words: `rings` bytes a slot, a
 /// ring a byte (0 past the sweep's samples).
 pub fn despeckled_rings(params: &Params, ring_capacity: u32, words: &[u32]) -> Vec<u8> {
-    let stride = params.slot_words as usize;
-    words
-        .chunks(stride)
-        .take(ring_capacity as usize)
-        .flat_map(|slot| slot.iter().flat_map(|w| w.to_le_bytes()).take(params.rings as usize))
-        .collect()
+    let slot = |k: u32| {
+        let from = despeckled_slot(params, k) as usize;
+        &words[from..from + params.slot_words as usize]
+    };
+    (0..ring_capacity).flat_map(|k| slot(k).iter().flat_map(|w| w.to_le_bytes()).take(params.rings as usize)).collect()
 }
 
 /// Per-pipeline constants (uniform).
@@ -85,6 +99,8 @@ pub struct Params {
     pub prev_ground_y: i32,
     /// u32 words of a despeckled slot (`slot_words`): its rings a byte each, four to a word.
     pub slot_words: u32,
+    /// The word of the despeckled ring where its odd slots begin (`despeckled_half_words`).
+    pub odd_slots: u32,
 }
 
 /// One sweep to despeckle: where its rings go, and where it and its azimuth neighbours sit in
@@ -217,8 +233,10 @@ pub struct Sector {
     /// round(2¹⁶ / N) in bits 0–16 (interpolated sweep i weighs a by i·weight / 2¹⁶), and
     /// log2 δ in bits 24–31 (`weight_shift`).
     pub weight_shift: u32,
-    /// The despeckled slots of a (bits 0–15) and b (bits 16–31), each counted from the
-    /// group's `first_slot` (`pair`).
+    /// The despeckled slots of the sweeps a and b in the group's two windows (`window_pair`),
+    /// slots counted from the group's first: the even one's place in the even window in bits
+    /// 0–14, the odd one's in the odd window in bits 16–30; bit 15 set where a is the odd one,
+    /// bit 31 where b is.
     pub slots: u32,
     /// The rings of a's (bits 0–15) and b's (bits 16–31) sweeps that their samples reach:
     /// beyond, that sweep has no data (the other's is drawn, or none where neither reaches).
@@ -227,11 +245,21 @@ pub struct Sector {
     pub _pad: u32,
 }
 
-/// Two 16-bit fields in a word, `low` in bits 0–15 (`Sector::slots`, `Sector::rings`): slots
-/// are below `PpiConfig::max_batch` + 5 and rings at most half a raster's side, both far
-/// below 2¹⁶.
+/// Two 16-bit fields in a word, `low` in bits 0–15 (`Sector::rings`): rings are at most half a
+/// raster's side, far below 2¹⁶.
 pub fn pair(low: u32, high: u32) -> u32 {
     low | (high << 16)
+}
+
+/// `Sector::slots` of sweeps a and b in slots `a` and `b` counted from the group's first slot:
+/// the even window holds every other slot from that one (the same half of the ring, as
+/// `despeckled_slot` places them), the odd window every other from the next. Slots are below
+/// `PpiConfig::max_batch` + 6, so half of one fits 15 bits. a follows b, so one is even and
+/// one odd, or they are one sweep.
+pub fn window_pair(a: u32, b: u32) -> u32 {
+    let even = if a & 1 == 0 { a >> 1 } else { b >> 1 };
+    let odd = if a & 1 == 1 { a >> 1 } else { b >> 1 };
+    even | (odd << 16) | ((a & 1) << 15) | ((b & 1) << 31)
 }
 
 /// `Sector::weight_shift` of N divisions and a step δ = 2^shift.
@@ -274,8 +302,8 @@ pub struct Group {
     pub first_lut: u32,
     pub lut_bins: u32,
     pub lut_shift: u32,
-    /// The group's window of the despeckled ring starts at this slot: it holds the slots
-    /// `first_slot` .. + `DESPECKLED_WINDOW_WORDS` / `slot_words`, those of all its sectors.
+    /// The group's windows of the despeckled ring start at this slot and the next: they
+    /// hold the slots `first_slot` .. + `window_slots`, those of all its sectors.
     pub first_slot: u32,
 }
 

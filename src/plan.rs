@@ -27,7 +27,7 @@ use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
 use crate::cpu::despeckle::{ring_samples, rings_reached};
 use crate::layout::{
     DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, Sector, TileWork, WINDOW_STEP,
-    pair, raw_slot_words, raw_window_slots, weight_shift,
+    pair, raw_slot_words, raw_window_slots, weight_shift, window_pair,
 };
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
@@ -155,10 +155,19 @@ impl BatchPlan {
         self.uploads.is_empty() && self.jobs.is_empty() && self.sectors.is_empty()
     }
 
-    fn push_sector(&mut self, mut sector: Sector, table: &PixelTable, marks: &mut Marks, ring: SlotRing) {
+    /// Adds a sector whose sweeps a and b are in ring slots `slots` (a, b), in the open group
+    /// or a new one.
+    fn push_sector(
+        &mut self,
+        mut sector: Sector,
+        slots: (u32, u32),
+        table: &PixelTable,
+        marks: &mut Marks,
+        ring: SlotRing,
+    ) {
         // The sweeps' slots as a window holds them: slot 0 after the ring's last is its copy.
-        let b = sector.slots >> 16;
-        let a = onward(sector.slots & 0xFFFF, b, ring.capacity);
+        let b = slots.1;
+        let a = onward(slots.0, b, ring.capacity);
         let new_group = self.groups.last().is_none_or(|g| {
             let group = &self.sectors[g.first_sector as usize..];
             g.sector_count == GROUP_SECTORS
@@ -178,7 +187,7 @@ impl BatchPlan {
             marks.next(table.tiles() as usize);
         }
         let first_slot = self.groups.last().expect("a group was just ensured").first_slot;
-        sector.slots = pair(a - first_slot, b - first_slot);
+        sector.slots = window_pair(a - first_slot, b - first_slot);
         self.sectors.push(sector);
         let before = self.tiles.len();
         table.tiles_meeting(sector.start.wrapping_add(1), sector.reach, &mut marks.seen, marks.stamp, &mut self.tiles);
@@ -569,7 +578,13 @@ impl Planner {
         // Each sector starts at its β: `from` for a's own, b's azimuth for the others.
         let mut push = |plan: &mut BatchPlan, arc: Option<(u32, u32)>, data, span, divisions, b: &Placed| {
             if let Some((from, reach)) = arc {
-                plan.push_sector(sector(from, reach, data, span, shift, divisions, &a, b), table, marks, ring);
+                plan.push_sector(
+                    sector(from, reach, data, span, shift, divisions, &a, b),
+                    (a.slot, b.slot),
+                    table,
+                    marks,
+                    ring,
+                );
             }
         };
         let from = a.display.wrapping_sub(delta);
@@ -621,7 +636,7 @@ fn sector(from: u32, reach: u32, data: bool, span: u32, shift: u32, divisions: u
         nearer_a: ((divisions - 1) << shift).wrapping_add(span),
         divisions,
         weight_shift: weight_shift(divisions, shift),
-        slots: pair(a.slot, b.slot),
+        slots: 0,
         rings,
         _pad: 0,
     }
@@ -698,7 +713,7 @@ mod tests {
                         _ => u32::MAX,
                     };
                     let s = Sector { start: at, reach: width - 1, ..Sector::zeroed() };
-                    plan.push_sector(s, &table, &mut marks, SlotRing { capacity: 4, window: 2 });
+                    plan.push_sector(s, (0, 0), &table, &mut marks, SlotRing { capacity: 4, window: 2 });
                     at = at.wrapping_add(width).wrapping_add((next() % 3 * 5000) as u32);
                 }
                 plan.finish();

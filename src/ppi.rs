@@ -47,6 +47,7 @@ pub struct Ppi {
 
 /// The shader constants for a configuration.
 pub(crate) fn params(config: &PpiConfig) -> Params {
+    let slot_words = crate::layout::slot_words(config.size / 2);
     Params {
         samples: config.samples,
         sweep_words: crate::layout::raw_slot_words(config.samples),
@@ -57,7 +58,8 @@ pub(crate) fn params(config: &PpiConfig) -> Params {
         n1: config.despeckle.n1,
         n2: config.despeckle.n2,
         rings: config.size / 2,
-        slot_words: crate::layout::slot_words(config.size / 2),
+        slot_words,
+        odd_slots: crate::layout::despeckled_half_words(slot_words, Planner::ring_capacity(config)),
         trails: config.trails_code(),
         motion: config.motion.code(),
         // Own ship at the centre until `Ppi::set_motion` moves it.

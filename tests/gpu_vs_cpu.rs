@@ -12,15 +12,18 @@ use common::{check_gpu_against_snapshot, check_snapshot, gpu, repo};
 use radar_ppi::gpu::GpuContext;
 use radar_ppi::{Interpolation, Motion, Orientation, PaletteKind, Ppi, PpiConfig, Scenario, Simulator};
 
-/// Renders `rotations` of a scenario on a fresh display, the circle closed by one more sweep.
-fn render(mut ppi: Ppi, scenario: &Scenario, rotations: u64) -> Ppi {
+/// Uneven batch sizes on purpose: batching must not change the picture.
+const PUSHES: [u64; 3] = [97, 256, 13];
+
+/// Renders `rotations` of a scenario on a fresh display, the circle closed by one more sweep,
+/// pushed `pushes[0]`, `pushes[1]`, … sweeps at a time, round and round.
+fn render(mut ppi: Ppi, scenario: &Scenario, rotations: u64, pushes: &[u64]) -> Ppi {
     let mut sim = Simulator::new(scenario.clone());
     let n = rotations * sim.sweeps_per_rotation() + 1;
-    // Uneven batch sizes on purpose: batching must not change the picture.
     let mut left = n;
     let mut k = 0;
     while left > 0 {
-        let take = left.min([97, 256, 13][k % 3]);
+        let take = left.min(pushes[k % pushes.len()]);
         ppi.push(&sim.take(take));
         left -= take;
         k += 1;
@@ -39,8 +42,12 @@ fn config(s: &Scenario, size: u32) -> PpiConfig {
 
 /// Renders on both backends and asserts every stage's output is identical.
 fn compare(ctx: &GpuContext, s: &Scenario, config: PpiConfig, rotations: u64) -> (Ppi, Ppi) {
-    let cpu = render(Ppi::new_cpu(config.clone()).unwrap(), s, rotations);
-    let gpu = render(Ppi::new_gpu(config, ctx).unwrap(), s, rotations);
+    compare_pushed(ctx, s, config, rotations, &PUSHES)
+}
+
+fn compare_pushed(ctx: &GpuContext, s: &Scenario, config: PpiConfig, rotations: u64, pushes: &[u64]) -> (Ppi, Ppi) {
+    let cpu = render(Ppi::new_cpu(config.clone()).unwrap(), s, rotations, pushes);
+    let gpu = render(Ppi::new_gpu(config, ctx).unwrap(), s, rotations, pushes);
     assert_eq!(gpu.counters(), cpu.counters());
     let (dg, dc) = (gpu.despeckled().unwrap(), cpu.despeckled().unwrap());
     assert_eq!(dg.len(), dc.len());
@@ -88,6 +95,20 @@ fn stages_agree_along_azimuth_despeckle_and_heading_jumps() {
     c.max_gap_deg = 10.0;
     let (cpu, _) = compare(&ctx, &s, c, 2);
     assert!(cpu.counters().gaps_no_data >= 1 && cpu.counters().backward_swings >= 1, "{}", cpu.counters().summary());
+}
+
+/// A GPU group reads its sectors' sweeps through two 64 KiB windows of the despeckled ring, its
+/// even slots and its odd, 512 slots at 256 px: batches of 700 sweeps in a ring of 1 028 slots
+/// cut groups there, each from the even slot before an odd one, and where the ring wraps. The
+/// CPU twin's groups are never cut, so a window bound a slot off shows.
+#[test]
+fn stages_agree_where_groups_are_cut_at_the_despeckled_windows() {
+    let Some(ctx) = gpu() else { return };
+    let s = scenario("harbour");
+    let mut c = config(&s, 256);
+    c.max_batch = 1024;
+    c.despeckle.along_azimuth = true;
+    compare_pushed(&ctx, &s, c, 2, &[700]);
 }
 
 /// The despeckle window and mode are the shader's pipeline constants: displays of different
@@ -160,17 +181,17 @@ fn palette_switch_recolours_the_same_on_both() {
     let fresh = {
         let mut c = config(&s, 128);
         c.palette = PaletteKind::Night;
-        render(Ppi::new_cpu(c).unwrap(), &s, 1)
+        render(Ppi::new_cpu(c).unwrap(), &s, 1, &PUSHES)
     };
     assert_eq!(cpu.image().unwrap(), fresh.image().unwrap(), "recolouring equals rendering in that palette");
 }
 
 /// The golden images: CPU reference, and the GPU must produce the same bytes.
 fn golden(name: &str, s: &Scenario, config: PpiConfig, rotations: u64) {
-    let cpu = render(Ppi::new_cpu(config.clone()).unwrap(), s, rotations);
+    let cpu = render(Ppi::new_cpu(config.clone()).unwrap(), s, rotations, &PUSHES);
     check_snapshot(name, &cpu.image().unwrap());
     if let Some(ctx) = gpu() {
-        let gpu = render(Ppi::new_gpu(config, &ctx).unwrap(), s, rotations);
+        let gpu = render(Ppi::new_gpu(config, &ctx).unwrap(), s, rotations, &PUSHES);
         check_gpu_against_snapshot(name, &gpu.image().unwrap());
     }
 }
@@ -221,7 +242,7 @@ fn golden_linear_vs_hold() {
         let mut c = config(&s, 160);
         c.interpolation = interp;
         golden(name, &s, c.clone(), 1);
-        images.push(render(Ppi::new_cpu(c).unwrap(), &s, 1).image().unwrap());
+        images.push(render(Ppi::new_cpu(c).unwrap(), &s, 1, &PUSHES).image().unwrap());
     }
     let differing = images[0].pixels().zip(images[1].pixels()).filter(|(a, b)| a != b).count();
     assert!(differing > 1000, "linear and hold differ in only {differing} pixels");

@@ -4,7 +4,7 @@
 
 use super::words::{Words, dispatch};
 use crate::config::DespeckleConfig;
-use crate::layout::{DespeckleJob, NO_SLOT, Params};
+use crate::layout::{DespeckleJob, NO_SLOT, Params, despeckled_slot};
 use crate::plan::pack_samples;
 
 pub(crate) const DESPECKLE_OFF: u32 = 0;
@@ -157,7 +157,7 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
                     word |= resampled(params, raw, job, ring, first) << (8 * k);
                 }
             }
-            despeckled.set((job.slot * params.slot_words + w) as usize, word);
+            despeckled.set((despeckled_slot(params, job.slot) + w) as usize, word);
         }
     });
 }

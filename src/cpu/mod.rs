@@ -66,13 +66,19 @@ impl CpuBackend {
                 &plan.tiles[group.first_tile as usize..],
                 &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
                 table,
-                &self.despeckled.window((group.first_slot * self.params.slot_words) as usize),
+                &self.windows(group.first_slot),
                 &self.raster,
                 &self.ground,
                 &self.palette,
                 &self.image,
             );
         }
+    }
+
+    /// The despeckled ring's windows of a group from `first_slot`, as the GPU binds them.
+    fn windows(&self, first_slot: u32) -> scan_convert::Windows<'_> {
+        let at = |slot| self.despeckled.window(crate::layout::despeckled_slot(&self.params, slot) as usize);
+        scan_convert::Windows { even: at(first_slot), odd: at(first_slot + 1) }
     }
 
     /// Own ship moved (the params' offsets changed): the motion pass.

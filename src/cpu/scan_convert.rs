@@ -17,18 +17,34 @@ const PARALLEL_TILES: u32 = 1024;
 pub(crate) const INTERP_HOLD: u32 = 1;
 pub(crate) const INTERP_AVERAGE: u32 = 2;
 
-// Ring `ring` of the window's slot `slot`: a byte of its word.
+/// A group's two windows of the despeckled ring, the shader's bindings 5 and 11: every other
+/// slot from its first slot (its even slots, counted from there), and every other from the next.
+pub struct Windows<'a> {
+    pub even: Window<'a>,
+    pub odd: Window<'a>,
+}
+
+// The word of ring `ring` of a window's slot `slot`, and the ring's byte of it.
 #[inline(always)]
-fn despeckled_ring(params: &Params, window: &Window, slot: u32, ring: u32) -> u32 {
-    let w = slot * params.slot_words + ring / 4;
-    (window.get(w as usize) >> (8 * (ring % 4))) & 0xFF
+fn ring_word(params: &Params, slot: u32, ring: u32) -> u32 {
+    slot * params.slot_words + ring / 4
+}
+
+#[inline(always)]
+fn ring_byte(word: u32, ring: u32) -> u32 {
+    (word >> (8 * (ring % 4))) & 0xFF
 }
 
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
 #[inline(always)] // in the pixel loop, as `sector_of` says
-fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Window) -> u32 {
-    let mut a = despeckled_ring(params, despeckled, s.slots & 0xFFFF, ring);
-    let mut b = despeckled_ring(params, despeckled, s.slots >> 16, ring);
+fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Windows) -> u32 {
+    // The even sweep's ring and the odd sweep's, each from its window (`Sector::slots`).
+    let e = ring_word(params, s.slots & 0x7FFF, ring);
+    let o = ring_word(params, (s.slots >> 16) & 0x7FFF, ring);
+    let even = ring_byte(despeckled.even.get(e as usize), ring);
+    let odd = ring_byte(despeckled.odd.get(o as usize), ring);
+    let mut a = if s.slots & 0x8000 != 0 { odd } else { even };
+    let mut b = if s.slots >> 31 != 0 { odd } else { even };
     // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
     // reach no ring).
     let has_a = ring < (s.rings & 0xFFFF);
@@ -146,7 +162,7 @@ pub fn scan_convert(
     tiles: &[TileWork],
     lut: &[u32],
     table: &PixelTable,
-    despeckled: &Window,
+    despeckled: &Windows,
     raster: &Words,
     ground: &Words,
     palette: &[u32],

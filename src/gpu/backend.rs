@@ -14,7 +14,7 @@ use super::readback;
 use super::shaders::create_module;
 use crate::layout::{
     DESPECKLE_JOBS, DESPECKLED_WINDOW_WORDS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS,
-    PALETTE_VEC4S, Params, RAW_WINDOW_WORDS, Sector, TileWork, WORKGROUP,
+    PALETTE_VEC4S, Params, RAW_WINDOW_WORDS, Sector, TileWork, WORKGROUP, despeckled_slot,
 };
 use crate::plan::{BatchPlan, JobGroup, Planner};
 use crate::raster::PixelTable;
@@ -370,6 +370,7 @@ impl GpuBackend {
                     layout_entry(8, uniform(false)),
                     layout_entry(9, image_binding()),
                     layout_entry(10, uniform(true)),
+                    layout_entry(11, uniform(true)),
                 ],
                 vec![
                     params_buf.as_entire_binding(),
@@ -383,6 +384,7 @@ impl GpuBackend {
                     palette_buf.as_entire_binding(),
                     wgpu::BindingResource::TextureView(&view),
                     window(&luts, LUT_BINS as usize * 4),
+                    window(&despeckled, DESPECKLED_WINDOW_WORDS as usize * 4),
                 ],
             )
         });
@@ -540,8 +542,11 @@ impl GpuBackend {
                     (i as u64 * self.group_stride) as u32,
                     g.first_sector * size_of::<Sector>() as u32,
                     g.first_tile * size_of::<TileWork>() as u32,
-                    g.first_slot * self.params.slot_words * 4,
+                    // The group's windows of the despeckled ring: from its first slot, and (binding
+                    // 11, after the lookup table) from the next.
+                    despeckled_slot(&self.params, g.first_slot) * 4,
                     g.first_lut * 4,
+                    despeckled_slot(&self.params, g.first_slot + 1) * 4,
                 ];
                 if g.tile_count == 0 {
                     continue;

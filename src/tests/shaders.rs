@@ -63,7 +63,8 @@ fn shared_structs_match_naga_layout() {
             ground_y,
             prev_ground_x,
             prev_ground_y,
-            slot_words
+            slot_words,
+            odd_slots
         ]
     );
     check_layout!("despeckle", DespeckleJob, [slot, raw_slot, raw_prev, raw_next, scale, samples, raw_base, _pad]);
