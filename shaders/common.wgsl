@@ -86,9 +86,12 @@ struct Sector {
     divisions: u32,
     // round(2^16 / N) in bits 0–16, log2 δ in bits 24–31.
     weight_shift: u32,
-    // Despeckled slots from the group's first_slot, and the rings each sweep's samples reach
-    // (none for a gap in the data): a's in bits 0–15, b's in bits 16–31.
+    // The sweeps' despeckled slots in the group's two windows (layout::window_pair): the even
+    // one's in bits 0–14, the odd one's in bits 16–30, bit 15 set where a is the odd one, bit 31
+    // where b is.
     slots: u32,
+    // The rings each sweep's samples reach (none for a gap in the data): a's in bits 0–15, b's
+    // in bits 16–31.
     rings: u32,
     _pad: u32,
 }

@@ -169,7 +169,7 @@ fn despeckled_slot(slot: u32) -> u32 {
 
 // Four rings a thread, one word of the despeckled slot: scan_convert reads the ring as a uniform
 // window, which holds four times the slots packed, and a thread stores a word, not four. A
-// ring past the sweep's samples is 0 (the sector's rings_a, rings_b say where they end).
+// ring past the sweep's samples is 0 (the sector's `rings` say where they end).
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= params.slot_words {
