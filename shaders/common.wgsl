@@ -82,18 +82,18 @@ struct DespeckleJob {
 struct Sector {
     start: u32,
     reach: u32,
-    nearer_a: u32,
-    divisions: u32,
-    // round(2^16 / N) in bits 0–16, log2 δ in bits 24–31.
-    weight_shift: u32,
+    // N in bits 0–14, round(2^16 / N) in bits 15–31.
+    divisions_weight: u32,
     // The sweeps' despeckled slots in the group's two windows (layout::window_pair): the even
     // one's in bits 0–14, the odd one's in bits 16–30, bit 15 set where a is the odd one, bit 31
     // where b is.
     slots: u32,
-    // The rings each sweep's samples reach (none for a gap in the data): a's in bits 0–15, b's
-    // in bits 16–31.
-    rings: u32,
-    _pad: u32,
+    // The rings each sweep's samples reach (none for a gap in the data), a's in bits 0–11 and
+    // b's in bits 12–23, and log2 δ in bits 24–31.
+    rings_shift: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct TileWork {

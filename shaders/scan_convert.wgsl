@@ -91,8 +91,8 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     var b = select(even, odd, (s.slots >> 31u) != 0u);
     // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
     // reach no ring).
-    let has_a = ring < (s.rings & 0xFFFFu);
-    let has_b = ring < (s.rings >> 16u);
+    let has_a = ring < (s.rings_shift & 0xFFFu);
+    let has_b = ring < ((s.rings_shift >> 12u) & 0xFFFu);
     if !has_a && !has_b {
         return 0u;
     }
@@ -104,15 +104,16 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     }
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle - s.start;
-    let weight = s.weight_shift & 0x1FFFFu;
-    let shift = s.weight_shift >> 24u;
-    // δ is a power of two: i = round(d / δ) by shifts.
-    var i = s.divisions;
-    if 2u * d < s.nearer_a {
+    let n = s.divisions_weight & 0x7FFFu;
+    let weight = s.divisions_weight >> 15u;
+    let shift = s.rings_shift >> 24u;
+    // δ is a power of two: i = round(d / δ) by shifts. Past halfway from the last interpolated
+    // sweep, β + (N−1)·δ, to α = β + reach + 1, the pixel takes a (i = N).
+    var i = n;
+    if 2u * d < ((n - 1u) << shift) + s.reach + 1u {
         i = (d >> shift) + ((d >> (shift - 1u)) & 1u);
-        i = min(i, s.divisions - 1u);
+        i = min(i, n - 1u);
     }
-    let n = s.divisions;
     var v: u32;
     switch SCAN_INTERP {
         case INTERP_HOLD: {

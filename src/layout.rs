@@ -213,11 +213,11 @@ pub const WINDOW_STEP: usize = 16;
 /// (`start`, `start` + `reach` + 1].
 ///
 /// Drawn sweeps stand at β, β+δ, …, β+(N−1)δ and α = β + span, where β is the arc's start (the
-/// planner starts every sector at its earlier real sweep b) and δ = 2^shift; a pixel takes the
-/// nearest one, i, and its data comes from the sweeps in slot b (i = 0) and slot a (i = N) as
-/// the interpolation mode says. Eight words, two fields to a word where both fit: each word a
-/// shader thread reads from the sector costs lavapipe about 1 ms a 2048² rotation
-/// (docs/BENCHMARKS.md), and a pixel reads seven where it read twelve.
+/// planner starts every sector at its earlier real sweep b), span = reach + 1 (the arc ends at
+/// α) and δ = 2^shift; a pixel takes the nearest one, i, and its data comes from the sweeps in
+/// slot b (i = 0) and slot a (i = N) as the interpolation mode says. Five words read, fields
+/// shared where they fit: each word a shader thread reads from the sector costs lavapipe about
+/// 1 ms a 2048² rotation (docs/BENCHMARKS.md), and a pixel read twelve.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct Sector {
@@ -225,30 +225,36 @@ pub struct Sector {
     pub start: u32,
     /// The arc's width less one unit, so a whole turn (2³²) fits.
     pub reach: u32,
-    /// (N−1)·δ + span, wrapping: a pixel whose 2·(angle − β) is at least this is nearer α
-    /// than any interpolated sweep, and takes a.
-    pub nearer_a: u32,
-    /// N: the number of divisions between the two real sweeps (N − 1 interpolated sweeps).
-    pub divisions: u32,
-    /// round(2¹⁶ / N) in bits 0–16 (interpolated sweep i weighs a by i·weight / 2¹⁶), and
-    /// log2 δ in bits 24–31 (`weight_shift`).
-    pub weight_shift: u32,
+    /// N, the number of divisions between the two real sweeps (N − 1 interpolated sweeps), in
+    /// bits 0–14, and round(2¹⁶ / N) in bits 15–31: interpolated sweep i weighs a by
+    /// i·weight / 2¹⁶ (`divisions_weight`).
+    pub divisions_weight: u32,
     /// The despeckled slots of the sweeps a and b in the group's two windows (`window_pair`),
     /// slots counted from the group's first: the even one's place in the even window in bits
     /// 0–14, the odd one's in the odd window in bits 16–30; bit 15 set where a is the odd one,
     /// bit 31 where b is.
     pub slots: u32,
-    /// The rings of a's (bits 0–15) and b's (bits 16–31) sweeps that their samples reach:
-    /// beyond, that sweep has no data (the other's is drawn, or none where neither reaches).
-    /// Both 0 for a gap in the data, a sector drawn as no data.
-    pub rings: u32,
-    pub _pad: u32,
+    /// The rings of a's (bits 0–11) and b's (bits 12–23) sweeps that their samples reach, and
+    /// log2 δ in bits 24–31 (`rings_shift`): beyond its rings a sweep has no data (the other's
+    /// is drawn, or none where neither reaches). No rings for a gap in the data, a sector
+    /// drawn as no data.
+    pub rings_shift: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
-/// Two 16-bit fields in a word, `low` in bits 0–15 (`Sector::rings`): rings are at most half a
-/// raster's side, far below 2¹⁶.
-pub fn pair(low: u32, high: u32) -> u32 {
-    low | (high << 16)
+/// `Sector::divisions_weight` of N divisions. N < 2¹⁴: a sector spans less than 180°
+/// (`PpiConfig::max_gap_deg`), and δ is at least 2¹⁸ (a pixel of arc at 4096 px,
+/// `the_packed_sector_fields_hold_their_largest_values`).
+pub fn divisions_weight(divisions: u32) -> u32 {
+    divisions | (((65536 + divisions / 2) / divisions) << 15)
+}
+
+/// `Sector::rings_shift` of the rings a's and b's sweeps reach (at most half a raster's side,
+/// 2048 < 2¹²) and log2 δ.
+pub fn rings_shift(rings_a: u32, rings_b: u32, shift: u32) -> u32 {
+    rings_a | (rings_b << 12) | (shift << 24)
 }
 
 /// `Sector::slots` of sweeps a and b in slots `a` and `b` counted from the group's first slot:
@@ -260,11 +266,6 @@ pub fn window_pair(a: u32, b: u32) -> u32 {
     let even = if a & 1 == 0 { a >> 1 } else { b >> 1 };
     let odd = if a & 1 == 1 { a >> 1 } else { b >> 1 };
     even | (odd << 16) | ((a & 1) << 15) | ((b & 1) << 31)
-}
-
-/// `Sector::weight_shift` of N divisions and a step δ = 2^shift.
-pub fn weight_shift(divisions: u32, shift: u32) -> u32 {
-    ((65536 + divisions / 2) / divisions) | (shift << 24)
 }
 
 impl Sector {
@@ -356,6 +357,29 @@ pub struct Autocorrelation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::PpiConfig;
+    use crate::raster::RasterGeometry;
+
+    /// The packed sector fields hold their largest values: N for a sector of 180° (wider than
+    /// any `max_gap_deg` lets be interpolated) at the finest δ (the largest raster a display
+    /// may have), and the rings of that raster.
+    #[test]
+    fn the_packed_sector_fields_hold_their_largest_values() {
+        let mut config = PpiConfig::new(4096, 1000.0, 1024);
+        config.max_gap_deg = 179.9;
+        assert!(config.validate().is_ok());
+        assert!(PpiConfig { size: 4097, ..config.clone() }.validate().is_err(), "4096 px is the largest");
+        assert!(PpiConfig { max_gap_deg: 180.0, ..config.clone() }.validate().is_err(), "gaps are below 180°");
+        let shift = RasterGeometry { size: config.size, display_range_m: 1000.0 }.delta_shift();
+        let most = (1u32 << 31).div_ceil(1 << shift);
+        for n in [1, 2, 3, most] {
+            let w = divisions_weight(n);
+            assert_eq!((w & 0x7FFF, w >> 15), (n, (65536 + n / 2) / n), "N = {n}");
+        }
+        let rings = config.size / 2;
+        let r = rings_shift(rings, rings - 1, shift);
+        assert_eq!((r & 0xFFF, (r >> 12) & 0xFFF, r >> 24), (rings, rings - 1, shift));
+    }
 
     /// The raw window holds 64 slots of the bench's 1024-sample sweeps, and a sweep and both its
     /// neighbours up to 21 760 samples (slots padded to 5 440 words), not one sample more.

@@ -27,7 +27,7 @@ use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
 use crate::cpu::despeckle::{ring_samples, rings_reached};
 use crate::layout::{
     DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, Sector, TileWork, WINDOW_STEP,
-    pair, raw_slot_words, raw_window_slots, weight_shift, window_pair,
+    divisions_weight, raw_slot_words, raw_window_slots, rings_shift, window_pair,
 };
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
@@ -575,22 +575,18 @@ impl Planner {
         let (delta, shift) = (self.delta, self.shift);
         let marks = &mut self.marks;
         let ring = SlotRing { capacity: self.capacity, window: self.window_slots };
-        // Each sector starts at its β: `from` for a's own, b's azimuth for the others.
-        let mut push = |plan: &mut BatchPlan, arc: Option<(u32, u32)>, data, span, divisions, b: &Placed| {
+        // Each sector starts at its β (`from` for a's own, b's azimuth for the others) and ends
+        // at α, its span reach + 1.
+        let mut push = |plan: &mut BatchPlan, arc: Option<(u32, u32)>, data, divisions, b: &Placed| {
             if let Some((from, reach)) = arc {
-                plan.push_sector(
-                    sector(from, reach, data, span, shift, divisions, &a, b),
-                    (a.slot, b.slot),
-                    table,
-                    marks,
-                    ring,
-                );
+                let s = sector(from, reach, data, shift, divisions, &a, b);
+                plan.push_sector(s, (a.slot, b.slot), table, marks, ring);
             }
         };
         let from = a.display.wrapping_sub(delta);
         let own = arc(from, a.display);
         match self.drawn {
-            None => push(plan, own, true, delta, 1, &a),
+            None => push(plan, own, true, 1, &a),
             Some(b) => {
                 let forward = wrap180(a.antenna_deg - b.antenna_deg) + wrap180(a.heading_deg - b.heading_deg);
                 let span = a.display.wrapping_sub(b.display);
@@ -598,15 +594,15 @@ impl Planner {
                     if forward < 0.0 {
                         self.counters.backward_swings += 1;
                     }
-                    push(plan, own, true, delta, 1, &a);
+                    push(plan, own, true, 1, &a);
                 } else if forward > self.config.max_gap_deg as f64 {
                     self.counters.gaps_no_data += 1;
                     let gap = if forward >= 360.0 { Some((b.display, u32::MAX)) } else { arc(b.display, from) };
-                    push(plan, gap, false, span, 1, &b);
-                    push(plan, own, true, delta, 1, &a);
+                    push(plan, gap, false, 1, &b);
+                    push(plan, own, true, 1, &a);
                 } else {
                     let divisions = span.div_ceil(delta);
-                    push(plan, arc(b.display, a.display), true, span, divisions, &b);
+                    push(plan, arc(b.display, a.display), true, divisions, &b);
                 }
             }
         }
@@ -627,18 +623,14 @@ fn arc(from: u32, to: u32) -> Option<(u32, u32)> {
 
 /// The sector (from, from + reach + 1] between real sweeps b and a, at β = `from`; drawn as no
 /// data (its sweeps reaching no ring) where `data` is false.
-#[allow(clippy::too_many_arguments)]
-fn sector(from: u32, reach: u32, data: bool, span: u32, shift: u32, divisions: u32, a: &Placed, b: &Placed) -> Sector {
-    let rings = if data { pair(a.rings, b.rings) } else { 0 };
+fn sector(from: u32, reach: u32, data: bool, shift: u32, divisions: u32, a: &Placed, b: &Placed) -> Sector {
+    let (rings_a, rings_b) = if data { (a.rings, b.rings) } else { (0, 0) };
     Sector {
         start: from,
         reach,
-        nearer_a: ((divisions - 1) << shift).wrapping_add(span),
-        divisions,
-        weight_shift: weight_shift(divisions, shift),
-        slots: 0,
-        rings,
-        _pad: 0,
+        divisions_weight: divisions_weight(divisions),
+        rings_shift: rings_shift(rings_a, rings_b, shift),
+        ..Sector::zeroed()
     }
 }
 

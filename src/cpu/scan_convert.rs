@@ -47,8 +47,8 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
     let mut b = if s.slots >> 31 != 0 { odd } else { even };
     // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
     // reach no ring).
-    let has_a = ring < (s.rings & 0xFFFF);
-    let has_b = ring < (s.rings >> 16);
+    let has_a = ring < (s.rings_shift & 0xFFF);
+    let has_b = ring < ((s.rings_shift >> 12) & 0xFFF);
     if !has_a && !has_b {
         return 0;
     }
@@ -60,15 +60,16 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
     }
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle.wrapping_sub(s.start);
-    let weight = s.weight_shift & 0x1FFFF;
-    let shift = s.weight_shift >> 24;
-    // δ is a power of two: i = round(d / δ) by shifts.
-    let mut i = s.divisions;
-    if 2 * d < s.nearer_a {
+    let n = s.divisions_weight & 0x7FFF;
+    let weight = s.divisions_weight >> 15;
+    let shift = s.rings_shift >> 24;
+    // δ is a power of two: i = round(d / δ) by shifts. Past halfway from the last interpolated
+    // sweep, β + (N−1)·δ, to α = β + reach + 1, the pixel takes a (i = N).
+    let mut i = n;
+    if 2 * d < ((n - 1) << shift).wrapping_add(s.reach).wrapping_add(1) {
         i = (d >> shift) + ((d >> (shift - 1)) & 1);
-        i = i.min(s.divisions - 1);
+        i = i.min(n - 1);
     }
-    let n = s.divisions;
     // The GPU's pipeline constant SCAN_INTERP.
     let v = match params.interp {
         INTERP_HOLD => {

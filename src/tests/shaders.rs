@@ -68,7 +68,7 @@ fn shared_structs_match_naga_layout() {
         ]
     );
     check_layout!("despeckle", DespeckleJob, [slot, raw_slot, raw_prev, raw_next, scale, samples, raw_base, _pad]);
-    check_layout!("scan_convert", Sector, [start, reach, nearer_a, divisions, weight_shift, slots, rings, _pad]);
+    check_layout!("scan_convert", Sector, [start, reach, divisions_weight, slots, rings_shift, _pad0, _pad1, _pad2]);
     check_layout!(
         "scan_convert",
         Group,
