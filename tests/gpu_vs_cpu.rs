@@ -97,10 +97,10 @@ fn stages_agree_along_azimuth_despeckle_and_heading_jumps() {
     assert!(cpu.counters().gaps_no_data >= 1 && cpu.counters().backward_swings >= 1, "{}", cpu.counters().summary());
 }
 
-/// A GPU group reads its sectors' sweeps through two 64 KiB windows of the despeckled ring, its
-/// even slots and its odd, 512 slots at 256 px: batches of 700 sweeps in a ring of 1 028 slots
-/// cut groups there, each from the even slot before an odd one, and where the ring wraps. The
-/// CPU twin's groups are never cut, so a window bound a slot off shows.
+/// A GPU group reads its sectors' sweeps through two 64 KiB windows of the despeckled ring, every
+/// other slot from its first and every other from the next, 512 slots at 256 px: batches of 700
+/// sweeps in a ring of 1 028 slots cut groups there (at even and odd slots) and where the ring
+/// wraps. The CPU twin's groups are never cut, so a window bound a slot off shows.
 #[test]
 fn stages_agree_where_groups_are_cut_at_the_despeckled_windows() {
     let Some(ctx) = gpu() else { return };
