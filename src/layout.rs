@@ -36,18 +36,19 @@ pub fn window_slots(params: &Params) -> u32 {
 /// that a group's window from any slot stays inside its half. A sector's two sweeps are
 /// consecutive slots, one even and one odd, so a pixel reads each from its own window, and
 /// a group spans twice the slots one 64 KiB window holds (docs/BENCHMARKS.md).
-pub fn despeckled_half_words(slot_words: u32, ring_capacity: u32) -> u32 {
+pub(crate) fn despeckled_half_words(slot_words: u32, ring_capacity: u32) -> u32 {
     (ring_capacity + 2) / 2 * slot_words + DESPECKLED_WINDOW_WORDS
 }
 
-/// Words of the despeckled ring: its two halves.
-pub fn despeckled_words(params: &Params, ring_capacity: u32) -> usize {
-    2 * despeckled_half_words(params.slot_words, ring_capacity) as usize
+/// Words of the despeckled ring: its two halves, the odd slots' starting where the even
+/// slots' ends (`Params::odd_slots`).
+pub fn despeckled_words(params: &Params) -> usize {
+    2 * params.odd_slots as usize
 }
 
 /// The word where despeckled slot `slot`'s rings begin: its place among the even or the odd
 /// slots (`Params::odd_slots`). despeckle.wgsl's `despeckled_slot`.
-pub fn despeckled_slot(params: &Params, slot: u32) -> u32 {
+pub(crate) fn despeckled_slot(params: &Params, slot: u32) -> u32 {
     (slot & 1) * params.odd_slots + (slot >> 1) * params.slot_words
 }
 
@@ -247,13 +248,13 @@ pub struct Sector {
 /// `Sector::divisions_weight` of N divisions. N < 2¹⁴: a sector spans less than 180°
 /// (`PpiConfig::max_gap_deg`), and δ is at least 2¹⁸ (a pixel of arc at 4096 px,
 /// `the_packed_sector_fields_hold_their_largest_values`).
-pub fn divisions_weight(divisions: u32) -> u32 {
+pub(crate) fn divisions_weight(divisions: u32) -> u32 {
     divisions | (((65536 + divisions / 2) / divisions) << 15)
 }
 
 /// `Sector::rings_shift` of the rings a's and b's sweeps reach (at most half a raster's side,
 /// 2048 < 2¹²) and log2 δ.
-pub fn rings_shift(rings_a: u32, rings_b: u32, shift: u32) -> u32 {
+pub(crate) fn rings_shift(rings_a: u32, rings_b: u32, shift: u32) -> u32 {
     rings_a | (rings_b << 12) | (shift << 24)
 }
 
@@ -262,7 +263,7 @@ pub fn rings_shift(rings_a: u32, rings_b: u32, shift: u32) -> u32 {
 /// `despeckled_slot` places them), the odd window every other from the next. Slots are below
 /// `PpiConfig::max_batch` + 6, so half of one fits 15 bits. a follows b, so one is even and
 /// one odd, or they are one sweep.
-pub fn window_pair(a: u32, b: u32) -> u32 {
+pub(crate) fn window_pair(a: u32, b: u32) -> u32 {
     let even = if a & 1 == 0 { a >> 1 } else { b >> 1 };
     let odd = if a & 1 == 1 { a >> 1 } else { b >> 1 };
     even | (odd << 16) | ((a & 1) << 15) | ((b & 1) << 31)

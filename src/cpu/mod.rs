@@ -43,7 +43,7 @@ impl CpuBackend {
             params,
             ring_capacity,
             raw: vec![0; crate::layout::raw_ring_words(&params, ring_capacity)],
-            despeckled: Words::zeroed(crate::layout::despeckled_words(&params, ring_capacity)),
+            despeckled: Words::zeroed(crate::layout::despeckled_words(&params)),
             raster: Words::zeroed((size * size) as usize),
             ground: Words::zeroed(crate::layout::ground_words(&params)),
             palette,

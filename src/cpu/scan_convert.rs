@@ -19,9 +19,9 @@ pub(crate) const INTERP_AVERAGE: u32 = 2;
 
 /// A group's two windows of the despeckled ring, the shader's bindings 5 and 11: every other
 /// slot from its first slot (its even slots, counted from there), and every other from the next.
-pub struct Windows<'a> {
-    pub even: Window<'a>,
-    pub odd: Window<'a>,
+pub(crate) struct Windows<'a> {
+    pub(crate) even: Window<'a>,
+    pub(crate) odd: Window<'a>,
 }
 
 // The word of ring `ring` of a window's slot `slot`, and the ring's byte of it.

@@ -151,7 +151,7 @@ fn check_limits(device: &wgpu::Device, params: &Params, ring: u32, table: &Pixel
     // The raster, and the ground memory of the same size.
     check_binding(device, "the raster", words(params.size as u64 * params.size as u64))?;
     check_binding(device, "the pixel table", std::mem::size_of_val(&table.angles[..]) as u64)?;
-    check_binding(device, "the despeckled sweep ring", words(crate::layout::despeckled_words(params, ring) as u64))?;
+    check_binding(device, "the despeckled sweep ring", words(crate::layout::despeckled_words(params) as u64))?;
     check_binding(device, "the raw sweep ring", words(crate::layout::raw_ring_words(params, ring) as u64))
 }
 
@@ -316,7 +316,7 @@ impl GpuBackend {
         // Written by despeckle, read by scan_convert as a uniform window.
         let despeckled = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("despeckled ring"),
-            contents: &zeros(crate::layout::despeckled_words(&params, ring_capacity) * 4),
+            contents: &zeros(crate::layout::despeckled_words(&params) * 4),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_SRC,
         });
         // Each group's jobs at an aligned offset (at worst a group a job), and a whole window
