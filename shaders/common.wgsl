@@ -22,6 +22,8 @@ const RAW_WINDOW_VEC4S: u32 = 4096u;
 const DESPECKLED_VEC4S: u32 = 4096u;
 const NO_SLOT: u32 = 0xFFFFFFFFu;
 const RASTER_VALID: u32 = 0x100u;
+// Sector::rings_shift's bit for a sector borrowed from the group before (layout::SECTOR_BORROWED).
+const SECTOR_BORROWED: u32 = 0x80000000u;
 const INTERP_LINEAR: u32 = 0u;
 const INTERP_HOLD: u32 = 1u;
 const INTERP_AVERAGE: u32 = 2u;
@@ -89,7 +91,7 @@ struct Sector {
     // where b is.
     slots: u32,
     // The rings each sweep's samples reach (none for a gap in the data), a's in bits 0–11 and
-    // b's in bits 12–23, and log2 δ in bits 24–31.
+    // b's in bits 12–23, log2 δ in bits 24–30, and SECTOR_BORROWED.
     rings_shift: u32,
     _pad0: u32,
     _pad1: u32,
@@ -98,7 +100,9 @@ struct Sector {
 
 struct TileWork {
     tile: u32,
-    _pad0: u32,
+    // 1 where the group before drew the tile too: only the group's own sectors are drawn here,
+    // not those it borrowed (layout::TileWork::own_only).
+    own_only: u32,
     _pad1: u32,
     _pad2: u32,
 }

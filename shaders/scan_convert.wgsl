@@ -106,7 +106,7 @@ fn interpolate(s: Sector, angle: u32, ring: u32) -> u32 {
     let d = angle - s.start;
     let n = s.divisions_weight & 0x7FFFu;
     let weight = s.divisions_weight >> 15u;
-    let shift = s.rings_shift >> 24u;
+    let shift = (s.rings_shift >> 24u) & 0x7Fu;
     // δ is a power of two: i = round(d / δ) by shifts. Past halfway from the last interpolated
     // sweep, β + (N−1)·δ, to α = β + reach + 1, the pixel takes a (i = N).
     var i = n;
@@ -155,8 +155,9 @@ fn with_trail(word: u32, old: u32) -> u32 {
     return word;
 }
 
-// Pixel k of tile (tx, ty), `angle` its entry of the table, drawn (or left as it is).
-fn draw(tx: u32, ty: u32, k: u32, angle: u32) {
+// Pixel k of tile (tx, ty), `angle` its entry of the table, drawn (or left as it is). In a tile
+// the group before drew too (`own_only`), the sectors borrowed from it are its to draw.
+fn draw(tx: u32, ty: u32, k: u32, angle: u32, own_only: bool) {
     let t = tile_pixel(tx, ty, k, angle);
     if !t.inside {
         return;
@@ -166,6 +167,9 @@ fn draw(tx: u32, ty: u32, k: u32, angle: u32) {
         return;
     }
     let s = sectors[f.index];
+    if own_only && (s.rings_shift & SECTOR_BORROWED) != 0u {
+        return;
+    }
     let p = place(t.x, t.y);
     if !p.inside {
         return;
@@ -204,9 +208,10 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     let w = tiles[wid.x];
     let tx = w.tile & 0xFFFFu;
     let ty = w.tile >> 16u;
+    let own_only = w.own_only != 0u;
     let a = tile_angles(tx, ty, lid);
-    draw(tx, ty, 4u * lid, a.x);
-    draw(tx, ty, 4u * lid + 1u, a.y);
-    draw(tx, ty, 4u * lid + 2u, a.z);
-    draw(tx, ty, 4u * lid + 3u, a.w);
+    draw(tx, ty, 4u * lid, a.x, own_only);
+    draw(tx, ty, 4u * lid + 1u, a.y, own_only);
+    draw(tx, ty, 4u * lid + 2u, a.z, own_only);
+    draw(tx, ty, 4u * lid + 3u, a.w, own_only);
 }

@@ -236,9 +236,10 @@ pub struct Sector {
     /// bit 31 where b is.
     pub slots: u32,
     /// The rings of a's (bits 0–11) and b's (bits 12–23) sweeps that their samples reach, and
-    /// log2 δ in bits 24–31 (`rings_shift`): beyond its rings a sweep has no data (the other's
+    /// log2 δ in bits 24–30 (`rings_shift`): beyond its rings a sweep has no data (the other's
     /// is drawn, or none where neither reaches). No rings for a gap in the data, a sector
-    /// drawn as no data.
+    /// drawn as no data. Bit 31 (`SECTOR_BORROWED`) marks a sector of the group before, which
+    /// this group draws only in the tiles handed over to it (`TileWork::own_only`).
     pub rings_shift: u32,
     pub _pad0: u32,
     pub _pad1: u32,
@@ -253,7 +254,7 @@ pub(crate) fn divisions_weight(divisions: u32) -> u32 {
 }
 
 /// `Sector::rings_shift` of the rings a's and b's sweeps reach (at most half a raster's side,
-/// 2048 < 2¹²) and log2 δ.
+/// 2048 < 2¹²) and log2 δ (below 32).
 pub(crate) fn rings_shift(rings_a: u32, rings_b: u32, shift: u32) -> u32 {
     rings_a | (rings_b << 12) | (shift << 24)
 }
@@ -269,6 +270,9 @@ pub(crate) fn window_pair(a: u32, b: u32) -> u32 {
     even | (odd << 16) | ((a & 1) << 15) | ((b & 1) << 31)
 }
 
+/// `Sector::rings_shift`'s bit for a sector borrowed from the group before (`plan::Marks`).
+pub const SECTOR_BORROWED: u32 = 1 << 31;
+
 impl Sector {
     /// Whether fixed-point angle `a` is one of the sector's.
     pub fn holds(&self, a: u32) -> bool {
@@ -282,7 +286,11 @@ impl Sector {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
 pub struct TileWork {
     pub tile: u32,
-    pub _pad0: u32,
+    /// 1 where the group before drew this tile too, its own sectors' pixels: here only this
+    /// group's own sectors are drawn, not those it borrowed (`SECTOR_BORROWED`). 0 where this
+    /// group draws every pixel of the tile that its sectors hold, a tile the group before
+    /// handed over or never had.
+    pub own_only: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }

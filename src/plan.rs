@@ -26,8 +26,8 @@
 use crate::config::{MAX_RANGE_M, Orientation, PpiConfig};
 use crate::cpu::despeckle::{ring_samples, rings_reached};
 use crate::layout::{
-    DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, Sector, TileWork, WINDOW_STEP,
-    divisions_weight, raw_slot_words, raw_window_slots, rings_shift, window_pair,
+    DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS, LUT_STEP, NO_SLOT, SECTOR_BORROWED, Sector, TileWork,
+    WINDOW_STEP, divisions_weight, raw_slot_words, raw_window_slots, rings_shift, window_pair,
 };
 use crate::raster::{PixelTable, RasterGeometry, deg_to_fixed};
 use crate::sweep::Sweep;
@@ -131,22 +131,73 @@ struct SlotRing {
     window: u32,
 }
 
-/// The tiles the open group has listed already: those with `seen[t] == stamp`. Each group
-/// takes a new stamp, so nothing is cleared between groups.
+/// Why a sector cannot join the open group.
+#[derive(PartialEq)]
+enum Cut {
+    /// Its sweeps lie past the group's windows: the next group may borrow the open one's last
+    /// sectors (`Marks`).
+    Window,
+    /// The ring wrapped, the group is full, or the sector overlaps one of the group's.
+    Other,
+}
+
+/// A sector of the open group as the planner pushed it: the next group may borrow it.
+#[derive(Clone, Copy)]
+struct Owned {
+    sector: Sector,
+    /// Its sweeps' slots, counted on from b (`onward`).
+    a: u32,
+    b: u32,
+    /// Its number among the batch's own sectors, in the order pushed.
+    number: u32,
+}
+
+/// What the batch's groups have listed, so that a tile on the edge between two groups is
+/// drawn once where it can be. A group cut by its windows borrows the last sectors of the group
+/// before (those whose sweeps its windows also hold, up to a quarter of them). A tile both
+/// groups' own sectors cross is then handed over to the new group when every sector of the
+/// group before that crosses it is one it borrowed: the new group draws all of its pixels, and
+/// the group before drops it. Otherwise both list it, the new group drawing its own sectors
+/// only (`TileWork::own_only`). At 2048² that takes 7 % of a rotation's tiles and 3–5 % of
+/// its CPU time on lavapipe (docs/BENCHMARKS.md).
+///
+/// `seen[t]` is the stamp of the last group to list tile t, at `at[t]` of the tile list, and
+/// `lowest[t]` the number of the first own sector to cross it since the group before that one.
+/// Each group takes a new stamp, so nothing is cleared between groups.
 #[derive(Default)]
 struct Marks {
     seen: Vec<u32>,
+    at: Vec<usize>,
+    lowest: Vec<u32>,
     stamp: u32,
+    /// The group before's stamp (0: none in this batch).
+    before: u32,
+    /// Whether the batch has opened a group.
+    opened: bool,
+    /// The number of the open group's first borrowed sector (`u32::MAX`: it borrowed none).
+    borrowed_from: u32,
+    /// The open group's own sectors.
+    own: Vec<Owned>,
+    /// Own sectors numbered so far in the batch.
+    numbered: u32,
 }
 
 impl Marks {
-    fn next(&mut self, tiles: usize) -> u32 {
+    /// A new batch: no group before its first.
+    fn begin(&mut self) {
+        (self.before, self.opened, self.numbered, self.borrowed_from) = (0, false, 0, u32::MAX);
+        self.own.clear();
+    }
+
+    /// Stamps a new group, the open one becoming the group before.
+    fn next(&mut self, tiles: usize) {
         if self.seen.len() != tiles || self.stamp == u32::MAX {
-            self.seen = vec![0; tiles];
+            (self.seen, self.at, self.lowest) = (vec![0; tiles], vec![0; tiles], vec![0; tiles]);
             self.stamp = 0;
         }
+        self.before = if self.opened { self.stamp } else { 0 };
+        self.opened = true;
         self.stamp += 1;
-        self.stamp
     }
 }
 
@@ -159,7 +210,7 @@ impl BatchPlan {
     /// or a new one.
     fn push_sector(
         &mut self,
-        mut sector: Sector,
+        sector: Sector,
         slots: (u32, u32),
         table: &PixelTable,
         marks: &mut Marks,
@@ -168,37 +219,92 @@ impl BatchPlan {
         // The sweeps' slots as a window holds them: slot 0 after the ring's last is its copy.
         let b = slots.1;
         let a = onward(slots.0, b, ring.capacity);
-        let new_group = self.groups.last().is_none_or(|g| {
-            let group = &self.sectors[g.first_sector as usize..];
-            g.sector_count == GROUP_SECTORS
-                || b < g.first_slot
-                || a - g.first_slot >= ring.window
-                || group.iter().any(|s| s.holds(sector.start.wrapping_add(1)) || sector.holds(s.start.wrapping_add(1)))
-        });
-        if new_group {
-            // Each group's sectors and tiles start a uniform window (filler between them).
-            self.sectors.resize(self.sectors.len().next_multiple_of(WINDOW_STEP), Sector::zeroed());
-            self.tiles.resize(self.tiles.len().next_multiple_of(WINDOW_STEP), TileWork::zeroed());
-            let (first_sector, first_tile) = (self.sectors.len() as u32, self.tiles.len() as u32);
-            // A window holding the whole ring (the CPU twin's) starts at slot 0: its groups are
-            // not cut where the ring wraps.
-            let first_slot = if ring.window > ring.capacity { 0 } else { b };
-            self.groups.push(Group { first_sector, first_tile, first_slot, ..Group::zeroed() });
-            marks.next(table.tiles() as usize);
+        if let Some(cut) = self.groups.last().map_or(Some(Cut::Other), |g| self.cut(g, &sector, a, b, ring)) {
+            self.open_group(cut, a, b, table, marks, ring);
         }
-        let first_slot = self.groups.last().expect("a group was just ensured").first_slot;
-        sector.slots = window_pair(a - first_slot, b - first_slot);
-        self.sectors.push(sector);
-        let before = self.tiles.len();
-        table.tiles_meeting(sector.start.wrapping_add(1), sector.reach, &mut marks.seen, marks.stamp, &mut self.tiles);
-        let group = self.groups.last_mut().expect("a group was just ensured");
-        group.sector_count += 1;
+        let number = marks.numbered;
+        marks.numbered += 1;
+        marks.own.push(Owned { sector, a, b, number });
+        self.add_sector(sector, a, b, 0);
+        let (before, tiles) = (self.tiles.len(), &mut self.tiles);
+        table.tiles_meeting(sector.start.wrapping_add(1), sector.reach, |t| list_tile(tiles, marks, table, t, number));
+        let group = self.groups.last_mut().expect("a group is open");
         group.tile_count += (self.tiles.len() - before) as u32;
+    }
+
+    /// Why a sector with sweeps in slots a and b cannot join group g, if it cannot.
+    fn cut(&self, g: &Group, sector: &Sector, a: u32, b: u32, ring: SlotRing) -> Option<Cut> {
+        let group = &self.sectors[g.first_sector as usize..];
+        if g.sector_count == GROUP_SECTORS
+            || b < g.first_slot
+            || group.iter().any(|s| s.holds(sector.start.wrapping_add(1)) || sector.holds(s.start.wrapping_add(1)))
+        {
+            Some(Cut::Other)
+        } else if a - g.first_slot >= ring.window {
+            Some(Cut::Window)
+        } else {
+            None
+        }
+    }
+
+    /// Opens a group for a sector with sweeps in slots a and b; cut by the windows, it borrows
+    /// the open group's last sectors whose sweeps its windows can hold too.
+    fn open_group(&mut self, cut: Cut, a: u32, b: u32, table: &PixelTable, marks: &mut Marks, ring: SlotRing) {
+        // Each group's sectors and tiles start a uniform window (filler between them).
+        self.sectors.resize(self.sectors.len().next_multiple_of(WINDOW_STEP), Sector::zeroed());
+        self.tiles.resize(self.tiles.len().next_multiple_of(WINDOW_STEP), TileWork::zeroed());
+        // A window holding the whole ring (the CPU twin's) starts at slot 0: its groups are
+        // not cut where the ring wraps, nor by their windows.
+        let mut first_slot = if ring.window > ring.capacity { 0 } else { b };
+        let own = std::mem::take(&mut marks.own);
+        let mut borrowed: &[Owned] = &[];
+        if cut == Cut::Window {
+            // The open group's last sectors within a quarter of the windows back from b.
+            let from = b.saturating_sub(ring.window / 4);
+            let kept = own.iter().rev().take_while(|o| o.b >= from).count();
+            borrowed = &own[own.len() - kept..];
+            if let Some(o) = borrowed.first().filter(|o| a - o.b < ring.window) {
+                first_slot = o.b;
+            } else {
+                borrowed = &[];
+            }
+        }
+        let (first_sector, first_tile) = (self.sectors.len() as u32, self.tiles.len() as u32);
+        self.groups.push(Group { first_sector, first_tile, first_slot, ..Group::zeroed() });
+        marks.next(table.tiles() as usize);
+        marks.borrowed_from = borrowed.first().map_or(u32::MAX, |o| o.number);
+        for o in borrowed {
+            self.add_sector(o.sector, o.a, o.b, SECTOR_BORROWED);
+        }
+    }
+
+    /// Adds a sector to the open group, its slots counted from the group's first, `borrowed`
+    /// `SECTOR_BORROWED` or 0.
+    fn add_sector(&mut self, mut sector: Sector, a: u32, b: u32, borrowed: u32) {
+        let group = self.groups.last_mut().expect("a group is open");
+        sector.slots = window_pair(a - group.first_slot, b - group.first_slot);
+        sector.rings_shift |= borrowed;
+        group.sector_count += 1;
+        self.sectors.push(sector);
+    }
+
+    /// Drops the tiles handed over to the group after theirs (`Marks`), and closes the gaps
+    /// they leave.
+    fn drop_handed_over(&mut self) {
+        let listed = std::mem::take(&mut self.tiles);
+        for g in &mut self.groups {
+            self.tiles.resize(self.tiles.len().next_multiple_of(WINDOW_STEP), TileWork::zeroed());
+            let first = self.tiles.len();
+            let own = &listed[g.first_tile as usize..(g.first_tile + g.tile_count) as usize];
+            self.tiles.extend(own.iter().filter(|w| w.tile != HANDED_OVER));
+            (g.first_tile, g.tile_count) = (first as u32, (self.tiles.len() - first) as u32);
+        }
     }
 
     /// Sorts each group's sectors clockwise from its first and makes its lookup table, and cuts
     /// a group of more tiles than a dispatch takes into several dispatches.
     fn finish(&mut self) {
+        self.drop_handed_over();
         let mut dispatches = Vec::with_capacity(self.groups.len());
         for g in &mut self.groups {
             let group = &mut self.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
@@ -213,6 +319,27 @@ impl BatchPlan {
         }
         self.groups = dispatches;
     }
+}
+
+/// A tile listed by the open group, crossed by its own sector `number`: listed once in it, and
+/// taken from the group before where that one's sectors crossing it are all borrowed (`Marks`).
+fn list_tile(tiles: &mut Vec<TileWork>, marks: &mut Marks, table: &PixelTable, t: u32, number: u32) {
+    let t_ = t as usize;
+    if marks.seen[t_] == marks.stamp {
+        return;
+    }
+    let mut own_only = 0;
+    if marks.before != 0 && marks.seen[t_] == marks.before {
+        if marks.lowest[t_] >= marks.borrowed_from {
+            tiles[marks.at[t_]].tile = HANDED_OVER;
+        } else {
+            own_only = 1;
+        }
+    } else {
+        marks.lowest[t_] = number;
+    }
+    (marks.seen[t_], marks.at[t_]) = (marks.stamp, tiles.len());
+    tiles.push(TileWork { tile: table.tile_place(t), own_only, ..TileWork::zeroed() });
 }
 
 /// Appends the lookup table of a group's `sectors` (disjoint, sorted clockwise from the first,
@@ -264,6 +391,10 @@ struct Placed {
 /// Seconds a sweep may be ahead of the last one and still be believed at once: several
 /// rotations of the slowest antenna, far more than spokes lost in a burst.
 const TIME_JUMP_S: f64 = 10.0;
+
+/// A listed tile handed over to the group after its own (`Marks`), dropped when the batch is
+/// finished: no tile of a raster of at most 4096² has this place.
+const HANDED_OVER: u32 = u32::MAX;
 
 enum Clock {
     Believed,
@@ -327,9 +458,12 @@ impl Planner {
         }
     }
 
-    /// Ring slots needed: a whole batch plus the pending sweep and the last drawn one.
+    /// Ring slots: a whole batch, the pending sweep and the last drawn one, and room for three
+    /// batches more (of at most 256): a batch that wraps the ring cuts a GPU group where it
+    /// wraps, and that group borrows no sectors (`Marks`), so its edge tiles are drawn twice.
+    /// With the room, one batch in four wraps instead of nearly every one.
     pub fn ring_capacity(config: &PpiConfig) -> u32 {
-        config.max_batch + 4
+        config.max_batch + 4 + 3 * config.max_batch.min(256)
     }
 
     pub fn counters(&self) -> SweepCounters {
@@ -376,6 +510,7 @@ impl Planner {
     pub fn plan(&mut self, table: &PixelTable, sweeps: &[Sweep]) -> (BatchPlan, usize) {
         let limit = Self::tile_limit(table) as usize;
         let mut plan = BatchPlan::default();
+        self.marks.begin();
         let mut consumed = 0;
         for sweep in sweeps.iter().take(self.config.max_batch as usize) {
             if plan.tiles.len() >= limit {
@@ -471,6 +606,7 @@ impl Planner {
     /// Draws the sweep still waiting for a successor (along-azimuth mode); empty otherwise.
     pub fn flush(&mut self, table: &PixelTable) -> BatchPlan {
         let mut plan = BatchPlan::default();
+        self.marks.begin();
         if let Some(p) = self.pending.take() {
             self.push_job(
                 &mut plan,
@@ -669,14 +805,20 @@ mod tests {
     use super::*;
     use crate::layout::TILE_PIXELS;
 
-    /// A pixel's sector as the shaders find it: its tile listed in the group, then the group's
-    /// lookup table.
+    /// The sector a pixel is drawn from as the shaders find it: its tile listed in the group,
+    /// then the group's lookup table, and not a borrowed sector where the tile is the group's
+    /// for its own sectors only.
     fn through_tiles(plan: &BatchPlan, g: &Group, tile: u32, angle: u32) -> Option<usize> {
         let group = &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
         let tiles = &plan.tiles[g.first_tile as usize..(g.first_tile + g.tile_count) as usize];
-        tiles.iter().find(|w| w.tile == tile)?;
+        let w = tiles.iter().find(|w| w.tile == tile)?;
         let lut = &plan.luts[g.first_lut as usize..(g.first_lut + g.lut_bins) as usize];
-        crate::cpu::scan_convert::sector_of(g, group, lut, angle).map(|k| k as usize)
+        let k = crate::cpu::scan_convert::sector_of(g, group, lut, angle)? as usize;
+        (w.own_only == 0 || !borrowed(&group[k])).then_some(k)
+    }
+
+    fn borrowed(s: &Sector) -> bool {
+        s.rings_shift & SECTOR_BORROWED != 0
     }
 
     /// Random arcs — narrow and wide, across 0°, the whole turn — through the planner's tile
@@ -696,6 +838,7 @@ mod tests {
             let table = PixelTable::new(&RasterGeometry { size, display_range_m: 1000.0 });
             for _ in 0..40 {
                 let (mut plan, mut marks) = (BatchPlan::default(), Marks::default());
+                marks.begin();
                 let mut at = next() as u32;
                 for _ in 0..(next() % 40 + 1) {
                     let width = match next() % 4 {
@@ -723,6 +866,9 @@ mod tests {
         }
     }
 
+    /// Every pixel inside the circle is drawn, group after group, from exactly the batch's own
+    /// sectors that hold its angle, each once and in turn (a later sweep wins), whichever group
+    /// draws it: none missed, none drawn twice, none written that no sector holds.
     fn check_every_pixel(plan: &BatchPlan, table: &PixelTable, size: u32) {
         let (across, _) = table.grid();
         // Dispatches of one group share its sectors: judge each group once, over all its tiles.
@@ -733,20 +879,66 @@ mod tests {
                 _ => groups.push(*g),
             }
         }
-        for g in &groups {
-            let group = &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
-            for (i, &angle) in table.angles.iter().enumerate() {
-                let (tile, lid) = (i as u32 / TILE_PIXELS, i as u32 % TILE_PIXELS);
-                let (tx, ty) = (tile % across, tile / across);
-                let (x, y) = PixelTable::position(across, tile, lid);
-                let c = size as f64 / 2.0;
-                let (dx, dy) = (x as f64 + 0.5 - c, y as f64 + 0.5 - c);
-                if x >= size || y >= size || (dx * dx + dy * dy).sqrt() >= c {
-                    continue;
-                }
-                let want = group.iter().position(|s| s.holds(angle));
-                assert_eq!(through_tiles(plan, g, tx | (ty << 16), angle), want, "pixel ({x}, {y})");
+        let sectors = |g: &Group| &plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize];
+        for (i, &angle) in table.angles.iter().enumerate() {
+            let (tile, lid) = (i as u32 / TILE_PIXELS, i as u32 % TILE_PIXELS);
+            let (x, y) = PixelTable::position(across, tile, lid);
+            let c = size as f64 / 2.0;
+            let (dx, dy) = (x as f64 + 0.5 - c, y as f64 + 0.5 - c);
+            if x >= size || y >= size || (dx * dx + dy * dy).sqrt() >= c {
+                continue;
             }
+            let place = table.tile_place(tile);
+            let arc = |s: &Sector| (s.start, s.reach);
+            let drawn: Vec<_> = groups
+                .iter()
+                .filter_map(|g| through_tiles(plan, g, place, angle).map(|k| arc(&sectors(g)[k])))
+                .collect();
+            let held = |s: &&Sector| !borrowed(s) && s.holds(angle);
+            let want: Vec<_> = groups.iter().flat_map(|g| sectors(g).iter().filter(held).map(arc)).collect();
+            assert_eq!(drawn, want, "pixel ({x}, {y})");
+        }
+    }
+
+    /// Two batches, a turn and a half of sweeps in consecutive slots, through windows of 32
+    /// slots: groups cut by their windows borrow the last sectors of the group before and take
+    /// over tiles on the edge between them (never from the batch before). Every pixel is still
+    /// drawn from each sector holding it, once, and fewer tiles are listed than each group's own
+    /// sectors cross.
+    #[test]
+    fn groups_cut_by_their_windows_hand_over_the_tiles_on_their_edge() {
+        for (size, spokes) in [(100u32, 128u32), (333, 512), (333, 96)] {
+            let table = PixelTable::new(&RasterGeometry { size, display_range_m: 1000.0 });
+            let mut marks = Marks::default();
+            let width = (1u64 << 32) / spokes as u64;
+            let batch = |marks: &mut Marks, sweeps: std::ops::Range<u32>| {
+                let mut plan = BatchPlan::default();
+                marks.begin();
+                for k in sweeps {
+                    let s = Sector { start: (k as u64 * width) as u32, reach: width as u32 - 1, ..Sector::zeroed() };
+                    plan.push_sector(s, (k + 1, k), &table, marks, SlotRing { capacity: 4096, window: 32 });
+                }
+                plan.finish();
+                check_every_pixel(&plan, &table, size);
+                plan
+            };
+            batch(&mut marks, 0..spokes / 3);
+            let plan = batch(&mut marks, spokes / 3..spokes * 3 / 2);
+            let mut crossed = 0;
+            for g in &plan.groups {
+                let mut tiles = Vec::new();
+                for s in plan.sectors[g.first_sector as usize..(g.first_sector + g.sector_count) as usize].iter() {
+                    if !borrowed(s) {
+                        table.tiles_meeting(s.start.wrapping_add(1), s.reach, |t| tiles.push(t));
+                    }
+                }
+                tiles.sort_unstable();
+                tiles.dedup();
+                crossed += tiles.len() as u32;
+            }
+            let listed: u32 = plan.groups.iter().map(|g| g.tile_count).sum();
+            assert!(plan.sectors.iter().any(borrowed), "size {size}: no group borrowed");
+            assert!(listed < crossed, "size {size}: {listed} tiles listed, {crossed} crossed");
         }
     }
 }

@@ -12,8 +12,7 @@
 //! Angles are fixed point, 2³² units per turn, clockwise from up: CPU and GPU then agree on
 //! every quantisation step bit for bit.
 
-use crate::layout::{TILE_H, TILE_PIXELS, TILE_W, TileWork};
-use bytemuck::Zeroable;
+use crate::layout::{TILE_H, TILE_PIXELS, TILE_W};
 
 /// Fixed-point units per turn.
 pub(crate) const TURN: f64 = 4_294_967_296.0;
@@ -211,22 +210,22 @@ impl PixelTable {
         self.across * self.down
     }
 
-    /// Appends to `out` the tiles holding a pixel whose angle may lie in the closed arc
-    /// [first, first + reach] and not yet marked `stamp` in `seen`, marking them.
-    pub fn tiles_meeting(&self, first: u32, reach: u32, seen: &mut [u32], stamp: u32, out: &mut Vec<TileWork>) {
+    /// Calls `tile(t)` for each tile t holding a pixel whose angle may lie in the closed arc
+    /// [first, first + reach] (a tile whose arc spans bins may be called more than once).
+    pub fn tiles_meeting(&self, first: u32, reach: u32, mut tile: impl FnMut(u32)) {
         for b in bins_of(first, reach) {
             let (lo, hi) = (self.bin_start[b as usize] as usize, self.bin_start[b as usize + 1] as usize);
-            for &tile in &self.bin_tiles[lo..hi] {
-                let t = tile as usize;
-                if seen[t] != stamp && self.arcs[t].is_some_and(|a| a.meets(first, reach)) {
-                    seen[t] = stamp;
-                    out.push(TileWork {
-                        tile: (tile % self.across) | ((tile / self.across) << 16),
-                        ..TileWork::zeroed()
-                    });
+            for &t in &self.bin_tiles[lo..hi] {
+                if self.arcs[t as usize].is_some_and(|a| a.meets(first, reach)) {
+                    tile(t);
                 }
             }
         }
+    }
+
+    /// Tile t's place as a `TileWork` names it: column in the low 16 bits, row in the high.
+    pub fn tile_place(&self, t: u32) -> u32 {
+        (t % self.across) | ((t / self.across) << 16)
     }
 }
 

@@ -99,16 +99,21 @@ fn stages_agree_along_azimuth_despeckle_and_heading_jumps() {
 
 /// A GPU group reads its sectors' sweeps through two 64 KiB windows of the despeckled ring, every
 /// other slot from its first and every other from the next, 512 slots at 256 px: batches of 700
-/// sweeps in a ring of 1 028 slots cut groups there (at even and odd slots) and where the ring
-/// wraps. The CPU twin's groups are never cut, so a window bound a slot off shows.
+/// sweeps in a ring of 1 796 slots cut groups there (at even and odd slots) and where the ring
+/// wraps. The CPU twin's groups are never cut, so a window bound a slot off shows. A group cut
+/// by its windows borrows the last sectors of the one before and takes over the tiles on their
+/// edge; with trails on, a pixel drawn by both would fade its trail twice.
 #[test]
 fn stages_agree_where_groups_are_cut_at_the_despeckled_windows() {
     let Some(ctx) = gpu() else { return };
     let s = scenario("harbour");
-    let mut c = config(&s, 256);
-    c.max_batch = 1024;
-    c.despeckle.along_azimuth = true;
-    compare_pushed(&ctx, &s, c, 2, &[700]);
+    for trails in [0.0, 0.8] {
+        let mut c = config(&s, 256);
+        c.max_batch = 1024;
+        c.despeckle.along_azimuth = true;
+        c.trail_persistence = trails;
+        compare_pushed(&ctx, &s, c, 3, &[700]);
+    }
 }
 
 /// The despeckle window and mode are the shader's pipeline constants: displays of different

@@ -8,7 +8,9 @@ use super::place::{ground_cell, place};
 use super::tile::tile_pixels;
 use super::words::dispatch;
 use super::words::{Window, Words};
-use crate::layout::{Group, MOTION_TRUE_TRAILS, Params, RASTER_VALID, Sector, TILE_H, TILE_W, TRAIL_SHIFT, TileWork};
+use crate::layout::{
+    Group, MOTION_TRUE_TRAILS, Params, RASTER_VALID, SECTOR_BORROWED, Sector, TILE_H, TILE_W, TRAIL_SHIFT, TileWork,
+};
 use crate::raster::PixelTable;
 
 /// Tiles from which a dispatch runs on every core (about 10 ms of work on one).
@@ -62,7 +64,7 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
     let d = angle.wrapping_sub(s.start);
     let n = s.divisions_weight & 0x7FFF;
     let weight = s.divisions_weight >> 15;
-    let shift = s.rings_shift >> 24;
+    let shift = (s.rings_shift >> 24) & 0x7F;
     // δ is a power of two: i = round(d / δ) by shifts. Past halfway from the last interpolated
     // sweep, β + (N−1)·δ, to α = β + reach + 1, the pixel takes a (i = N).
     let mut i = n;
@@ -171,6 +173,7 @@ pub fn scan_convert(
 ) {
     dispatch(group.tile_count, PARALLEL_TILES, |wid| {
         let w = &tiles[wid as usize];
+        let own_only = w.own_only != 0;
         touch_rows(params, w.tile & 0xFFFF, w.tile >> 16, &[raster, image]);
         tile_pixels(params, table, w.tile & 0xFFFF, w.tile >> 16, |t| {
             if !t.inside {
@@ -180,6 +183,10 @@ pub fn scan_convert(
                 return;
             };
             let s = &sectors[index as usize];
+            // In a tile the group before drew too, the sectors borrowed from it are its to draw.
+            if own_only && s.rings_shift & SECTOR_BORROWED != 0 {
+                return;
+            }
             let p = place(params, t.x, t.y);
             if !p.inside {
                 return;

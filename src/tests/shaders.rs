@@ -74,7 +74,7 @@ fn shared_structs_match_naga_layout() {
         Group,
         [first_sector, sector_count, first_tile, tile_count, first_lut, lut_bins, lut_shift, first_slot]
     );
-    check_layout!("scan_convert", TileWork, [tile, _pad0, _pad1, _pad2]);
+    check_layout!("scan_convert", TileWork, [tile, own_only, _pad1, _pad2]);
     check_layout!("full_redraw", RedrawParams, [spokes, samples, size, scale]);
     check_layout!("pulse_pair", PulsePairParams, [samples, slots, dwells, _pad]);
     check_layout!("pulse_pair", Dwell, [slot, cell, count, lag]);
@@ -96,7 +96,7 @@ fn wgsl_u32(stage: &str, name: &str) -> u32 {
 fn shared_constants_match() {
     use radar_ppi::layout::{
         DESPECKLE_JOBS, DESPECKLED_WINDOW_WORDS, DISPATCH_TILES, GROUP_SECTORS, LUT_BINS, PALETTE_VEC4S, RASTER_VALID,
-        RAW_WINDOW_WORDS, TILE_H, TILE_PIXELS, TILE_W, WORKGROUP,
+        RAW_WINDOW_WORDS, SECTOR_BORROWED, TILE_H, TILE_PIXELS, TILE_W, WORKGROUP,
     };
     for (name, value) in [
         ("GROUP_SECTORS", GROUP_SECTORS),
@@ -110,6 +110,7 @@ fn shared_constants_match() {
         ("TILE_PIXELS", TILE_PIXELS),
         ("DESPECKLED_VEC4S", DESPECKLED_WINDOW_WORDS / 4),
         ("RASTER_VALID", RASTER_VALID),
+        ("SECTOR_BORROWED", SECTOR_BORROWED),
         ("PALETTE_VEC4S", PALETTE_VEC4S),
         // The CPU twins' own names for the shaders' mode constants.
         ("INTERP_HOLD", radar_ppi::cpu::scan_convert::INTERP_HOLD),
