@@ -8,6 +8,8 @@ const TILE_W: u32 = 16u;
 const TILE_H: u32 = 16u;
 const TILE_PIXELS: u32 = TILE_W * TILE_H;
 const TILE_THREADS: u32 = TILE_PIXELS / 4u;
+// The pixel table's texture: texels a row (layout::ANGLE_TEXELS_ACROSS).
+const ANGLE_TEXELS_ACROSS: u32 = 1024u;
 // The uniform windows of one scan_convert dispatch (layout::GROUP_SECTORS, DISPATCH_TILES).
 const GROUP_SECTORS: u32 = 1024u;
 const DISPATCH_TILES: u32 = 4096u;

@@ -2,10 +2,10 @@
 // where it is, whether its centre is inside the range circle, its ring (⌊r⌋, in integers) and,
 // inside, its angle from the tiled pixel table, read four pixels at a time (`tile_angles`).
 // Imported by scan_convert and colorize (each declares `params` and imports place); the table
-// is binding 4 of group 0, which colorize, reading no angle, leaves unbound. CPU twin:
-// src/cpu/tile.rs.
+// is binding 4 of group 0, a texture of four angles a texel, which colorize, reading no angle,
+// leaves unbound. CPU twin: src/cpu/tile.rs.
 
-@group(0) @binding(4) var<storage, read> angles: array<vec4<u32>>;
+@group(0) @binding(4) var angles: texture_2d<u32>;
 
 struct TilePixel {
     inside: bool,
@@ -27,12 +27,14 @@ fn isqrt(q: u32) -> u32 {
     return s;
 }
 
-// The table's angles of pixels 4q … 4q + 3 of the tile, four neighbours in a row: one load for
-// four pixels. lavapipe pays a scalar load a lane for any storage read, whatever its size; a
-// load a pixel was about 16 ms of a 2048² rotation (docs/BENCHMARKS.md).
+// The table's angles of pixels 4q … 4q + 3 of the tile, four neighbours in a row: one texel
+// for four pixels. lavapipe pays a scalar load a lane for any storage read, whatever its size
+// (a load a pixel was about 16 ms of a 2048² rotation), and a texel read costs it less than a
+// storage read of the same 16 bytes (docs/BENCHMARKS.md).
 fn tile_angles(tx: u32, ty: u32, q: u32) -> vec4<u32> {
     let across = (params.size + TILE_W - 1u) / TILE_W;
-    return angles[(ty * across + tx) * (TILE_PIXELS / 4u) + q];
+    let i = (ty * across + tx) * (TILE_PIXELS / 4u) + q;
+    return textureLoad(angles, vec2<u32>(i % ANGLE_TEXELS_ACROSS, i / ANGLE_TEXELS_ACROSS), 0);
 }
 
 // Pixel k of the tile, `angle` its entry of the table (from `tile_angles`).

@@ -190,6 +190,12 @@ pub const TILE_W: u32 = 16;
 pub const TILE_H: u32 = 16;
 pub const TILE_PIXELS: u32 = TILE_W * TILE_H;
 
+/// The pixel table as scan_convert reads it: an `rgba32uint` texture, four pixels' angles a
+/// texel (a thread's four, `tile_angles`), texel i of the table at column i mod this, row
+/// i / this. On lavapipe a texel read costs a rotation less than a storage read of the same
+/// 16 bytes (docs/BENCHMARKS.md). At the largest raster, 4096², it is 4096 rows.
+pub const ANGLE_TEXELS_ACROSS: u32 = 1024;
+
 /// Most sectors in a dispatch group, and most tiles in one scan_convert dispatch: the windows
 /// of the sector and tile lists a dispatch binds as uniform buffers (48 KiB and 64 KiB, inside
 /// WebGPU's 64 KiB default; `GROUP_SECTORS`, `DISPATCH_TILES` in common.wgsl).

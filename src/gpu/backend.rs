@@ -1,7 +1,7 @@
 //! The long-lived GPU resources and the encoding of one batch.
 //!
 //! Created once per display: the pipelines, the raw and despeckled sweep rings, the tiled
-//! pixel table, the raster words and the display texture. Per batch only the new sweeps, their
+//! pixel table (a texture), the raster words and the display texture. Per batch only the new sweeps, their
 //! despeckle jobs, the sector list and the tile list are uploaded (a few KiB), then one compute
 //! pass runs despeckle and, for each dispatch group, scan_convert over the group's tiles
 //! (which also paints the texture). wgpu orders dispatches within a pass, which is what lets a later group overwrite
@@ -13,8 +13,8 @@ use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
 use super::readback;
 use super::shaders::create_module;
 use crate::layout::{
-    DESPECKLE_JOBS, DESPECKLED_WINDOW_WORDS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group, LUT_BINS,
-    PALETTE_VEC4S, Params, RAW_WINDOW_WORDS, Sector, TileWork, WORKGROUP, despeckled_slot,
+    ANGLE_TEXELS_ACROSS, DESPECKLE_JOBS, DESPECKLED_WINDOW_WORDS, DISPATCH_TILES, DespeckleJob, GROUP_SECTORS, Group,
+    LUT_BINS, PALETTE_VEC4S, Params, RAW_WINDOW_WORDS, Sector, TileWork, WORKGROUP, despeckled_slot,
 };
 use crate::plan::{BatchPlan, JobGroup, Planner};
 use crate::raster::PixelTable;
@@ -141,16 +141,17 @@ const JOB_STEP: u32 = 256 / size_of::<DespeckleJob>() as u32;
 /// Refuses a display whose buffers or texture exceed the device's limits, naming the limit.
 fn check_limits(device: &wgpu::Device, params: &Params, ring: u32, table: &PixelTable) -> Result<(), GpuError> {
     let max_2d = device.limits().max_texture_dimension_2d;
-    if params.size > max_2d {
+    if params.size > max_2d || angle_rows(table) > max_2d {
         return Err(GpuError::Limit(format!(
-            "a {} px display; this device's textures are at most {max_2d} px (max_texture_dimension_2d)",
-            params.size
+            "a {} px display (its pixel table {} texels high); this device's textures are at most {max_2d} px \
+             (max_texture_dimension_2d)",
+            params.size,
+            angle_rows(table)
         )));
     }
     let words = |n: u64| n * 4;
     // The raster, and the ground memory of the same size.
     check_binding(device, "the raster", words(params.size as u64 * params.size as u64))?;
-    check_binding(device, "the pixel table", std::mem::size_of_val(&table.angles[..]) as u64)?;
     check_binding(device, "the despeckled sweep ring", words(crate::layout::despeckled_words(params) as u64))?;
     check_binding(device, "the raw sweep ring", words(crate::layout::raw_ring_words(params, ring) as u64))
 }
@@ -172,6 +173,14 @@ pub(crate) fn uniform(dynamic: bool) -> wgpu::BindingType {
         ty: wgpu::BufferBindingType::Uniform,
         has_dynamic_offset: dynamic,
         min_binding_size: None,
+    }
+}
+
+fn angle_binding() -> wgpu::BindingType {
+    wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Uint,
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
     }
 }
 
@@ -275,6 +284,33 @@ pub(crate) fn image_texture(device: &wgpu::Device, size: u32) -> wgpu::Texture {
     })
 }
 
+/// Rows of the pixel table's texture (`ANGLE_TEXELS_ACROSS` texels each, four angles a texel).
+fn angle_rows(table: &PixelTable) -> u32 {
+    (table.angles.len() as u32 / 4).div_ceil(ANGLE_TEXELS_ACROSS)
+}
+
+/// The pixel table as scan_convert reads it (`ANGLE_TEXELS_ACROSS`), its last row padded.
+fn angle_texture(ctx: &GpuContext, table: &PixelTable) -> wgpu::Texture {
+    let rows = angle_rows(table);
+    let mut texels = table.angles.clone();
+    texels.resize((4 * ANGLE_TEXELS_ACROSS * rows) as usize, 0);
+    ctx.device.create_texture_with_data(
+        &ctx.queue,
+        &wgpu::TextureDescriptor {
+            label: Some("pixel table"),
+            size: wgpu::Extent3d { width: ANGLE_TEXELS_ACROSS, height: rows, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Uint,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        cast_slice(&texels),
+    )
+}
+
 impl GpuBackend {
     /// The buffers, texture and pipelines of a display; an error (never a panic) when they
     /// exceed the device's limits or the device refuses them.
@@ -334,7 +370,7 @@ impl GpuBackend {
         let lut_words = max_luts + LUT_BINS;
         let luts = uniform_buffer(device, "sector lookup tables", lut_words as u64 * 4);
         let tiles = uniform_buffer(device, "tiles", max_tiles as u64 * size_of::<TileWork>() as u64);
-        let table_buf = storage_buffer(device, "pixel table", cast_slice(&table.angles));
+        let angles = angle_texture(ctx, table).create_view(&Default::default());
         let raster = storage_buffer(device, "raster", &zeros((size * size * 4) as usize));
         let ground = storage_buffer(device, "ground memory", &zeros(crate::layout::ground_words(&params) * 4));
         let palette_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -363,7 +399,7 @@ impl GpuBackend {
                     layout_entry(1, uniform(true)),
                     layout_entry(2, uniform(true)),
                     layout_entry(3, uniform(true)),
-                    layout_entry(4, storage(true)),
+                    layout_entry(4, angle_binding()),
                     layout_entry(5, uniform(true)),
                     layout_entry(6, storage(false)),
                     layout_entry(7, storage(false)),
@@ -377,7 +413,7 @@ impl GpuBackend {
                     window(&groups, size_of::<Group>()),
                     window(&sectors, GROUP_SECTORS as usize * size_of::<Sector>()),
                     window(&tiles, DISPATCH_TILES as usize * size_of::<TileWork>()),
-                    table_buf.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&angles),
                     window(&despeckled, DESPECKLED_WINDOW_WORDS as usize * 4),
                     raster.as_entire_binding(),
                     ground.as_entire_binding(),
