@@ -315,8 +315,8 @@ fn a_raster_beyond_the_gpus_limits_is_refused_with_the_limit_named() {
     }
     let out = temp_png("huge.png");
     let (code, _, err) = radar_ppi(&["render", "--scenario", &harbour(), "--out", &out, "--size", "4096"]);
-    // lavapipe binds at most 128 MiB, and a 4096 px display's pixel table is larger; a GPU
-    // that can bind it draws the picture.
+    // A device whose limits refuse a 4096 px display (its raster's binding, its textures) names
+    // the limit; one that can hold it, lavapipe among them, draws the picture.
     assert!(!err.contains("panicked"), "{err}");
     match code {
         0 => assert!(std::path::Path::new(&out).exists()),

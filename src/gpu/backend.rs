@@ -1,11 +1,12 @@
 //! The long-lived GPU resources and the encoding of one batch.
 //!
 //! Created once per display: the pipelines, the raw and despeckled sweep rings, the tiled
-//! pixel table (a texture), the raster words and the display texture. Per batch only the new sweeps, their
-//! despeckle jobs, the sector list and the tile list are uploaded (a few KiB), then one compute
-//! pass runs despeckle and, for each dispatch group, scan_convert over the group's tiles
-//! (which also paints the texture). wgpu orders dispatches within a pass, which is what lets a later group overwrite
-//! an earlier one. colorize runs only after a palette change.
+//! pixel table (a texture), the raster words and the display texture. Per batch only the new
+//! sweeps, their despeckle jobs, the sector list and the tile list are uploaded (a few KiB),
+//! then one compute pass runs despeckle and, for each dispatch group, scan_convert over the
+//! group's tiles (which also paints the texture). wgpu orders dispatches within a pass, which
+//! is what lets a later group overwrite an earlier one. colorize runs only after a palette
+//! change.
 
 use std::num::NonZeroU64;
 
