@@ -8,6 +8,7 @@
 //! is what lets a later group overwrite an earlier one. colorize runs only after a palette
 //! change.
 
+use std::borrow::Cow;
 use std::num::NonZeroU64;
 
 use super::context::{ErrorScope, GpuContext, GpuError, check_binding, scoped};
@@ -293,8 +294,16 @@ fn angle_rows(table: &PixelTable) -> u32 {
 /// The pixel table as scan_convert reads it (`ANGLE_TEXELS_ACROSS`), its last row padded.
 fn angle_texture(ctx: &GpuContext, table: &PixelTable) -> wgpu::Texture {
     let rows = angle_rows(table);
-    let mut texels = table.angles.clone();
-    texels.resize((4 * ANGLE_TEXELS_ACROSS * rows) as usize, 0);
+    let whole = (4 * ANGLE_TEXELS_ACROSS * rows) as usize;
+    // The table itself where it fills its last row (a multiple of 16 tiles, as at 2048²); a
+    // copy of the table's size at display creation otherwise.
+    let texels: Cow<[u32]> = if table.angles.len() == whole {
+        Cow::Borrowed(&table.angles)
+    } else {
+        let mut padded = table.angles.clone();
+        padded.resize(whole, 0);
+        Cow::Owned(padded)
+    };
     ctx.device.create_texture_with_data(
         &ctx.queue,
         &wgpu::TextureDescriptor {
