@@ -324,21 +324,21 @@ impl BatchPlan {
 /// A tile listed by the open group, crossed by its own sector `number`: listed once in it, and
 /// taken from the group before where that one's sectors crossing it are all borrowed (`Marks`).
 fn list_tile(tiles: &mut Vec<TileWork>, marks: &mut Marks, table: &PixelTable, t: u32, number: u32) {
-    let t_ = t as usize;
-    if marks.seen[t_] == marks.stamp {
+    let i = t as usize;
+    if marks.seen[i] == marks.stamp {
         return;
     }
     let mut own_only = 0;
-    if marks.before != 0 && marks.seen[t_] == marks.before {
-        if marks.lowest[t_] >= marks.borrowed_from {
-            tiles[marks.at[t_]].tile = HANDED_OVER;
+    if marks.before != 0 && marks.seen[i] == marks.before {
+        if marks.lowest[i] >= marks.borrowed_from {
+            tiles[marks.at[i]].tile = HANDED_OVER;
         } else {
             own_only = 1;
         }
     } else {
-        marks.lowest[t_] = number;
+        marks.lowest[i] = number;
     }
-    (marks.seen[t_], marks.at[t_]) = (marks.stamp, tiles.len());
+    (marks.seen[i], marks.at[i]) = (marks.stamp, tiles.len());
     tiles.push(TileWork { tile: table.tile_place(t), own_only, ..TileWork::zeroed() });
 }
 
