@@ -224,7 +224,7 @@ impl PixelTable {
     }
 
     /// Tile t's place as a `TileWork` names it: column in the low 16 bits, row in the high.
-    pub fn tile_place(&self, t: u32) -> u32 {
+    pub(crate) fn tile_place(&self, t: u32) -> u32 {
         (t % self.across) | ((t / self.across) << 16)
     }
 }
