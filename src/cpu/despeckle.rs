@@ -118,10 +118,10 @@ pub(crate) fn ring_samples(scale: f32, samples: u32, rings: u32) -> u32 {
         .unwrap_or(0)
 }
 
-// Ring ρ from the samples that feed it, despeckled in one loop: the strongest whose cell meets
-// the ring (scale ≥ 1), or the two nearest sample centres interpolated at the ring's centre.
-fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first: u32) -> u32 {
-    let c = feed(job.scale, job.samples, ring, first);
+// Ring ρ from the samples that feed it (`c`), despeckled in one loop: the strongest whose
+// cell meets the ring (scale ≥ 1), or the two nearest sample centres interpolated at the
+// ring's centre.
+fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, c: &Feed) -> u32 {
     let mut strongest = 0;
     let mut v0 = 0;
     let mut v1 = 0;
@@ -139,6 +139,40 @@ fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, ring: u32, first:
     strongest
 }
 
+/// The feeds of the rings a sweep's samples reach, for the sweeps of one range (scale and
+/// sample count). They are the same for every sweep at that range, so the CPU works them out
+/// once a dispatch, where the shader works out each thread's own: ring by ring, the float
+/// products and conversions were about a fifth of despeckle's time (docs/BENCHMARKS.md).
+struct RangeFeeds {
+    scale: f32,
+    samples: u32,
+    /// Ring ρ's feed, for the rings whose first sample ⌊ρ·scale⌋ is one of the sweep's.
+    rings: Vec<Feed>,
+}
+
+impl RangeFeeds {
+    fn new(params: &Params, job: &DespeckleJob) -> Self {
+        let reached = rings_reached(job.scale, job.samples, params.rings);
+        let rings = (0..reached).map(|ring| feed(job.scale, job.samples, ring, (ring as f32 * job.scale) as u32));
+        RangeFeeds { scale: job.scale, samples: job.samples, rings: rings.collect() }
+    }
+
+    fn of(&self, job: &DespeckleJob) -> bool {
+        self.scale.to_bits() == job.scale.to_bits() && self.samples == job.samples
+    }
+}
+
+/// The feeds of every range among `jobs` (nearly always one).
+fn range_feeds(params: &Params, jobs: &[DespeckleJob]) -> Vec<RangeFeeds> {
+    let mut ranges: Vec<RangeFeeds> = Vec::new();
+    for job in jobs {
+        if !ranges.iter().any(|r| r.of(job)) {
+            ranges.push(RangeFeeds::new(params, job));
+        }
+    }
+    ranges
+}
+
 /// Jobs from which despeckle runs on every core.
 const PARALLEL_JOBS: u32 = 128;
 
@@ -146,15 +180,18 @@ const PARALLEL_JOBS: u32 = 128;
 /// 0 past the sweep's samples (many jobs on all cores, as the shader's rows of workgroups;
 /// each writes its own slot).
 pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled: &Words) {
+    let ranges = range_feeds(params, jobs);
     dispatch(jobs.len() as u32, PARALLEL_JOBS, |k| {
         let job = &jobs[k as usize];
+        let Some(range) = ranges.iter().find(|r| r.of(job)) else {
+            return; // every job's range is among them
+        };
         for w in 0..params.slot_words {
             let mut word = 0;
             for k in 0..4 {
-                let ring = 4 * w + k;
-                let first = (ring as f32 * job.scale) as u32;
-                if ring < params.rings && first < job.samples {
-                    word |= resampled(params, raw, job, ring, first) << (8 * k);
+                // A ring past the sweep's samples (or the raster's) has none.
+                if let Some(c) = range.rings.get((4 * w + k) as usize) {
+                    word |= resampled(params, raw, job, c) << (8 * k);
                 }
             }
             despeckled.set((despeckled_slot(params, job.slot) + w) as usize, word);
@@ -200,7 +237,42 @@ pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
 
 #[cfg(test)]
 mod tests {
-    use super::{ceil_u32, ring_samples, rings_reached};
+    use super::{ceil_u32, despeckle, ring_samples, rings_reached};
+    use crate::cpu::words::Words;
+    use crate::layout::{DespeckleJob, NO_SLOT, Params};
+
+    /// Sweeps of three ranges in one dispatch (a radar changing range mid-batch) are each
+    /// resampled at their own scale and sample count: every slot as when its job is
+    /// dispatched alone, where the feeds of another range would move its echoes.
+    #[test]
+    fn jobs_of_different_ranges_in_one_dispatch_each_take_their_own_feeds() {
+        let params = Params {
+            samples: 64,
+            sweep_words: 16,
+            rings: 48,
+            slot_words: 12,
+            odd_slots: 24,
+            ..bytemuck::Zeroable::zeroed()
+        };
+        let raw: Vec<u32> = (0..48u32).map(|w| w.wrapping_mul(2_654_435_761)).collect();
+        let jobs = [
+            DespeckleJob::new(0, NO_SLOT, NO_SLOT, 1.0, 64),
+            DespeckleJob::new(1, NO_SLOT, NO_SLOT, 0.5, 40),
+            DespeckleJob::new(2, NO_SLOT, NO_SLOT, 2.5, 64),
+        ];
+        let together = Words::zeroed(48);
+        despeckle(&params, &jobs, &raw, &together);
+        for job in jobs {
+            let alone = Words::zeroed(48);
+            despeckle(&params, &[job], &raw, &alone);
+            let slot = |w: &Words| {
+                let at = crate::layout::despeckled_slot(&params, job.slot) as usize;
+                w.to_vec()[at..at + 12].to_vec()
+            };
+            assert_eq!(slot(&together), slot(&alone), "slot {} at scale {}", job.slot, job.scale);
+            assert_ne!(slot(&alone), vec![0; 12], "slot {} has echoes", job.slot);
+        }
+    }
 
     /// The rings a sweep reaches are the rings whose first sample, as despeckle takes it, is
     /// one of the sweep's: counted ring by ring, at scales either side of one and on the edge.

@@ -59,19 +59,19 @@ impl CpuBackend {
         }
         despeckle::despeckle(&self.params, &plan.jobs, &self.raw, &self.despeckled);
         for group in &plan.groups {
-            scan_convert::scan_convert(
-                &self.params,
+            scan_convert::scan_convert(&scan_convert::Bindings {
+                params: &self.params,
                 group,
-                &plan.sectors[group.first_sector as usize..],
-                &plan.tiles[group.first_tile as usize..],
-                &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
+                sectors: &plan.sectors[group.first_sector as usize..],
+                tiles: &plan.tiles[group.first_tile as usize..],
+                lut: &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
                 table,
-                &self.windows(group.first_slot),
-                &self.raster,
-                &self.ground,
-                &self.palette,
-                &self.image,
-            );
+                despeckled: self.windows(group.first_slot),
+                raster: &self.raster,
+                ground: &self.ground,
+                palette: &self.palette,
+                image: &self.image,
+            });
         }
     }
 

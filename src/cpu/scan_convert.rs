@@ -5,7 +5,7 @@
 
 use super::colorize::paint;
 use super::place::{ground_cell, place};
-use super::tile::tile_pixels;
+use super::tile::{TilePixel, tile_pixels};
 use super::words::dispatch;
 use super::words::{Window, Words};
 use crate::layout::{
@@ -16,6 +16,7 @@ use crate::raster::PixelTable;
 /// Tiles from which a dispatch runs on every core (about 10 ms of work on one).
 const PARALLEL_TILES: u32 = 1024;
 
+pub(crate) const INTERP_LINEAR: u32 = 0;
 pub(crate) const INTERP_HOLD: u32 = 1;
 pub(crate) const INTERP_AVERAGE: u32 = 2;
 
@@ -39,7 +40,7 @@ fn ring_byte(word: u32, ring: u32) -> u32 {
 
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
 #[inline(always)] // in the pixel loop, as `sector_of` says
-fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Windows) -> u32 {
+fn interpolate<const INTERP: u32>(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Windows) -> u32 {
     // The even sweep's ring and the odd sweep's, each from its window (`Sector::slots`).
     let e = ring_word(params, s.slots & 0x7FFF, ring);
     let o = ring_word(params, (s.slots >> 16) & 0x7FFF, ring);
@@ -72,8 +73,8 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
         i = (d >> shift) + ((d >> (shift - 1)) & 1);
         i = i.min(n - 1);
     }
-    // The GPU's pipeline constant SCAN_INTERP.
-    let v = match params.interp {
+    // The GPU's pipeline constant SCAN_INTERP (`scan_convert`'s const parameter).
+    let v = match INTERP {
         INTERP_HOLD => {
             if i == n {
                 a
@@ -91,9 +92,11 @@ fn interpolate(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &
             }
         }
         _ => {
-            // b + i·(a−b)/N in 16-bit fixed point, kept between a and b.
+            // b + i·(a−b)/N in 16-bit fixed point, kept between a and b (by max and min, as
+            // WGSL's clamp is: `i32::clamp`'s own check of its bounds took a CPU rotation 4 %
+            // more instructions).
             let t = b as i32 + (((a as i32 - b as i32) * (i * weight) as i32 + 32768) >> 16);
-            t.clamp(a.min(b) as i32, a.max(b) as i32) as u32
+            t.max(a.min(b) as i32).min(a.max(b) as i32) as u32
         }
     };
     RASTER_VALID | v
@@ -154,63 +157,92 @@ fn touch_rows(params: &Params, tx: u32, ty: u32, words: &[&Words]) {
     }
 }
 
-/// One dispatch: `sectors` and `tiles` are its windows of the batch's lists (from the
-/// group's first sector and first tile on), as the shader binds them; its workgroups on all
-/// cores when there are many (each writes its own tile's pixels).
-#[allow(clippy::too_many_arguments)] // the shader's bindings, in its order
-pub fn scan_convert(
-    params: &Params,
-    group: &Group,
-    sectors: &[Sector],
-    tiles: &[TileWork],
-    lut: &[u32],
-    table: &PixelTable,
-    despeckled: &Windows,
-    raster: &Words,
-    ground: &Words,
-    palette: &[u32],
-    image: &Words,
-) {
-    dispatch(group.tile_count, PARALLEL_TILES, |wid| {
-        let w = &tiles[wid as usize];
+/// One dispatch's bindings, the shader's: `sectors` and `tiles` are its windows of the
+/// batch's lists (from the group's first sector and first tile on), `lut` the group's lookup
+/// table.
+pub(crate) struct Bindings<'a> {
+    pub(crate) params: &'a Params,
+    pub(crate) group: &'a Group,
+    pub(crate) sectors: &'a [Sector],
+    pub(crate) tiles: &'a [TileWork],
+    pub(crate) lut: &'a [u32],
+    pub(crate) table: &'a PixelTable,
+    pub(crate) despeckled: Windows<'a>,
+    pub(crate) raster: &'a Words,
+    pub(crate) ground: &'a Words,
+    pub(crate) palette: &'a [u32],
+    pub(crate) image: &'a Words,
+}
+
+/// One dispatch, drawn by the pixel loop made for the display's interpolation, trails and
+/// motion: the shader's pipeline constants SCAN_INTERP, SCAN_TRAILS and SCAN_MOTION (whether
+/// trails are true) as const parameters, so a display's loop, like its pipeline, has no tests
+/// of modes it does not use. Tested at every pixel, they took 4 % more instructions a CPU
+/// rotation (docs/BENCHMARKS.md).
+pub fn scan_convert(b: &Bindings) {
+    match b.params.interp {
+        INTERP_HOLD => with_interp::<INTERP_HOLD>(b),
+        INTERP_AVERAGE => with_interp::<INTERP_AVERAGE>(b),
+        _ => with_interp::<INTERP_LINEAR>(b),
+    }
+}
+
+fn with_interp<const INTERP: u32>(b: &Bindings) {
+    match (b.params.trails != 0, b.params.motion == MOTION_TRUE_TRAILS) {
+        (false, false) => draw_tiles::<INTERP, false, false>(b),
+        (true, false) => draw_tiles::<INTERP, true, false>(b),
+        (false, true) => draw_tiles::<INTERP, false, true>(b),
+        (true, true) => draw_tiles::<INTERP, true, true>(b),
+    }
+}
+
+/// The shader's workgroups, on all cores when there are many (each writes its own tile's
+/// pixels).
+fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b: &Bindings) {
+    dispatch(b.group.tile_count, PARALLEL_TILES, |wid| {
+        let w = &b.tiles[wid as usize];
+        let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
         let own_only = w.own_only != 0;
-        touch_rows(params, w.tile & 0xFFFF, w.tile >> 16, &[raster, image]);
-        tile_pixels(params, table, w.tile & 0xFFFF, w.tile >> 16, |t| {
-            if !t.inside {
-                return;
-            }
-            let Some(index) = sector_of(group, sectors, lut, t.angle) else {
-                return;
-            };
-            let s = &sectors[index as usize];
-            // In a tile the group before drew too, the sectors borrowed from it are its to draw.
-            if own_only && s.rings_shift & SECTOR_BORROWED != 0 {
-                return;
-            }
-            let p = place(params, t.x, t.y);
-            if !p.inside {
-                return;
-            }
-            let mut word = interpolate(params, s, t.angle, t.ring, despeckled);
-            let at = (p.y * params.size + p.x) as usize;
-            // The trail's memory: the ground cell (true trails) or the pixel itself.
-            let true_trails = params.motion == MOTION_TRUE_TRAILS;
-            let mut g = 0;
-            if true_trails {
-                g = ground_cell(params, t.x, t.y) as usize;
-            }
-            // The GPU's pipeline constant SCAN_TRAILS.
-            if params.trails != 0 {
-                let old = if true_trails { ground.get(g) } else { raster.get(at) };
-                word = with_trail(params, word, old);
-            }
-            if true_trails {
-                ground.set(g, word);
-            }
-            raster.set(at, word);
-            paint(palette, image, params.size, p.x, p.y, word);
-        });
+        touch_rows(b.params, tx, ty, &[b.raster, b.image]);
+        tile_pixels(b.params, b.table, tx, ty, |t| draw::<INTERP, TRAILS, TRUE_TRAILS>(b, &t, own_only));
     });
+}
+
+// A pixel of a tile drawn (or left as it is). In a tile the group before drew too
+// (`own_only`), the sectors borrowed from it are its to draw.
+#[inline(always)]
+fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b: &Bindings, t: &TilePixel, own_only: bool) {
+    if !t.inside {
+        return;
+    }
+    let Some(index) = sector_of(b.group, b.sectors, b.lut, t.angle) else {
+        return;
+    };
+    let s = &b.sectors[index as usize];
+    if own_only && s.rings_shift & SECTOR_BORROWED != 0 {
+        return;
+    }
+    let params = b.params;
+    let p = place(params, t.x, t.y);
+    if !p.inside {
+        return;
+    }
+    let mut word = interpolate::<INTERP>(params, s, t.angle, t.ring, &b.despeckled);
+    let at = (p.y * params.size + p.x) as usize;
+    // The trail's memory: the ground cell (true trails) or the pixel itself.
+    let mut g = 0;
+    if TRUE_TRAILS {
+        g = ground_cell(params, t.x, t.y) as usize;
+    }
+    if TRAILS {
+        let old = if TRUE_TRAILS { b.ground.get(g) } else { b.raster.get(at) };
+        word = with_trail(params, word, old);
+    }
+    if TRUE_TRAILS {
+        b.ground.set(g, word);
+    }
+    b.raster.set(at, word);
+    paint(b.palette, b.image, params.size, p.x, p.y, word);
 }
 
 #[cfg(test)]
