@@ -121,6 +121,9 @@ pub(crate) fn ring_samples(scale: f32, samples: u32, rings: u32) -> u32 {
 // Ring ρ from the samples that feed it (`c`), despeckled in one loop: the strongest whose
 // cell meets the ring (scale ≥ 1), or the two nearest sample centres interpolated at the
 // ring's centre.
+// Inlined into despeckle's loop over a slot's rings: left to the compiler, it became a call a
+// ring, 4 % of a CPU rotation's instructions (docs/BENCHMARKS.md).
+#[inline(always)]
 fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, c: &Feed) -> u32 {
     let mut strongest = 0;
     let mut v0 = 0;
