@@ -187,6 +187,7 @@ pub fn scan_convert(b: &Bindings) {
     }
 }
 
+// The loop of one interpolation, for the display's trails and motion.
 fn with_interp<const INTERP: u32>(b: &Bindings) {
     match (b.params.trails != 0, b.params.motion == MOTION_TRUE_TRAILS) {
         (false, false) => draw_tiles::<INTERP, false, false>(b),

@@ -114,6 +114,7 @@ fn shared_constants_match() {
         ("SECTOR_BORROWED", SECTOR_BORROWED),
         ("PALETTE_VEC4S", PALETTE_VEC4S),
         // The CPU twins' own names for the shaders' mode constants.
+        ("INTERP_LINEAR", radar_ppi::cpu::scan_convert::INTERP_LINEAR),
         ("INTERP_HOLD", radar_ppi::cpu::scan_convert::INTERP_HOLD),
         ("INTERP_AVERAGE", radar_ppi::cpu::scan_convert::INTERP_AVERAGE),
         ("MOTION_TRUE", radar_ppi::cpu::motion::MOTION_TRUE),
