@@ -179,7 +179,7 @@ pub(crate) struct Bindings<'a> {
 /// trails are true) as const parameters, so a display's loop, like its pipeline, has no tests
 /// of modes it does not use. Tested at every pixel, they took 4 % more instructions a CPU
 /// rotation (docs/BENCHMARKS.md).
-pub fn scan_convert(b: &Bindings) {
+pub(crate) fn scan_convert(b: &Bindings) {
     match b.params.interp {
         INTERP_HOLD => with_interp::<INTERP_HOLD>(b),
         INTERP_AVERAGE => with_interp::<INTERP_AVERAGE>(b),
