@@ -2,6 +2,8 @@
 //! each other at every resolution, against an independent decoder (Wireshark's tshark), and
 //! against bad input.
 
+mod common;
+
 use radar_ppi::Sweep;
 use radar_ppi::ingest::asterix::{
     self, CellDuration, Decoder, Message, Video, encode_summary, encode_video, sweep_from_video, video_from_sweep,
@@ -225,7 +227,8 @@ fn tshark_reads_our_video_as_we_do() {
             time_of_day_s: Some(40_000.0 + k as f64 * 0.25),
         });
     }
-    let path = std::env::temp_dir().join(format!("radar-ppi-tshark-{}.pcap", std::process::id()));
+    let dir = common::scratch("tshark");
+    let path = dir.join("tshark.pcap");
     let mut w = pcap::Writer::new(std::fs::File::create(&path).unwrap()).unwrap();
     for (k, v) in videos.iter().enumerate() {
         w.write(k as f64, ([10, 0, 0, 1], 40_000), ASTERIX_GROUP, &encode_video(v).unwrap()).unwrap();
@@ -255,7 +258,6 @@ fn tshark_reads_our_video_as_we_do() {
         "_ws.malformed",
     ];
     let Some(rows) = tshark(&path, &fields) else { return };
-    let _ = std::fs::remove_file(&path);
     assert_eq!(rows.len(), videos.len() + 1, "{rows:?}");
     let num = |s: &str| -> f64 {
         let s = s.trim();

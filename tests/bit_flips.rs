@@ -12,19 +12,21 @@ use common::damaged::{converted, halo_bytes, sweeps, temp};
 /// keeps this process under 200 MiB: memory is a record, not a file.
 #[test]
 fn random_bit_flips_cost_at_most_the_record_they_hit() {
+    let dir = common::scratch("bit-flips");
     let capture = halo_bytes();
-    let pcap = temp("flip-source.pcap", &capture);
+    let pcap = temp(&dir, "flip-source.pcap", &capture);
     let rppi = pcap.with_file_name("flip-source.rppi");
     converted(&pcap, &rppi);
     let mut rng = radar_ppi::sim::rng::Rng::new(10);
     for (name, good) in [("pcap", capture), ("rppi", std::fs::read(&rppi).unwrap())] {
-        let (all, _) = sweeps(&temp(&format!("flip-good.{name}"), &good));
+        let (all, _) = sweeps(&temp(&dir, &format!("flip-good.{name}"), &good));
         for k in 0..40 {
             let mut bad = good.clone();
             let at = 24 + (rng.uniform() * (bad.len() - 24) as f64) as usize;
             bad[at] ^= 1 << (rng.next_u64() % 8);
-            let (kept, summary) = sweeps(&temp(&format!("flip{k}.{name}"), &bad));
-            assert!(kept * 100 >= all * 95, "{name}, bit flip at byte {at}: {kept} of {all}; {summary}");
+            // One file, rewritten for each flip: 80 kept would be 440 MB of disk.
+            let (kept, summary) = sweeps(&temp(&dir, &format!("flip.{name}"), &bad));
+            assert!(kept * 100 >= all * 95, "{name}, flip {k} at byte {at}: {kept} of {all}; {summary}");
         }
     }
     let peak = radar_ppi::bench::peak_rss_mib();

@@ -2,6 +2,7 @@
 
 mod common;
 
+use std::path::Path;
 use std::process::Command;
 
 fn radar_ppi(args: &[&str]) -> (i32, String, String) {
@@ -13,9 +14,8 @@ fn radar_ppi(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-fn temp_png(name: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("radar-ppi-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// The file `name` of a test's scratch directory, as an argument.
+fn temp_png(dir: &Path, name: &str) -> String {
     dir.join(name).to_string_lossy().into_owned()
 }
 
@@ -25,6 +25,7 @@ fn harbour() -> String {
 
 #[test]
 fn bad_arguments_exit_2_with_a_one_line_reason() {
+    let dir = common::scratch("cli");
     for (args, reason) in [
         (vec!["render", "--bogus", "1"], "unexpected argument '--bogus' found"),
         (vec!["render", "--scenario"], "a value is required for '--scenario <FILE>' but none was supplied"),
@@ -55,7 +56,7 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
         assert!(out.contains("radar-ppi") || out.contains("Usage"), "{out}");
     }
     // --flag=value works as --flag value does.
-    let png = temp_png("equals.png");
+    let png = temp_png(&dir, "equals.png");
     let (code, _, err) = radar_ppi(&[
         "render",
         &format!("--scenario={}", harbour()),
@@ -73,7 +74,7 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
         ("--size", "8", "size must be 16..=4096"),
         ("--start", "5", "--start needs --input FILE"),
     ] {
-        let (code, _, err) = radar_ppi(&["render", "--scenario", &s, "--out", &temp_png("x.png"), flag, value]);
+        let (code, _, err) = radar_ppi(&["render", "--scenario", &s, "--out", &temp_png(&dir, "x.png"), flag, value]);
         assert_eq!(code, 2, "{flag} {value}: {err}");
         assert!(err.lines().next().unwrap().contains(reason), "{flag} {value}: {err}");
     }
@@ -81,7 +82,8 @@ fn bad_arguments_exit_2_with_a_one_line_reason() {
 
 #[test]
 fn a_scenario_render_reports_a_simulated_input_not_a_fault() {
-    let png = temp_png("simulated.png");
+    let dir = common::scratch("cli");
+    let png = temp_png(&dir, "simulated.png");
     let (code, _, err) = radar_ppi(&["render", "--scenario", &harbour(), "--out", &png, "--size", "64"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.lines().any(|l| l == "input: simulated, nothing read"), "{err}");
@@ -90,14 +92,16 @@ fn a_scenario_render_reports_a_simulated_input_not_a_fault() {
 
 #[test]
 fn a_missing_scenario_names_the_file() {
-    let (code, _, err) = radar_ppi(&["render", "--scenario", "no/such.toml", "--out", &temp_png("y.png")]);
+    let dir = common::scratch("cli");
+    let (code, _, err) = radar_ppi(&["render", "--scenario", "no/such.toml", "--out", &temp_png(&dir, "y.png")]);
     assert_eq!(code, 1);
     assert!(err.contains("no/such.toml"), "{err}");
 }
 
 #[test]
 fn render_cpu_writes_the_png_and_says_where() {
-    let out = temp_png("cpu.png");
+    let dir = common::scratch("cli");
+    let out = temp_png(&dir, "cpu.png");
     let (code, stdout, err) = radar_ppi(&[
         "render",
         "--scenario",
@@ -121,10 +125,11 @@ fn render_cpu_writes_the_png_and_says_where() {
 
 #[test]
 fn render_gpu_names_the_adapter_and_matches_cpu() {
+    let dir = common::scratch("cli");
     if common::gpu().is_none() {
         return;
     }
-    let (gpu_png, cpu_png) = (temp_png("gpu.png"), temp_png("cpu2.png"));
+    let (gpu_png, cpu_png) = (temp_png(&dir, "gpu.png"), temp_png(&dir, "cpu2.png"));
     let (code, _, err) = radar_ppi(&[
         "render",
         "--scenario",
@@ -160,7 +165,8 @@ fn render_gpu_names_the_adapter_and_matches_cpu() {
 
 #[test]
 fn without_an_adapter_render_falls_back_to_the_cpu_and_says_so() {
-    let out = temp_png("fallback.png");
+    let dir = common::scratch("cli");
+    let out = temp_png(&dir, "fallback.png");
     let output = Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
         .args(["render", "--scenario", &harbour(), "--out", &out, "--size", "64"])
         .env("WGPU_ADAPTER_NAME", "no adapter has this name")
@@ -177,7 +183,8 @@ fn without_an_adapter_render_falls_back_to_the_cpu_and_says_so() {
 /// `println!` panics on the broken pipe, exit 101, which is how CI's `adapter | head` failed).
 #[test]
 fn a_reader_that_stops_reading_is_no_failure() {
-    let out = temp_png("closed_stdout.png");
+    let dir = common::scratch("cli");
+    let out = temp_png(&dir, "closed_stdout.png");
     let mut child = Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
         .args(["render", "--scenario", &harbour(), "--out", &out, "--size", "64", "--backend", "cpu"])
         .stdout(std::process::Stdio::piped())
@@ -194,9 +201,10 @@ fn a_reader_that_stops_reading_is_no_failure() {
 
 #[test]
 fn render_input_draws_a_real_capture_and_refuses_what_it_does_not_know() {
+    let dir = common::scratch("cli");
     let capture = common::repo("../shared/data/navico/halo_and_0183.pcap");
     assert!(capture.exists(), "the Navico capture is needed at {}", capture.display());
-    let out = temp_png("halo.png");
+    let out = temp_png(&dir, "halo.png");
     let (code, _, err) = radar_ppi(&[
         "render",
         "--input",
@@ -228,8 +236,9 @@ fn navico(name: &str) -> String {
 
 #[test]
 fn a_capture_converted_to_cat240_with_nmea_heading_draws_the_same_north_up_ppi() {
+    let dir = common::scratch("cli");
     let halo = navico("halo_and_0183.pcap");
-    let cat = temp_png("halo-cat240.pcap");
+    let cat = temp_png(&dir, "halo-cat240.pcap");
     let (code, out, err) = radar_ppi(&["convert", "--input", &halo, "--out", &cat, "--compress"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("6528 sweeps"), "{out}");
@@ -240,22 +249,22 @@ fn a_capture_converted_to_cat240_with_nmea_heading_draws_the_same_north_up_ppi()
         assert_eq!(code, 0, "{err}");
         (image::open(png).unwrap().to_rgba8(), err)
     };
-    let (original, _) = render(&halo, &temp_png("halo-navico.png"), &[]);
+    let (original, _) = render(&halo, &temp_png(&dir, "halo-navico.png"), &[]);
     // CAT240 has no heading: north-up comes from the $HEHDT sentences beside the video.
-    let (converted, err) = render(&cat, &temp_png("halo-cat.png"), &[]);
+    let (converted, err) = render(&cat, &temp_png(&dir, "halo-cat.png"), &[]);
     assert!(err.contains("asterix: ") && err.contains("no heading 0"), "{err}");
     let same = original.pixels().zip(converted.pixels()).filter(|(a, b)| a == b).count();
     assert!(same as f64 > 0.99 * (256 * 256) as f64, "{same} of {} pixels the same", 256 * 256);
     // Video alone (a CAT240 file) is drawn head-up; north-up without a compass says why not.
-    let ast = temp_png("halo.ast");
+    let ast = temp_png(&dir, "halo.ast");
     assert_eq!(radar_ppi(&["convert", "--input", &cat, "--out", &ast]).0, 0);
-    let (head_up, _) = render(&ast, &temp_png("halo-ast.png"), &["--orientation", "head-up"]);
+    let (head_up, _) = render(&ast, &temp_png(&dir, "halo-ast.png"), &["--orientation", "head-up"]);
     assert!(head_up.pixels().filter(|p| p.0[3] == 255).count() > 256 * 256 / 2);
     // By default (auto) it falls back to head-up and says so; north-up asked for is refused.
-    let (auto, err) = render(&ast, &temp_png("halo-ast-auto.png"), &[]);
+    let (auto, err) = render(&ast, &temp_png(&dir, "halo-ast-auto.png"), &[]);
     assert!(err.contains("no heading (north-up needs one at most 5 s old): drawing head-up"), "{err}");
     assert_eq!(auto, head_up);
-    let refused = temp_png("halo-ast-n.png");
+    let refused = temp_png(&dir, "halo-ast-n.png");
     let (code, _, err) = radar_ppi(&["render", "--input", &ast, "--out", &refused, "--orientation", "north-up"]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("north-up needs a heading") && err.contains("--orientation auto or head-up"), "{err}");
@@ -264,8 +273,9 @@ fn a_capture_converted_to_cat240_with_nmea_heading_draws_the_same_north_up_ppi()
 
 #[test]
 fn record_then_doppler_input_gives_the_rows_of_the_scenario() {
+    let dir = common::scratch("cli");
     let rolling = common::repo("assets/scenarios/rolling.toml").to_string_lossy().into_owned();
-    let rec = temp_png("rolling.rppi");
+    let rec = temp_png(&dir, "rolling.rppi");
     let (code, out, err) = radar_ppi(&["record", "--scenario", &rolling, "--rotations", "2", "--iq", "--out", &rec]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("records"), "{out}");
@@ -289,8 +299,9 @@ fn record_then_doppler_input_gives_the_rows_of_the_scenario() {
 
 #[test]
 fn velocitytrack_doppler_marks_are_drawn_as_their_own_layer() {
+    let dir = common::scratch("cli");
     let vt = navico("halo-velocitytrack-away.pcap.gz");
-    let png = temp_png("vt.png");
+    let png = temp_png(&dir, "vt.png");
     // Its first report naming a HALO (so that levels 14 and 15 are Doppler codes) comes 1.6 s
     // in, during the first rotation: the second is the first with every mark.
     let args = ["--size", "512", "--backend", "cpu", "--doppler", "--rotations", "2"];
@@ -302,7 +313,7 @@ fn velocitytrack_doppler_marks_are_drawn_as_their_own_layer() {
     let approaching = img.pixels().filter(|p| p.0[..3] == [255, 200, 0]).count();
     assert!(receding > 50 && receding > 3 * approaching, "receding {receding}, approaching {approaching}");
     // The plain render has none of the layer's colours.
-    let plain = temp_png("vt-plain.png");
+    let plain = temp_png(&dir, "vt-plain.png");
     assert_eq!(radar_ppi(&["render", "--input", &vt, "--out", &plain, "--size", "512", "--backend", "cpu"]).0, 0);
     let img = image::open(&plain).unwrap().to_rgba8();
     assert_eq!(img.pixels().filter(|p| p.0[..3] == [0, 200, 255]).count(), 0);
@@ -310,10 +321,11 @@ fn velocitytrack_doppler_marks_are_drawn_as_their_own_layer() {
 
 #[test]
 fn a_raster_beyond_the_gpus_limits_is_refused_with_the_limit_named() {
+    let dir = common::scratch("cli");
     if common::gpu().is_none() {
         return;
     }
-    let out = temp_png("huge.png");
+    let out = temp_png(&dir, "huge.png");
     let (code, _, err) = radar_ppi(&["render", "--scenario", &harbour(), "--out", &out, "--size", "4096"]);
     // A device whose limits refuse a 4096 px display (its raster's binding, its textures) names
     // the limit; one that can hold it, lavapipe among them, draws the picture.
@@ -345,8 +357,9 @@ fn undrawn_inside_the_circle(path: &str) -> usize {
 /// complete one from `--start` — so no wedge is left empty, and it says which it drew.
 #[test]
 fn render_draws_complete_rotations_and_says_which() {
+    let dir = common::scratch("cli");
     let g4 = navico("4g-heading.pcap.gz");
-    let out = temp_png("4g-last.png");
+    let out = temp_png(&dir, "4g-last.png");
     let (code, _, err) = radar_ppi(&["render", "--input", &g4, "--out", &out, "--size", "256", "--backend", "cpu"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(undrawn_inside_the_circle(&out), 0, "{err}");
@@ -355,7 +368,7 @@ fn render_draws_complete_rotations_and_says_which() {
     let words: Vec<&str> = said.split_whitespace().collect();
     assert_eq!(words[3], words[5], "{said}");
 
-    let first = temp_png("4g-first.png");
+    let first = temp_png(&dir, "4g-first.png");
     let (code, _, err) =
         radar_ppi(&["render", "--input", &g4, "--out", &first, "--size", "256", "--backend", "cpu", "--start", "0"]);
     assert_eq!(code, 0, "{err}");
@@ -379,8 +392,9 @@ fn render_draws_complete_rotations_and_says_which() {
 /// on a real GPU the GPU draws.
 #[test]
 fn the_default_backend_is_the_faster_one_for_the_adapter() {
+    let dir = common::scratch("cli");
     let Some(ctx) = common::gpu() else { return };
-    let out = temp_png("auto.png");
+    let out = temp_png(&dir, "auto.png");
     let (code, stdout, err) =
         radar_ppi(&["render", "--scenario", &harbour(), "--out", &out, "--size", "64", "--verbose"]);
     assert_eq!(code, 0, "{err}");

@@ -59,15 +59,16 @@ fn pcapng_blocks(ng: &[u8]) -> Vec<usize> {
 /// no more: at least 95 % of the capture's spokes are still read, and the damage is counted.
 #[test]
 fn a_flipped_bit_in_one_pcap_record_length_loses_only_that_record() {
+    let dir = common::scratch("damage");
     let good = halo_bytes();
-    let (all, _) = sweeps(&temp("halo.pcap", &good));
+    let (all, _) = sweeps(&temp(&dir, "halo.pcap", &good));
     let records = pcap_records(&good);
     for (bit, name) in [(16, "longer.pcap"), (3, "shorter.pcap"), (31, "huge.pcap")] {
         let mut bad = good.clone();
         let at = records[records.len() / 3] + 8;
         let len = u32::from_le_bytes(bad[at..at + 4].try_into().unwrap()) ^ (1 << bit);
         bad[at..at + 4].copy_from_slice(&len.to_le_bytes());
-        let (kept, summary) = sweeps(&temp(name, &bad));
+        let (kept, summary) = sweeps(&temp(&dir, name, &bad));
         assert!(kept * 100 >= all * 95, "bit {bit}: {kept} of {all} spokes kept; {summary}");
         assert!(summary.contains("(1 resynchronisations)"), "bit {bit}: {summary}");
     }
@@ -77,13 +78,14 @@ fn a_flipped_bit_in_one_pcap_record_length_loses_only_that_record() {
 /// damaged, at least 95 % of its spokes kept.
 #[test]
 fn a_flipped_bit_in_one_pcapng_block_length_loses_only_that_block() {
+    let dir = common::scratch("damage");
     let good = gunzip("../shared/data/navico/br24_davy.pcapng.gz");
-    let (all, _) = sweeps(&temp("br24.pcapng", &good));
+    let (all, _) = sweeps(&temp(&dir, "br24.pcapng", &good));
     let blocks = pcapng_blocks(&good);
     let mut bad = good.clone();
     let at = blocks[blocks.len() / 2] + 4;
     bad[at + 1] ^= 0x40;
-    let (kept, summary) = sweeps(&temp("br24-bad.pcapng", &bad));
+    let (kept, summary) = sweeps(&temp(&dir, "br24-bad.pcapng", &bad));
     assert!(all > 3000, "{all}");
     assert!(kept * 100 >= all * 95, "{kept} of {all} spokes kept; {summary}");
     assert!(summary.contains("(1 resynchronisations)"), "{summary}");
@@ -93,14 +95,15 @@ fn a_flipped_bit_in_one_pcapng_block_length_loses_only_that_block() {
 /// it are found again; what was before and after is kept.
 #[test]
 fn garbage_inside_a_capture_is_skipped_and_the_records_after_it_found() {
+    let dir = common::scratch("damage");
     let good = halo_bytes();
-    let (all, _) = sweeps(&temp("halo2.pcap", &good));
+    let (all, _) = sweeps(&temp(&dir, "halo2.pcap", &good));
     let mut bad = good.clone();
     let from = bad.len() / 2;
     for (k, b) in bad[from..from + 20_000].iter_mut().enumerate() {
         *b = (k * 7919 % 251) as u8;
     }
-    let (kept, summary) = sweeps(&temp("garbage.pcap", &bad));
+    let (kept, summary) = sweeps(&temp(&dir, "garbage.pcap", &bad));
     // 20 kB of damage is at most two spoke frames of 17 kB each (64 spokes) lost — and one
     // more on either side when the damage cuts into a record header (96 in all).
     assert!(kept + 96 >= all, "{kept} of {all}; {summary}");
@@ -108,7 +111,7 @@ fn garbage_inside_a_capture_is_skipped_and_the_records_after_it_found() {
     // and do not become the time the records after them are judged by.
     let mut zeroed = good.clone();
     zeroed[from + 3..from + 20_003].fill(0);
-    let (kept, summary) = sweeps(&temp("zeroed.pcap", &zeroed));
+    let (kept, summary) = sweeps(&temp(&dir, "zeroed.pcap", &zeroed));
     assert!(kept + 96 >= all, "zeroed: {kept} of {all}; {summary}");
 }
 
@@ -116,14 +119,15 @@ fn garbage_inside_a_capture_is_skipped_and_the_records_after_it_found() {
 /// at least the spokes of its first 45 % (the cut is at half its compressed length).
 #[test]
 fn a_cut_gzip_capture_keeps_what_came_before_the_cut() {
+    let dir = common::scratch("damage");
     let good = halo_bytes();
-    let (all, _) = sweeps(&temp("halo3.pcap", &good));
+    let (all, _) = sweeps(&temp(&dir, "halo3.pcap", &good));
     let gz = gzip(&good);
-    let path = temp("cut.pcap.gz", &gz[..gz.len() / 2]);
+    let path = temp(&dir, "cut.pcap.gz", &gz[..gz.len() / 2]);
     let (kept, summary) = sweeps(&path);
     assert!(kept * 100 >= all * 45 && kept < all, "{kept} of {all}; {summary}");
     assert!(summary.contains("1 truncated"), "{summary}");
-    let out = temp("cut.png", b"");
+    let out = temp(&dir, "cut.png", b"");
     let (code, err) = radar_ppi(&[
         "render",
         "--input",
@@ -140,7 +144,7 @@ fn a_cut_gzip_capture_keeps_what_came_before_the_cut() {
     let rppi = path.with_file_name("halo3.rppi");
     converted(&path.with_file_name("halo3.pcap"), &rppi);
     let gz = gzip(&std::fs::read(&rppi).unwrap());
-    let (kept, summary) = sweeps(&temp("cut.rppi.gz", &gz[..gz.len() / 2]));
+    let (kept, summary) = sweeps(&temp(&dir, "cut.rppi.gz", &gz[..gz.len() / 2]));
     assert!(kept * 100 >= all * 45 && kept < all, "recording: {kept} of {all}; {summary}");
     assert!(summary.contains("1 truncated"), "recording: {summary}");
 }
@@ -164,6 +168,7 @@ fn drawn(path: &Path) -> radar_ppi::ppi::SweepCounters {
 /// as the new clock, so no later spoke is "time backwards". Every spoke is drawn.
 #[test]
 fn one_timestamp_jumping_forward_does_not_make_later_sweeps_backwards() {
+    let dir = common::scratch("damage");
     let mut bad = halo_bytes();
     // The last fragment of the 20th spoke frame (its time is the datagram's): Ethernet, then
     // IPv4 flags with "more fragments" clear at a non-zero offset.
@@ -174,7 +179,7 @@ fn one_timestamp_jumping_forward_does_not_make_later_sweeps_backwards() {
     let at = last_fragments[20];
     let seconds = u32::from_le_bytes(bad[at..at + 4].try_into().unwrap()) ^ (1 << 12);
     bad[at..at + 4].copy_from_slice(&seconds.to_le_bytes());
-    let pcap = temp("jump.pcap", &bad);
+    let pcap = temp(&dir, "jump.pcap", &bad);
     for name in ["jump.pcap", "jump.rppi", "jump.ast"] {
         let path = pcap.with_file_name(name);
         if name != "jump.pcap" {
@@ -189,9 +194,9 @@ fn one_timestamp_jumping_forward_does_not_make_later_sweeps_backwards() {
 }
 
 /// A scenario: the harbour scene with `edit` applied to its text.
-fn scenario(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+fn scenario(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     let text = std::fs::read_to_string(common::repo("assets/scenarios/harbour.toml")).unwrap();
-    temp(name, edit(text).as_bytes())
+    temp(dir, name, edit(text).as_bytes())
 }
 
 /// Absurd scenario timing used to wrap an integer (an empty picture, exit 0) or precompute
@@ -199,6 +204,7 @@ fn scenario(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
 /// as bad input (exit 1), the key or the file named, on one short line.
 #[test]
 fn absurd_scenarios_are_refused_naming_the_key() {
+    let dir = common::scratch("damage");
     let cases = [
         ("prf_hz = 1000.0", "prf_hz = 1e300", "radar.prf_hz"),
         ("prf_hz = 1000.0", "prf_hz = 1e-9", "radar.prf_hz"),
@@ -208,9 +214,9 @@ fn absurd_scenarios_are_refused_naming_the_key() {
         ("[ownship]", "[ownship]\nattitude_rate_hz = 1e9", "ownship.attitude_rate_hz"),
         ("[ownship]", "[ownship]\nship_model = \"/dev/zero\"", "/dev/zero"),
     ];
-    let out = temp("absurd.png", b"");
+    let out = temp(&dir, "absurd.png", b"");
     for (k, (from, to, named)) in cases.iter().enumerate() {
-        let path = scenario(&format!("absurd{k}.toml"), |t| {
+        let path = scenario(&dir, &format!("absurd{k}.toml"), |t| {
             assert!(t.contains(from), "{from}");
             t.replacen(from, to, 1)
         });
@@ -222,7 +228,7 @@ fn absurd_scenarios_are_refused_naming_the_key() {
         assert!(err.lines().count() <= 2 && start.elapsed().as_secs() < 20, "{to}: {err}");
     }
     // An endless file, and a TOML nested 50,000 deep (100 KB of stderr before).
-    let nested = temp("nested.toml", format!("a = {}{}", "[".repeat(50_000), "]".repeat(50_000)).as_bytes());
+    let nested = temp(&dir, "nested.toml", format!("a = {}{}", "[".repeat(50_000), "]".repeat(50_000)).as_bytes());
     for path in [Path::new("/dev/zero"), &nested] {
         let (code, err) = radar_ppi(&["render", "--scenario", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
         assert_eq!(code, 1, "{err}");
@@ -235,9 +241,10 @@ fn absurd_scenarios_are_refused_naming_the_key() {
 /// would outgrow memory; at most 10,000).
 #[test]
 fn counts_no_run_can_use_are_bad_arguments() {
+    let dir = common::scratch("damage");
     let harbour = common::repo("assets/scenarios/harbour.toml");
     let harbour = harbour.to_str().unwrap();
-    let out = temp("zero.rppi", b"an existing file");
+    let out = temp(&dir, "zero.rppi", b"an existing file");
     let out = out.to_str().unwrap();
     for args in [
         vec!["record", "--scenario", harbour, "--out", out, "--rotations", "0"],
@@ -258,6 +265,7 @@ fn counts_no_run_can_use_are_bad_arguments() {
 /// its first is damaged is tests/geometry.rs's `a_damaged_first_sweep_…`.)
 #[test]
 fn a_first_spoke_of_range_zero_is_skipped_not_reported_as_bad_arguments() {
+    let dir = common::scratch("damage");
     let mut bad = halo_bytes();
     let first_spoke_frame = pcap_records(&bad)
         .into_iter()
@@ -267,8 +275,8 @@ fn a_first_spoke_of_range_zero_is_skipped_not_reported_as_bad_arguments() {
     let spoke = first_spoke_frame + 16 + 42 + 8;
     bad[spoke + 6..spoke + 8].fill(0);
     bad[spoke + 12..spoke + 14].fill(0);
-    let path = temp("range0.pcap", &bad);
-    let out = temp("range0.png", b"");
+    let path = temp(&dir, "range0.pcap", &bad);
+    let out = temp(&dir, "range0.png", b"");
     let (code, err) = radar_ppi(&[
         "render",
         "--input",
@@ -291,8 +299,9 @@ fn a_first_spoke_of_range_zero_is_skipped_not_reported_as_bad_arguments() {
 /// (12 bytes left of 23 MB), and to destroy its own input.
 #[test]
 fn a_failed_run_leaves_the_old_output_intact() {
+    let dir = common::scratch("damage");
     let old = b"RPPIREC\n an old recording the user wants to keep".to_vec();
-    let out = temp("keep.rppi", &old);
+    let out = temp(&dir, "keep.rppi", &old);
     let out_s = out.to_str().unwrap();
     let cases: [(&[&str], i32); 4] = [
         (&["record", "--scenario", "/nonexistent.toml", "--out", out_s], 1),
@@ -315,8 +324,9 @@ fn a_failed_run_leaves_the_old_output_intact() {
 /// `--verbose`), as bad input (exit 1) that says what it read.
 #[test]
 fn endless_and_enormous_inputs_are_read_in_bounded_memory() {
+    let dir = common::scratch("damage");
     let harbour = common::repo("assets/scenarios/harbour.toml");
-    let out = temp("endless.rppi", b"");
+    let out = temp(&dir, "endless.rppi", b"");
     let out = out.to_str().unwrap();
     let (code, err) = radar_ppi(&["convert", "--input", "/dev/zero", "--out", out]);
     assert_eq!(code, 1, "{err}");
@@ -336,13 +346,13 @@ fn endless_and_enormous_inputs_are_read_in_bounded_memory() {
     for _ in 0..256 {
         gz.write_all(&zeros).unwrap();
     }
-    let bomb = temp("bomb.pcap.gz", &gz.finish().unwrap());
+    let bomb = temp(&dir, "bomb.pcap.gz", &gz.finish().unwrap());
     let (code, err) = radar_ppi(&["convert", "--input", bomb.to_str().unwrap(), "--out", out, "--verbose"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("268435456 bytes of damage"), "the zeros counted: {err}");
     let peak: f64 = err.split("peak memory ").nth(1).and_then(|t| t.split(' ').next()?.parse().ok()).expect(&err);
     assert!(peak < 100.0, "{peak} MiB");
-    let png = temp("bomb.png", b"");
+    let png = temp(&dir, "bomb.png", b"");
     let (code, err) = radar_ppi(&["render", "--input", bomb.to_str().unwrap(), "--out", png.to_str().unwrap()]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("holds no sweeps") && err.contains("input: pcap:"), "says what it read: {err}");

@@ -153,7 +153,8 @@ fn doppler_colours_are_warm_approaching_cool_receding_and_the_render_has_a_legen
     assert!(appr[0] > 200 && appr[2] < 100, "approaching is warm: {appr:?}");
     assert!(recd[2] > 200 && recd[0] < 100, "receding is cool: {recd:?}");
     assert!(rest.iter().all(|&c| c > 200), "at rest is neutral: {rest:?}");
-    let out = std::env::temp_dir().join(format!("radar-ppi-doppler-{}.png", std::process::id()));
+    let dir = common::scratch("doppler");
+    let out = dir.join("doppler.png");
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
         .args([
             "render",

@@ -23,7 +23,8 @@ fn chart_overlay_composites_the_ppi_over_the_plotters_own_scene() {
     }
     let capture = common::repo("../shared/data/navico/halo_and_0183.pcap");
     assert!(capture.exists(), "the Navico capture is needed at {}", capture.display());
-    let out = std::env::temp_dir().join(format!("radar-ppi-overlay-{}.png", std::process::id()));
+    let dir = common::scratch("overlay");
+    let out = dir.join("overlay.png");
     let run = Command::new(example("chart_overlay")).arg(&capture).arg(&out).output().unwrap();
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{err}");
@@ -47,5 +48,4 @@ fn chart_overlay_composites_the_ppi_over_the_plotters_own_scene() {
     let corner = actual.get_pixel(5, 5).0;
     let centre = actual.get_pixel(240, 240).0;
     assert!(corner[2] > corner[0] && corner != centre, "chart {corner:?}, radar {centre:?}");
-    let _ = std::fs::remove_file(&out);
 }

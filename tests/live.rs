@@ -1,6 +1,8 @@
 //! Live input over UDP, on loopback only: a rotation of a real HALO capture sent to its
 //! multicast group, with NMEA broadcast beside it, arrives and decodes as the capture does.
 
+mod common;
+
 use radar_ppi::cli::parse_endpoints;
 use radar_ppi::ingest::decoder::Decoder;
 use radar_ppi::ingest::event::Event;
@@ -78,7 +80,8 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
     let frames = halo_frames(32);
     let port = 48_000 + (std::process::id() % 1000) as u16;
     let group = format!("239.254.51.9:{port}");
-    let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.rppi", std::process::id()));
+    let dir = common::scratch("live");
+    let out = dir.join("live.rppi");
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
         .args(["record", "--udp", &group, "--interface", "127.0.0.1", "--seconds", "3", "--out"])
         .arg(&out)
@@ -91,7 +94,6 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
     let err = finished(child);
     let input = Input::open(&out, &AttitudeSigns::default()).unwrap();
     let recorded = input.filter(|e| matches!(e, Event::Sweep(_))).count();
-    let _ = std::fs::remove_file(&out);
     let expected = spokes_in(&frames);
     assert_eq!(recorded, expected, "{err}");
     assert!(err.contains(&format!("navico: {expected} spokes")), "{err}");
@@ -103,7 +105,8 @@ fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
     let frames = halo_frames(80);
     let port = 46_000 + (std::process::id() % 1000) as u16;
     let group = format!("239.254.51.11:{port}");
-    let out = std::env::temp_dir().join(format!("radar-ppi-live-{}.png", std::process::id()));
+    let dir = common::scratch("live");
+    let out = dir.join("live.png");
     // A minute to listen: it is Ctrl-C that ends it.
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi"))
         .args(["render", "--udp", &group, "--interface", "127.0.0.1", "--seconds", "60", "--backend", "cpu"])
@@ -123,7 +126,6 @@ fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
     let expected = spokes_in(&frames);
     assert!(err.contains(&format!("{expected} sweeps: {expected} drawn")), "every spoke sent is drawn: {err}");
     let image = image::open(&out).unwrap().to_rgba8();
-    let _ = std::fs::remove_file(&out);
     assert!(image.pixels().filter(|p| p.0[3] == 255).count() > 256 * 256 / 2, "the picture is written");
 }
 

@@ -7,9 +7,8 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("radar-ppi-memory-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// The file `name` of a test's scratch directory.
+fn temp(dir: &Path, name: &str) -> PathBuf {
     dir.join(name)
 }
 
@@ -49,19 +48,19 @@ fn peak_mib(args: &[&str], input: &Path, out: &Path) -> f64 {
 
 #[test]
 fn a_capture_ten_times_longer_is_read_in_the_same_memory() {
+    let dir = common::scratch("memory");
     let halo = common::repo("../shared/data/navico/halo_and_0183.pcap");
     assert!(halo.exists(), "the Navico capture is needed at {}", halo.display());
-    let long = temp("long.pcap");
+    let long = temp(&dir, "long.pcap");
     std::fs::write(&long, ten_times(&std::fs::read(&halo).unwrap())).unwrap();
     for (what, args, ext) in [
         ("render", vec!["render", "--size", "512", "--backend", "cpu", "--rotations", "1000"], "png"),
         ("convert", vec!["convert"], "rppi"),
     ] {
-        let short = peak_mib(&args, &halo, &temp(&format!("short.{ext}")));
-        let ten = peak_mib(&args, &long, &temp(&format!("long.{ext}")));
+        let short = peak_mib(&args, &halo, &temp(&dir, &format!("short.{ext}")));
+        let ten = peak_mib(&args, &long, &temp(&dir, &format!("long.{ext}")));
         eprintln!("{what}: peak memory {short:.1} MiB for the capture, {ten:.1} MiB for ten times it");
         // The bound: ten times the input, the same peak within 10 %.
         assert!(ten <= 1.10 * short, "{what}: {short:.1} MiB vs {ten:.1} MiB");
     }
-    let _ = std::fs::remove_file(&long);
 }

@@ -17,20 +17,20 @@ use std::path::{Path, PathBuf};
 
 const SCANS: u32 = 3;
 
-/// A temporary file of its own for each call (the tests run in parallel).
-fn temp(name: &str) -> PathBuf {
+/// A file of its own for each call in a test's scratch directory (a test records twice).
+fn temp(dir: &Path, name: &str) -> PathBuf {
     static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
     let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    std::env::temp_dir().join(format!("radar-ppi-{}-{k}-{name}", std::process::id()))
+    dir.join(format!("{k}-{name}"))
 }
 
 /// The scene recorded as `record --scenario … --iq` does it (without its attitude readings
 /// when `attitude` is false): the recording's path.
-fn recorded(s: &Scenario, attitude: bool) -> PathBuf {
+fn recorded(dir: &Path, s: &Scenario, attitude: bool) -> PathBuf {
     let sim = Simulator::new(s.clone()).with_iq(true);
     let sweeps = sim.sweeps_per_rotation() * SCANS as u64 + 1;
     let t_end = sweeps as f64 / s.radar.prf_hz + 10.0;
-    let path = temp("scene.rppi");
+    let path = temp(dir, "scene.rppi");
     let mut w = Writer::new(std::io::BufWriter::new(std::fs::File::create(&path).unwrap())).unwrap();
     for e in sim.events(sweeps, t_end).filter(|e| attitude || !matches!(e, Event::Attitude(_))) {
         w.write(&e).unwrap();
@@ -47,14 +47,14 @@ fn open(path: &Path) -> Input {
 
 #[test]
 fn a_recorded_scene_gives_the_rows_of_the_scene() {
+    let dir = common::scratch("replay");
     let s = Scenario::load(&common::repo("assets/scenarios/rolling.toml")).unwrap();
     let config = config_for(&s, 1, None);
     let live = run(&s, SCANS, config.clone(), None).unwrap();
-    let path = recorded(&s, true);
+    let path = recorded(&dir, &s, true);
     let input = open(&path);
     assert_eq!(input.kind, InputKind::Recording);
     let replayed = from_input(input, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap();
-    let _ = std::fs::remove_file(&path);
     assert!(live.len() >= 6, "{} rows", live.len());
     assert_eq!(replayed.rows, live);
     assert_eq!(replayed.refused, 0);
@@ -62,9 +62,10 @@ fn a_recorded_scene_gives_the_rows_of_the_scene() {
 
 #[test]
 fn attitude_from_an_nmea_log_feeds_the_compensation() {
+    let dir = common::scratch("replay");
     let s = Scenario::load(&common::repo("assets/scenarios/rolling.toml")).unwrap();
     let config = config_for(&s, 1, None);
-    let (full, bare) = (recorded(&s, true), recorded(&s, false));
+    let (full, bare) = (recorded(&dir, &s, true), recorded(&dir, &s, false));
     let replay =
         |input: Input| from_input(input, 1, Some(config.lever_arm), Some(config.threshold), None).unwrap().rows;
     let reference = replay(open(&full));
@@ -82,16 +83,13 @@ fn attitude_from_an_nmea_log_feeds_the_compensation() {
             format!("{:.4} {}", a.t_s, sentence(&format!("PFEC,GPatt,,{:.3},{:.3}", a.pitch_deg, a.roll_deg)))
         })
         .collect();
-    let path = temp("attitude.nmea");
+    let path = temp(&dir, "attitude.nmea");
     std::fs::write(&path, log).unwrap();
     let mut nmea = open(&path);
     assert_eq!(nmea.kind, InputKind::NmeaLog);
     assert_eq!(nmea.by_ref().count(), attitude.len());
     assert_eq!(nmea.stats().nmea.read as usize, attitude.len());
     let with_nmea = replay(open(&bare).with_log(open(&path)).unwrap());
-    for p in [&full, &bare, &path] {
-        let _ = std::fs::remove_file(p);
-    }
     assert_eq!(with_nmea.len(), reference.len());
     let applied = |rows: &[radar_ppi::doppler::processor::TargetRow]| {
         rows.iter().filter(|r| r.compensation == Compensation::Applied).count()

@@ -56,10 +56,7 @@ size_m = 20.0
 }
 
 fn error_of(text: &str) -> String {
-    static N: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
-    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!("radar-ppi-scenario-{}-{n}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("scenario");
     let path = dir.join("bad.toml");
     std::fs::write(&path, text).unwrap();
     let e = Scenario::load(Path::new(&path)).unwrap_err();

@@ -20,8 +20,7 @@ fn lever_arm_from_a_cog_object() {
 
 #[test]
 fn a_model_without_an_antenna_or_a_file_is_a_clear_error() {
-    let dir = std::env::temp_dir().join(format!("radar-ppi-ship-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("ship");
     let path = dir.join("no_antenna.obj");
     std::fs::write(&path, "o hull\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     assert!(lever_arm(&path).unwrap_err().contains("antenna"));

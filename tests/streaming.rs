@@ -15,9 +15,8 @@ fn halo() -> PathBuf {
     p
 }
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("radar-ppi-streaming-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// The file `name` of a test's scratch directory.
+fn temp(dir: &Path, name: &str) -> PathBuf {
     dir.join(name)
 }
 
@@ -27,8 +26,8 @@ fn radar_ppi(args: &[&str]) -> (i32, String) {
 }
 
 /// Renders `input` on the CPU reference (256 px, extra arguments after), the picture.
-fn render(input: &Path, name: &str, extra: &[&str]) -> (image::RgbaImage, String) {
-    let out = temp(name);
+fn render(dir: &Path, input: &Path, name: &str, extra: &[&str]) -> (image::RgbaImage, String) {
+    let out = temp(dir, name);
     let mut args = vec!["render", "--input", input.to_str().unwrap(), "--out", out.to_str().unwrap()];
     args.extend_from_slice(&["--size", "256", "--backend", "cpu"]);
     args.extend_from_slice(extra);
@@ -124,16 +123,17 @@ fn pcapng(pcap: &[u8]) -> Vec<u8> {
 
 #[test]
 fn pcapng_and_linux_cooked_copies_draw_exactly_as_the_pcap() {
+    let dir = common::scratch("streaming");
     let original = std::fs::read(halo()).unwrap();
-    let (reference, _) = render(&halo(), "halo.png", &[]);
+    let (reference, _) = render(&dir, &halo(), "halo.png", &[]);
     for (name, bytes) in [
         ("halo.pcapng", pcapng(&original)),
         ("halo-sll.pcap", cooked(&original, false)),
         ("halo-sll2.pcap", cooked(&original, true)),
     ] {
-        let path = temp(name);
+        let path = temp(&dir, name);
         std::fs::write(&path, &bytes).unwrap();
-        let (image, err) = render(&path, &format!("{name}.png"), &[]);
+        let (image, err) = render(&dir, &path, &format!("{name}.png"), &[]);
         assert!(image == reference, "{name} draws otherwise: {err}");
         // What is skipped is only what these formats add (the records not UDP), not damage.
         assert!(err.contains("0 truncated, ") && err.contains(" not UDP, 0 malformed"), "{name}: {err}");
@@ -142,9 +142,9 @@ fn pcapng_and_linux_cooked_copies_draw_exactly_as_the_pcap() {
 
 /// The HALO capture as a dual-range radar sends it: each spoke frame to range A's group as
 /// recorded, and a copy with the range doubled to range B's group right after it.
-fn dual_range() -> PathBuf {
+fn dual_range(dir: &Path) -> PathBuf {
     let (datagrams, _) = capture::parse(&std::fs::read(halo()).unwrap()).unwrap();
-    let path = temp("dual.pcap");
+    let path = temp(dir, "dual.pcap");
     let mut w = radar_ppi::ingest::pcap::Writer::new(std::fs::File::create(&path).unwrap()).unwrap();
     for d in &datagrams {
         w.write(d.time_s, (d.src, d.src_port), (d.dst, d.dst_port), &d.payload).unwrap();
@@ -169,24 +169,25 @@ fn drawn_source(summary: &str, source: &str) -> bool {
 
 #[test]
 fn a_dual_range_capture_draws_each_range_apart() {
-    let dual = dual_range();
-    let (alone, _) = render(&halo(), "alone.png", &[]);
+    let dir = common::scratch("streaming");
+    let dual = dual_range(&dir);
+    let (alone, _) = render(&dir, &halo(), "alone.png", &[]);
     // Range A by default: exactly the picture of the capture without range B in it.
-    let (a, err) = render(&dual, "a.png", &[]);
+    let (a, err) = render(&dir, &dual, "a.png", &[]);
     assert!(a == alone, "range A is drawn alone: {err}");
     assert!(drawn_source(&err, "A 236.6.9.51:7059"), "{err}");
     assert!(err.contains("B 236.6.7.13:6657"), "the other range is reported: {err}");
     // Range B, by letter or address, at its own scale: the same echoes over twice the range
     // fill the same circle; drawn on range A's scale, they come out at half the radius.
-    let (b, err) = render(&dual, "b.png", &["--radar", "B"]);
+    let (b, err) = render(&dir, &dual, "b.png", &["--radar", "B"]);
     assert!(drawn_source(&err, "B 236.6.7.13:6657"), "{err}");
     assert!(b == a, "each range on its own scale");
-    let (by_address, _) = render(&dual, "b2.png", &["--radar", "236.6.7.13:6657"]);
+    let (by_address, _) = render(&dir, &dual, "b2.png", &["--radar", "236.6.7.13:6657"]);
     assert!(b == by_address);
     // Its own scale is 50 930 m (the range in its spokes); on range A's 25 465 m it differs.
-    let (b_own, _) = render(&dual, "b3.png", &["--radar", "B", "--range", "50930"]);
+    let (b_own, _) = render(&dir, &dual, "b3.png", &["--radar", "B", "--range", "50930"]);
     assert!(b_own == b);
-    let (b_on_a, _) = render(&dual, "b4.png", &["--radar", "B", "--range", "25465"]);
+    let (b_on_a, _) = render(&dir, &dual, "b4.png", &["--radar", "B", "--range", "25465"]);
     assert!(b_on_a != a);
     // A source that is not there is said, not drawn blank.
     let (code, err) = radar_ppi(&[
@@ -194,7 +195,7 @@ fn a_dual_range_capture_draws_each_range_apart() {
         "--input",
         dual.to_str().unwrap(),
         "--out",
-        temp("c.png").to_str().unwrap(),
+        temp(&dir, "c.png").to_str().unwrap(),
         "--radar",
         "C",
     ]);
@@ -204,13 +205,14 @@ fn a_dual_range_capture_draws_each_range_apart() {
 
 #[test]
 fn errors_are_typed_so_a_caller_can_tell_them_apart() {
+    let dir = common::scratch("streaming");
     use radar_ppi::ingest::input::{Input, InputError};
     use radar_ppi::ingest::nmea::AttitudeSigns;
     let signs = AttitudeSigns::default();
     assert!(matches!(Input::open(Path::new("/nonexistent.pcap"), &signs), Err(InputError::Io { .. })));
     let toml = common::repo("assets/scenarios/harbour.toml");
     assert!(matches!(Input::open(&toml, &signs), Err(InputError::Unrecognised(p)) if p == toml));
-    let cut = temp("cut.rppi");
+    let cut = temp(&dir, "cut.rppi");
     std::fs::write(&cut, b"RPPIREC\n\x07").unwrap();
     assert!(matches!(Input::open(&cut, &signs), Err(InputError::Header { .. })));
     let small = radar_ppi::PpiConfig::new(8, 1000.0, 64);

@@ -82,8 +82,9 @@ fn a_c_program_draws_the_halo_capture_as_the_rust_engine_does() {
     assert!(status.success(), "building the C library failed");
     let so = lib_dir.join("libradar_ppi_capi.so");
     assert!(so.exists(), "the C library is needed at {}", so.display());
-    let dir = std::env::temp_dir().join(format!("radar-ppi-capi-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // Removed with everything in it when the test ends, pass or fail.
+    let scratch = tempfile::Builder::new().prefix("radar-ppi-capi-").tempdir().unwrap();
+    let dir = scratch.path();
     let program = dir.join("render_spokes");
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let built = Command::new(&cc)
@@ -117,7 +118,6 @@ fn a_c_program_draws_the_halo_capture_as_the_rust_engine_does() {
     assert_eq!(c.len(), rust.as_raw().len());
     let same = c.iter().zip(rust.as_raw()).filter(|(a, b)| a == b).count();
     assert!(c == *rust.as_raw(), "{same} of {} bytes the same", c.len());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

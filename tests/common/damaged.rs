@@ -16,10 +16,8 @@ pub fn halo_bytes() -> Vec<u8> {
     std::fs::read(shared("../shared/data/navico/halo_and_0183.pcap")).unwrap()
 }
 
-/// `bytes` written to a file of this test process's own directory.
-pub fn temp(name: &str, bytes: &[u8]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("radar-ppi-damage-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// `bytes` written to the file `name` of a test's scratch directory.
+pub fn temp(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
     path

@@ -1,5 +1,6 @@
 //! Helpers shared by the integration tests: the GPU (or a loud failure), sweep builders and
-//! snapshot comparison.
+//! snapshot comparison, and
+//! scratch directories that tidy up after themselves.
 #![allow(dead_code)] // each test binary uses its own subset
 
 pub mod damaged;
@@ -25,6 +26,23 @@ pub fn gpu() -> Option<GpuContext> {
             None
         }
     }
+}
+
+/// A directory of the calling test's own, removed with everything in it when the value is
+/// dropped, pass or fail: a suite that left its files behind filled a CI machine's disk.
+pub struct Scratch(tempfile::TempDir);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+/// A new [`Scratch`] directory, named for the tests that use it.
+pub fn scratch(what: &str) -> Scratch {
+    let prefix = format!("radar-ppi-{what}-");
+    Scratch(tempfile::Builder::new().prefix(&prefix).tempdir().expect("a temporary directory"))
 }
 
 pub fn repo(path: &str) -> PathBuf {

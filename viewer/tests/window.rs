@@ -21,7 +21,9 @@ fn screenshot_after_n_frames_under_xvfb() {
     if !xvfb() {
         return;
     }
-    let out: PathBuf = std::env::temp_dir().join(format!("radar-ppi-view-{}.png", std::process::id()));
+    // Removed with the screenshot in it when the test ends, pass or fail.
+    let dir = tempfile::Builder::new().prefix("radar-ppi-view-").tempdir().unwrap();
+    let out = dir.path().join("view.png");
     // Through `radar-ppi view` when the main binary is beside this one (a workspace build).
     let viewer = PathBuf::from(env!("CARGO_BIN_EXE_radar-ppi-view"));
     let main = viewer.with_file_name("radar-ppi");
@@ -36,7 +38,6 @@ fn screenshot_after_n_frames_under_xvfb() {
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "exit {:?}: {err}", run.status.code());
     let image = image::open(&out).unwrap().to_rgba8();
-    let _ = std::fs::remove_file(&out);
     assert_eq!(image.dimensions(), (1280, 800));
     // The PPI in the middle: the harbour's land, drawn green-yellow by the day palette.
     let land = image.pixels().filter(|p| p.0[1] > 120 && p.0[2] < 80 && p.0[0] < 200).count();
