@@ -1,6 +1,5 @@
-//! Helpers shared by the integration tests: the GPU (or a loud failure), sweep builders and
-//! snapshot comparison, and
-//! scratch directories that tidy up after themselves.
+//! Helpers shared by the integration tests: the GPU (or a loud failure), sweep builders,
+//! snapshot comparison, and scratch directories that remove themselves.
 #![allow(dead_code)] // each test binary uses its own subset
 
 pub mod damaged;
