@@ -4,13 +4,8 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-/// The file `name` of a test's scratch directory.
-fn temp(dir: &Path, name: &str) -> PathBuf {
-    dir.join(name)
-}
 
 /// The HALO capture ten times over, each copy 7 s after the one before (a little-endian
 /// microsecond pcap: 24-byte header, 16-byte record headers).
@@ -51,14 +46,14 @@ fn a_capture_ten_times_longer_is_read_in_the_same_memory() {
     let dir = common::scratch("memory");
     let halo = common::repo("../shared/data/navico/halo_and_0183.pcap");
     assert!(halo.exists(), "the Navico capture is needed at {}", halo.display());
-    let long = temp(&dir, "long.pcap");
+    let long = dir.join("long.pcap");
     std::fs::write(&long, ten_times(&std::fs::read(&halo).unwrap())).unwrap();
     for (what, args, ext) in [
         ("render", vec!["render", "--size", "512", "--backend", "cpu", "--rotations", "1000"], "png"),
         ("convert", vec!["convert"], "rppi"),
     ] {
-        let short = peak_mib(&args, &halo, &temp(&dir, &format!("short.{ext}")));
-        let ten = peak_mib(&args, &long, &temp(&dir, &format!("long.{ext}")));
+        let short = peak_mib(&args, &halo, &dir.join(format!("short.{ext}")));
+        let ten = peak_mib(&args, &long, &dir.join(format!("long.{ext}")));
         eprintln!("{what}: peak memory {short:.1} MiB for the capture, {ten:.1} MiB for ten times it");
         // The bound: ten times the input, the same peak within 10 %.
         assert!(ten <= 1.10 * short, "{what}: {short:.1} MiB vs {ten:.1} MiB");

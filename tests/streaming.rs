@@ -15,11 +15,6 @@ fn halo() -> PathBuf {
     p
 }
 
-/// The file `name` of a test's scratch directory.
-fn temp(dir: &Path, name: &str) -> PathBuf {
-    dir.join(name)
-}
-
 fn radar_ppi(args: &[&str]) -> (i32, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_radar-ppi")).args(args).output().unwrap();
     (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
@@ -27,7 +22,7 @@ fn radar_ppi(args: &[&str]) -> (i32, String) {
 
 /// Renders `input` on the CPU reference (256 px, extra arguments after), the picture.
 fn render(dir: &Path, input: &Path, name: &str, extra: &[&str]) -> (image::RgbaImage, String) {
-    let out = temp(dir, name);
+    let out = dir.join(name);
     let mut args = vec!["render", "--input", input.to_str().unwrap(), "--out", out.to_str().unwrap()];
     args.extend_from_slice(&["--size", "256", "--backend", "cpu"]);
     args.extend_from_slice(extra);
@@ -131,7 +126,7 @@ fn pcapng_and_linux_cooked_copies_draw_exactly_as_the_pcap() {
         ("halo-sll.pcap", cooked(&original, false)),
         ("halo-sll2.pcap", cooked(&original, true)),
     ] {
-        let path = temp(&dir, name);
+        let path = dir.join(name);
         std::fs::write(&path, &bytes).unwrap();
         let (image, err) = render(&dir, &path, &format!("{name}.png"), &[]);
         assert!(image == reference, "{name} draws otherwise: {err}");
@@ -144,7 +139,7 @@ fn pcapng_and_linux_cooked_copies_draw_exactly_as_the_pcap() {
 /// recorded, and a copy with the range doubled to range B's group right after it.
 fn dual_range(dir: &Path) -> PathBuf {
     let (datagrams, _) = capture::parse(&std::fs::read(halo()).unwrap()).unwrap();
-    let path = temp(dir, "dual.pcap");
+    let path = dir.join("dual.pcap");
     let mut w = radar_ppi::ingest::pcap::Writer::new(std::fs::File::create(&path).unwrap()).unwrap();
     for d in &datagrams {
         w.write(d.time_s, (d.src, d.src_port), (d.dst, d.dst_port), &d.payload).unwrap();
@@ -195,7 +190,7 @@ fn a_dual_range_capture_draws_each_range_apart() {
         "--input",
         dual.to_str().unwrap(),
         "--out",
-        temp(&dir, "c.png").to_str().unwrap(),
+        dir.join("c.png").to_str().unwrap(),
         "--radar",
         "C",
     ]);
@@ -212,7 +207,7 @@ fn errors_are_typed_so_a_caller_can_tell_them_apart() {
     assert!(matches!(Input::open(Path::new("/nonexistent.pcap"), &signs), Err(InputError::Io { .. })));
     let toml = common::repo("assets/scenarios/harbour.toml");
     assert!(matches!(Input::open(&toml, &signs), Err(InputError::Unrecognised(p)) if p == toml));
-    let cut = temp(&dir, "cut.rppi");
+    let cut = dir.join("cut.rppi");
     std::fs::write(&cut, b"RPPIREC\n\x07").unwrap();
     assert!(matches!(Input::open(&cut, &signs), Err(InputError::Header { .. })));
     let small = radar_ppi::PpiConfig::new(8, 1000.0, 64);
