@@ -27,10 +27,54 @@ pub(crate) struct Windows<'a> {
     pub(crate) odd: Window<'a>,
 }
 
-// The word of ring `ring` of a window's slot `slot`, and the ring's byte of it.
-#[inline(always)]
-fn ring_word(params: &Params, slot: u32, ring: u32) -> u32 {
-    slot * params.slot_words + ring / 4
+/// A sector's fields as the pixel loop reads them, unpacked once a dispatch where the shader
+/// unpacks them at every pixel (`Sector`'s packed words): the masks, shifts and products
+/// were about a tenth of a CPU rotation's instructions (docs/BENCHMARKS.md).
+pub(crate) struct Unpacked {
+    /// The arc's start clockwise from the group's first sector's, the lookup's key.
+    from: u32,
+    start: u32,
+    reach: u32,
+    /// Ring 0's word of the even sweep in the even window, of the odd sweep in the odd.
+    even: u32,
+    odd: u32,
+    a_odd: bool,
+    b_odd: bool,
+    rings_a: u32,
+    rings_b: u32,
+    n: u32,
+    weight: u32,
+    shift: u32,
+    /// 2·d below this: past halfway from β + (N−1)·δ to α the pixel takes a.
+    halfway: u32,
+    borrowed: bool,
+}
+
+/// The dispatch's sectors unpacked (`Unpacked`), in their order.
+pub(crate) fn unpack(sectors: &[Sector], slot_words: u32) -> Vec<Unpacked> {
+    let first = sectors.first().map_or(0, |s| s.start);
+    let unpacked = sectors.iter().map(|s| {
+        let n = s.divisions_weight & 0x7FFF;
+        let shift = (s.rings_shift >> 24) & 0x7F;
+        Unpacked {
+            from: s.start.wrapping_sub(first),
+            start: s.start,
+            reach: s.reach,
+            even: (s.slots & 0x7FFF) * slot_words,
+            odd: ((s.slots >> 16) & 0x7FFF) * slot_words,
+            a_odd: s.slots & 0x8000 != 0,
+            b_odd: s.slots >> 31 != 0,
+            rings_a: s.rings_shift & 0xFFF,
+            rings_b: (s.rings_shift >> 12) & 0xFFF,
+            n,
+            weight: s.divisions_weight >> 15,
+            shift,
+            // A gap's sector (no rings) has N = 0 and reads none of this.
+            halfway: (n.wrapping_sub(1) << shift).wrapping_add(s.reach).wrapping_add(1),
+            borrowed: s.rings_shift & SECTOR_BORROWED != 0,
+        }
+    });
+    unpacked.collect()
 }
 
 #[inline(always)]
@@ -40,21 +84,19 @@ fn ring_byte(word: u32, ring: u32) -> u32 {
 
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
 #[inline(always)] // in the pixel loop, as `sector_of` says
-fn interpolate<const INTERP: u32>(params: &Params, s: &Sector, angle: u32, ring: u32, despeckled: &Windows) -> u32 {
-    // The even sweep's ring and the odd sweep's, each from its window (`Sector::slots`).
-    let e = ring_word(params, s.slots & 0x7FFF, ring);
-    let o = ring_word(params, (s.slots >> 16) & 0x7FFF, ring);
-    let even = ring_byte(despeckled.even.get(e as usize), ring);
-    let odd = ring_byte(despeckled.odd.get(o as usize), ring);
-    let mut a = if s.slots & 0x8000 != 0 { odd } else { even };
-    let mut b = if s.slots >> 31 != 0 { odd } else { even };
+fn interpolate<const INTERP: u32>(s: &Unpacked, angle: u32, ring: u32, despeckled: &Windows) -> u32 {
     // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
     // reach no ring).
-    let has_a = ring < (s.rings_shift & 0xFFF);
-    let has_b = ring < ((s.rings_shift >> 12) & 0xFFF);
+    let has_a = ring < s.rings_a;
+    let has_b = ring < s.rings_b;
     if !has_a && !has_b {
         return 0;
     }
+    // The even sweep's ring and the odd sweep's, each from its window (`Sector::slots`).
+    let even = ring_byte(despeckled.even.get((s.even + ring / 4) as usize), ring);
+    let odd = ring_byte(despeckled.odd.get((s.odd + ring / 4) as usize), ring);
+    let mut a = if s.a_odd { odd } else { even };
+    let mut b = if s.b_odd { odd } else { even };
     if !has_a {
         a = b;
     }
@@ -63,13 +105,11 @@ fn interpolate<const INTERP: u32>(params: &Params, s: &Sector, angle: u32, ring:
     }
     // The nearest drawn sweep i: β + i·δ for i < N, or the real sweep α = β + span for i = N.
     let d = angle.wrapping_sub(s.start);
-    let n = s.divisions_weight & 0x7FFF;
-    let weight = s.divisions_weight >> 15;
-    let shift = (s.rings_shift >> 24) & 0x7F;
+    let (n, shift) = (s.n, s.shift);
     // δ is a power of two: i = round(d / δ) by shifts. Past halfway from the last interpolated
     // sweep, β + (N−1)·δ, to α = β + reach + 1, the pixel takes a (i = N).
     let mut i = n;
-    if 2 * d < ((n - 1) << shift).wrapping_add(s.reach).wrapping_add(1) {
+    if 2 * d < s.halfway {
         i = (d >> shift) + ((d >> (shift - 1)) & 1);
         i = i.min(n - 1);
     }
@@ -95,7 +135,7 @@ fn interpolate<const INTERP: u32>(params: &Params, s: &Sector, angle: u32, ring:
             // b + i·(a−b)/N in 16-bit fixed point, kept between a and b (by max and min, as
             // WGSL's clamp is: `i32::clamp`'s own check of its bounds took a CPU rotation 4 %
             // more instructions).
-            let t = b as i32 + (((a as i32 - b as i32) * (i * weight) as i32 + 32768) >> 16);
+            let t = b as i32 + (((a as i32 - b as i32) * (i * s.weight) as i32 + 32768) >> 16);
             t.max(a.min(b) as i32).min(a.max(b) as i32) as u32
         }
     };
@@ -126,19 +166,16 @@ fn with_trail(params: &Params, word: u32, old: u32) -> u32 {
 // Inlined, with `interpolate`, into the pixel loop: left to the compiler, both became calls,
 // 15 % of a paced frame.
 #[inline(always)]
-pub(crate) fn sector_of(g: &Group, sectors: &[Sector], lut: &[u32], angle: u32) -> Option<u32> {
-    let start = sectors[0].start;
-    let rel = angle.wrapping_sub(start).wrapping_sub(1);
+pub(crate) fn sector_of(g: &Group, sectors: &[Unpacked], lut: &[u32], angle: u32) -> Option<u32> {
+    let rel = angle.wrapping_sub(sectors[0].start).wrapping_sub(1);
     let bin = (rel >> g.lut_shift).min(g.lut_bins - 1);
     let mut m = lut[bin as usize];
-    loop {
-        if m + 1 >= g.sector_count || sectors[(m + 1) as usize].start.wrapping_sub(start) > rel {
-            break;
-        }
+    // `sectors` are the group's: past its last there is none.
+    while sectors.get((m + 1) as usize).is_some_and(|next| next.from <= rel) {
         m += 1;
     }
     let s = &sectors[m as usize];
-    (rel.wrapping_sub(s.start.wrapping_sub(start)) <= s.reach).then_some(m)
+    (rel.wrapping_sub(s.from) <= s.reach).then_some(m)
 }
 
 /// Touches the first word each row of tile (tx, ty) is drawn to in `words`, before the tile
@@ -200,27 +237,36 @@ fn with_interp<const INTERP: u32>(b: &Bindings) {
 /// The shader's workgroups, on all cores when there are many (each writes its own tile's
 /// pixels).
 fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b: &Bindings) {
+    let sectors = unpack(&b.sectors[..b.group.sector_count as usize], b.params.slot_words);
+    if sectors.is_empty() {
+        return; // no sector holds any angle
+    }
     dispatch(b.group.tile_count, PARALLEL_TILES, |wid| {
         let w = &b.tiles[wid as usize];
         let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
         let own_only = w.own_only != 0;
         touch_rows(b.params, tx, ty, &[b.raster, b.image]);
-        tile_pixels(b.params, b.table, tx, ty, |t| draw::<INTERP, TRAILS, TRUE_TRAILS>(b, &t, own_only));
+        tile_pixels(b.params, b.table, tx, ty, |t| draw::<INTERP, TRAILS, TRUE_TRAILS>(b, &sectors, &t, own_only));
     });
 }
 
 // A pixel of a tile drawn (or left as it is). In a tile the group before drew too
 // (`own_only`), the sectors borrowed from it are its to draw.
 #[inline(always)]
-fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b: &Bindings, t: &TilePixel, own_only: bool) {
+fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(
+    b: &Bindings,
+    sectors: &[Unpacked],
+    t: &TilePixel,
+    own_only: bool,
+) {
     if !t.inside {
         return;
     }
-    let Some(index) = sector_of(b.group, b.sectors, b.lut, t.angle) else {
+    let Some(index) = sector_of(b.group, sectors, b.lut, t.angle) else {
         return;
     };
-    let s = &b.sectors[index as usize];
-    if own_only && s.rings_shift & SECTOR_BORROWED != 0 {
+    let s = &sectors[index as usize];
+    if own_only && s.borrowed {
         return;
     }
     let params = b.params;
@@ -228,7 +274,7 @@ fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b: &Bind
     if !p.inside {
         return;
     }
-    let mut word = interpolate::<INTERP>(params, s, t.angle, t.ring, &b.despeckled);
+    let mut word = interpolate::<INTERP>(s, t.angle, t.ring, &b.despeckled);
     let at = (p.y * params.size + p.x) as usize;
     // The trail's memory: the ground cell (true trails) or the pixel itself.
     let mut g = 0;
@@ -285,9 +331,10 @@ mod tests {
         for arcs in [&turn[..], &across_0[..], &across_0[2..3], &crowded[..]] {
             let sectors = sectors_of(arcs);
             let (g, lut) = group_of(&sectors);
+            let unpacked = unpack(&sectors, 1);
             for angle in angles_near(&sectors) {
                 let want = sectors.iter().position(|s| s.holds(angle)).map(|k| k as u32);
-                assert_eq!(sector_of(&g, &sectors, &lut, angle), want, "{} sectors, angle {angle}", arcs.len());
+                assert_eq!(sector_of(&g, &unpacked, &lut, angle), want, "{} sectors, angle {angle}", arcs.len());
             }
         }
     }
