@@ -22,13 +22,23 @@ fn raw_sample(params: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u3
 // Sample n despeckled: it and its window, the adjacent samples always read (a solitary sample
 // becomes the smaller of them); past either end of the sweep there is nothing (0). The shader
 // has n1, n2 and the mode as pipeline constants; here they are the Params' fields.
+// Inlined, and the rest of the test a call of its own: most samples are below the threshold,
+// and as one call a sample they cost a CPU rotation 4 % more instructions (docs/BENCHMARKS.md).
+#[inline(always)]
 fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
-    let last = job.samples - 1;
     let v = raw_sample(params, raw, job, job.raw_slot, n);
     // Most samples are below the threshold: done.
     if params.despeckle_mode == DESPECKLE_OFF || v < params.threshold {
         return v;
     }
+    solitary_or_kept(params, raw, job, n, v)
+}
+
+// Sample n of value v, at or above the threshold: v where a neighbour in its window is too,
+// else the smaller of the adjacent samples.
+#[inline(never)]
+fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32, v: u32) -> u32 {
+    let last = job.samples - 1;
     let mut left = 0;
     let mut right = 0;
     let mut neighbour = false;

@@ -33,7 +33,10 @@ pub fn isqrt(q: u32) -> u32 {
 /// and the step keeps 4·ring² ≤ q < 4·(ring + 1)², which is ⌊⌊√q⌋ / 2⌋ exactly.
 pub fn tile_pixels(params: &Params, table: &PixelTable, tx: u32, ty: u32, mut pixel: impl FnMut(TilePixel)) {
     let across = params.size.div_ceil(TILE_W);
-    let first = (ty * across + tx) * TILE_PIXELS;
+    let first = ((ty * across + tx) * TILE_PIXELS) as usize;
+    let Some(angles) = table.angles.get(first..first + TILE_PIXELS as usize) else {
+        return; // a tile of the table's grid has its angles
+    };
     for row in 0..TILE_H {
         let y = ty * TILE_H + row;
         let mut ring = 0;
@@ -50,7 +53,7 @@ pub fn tile_pixels(params: &Params, table: &PixelTable, tx: u32, ty: u32, mut pi
             let mut t = TilePixel { inside, x, y, angle: 0, ring: 0 };
             if inside {
                 t.ring = ring;
-                t.angle = table.angles[(first + row * TILE_W + col) as usize];
+                t.angle = angles[(row * TILE_W + col) as usize];
             }
             pixel(t);
         }
