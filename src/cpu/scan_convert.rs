@@ -4,7 +4,7 @@
 //! places it, its trail from the ground memory with true trails.
 
 use super::colorize::paint;
-use super::place::{ground_cell, place};
+use super::place::{Place, ground_cell, place};
 use super::tile::{TilePixel, tile_pixels};
 use super::words::dispatch;
 use super::words::{Window, Words};
@@ -246,14 +246,32 @@ fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b:
         let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
         let own_only = w.own_only != 0;
         touch_rows(b.params, tx, ty, &[b.raster, b.image]);
-        tile_pixels(b.params, b.table, tx, ty, |t| draw::<INTERP, TRAILS, TRUE_TRAILS>(b, &sectors, &t, own_only));
+        if placed_inside(b.params, tx, ty) {
+            tile_pixels(b.params, b.table, tx, ty, |t| {
+                draw::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &sectors, &t, own_only)
+            });
+        } else {
+            tile_pixels(b.params, b.table, tx, ty, |t| {
+                draw::<INTERP, TRAILS, TRUE_TRAILS, false>(b, &sectors, &t, own_only)
+            });
+        }
     });
 }
 
+/// Whether every pixel of tile (tx, ty) is drawn inside the raster: all of a centred display's
+/// tiles, nearly all of one in true motion. Their pixels skip `place`'s tests, which were 5 %
+/// of a CPU rotation's instructions (docs/BENCHMARKS.md).
+fn placed_inside(params: &Params, tx: u32, ty: u32) -> bool {
+    let first = place(params, tx * TILE_W, ty * TILE_H);
+    let last = place(params, tx * TILE_W + TILE_W - 1, ty * TILE_H + TILE_H - 1);
+    first.inside && last.inside
+}
+
 // A pixel of a tile drawn (or left as it is). In a tile the group before drew too
-// (`own_only`), the sectors borrowed from it are its to draw.
+// (`own_only`), the sectors borrowed from it are its to draw. `PLACED_INSIDE`: the tile is
+// drawn inside the raster (`placed_inside`), so the pixel is, with no test.
 #[inline(always)]
-fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(
+fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, const PLACED_INSIDE: bool>(
     b: &Bindings,
     sectors: &[Unpacked],
     t: &TilePixel,
@@ -270,7 +288,11 @@ fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(
         return;
     }
     let params = b.params;
-    let p = place(params, t.x, t.y);
+    let p = if PLACED_INSIDE {
+        Place { inside: true, x: (t.x as i32 + params.origin_x) as u32, y: (t.y as i32 + params.origin_y) as u32 }
+    } else {
+        place(params, t.x, t.y)
+    };
     if !p.inside {
         return;
     }
