@@ -19,23 +19,11 @@ fn raw_sample(params: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u3
     (word >> (8 * (n % 4))) & 0xFF
 }
 
-// Sample n despeckled: it and its window, the adjacent samples always read (a solitary sample
-// becomes the smaller of them); past either end of the sweep there is nothing (0). The shader
-// has n1, n2 and the mode as pipeline constants; here they are the Params' fields.
-// Inlined, and the rest of the test a call of its own: most samples are below the threshold,
-// and as one call a sample they cost a CPU rotation 4 % more instructions (docs/BENCHMARKS.md).
-#[inline(always)]
-fn despeckle_sample(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
-    let v = raw_sample(params, raw, job, job.raw_slot, n);
-    // Most samples are below the threshold: done.
-    if params.despeckle_mode == DESPECKLE_OFF || v < params.threshold {
-        return v;
-    }
-    solitary_or_kept(params, raw, job, n, v)
-}
-
-// Sample n of value v, at or above the threshold: v where a neighbour in its window is too,
-// else the smaller of the adjacent samples.
+// The shader's `despeckle_sample` for sample n of value v at or above the threshold: v where a
+// sample of its window is too (its adjacent samples always read), else the smaller of the
+// adjacent samples; past either end of the sweep there is nothing (0). The shader has n1, n2
+// and the mode as pipeline constants; here they are the Params' fields. A call of its own:
+// most samples never come here (`despeckled_samples`).
 #[inline(never)]
 fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32, v: u32) -> u32 {
     let last = job.samples - 1;
@@ -73,6 +61,29 @@ fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32, v:
         return v;
     }
     left.min(right)
+}
+
+/// Samples 0 … count − 1 of a job's sweep despeckled, each once, where each shader thread
+/// despeckles every sample its rings take as it reads it (`despeckle_sample`, and neighbouring
+/// rings share samples): most are below the threshold and are as they were, the rest are
+/// tested (`solitary_or_kept`). Together with `resampled` reading them, a CPU rotation took 5 %
+/// fewer instructions (docs/BENCHMARKS.md).
+fn despeckled_samples(params: &Params, raw: &[u32], job: &DespeckleJob, count: u32) -> Vec<u8> {
+    // With despeckle off no sample is tested: none is at or above a threshold past 255.
+    let threshold = if params.despeckle_mode == DESPECKLE_OFF { 256 } else { params.threshold };
+    let first = ((job.raw_base + job.raw_slot) * params.sweep_words) as usize;
+    let mut clean = vec![0; count as usize];
+    for (four, word) in clean.chunks_mut(4).zip(&raw[first..]) {
+        for (c, v) in four.iter_mut().zip(word.to_le_bytes()) {
+            *c = v;
+        }
+    }
+    for (n, c) in clean.iter_mut().enumerate() {
+        if *c as u32 >= threshold {
+            *c = solitary_or_kept(params, raw, job, n as u32, *c as u32) as u8;
+        }
+    }
+    clean
 }
 
 /// WGSL's u32(ceil(x)), saturating as it does: the integer part, and one more where x has a
@@ -128,28 +139,16 @@ pub(crate) fn ring_samples(scale: f32, samples: u32, rings: u32) -> u32 {
         .unwrap_or(0)
 }
 
-// Ring ρ from the samples that feed it (`c`), despeckled in one loop: the strongest whose
-// cell meets the ring (scale ≥ 1), or the two nearest sample centres interpolated at the
-// ring's centre.
-// Inlined into despeckle's loop over a slot's rings: left to the compiler, it became a call a
-// ring, 4 % of a CPU rotation's instructions (docs/BENCHMARKS.md).
-#[inline(always)]
-fn resampled(params: &Params, raw: &[u32], job: &DespeckleJob, c: &Feed) -> u32 {
-    let mut strongest = 0;
-    let mut v0 = 0;
-    let mut v1 = 0;
-    for n in c.lo..=c.hi {
-        let v = despeckle_sample(params, raw, job, n);
-        strongest = strongest.max(v);
-        if n == c.lo {
-            v0 = v;
-        }
-        v1 = v;
-    }
+// Ring ρ from its sweep's samples despeckled (`clean`), those that feed it (`c`): the
+// strongest whose cell meets the ring (scale ≥ 1), or the two nearest sample centres
+// interpolated at the ring's centre.
+fn resampled(clean: &[u8], c: &Feed) -> u32 {
+    let feeding = &clean[c.lo as usize..=c.hi as usize];
     if c.magnified {
+        let (v0, v1) = (feeding[0] as u32, feeding[feeding.len() - 1] as u32);
         return (v0 * (256 - c.f) + v1 * c.f + 128) >> 8;
     }
-    strongest
+    feeding.iter().copied().max().unwrap_or(0) as u32
 }
 
 /// The feeds of the rings a sweep's samples reach, for the sweeps of one range (scale and
@@ -161,13 +160,17 @@ struct RangeFeeds {
     samples: u32,
     /// Ring ρ's feed, for the rings whose first sample ⌊ρ·scale⌋ is one of the sweep's.
     rings: Vec<Feed>,
+    /// The samples that feed any of them: 0 up to the last ring's last.
+    feeding: u32,
 }
 
 impl RangeFeeds {
     fn new(params: &Params, job: &DespeckleJob) -> Self {
         let reached = rings_reached(job.scale, job.samples, params.rings);
         let rings = (0..reached).map(|ring| feed(job.scale, job.samples, ring, (ring as f32 * job.scale) as u32));
-        RangeFeeds { scale: job.scale, samples: job.samples, rings: rings.collect() }
+        let rings: Vec<Feed> = rings.collect();
+        let feeding = rings.last().map_or(0, |c| c.hi + 1);
+        RangeFeeds { scale: job.scale, samples: job.samples, rings, feeding }
     }
 
     fn of(&self, job: &DespeckleJob) -> bool {
@@ -199,12 +202,13 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
         let Some(range) = ranges.iter().find(|r| r.of(job)) else {
             return; // every job's range is among them
         };
+        let clean = despeckled_samples(params, raw, job, range.feeding);
         for w in 0..params.slot_words {
             let mut word = 0;
             for k in 0..4 {
                 // A ring past the sweep's samples (or the raster's) has none.
                 if let Some(c) = range.rings.get((4 * w + k) as usize) {
-                    word |= resampled(params, raw, job, c) << (8 * k);
+                    word |= resampled(&clean, c) << (8 * k);
                 }
             }
             despeckled.set((despeckled_slot(params, job.slot) + w) as usize, word);

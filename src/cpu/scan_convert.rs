@@ -1,7 +1,9 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
 //! tile by tile, each pixel of a tile finding its sector through the group's lookup table,
 //! painted as it is written (with its trail when trails are on), drawn where true motion
-//! places it, its trail from the ground memory with true trails.
+//! places it, its trail from the ground memory with true trails. What the shader works out at
+//! every pixel and is the same for many, the CPU works out once: a dispatch's sectors unpacked
+//! (`Unpacked`), and whether a tile lands wholly inside the raster (`placed_inside`).
 
 use super::colorize::paint;
 use super::place::{Place, ground_cell, place};
