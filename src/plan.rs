@@ -814,7 +814,7 @@ mod tests {
         let w = tiles.iter().find(|w| w.tile == tile)?;
         let lut = &plan.luts[g.first_lut as usize..(g.first_lut + g.lut_bins) as usize];
         let unpacked = crate::cpu::scan_convert::unpack(group, 1);
-        let k = crate::cpu::scan_convert::sector_of(g, &unpacked, lut, angle)? as usize;
+        let k = crate::cpu::scan_convert::sector_of(g, &unpacked, group[0].start, lut, angle)? as usize;
         (w.own_only == 0 || !borrowed(&group[k])).then_some(k)
     }
 

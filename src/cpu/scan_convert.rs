@@ -168,8 +168,8 @@ fn with_trail(params: &Params, word: u32, old: u32) -> u32 {
 // Inlined, with `interpolate`, into the pixel loop: left to the compiler, both became calls,
 // 15 % of a paced frame.
 #[inline(always)]
-pub(crate) fn sector_of(g: &Group, sectors: &[Unpacked], lut: &[u32], angle: u32) -> Option<u32> {
-    let rel = angle.wrapping_sub(sectors[0].start).wrapping_sub(1);
+pub(crate) fn sector_of(g: &Group, sectors: &[Unpacked], first: u32, lut: &[u32], angle: u32) -> Option<u32> {
+    let rel = angle.wrapping_sub(first).wrapping_sub(1);
     let bin = (rel >> g.lut_shift).min(g.lut_bins - 1);
     let mut m = lut[bin as usize];
     // `sectors` are the group's: past its last there is none.
@@ -240,9 +240,9 @@ fn with_interp<const INTERP: u32>(b: &Bindings) {
 /// pixels).
 fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b: &Bindings) {
     let sectors = unpack(&b.sectors[..b.group.sector_count as usize], b.params.slot_words);
-    if sectors.is_empty() {
+    let Some(first) = sectors.first().map(|s| s.start) else {
         return; // no sector holds any angle
-    }
+    };
     dispatch(b.group.tile_count, PARALLEL_TILES, |wid| {
         let w = &b.tiles[wid as usize];
         let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
@@ -250,11 +250,11 @@ fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b:
         touch_rows(b.params, tx, ty, &[b.raster, b.image]);
         if placed_inside(b.params, tx, ty) {
             tile_pixels(b.params, b.table, tx, ty, |t| {
-                draw::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &sectors, &t, own_only)
+                draw::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &sectors, first, &t, own_only)
             });
         } else {
             tile_pixels(b.params, b.table, tx, ty, |t| {
-                draw::<INTERP, TRAILS, TRUE_TRAILS, false>(b, &sectors, &t, own_only)
+                draw::<INTERP, TRAILS, TRUE_TRAILS, false>(b, &sectors, first, &t, own_only)
             });
         }
     });
@@ -276,13 +276,14 @@ fn placed_inside(params: &Params, tx: u32, ty: u32) -> bool {
 fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, const PLACED_INSIDE: bool>(
     b: &Bindings,
     sectors: &[Unpacked],
+    first: u32,
     t: &TilePixel,
     own_only: bool,
 ) {
     if !t.inside {
         return;
     }
-    let Some(index) = sector_of(b.group, sectors, b.lut, t.angle) else {
+    let Some(index) = sector_of(b.group, sectors, first, b.lut, t.angle) else {
         return;
     };
     let s = &sectors[index as usize];
@@ -358,7 +359,12 @@ mod tests {
             let unpacked = unpack(&sectors, 1);
             for angle in angles_near(&sectors) {
                 let want = sectors.iter().position(|s| s.holds(angle)).map(|k| k as u32);
-                assert_eq!(sector_of(&g, &unpacked, &lut, angle), want, "{} sectors, angle {angle}", arcs.len());
+                assert_eq!(
+                    sector_of(&g, &unpacked, sectors[0].start, &lut, angle),
+                    want,
+                    "{} sectors, angle {angle}",
+                    arcs.len()
+                );
             }
         }
     }
