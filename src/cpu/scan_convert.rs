@@ -71,7 +71,7 @@ pub(crate) fn unpack(sectors: &[Sector], slot_words: u32) -> Vec<Unpacked> {
             n,
             weight: s.divisions_weight >> 15,
             shift,
-            // A gap's sector (no rings) has N = 0 and reads none of this.
+            // Wrapping where N is 0: only a test's sector, made for the lookup alone, has none.
             halfway: (n.wrapping_sub(1) << shift).wrapping_add(s.reach).wrapping_add(1),
             borrowed: s.rings_shift & SECTOR_BORROWED != 0,
         }
