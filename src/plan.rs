@@ -813,7 +813,7 @@ mod tests {
         let tiles = &plan.tiles[g.first_tile as usize..(g.first_tile + g.tile_count) as usize];
         let w = tiles.iter().find(|w| w.tile == tile)?;
         let lut = &plan.luts[g.first_lut as usize..(g.first_lut + g.lut_bins) as usize];
-        let unpacked = crate::cpu::scan_convert::unpack(group, 1);
+        let unpacked = crate::cpu::scan_convert::unpack(group, 1, (0, 0));
         let k = crate::cpu::scan_convert::sector_of(g, &unpacked, group[0].start, lut, angle)? as usize;
         (w.own_only == 0 || !borrowed(&group[k])).then_some(k)
     }

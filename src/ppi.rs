@@ -76,6 +76,7 @@ impl Ppi {
             params(&config),
             Planner::ring_capacity(&config),
             palette_with_gain(config.palette, config.gain_threshold),
+            &table,
         )));
         Ok(Self::with_backend(config, table, backend))
     }

@@ -6,24 +6,37 @@ use super::tile::tile_pixels;
 use super::words::Words;
 use super::words::dispatch;
 use crate::layout::{Params, RASTER_VALID, TRAIL_SHIFT};
-use crate::palette::{NO_DATA, TRAILS};
+use crate::palette::{NO_DATA, PALETTE_LEN, TRAILS};
 use crate::raster::PixelTable;
 
-/// `image` holds a pixel a word (RGBA8, low byte first, as the palette), `size` to a row.
+/// The palette as the CPU stages read it: of its fixed length, so that an index that cannot
+/// pass its end is not tested at every pixel.
+pub(crate) type Palette = [u32; PALETTE_LEN];
+
+/// The palette's colours (`palette::palette`'s table, always `PALETTE_LEN` long) as a `Palette`.
+pub(crate) fn palette_table(colours: &[u32]) -> Box<Palette> {
+    let mut table = Box::new([0; PALETTE_LEN]);
+    for (slot, &colour) in table.iter_mut().zip(colours) {
+        *slot = colour;
+    }
+    table
+}
+
+/// `image` holds a pixel a word (RGBA8, low byte first, as the palette); `at` is the pixel's.
 /// The colour's index chosen first, the palette read once (as the shader does).
-pub fn paint(palette: &[u32], image: &Words, size: u32, x: u32, y: u32, word: u32) {
+pub fn paint(palette: &Palette, image: &Words, at: usize, word: u32) {
     let mut i = NO_DATA;
     if word & RASTER_VALID != 0 {
         let level = (word & 0xFF) as usize;
         let trail = ((word >> TRAIL_SHIFT) & 0xFF) as usize;
         i = if trail > level { TRAILS + trail } else { level };
     }
-    image.set((y * size + x) as usize, palette[i]);
+    image.set(at, palette[i]);
 }
 
 /// Repaints every pixel the table draws, a tile at a time (the shader's grid of workgroups, on
 /// all cores).
-pub fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &[u32], image: &Words) {
+pub fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &Palette, image: &Words) {
     let (across, down) = table.grid();
     dispatch(down, 2, |ty| {
         for tx in 0..across {
@@ -33,7 +46,8 @@ pub fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &[
                 }
                 let p = place(params, t.x, t.y);
                 if p.inside {
-                    paint(palette, image, params.size, p.x, p.y, raster.get((p.y * params.size + p.x) as usize));
+                    let at = (p.y * params.size + p.x) as usize;
+                    paint(palette, image, at, raster.get(at));
                 }
             });
         }

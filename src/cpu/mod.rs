@@ -14,6 +14,7 @@ pub mod place;
 pub mod pulse_pair;
 pub mod scan_convert;
 pub mod tile;
+pub(crate) mod tile_order;
 pub mod words;
 
 use crate::layout::Params;
@@ -31,13 +32,15 @@ pub(crate) struct CpuBackend {
     raster: Words,
     /// True trails' ground memory (raster-sized, wrapping).
     ground: Words,
-    palette: Vec<u32>,
+    palette: Box<colorize::Palette>,
+    /// The tiles' pixels in the order scan conversion draws them.
+    order: tile_order::TileOrder,
     /// The picture, a pixel a word (RGBA8, low byte first).
     image: Words,
 }
 
 impl CpuBackend {
-    pub fn new(params: Params, ring_capacity: u32, palette: Vec<u32>) -> Self {
+    pub fn new(params: Params, ring_capacity: u32, palette: Vec<u32>, table: &PixelTable) -> Self {
         let size = params.size;
         CpuBackend {
             params,
@@ -46,7 +49,8 @@ impl CpuBackend {
             despeckled: Words::zeroed(crate::layout::despeckled_words(&params)),
             raster: Words::zeroed((size * size) as usize),
             ground: Words::zeroed(crate::layout::ground_words(&params)),
-            palette,
+            palette: colorize::palette_table(&palette),
+            order: tile_order::TileOrder::new(&params, table),
             image: Words::zeroed((size * size) as usize),
         }
     }
@@ -66,6 +70,7 @@ impl CpuBackend {
                 tiles: &plan.tiles[group.first_tile as usize..],
                 lut: &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
                 table,
+                order: &self.order,
                 despeckled: self.windows(group.first_slot),
                 raster: &self.raster,
                 ground: &self.ground,
@@ -77,8 +82,8 @@ impl CpuBackend {
 
     /// The despeckled ring's windows of a group from `first_slot`, as the GPU binds them.
     fn windows(&self, first_slot: u32) -> scan_convert::Windows<'_> {
-        let at = |slot| self.despeckled.window(crate::layout::despeckled_slot(&self.params, slot) as usize);
-        scan_convert::Windows { even: at(first_slot), odd: at(first_slot + 1) }
+        let at = |slot| crate::layout::despeckled_slot(&self.params, slot);
+        scan_convert::Windows { words: &self.despeckled, even: at(first_slot), odd: at(first_slot + 1) }
     }
 
     /// Own ship moved (the params' offsets changed): the motion pass.
@@ -97,7 +102,7 @@ impl CpuBackend {
     }
 
     pub fn set_palette(&mut self, palette: Vec<u32>) {
-        self.palette = palette;
+        self.palette = colorize::palette_table(&palette);
     }
 
     pub fn image(&self) -> RgbaImage {

@@ -2,7 +2,7 @@
 //! the pixels the radar no longer covers, and true trails forget the cells of the wrapping
 //! ground memory that came into view.
 
-use super::colorize::paint;
+use super::colorize::{Palette, paint};
 use super::place::{covered, wrap};
 use super::words::Words;
 use crate::layout::{MOTION_TRUE_TRAILS, Params};
@@ -20,15 +20,16 @@ fn passed(s: u32, before: i32, after: i32, n: u32) -> bool {
     (s + n - wrap(lo, n)) % n < span
 }
 
-pub fn motion(params: &Params, raster: &Words, ground: &Words, palette: &[u32], image: &Words) {
+pub fn motion(params: &Params, raster: &Words, ground: &Words, palette: &Palette, image: &Words) {
     let n = params.size;
     for y in 0..n {
         for x in 0..n {
             if params.motion == MOTION_TRUE {
                 let was = covered(params, x, y, params.prev_origin_x, params.prev_origin_y);
                 if was && !covered(params, x, y, params.origin_x, params.origin_y) {
-                    raster.set((y * n + x) as usize, 0);
-                    paint(palette, image, n, x, y, 0);
+                    let at = (y * n + x) as usize;
+                    raster.set(at, 0);
+                    paint(palette, image, at, 0);
                 }
             }
             if params.motion == MOTION_TRUE_TRAILS {

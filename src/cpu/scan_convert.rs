@@ -5,11 +5,11 @@
 //! every pixel and is the same for many, the CPU works out once: a dispatch's sectors unpacked
 //! (`Unpacked`), and whether a tile lands wholly inside the raster (`placed_inside`).
 
-use super::colorize::paint;
-use super::place::{Place, ground_cell, place};
-use super::tile::{TilePixel, tile_pixels};
+use super::colorize::{Palette, paint};
+use super::place::{ground_cell, place};
+use super::tile_order::{Entry, TileOrder};
+use super::words::Words;
 use super::words::dispatch;
-use super::words::{Window, Words};
 use crate::layout::{
     Group, MOTION_TRUE_TRAILS, Params, RASTER_VALID, SECTOR_BORROWED, Sector, TILE_H, TILE_W, TRAIL_SHIFT, TileWork,
 };
@@ -23,10 +23,12 @@ pub(crate) const INTERP_HOLD: u32 = 1;
 pub(crate) const INTERP_AVERAGE: u32 = 2;
 
 /// A group's two windows of the despeckled ring, the shader's bindings 5 and 11: every other
-/// slot from its first slot (its even slots, counted from there), and every other from the next.
+/// slot from its first slot (its even slots, counted from there), and every other from the next,
+/// here as the words where each window starts.
 pub(crate) struct Windows<'a> {
-    pub(crate) even: Window<'a>,
-    pub(crate) odd: Window<'a>,
+    pub(crate) words: &'a Words,
+    pub(crate) even: u32,
+    pub(crate) odd: u32,
 }
 
 /// A sector's fields as the pixel loop reads them, unpacked once a dispatch where the shader
@@ -37,11 +39,11 @@ pub(crate) struct Unpacked {
     from: u32,
     start: u32,
     reach: u32,
-    /// Ring 0's word of the even sweep in the even window, of the odd sweep in the odd.
-    even: u32,
-    odd: u32,
-    a_odd: bool,
-    b_odd: bool,
+    /// Ring 0's word of sweep a and of sweep b in the despeckled ring: the shader reads the
+    /// even sweep's word from the even window and the odd's from the odd, then takes a and b
+    /// from them; found once here, a pixel reads a's and b's alone.
+    a_at: u32,
+    b_at: u32,
     rings_a: u32,
     rings_b: u32,
     n: u32,
@@ -52,20 +54,22 @@ pub(crate) struct Unpacked {
     borrowed: bool,
 }
 
-/// The dispatch's sectors unpacked (`Unpacked`), in their order.
-pub(crate) fn unpack(sectors: &[Sector], slot_words: u32) -> Vec<Unpacked> {
+/// The dispatch's sectors unpacked (`Unpacked`), in their order, their sweeps read through
+/// `windows`.
+pub(crate) fn unpack(sectors: &[Sector], slot_words: u32, windows: (u32, u32)) -> Vec<Unpacked> {
     let first = sectors.first().map_or(0, |s| s.start);
     let unpacked = sectors.iter().map(|s| {
         let n = s.divisions_weight & 0x7FFF;
         let shift = (s.rings_shift >> 24) & 0x7F;
+        // The even sweep's ring 0 in the even window, the odd's in the odd (`Sector::slots`).
+        let even = windows.0 + (s.slots & 0x7FFF) * slot_words;
+        let odd = windows.1 + ((s.slots >> 16) & 0x7FFF) * slot_words;
         Unpacked {
             from: s.start.wrapping_sub(first),
             start: s.start,
             reach: s.reach,
-            even: (s.slots & 0x7FFF) * slot_words,
-            odd: ((s.slots >> 16) & 0x7FFF) * slot_words,
-            a_odd: s.slots & 0x8000 != 0,
-            b_odd: s.slots >> 31 != 0,
+            a_at: if s.slots & 0x8000 != 0 { odd } else { even },
+            b_at: if s.slots >> 31 != 0 { odd } else { even },
             rings_a: s.rings_shift & 0xFFF,
             rings_b: (s.rings_shift >> 12) & 0xFFF,
             n,
@@ -86,7 +90,7 @@ fn ring_byte(word: u32, ring: u32) -> u32 {
 
 #[allow(clippy::manual_div_ceil)] // written as the WGSL is
 #[inline(always)] // in the pixel loop, as `sector_of` says
-fn interpolate<const INTERP: u32>(s: &Unpacked, angle: u32, ring: u32, despeckled: &Windows) -> u32 {
+fn interpolate<const INTERP: u32>(s: &Unpacked, angle: u32, ring: u32, despeckled: &Words) -> u32 {
     // Past a sweep's samples it has no data: the other's is drawn, or none (a gap's sweeps
     // reach no ring).
     let has_a = ring < s.rings_a;
@@ -94,11 +98,8 @@ fn interpolate<const INTERP: u32>(s: &Unpacked, angle: u32, ring: u32, despeckle
     if !has_a && !has_b {
         return 0;
     }
-    // The even sweep's ring and the odd sweep's, each from its window (`Sector::slots`).
-    let even = ring_byte(despeckled.even.get((s.even + ring / 4) as usize), ring);
-    let odd = ring_byte(despeckled.odd.get((s.odd + ring / 4) as usize), ring);
-    let mut a = if s.a_odd { odd } else { even };
-    let mut b = if s.b_odd { odd } else { even };
+    let mut a = ring_byte(despeckled.get((s.a_at + ring / 4) as usize), ring);
+    let mut b = ring_byte(despeckled.get((s.b_at + ring / 4) as usize), ring);
     if !has_a {
         a = b;
     }
@@ -164,20 +165,32 @@ fn with_trail(params: &Params, word: u32, old: u32) -> u32 {
 
 // The group's sector holding `angle` (none where none does). Clockwise from the group's first
 // sector's start, the last sector starting at or before the angle is the only one that can
-// hold it: the one the angle's bin of the lookup table `lut` names, or one of the few after it.
-// Inlined, with `interpolate`, into the pixel loop: left to the compiler, both became calls,
-// 15 % of a paced frame.
-#[inline(always)]
+// hold it (`last_starting`). The shader looks it up at every pixel; the CPU walks a tile's
+// pixels in angle order (`draw_tile`), so this is the reference its walk is tested against.
+#[cfg(test)]
 pub(crate) fn sector_of(g: &Group, sectors: &[Unpacked], first: u32, lut: &[u32], angle: u32) -> Option<u32> {
     let rel = angle.wrapping_sub(first).wrapping_sub(1);
+    let m = last_starting(g, sectors, lut, rel);
+    let s = &sectors[m];
+    (rel.wrapping_sub(s.from) <= s.reach).then_some(m as u32)
+}
+
+// The last of the group's sectors starting at or before `rel` (clockwise from the first's
+// start): the one the angle's bin of the lookup table `lut` names, or one of the few after it.
+fn last_starting(g: &Group, sectors: &[Unpacked], lut: &[u32], rel: u32) -> usize {
     let bin = (rel >> g.lut_shift).min(g.lut_bins - 1);
-    let mut m = lut[bin as usize];
-    // `sectors` are the group's: past its last there is none.
-    while sectors.get((m + 1) as usize).is_some_and(|next| next.from <= rel) {
+    let mut m = lut[bin as usize] as usize;
+    while u64::from(rel) >= next_from(sectors, m) {
         m += 1;
     }
-    let s = &sectors[m as usize];
-    (rel.wrapping_sub(s.from) <= s.reach).then_some(m)
+    m
+}
+
+// Where the sector after sector m starts (as `Unpacked::from`), widened so that past the
+// group's last sector none does.
+#[inline(always)]
+fn next_from(sectors: &[Unpacked], m: usize) -> u64 {
+    sectors.get(m + 1).map_or(u64::MAX, |next| next.from.into())
 }
 
 /// Touches the first word each row of tile (tx, ty) is drawn to in `words`, before the tile
@@ -206,10 +219,11 @@ pub(crate) struct Bindings<'a> {
     pub(crate) tiles: &'a [TileWork],
     pub(crate) lut: &'a [u32],
     pub(crate) table: &'a PixelTable,
+    pub(crate) order: &'a TileOrder,
     pub(crate) despeckled: Windows<'a>,
     pub(crate) raster: &'a Words,
     pub(crate) ground: &'a Words,
-    pub(crate) palette: &'a [u32],
+    pub(crate) palette: &'a Palette,
     pub(crate) image: &'a Words,
 }
 
@@ -236,26 +250,44 @@ fn with_interp<const INTERP: u32>(b: &Bindings) {
     }
 }
 
+/// A dispatch's sectors as its tiles walk them: unpacked, and the key of each pixel's angle
+/// (clockwise from the first sector's start, `Unpacked::from`) past which none holds it.
+struct Walk {
+    sectors: Vec<Unpacked>,
+    /// The first sector's start + 1: an angle's key is the angle less this.
+    key_of: u32,
+    end: u32,
+}
+
+impl Walk {
+    fn new(b: &Bindings) -> Option<Self> {
+        let windows = (b.despeckled.even, b.despeckled.odd);
+        let sectors = unpack(&b.sectors[..b.group.sector_count as usize], b.params.slot_words, windows);
+        let first = sectors.first()?.start;
+        Some(Walk { key_of: first.wrapping_add(1), end: end_of(&sectors), sectors })
+    }
+}
+
+// The last key any of `sectors` holds. A sector reaching round past the first's start (the
+// whole turn) leaves no end.
+fn end_of(sectors: &[Unpacked]) -> u32 {
+    sectors.iter().map(|s| s.from.saturating_add(s.reach)).max().unwrap_or(0)
+}
+
 /// The shader's workgroups, on all cores when there are many (each writes its own tile's
 /// pixels).
 fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b: &Bindings) {
-    let sectors = unpack(&b.sectors[..b.group.sector_count as usize], b.params.slot_words);
-    let Some(first) = sectors.first().map(|s| s.start) else {
+    let Some(walk) = Walk::new(b) else {
         return; // no sector holds any angle
     };
     dispatch(b.group.tile_count, PARALLEL_TILES, |wid| {
         let w = &b.tiles[wid as usize];
         let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
-        let own_only = w.own_only != 0;
         touch_rows(b.params, tx, ty, &[b.raster, b.image]);
         if placed_inside(b.params, tx, ty) {
-            tile_pixels(b.params, b.table, tx, ty, |t| {
-                draw::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &sectors, first, &t, own_only)
-            });
+            draw_tile::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &walk, w);
         } else {
-            tile_pixels(b.params, b.table, tx, ty, |t| {
-                draw::<INTERP, TRAILS, TRUE_TRAILS, false>(b, &sectors, first, &t, own_only)
-            });
+            draw_tile::<INTERP, TRAILS, TRUE_TRAILS, false>(b, &walk, w);
         }
     });
 }
@@ -269,42 +301,107 @@ fn placed_inside(params: &Params, tx: u32, ty: u32) -> bool {
     first.inside && last.inside
 }
 
-// A pixel of a tile drawn (or left as it is). In a tile the group before drew too
-// (`own_only`), the sectors borrowed from it are its to draw. `PLACED_INSIDE`: the tile is
-// drawn inside the raster (`placed_inside`), so the pixel is, with no test.
-#[inline(always)]
-fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, const PLACED_INSIDE: bool>(
+/// A tile's pixels drawn in angle order (`TileOrder`): each pixel's sector is the one before's
+/// or one of the few after it (`Cursor`), where the shader looks it up in the group's table at
+/// every pixel, and past the group's last sector the tile is done.
+fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, const PLACED_INSIDE: bool>(
     b: &Bindings,
-    sectors: &[Unpacked],
-    first: u32,
-    t: &TilePixel,
-    own_only: bool,
+    walk: &Walk,
+    w: &TileWork,
 ) {
-    if !t.inside {
-        return;
-    }
-    let Some(index) = sector_of(b.group, sectors, first, b.lut, t.angle) else {
+    let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
+    let Some((entries, angles)) = b.order.tile(b.table, tx, ty) else {
         return;
     };
-    let s = &sectors[index as usize];
-    if own_only && s.borrowed {
+    let key = |e: &Entry| angles[e.k()].wrapping_sub(walk.key_of);
+    // By key, the pixels run from the first whose angle is past the first sector's start, on
+    // round the turn.
+    let past = entries.partition_point(|e| angles[e.k()] < walk.key_of);
+    let Some(first) = entries.get(past).or(entries.first()) else {
         return;
-    }
+    };
+    let m = last_starting(b.group, &walk.sectors, b.lut, key(first));
+    let mut cursor = Cursor::at(&walk.sectors, m, w.own_only != 0);
+    // Where the tile's first pixel is drawn, if the tile is drawn inside the raster.
     let params = b.params;
-    let p = if PLACED_INSIDE {
-        Place { inside: true, x: (t.x as i32 + params.origin_x) as u32, y: (t.y as i32 + params.origin_y) as u32 }
-    } else {
-        place(params, t.x, t.y)
-    };
-    if !p.inside {
-        return;
+    let (x0, y0) = ((tx * TILE_W) as i32 + params.origin_x, (ty * TILE_H) as i32 + params.origin_y);
+    let tile_at = (y0 * params.size as i32 + x0) as u32;
+    for part in [&entries[past..], &entries[..past]] {
+        for e in part {
+            let key = key(e);
+            if key > walk.end {
+                return;
+            }
+            let Some(s) = cursor.holding(key) else {
+                continue;
+            };
+            let (x, y) = e.position(tx, ty);
+            let at = if PLACED_INSIDE {
+                tile_at + e.offset(params.size)
+            } else {
+                let p = place(params, x, y);
+                if !p.inside {
+                    continue;
+                }
+                p.y * params.size + p.x
+            };
+            draw::<INTERP, TRAILS, TRUE_TRAILS>(b, s, x, y, at as usize, angles[e.k()], e.ring());
+        }
     }
-    let mut word = interpolate::<INTERP>(s, t.angle, t.ring, &b.despeckled);
-    let at = (p.y * params.size + p.x) as usize;
+}
+
+/// Where a tile's walk through the group's sectors is: sector m, the keys it draws, and where
+/// the next sector starts. In a tile the group before drew too (`own_only`), the sectors
+/// borrowed from it are that group's to draw, and this one draws none of their keys.
+struct Cursor<'a> {
+    sectors: &'a [Unpacked],
+    m: usize,
+    own_only: bool,
+    /// Sector m draws keys lo ..= lo + reach (widened: `NONE_DRAWN` draws none).
+    lo: u64,
+    next: u64,
+}
+
+/// A `Cursor::lo` past every key.
+const NONE_DRAWN: u64 = 1 << 63;
+
+impl<'a> Cursor<'a> {
+    fn at(sectors: &'a [Unpacked], m: usize, own_only: bool) -> Self {
+        let s = &sectors[m];
+        let lo = if own_only && s.borrowed { NONE_DRAWN } else { s.from.into() };
+        Cursor { sectors, m, own_only, lo, next: next_from(sectors, m) }
+    }
+
+    /// The sector holding `key`, if this tile draws it: keys come in order, so it is this
+    /// cursor's or one after it.
+    #[inline(always)]
+    fn holding(&mut self, key: u32) -> Option<&'a Unpacked> {
+        while u64::from(key) >= self.next {
+            *self = Cursor::at(self.sectors, self.m + 1, self.own_only);
+        }
+        let s = &self.sectors[self.m];
+        (u64::from(key).wrapping_sub(self.lo) <= u64::from(s.reach)).then_some(s)
+    }
+}
+
+// A pixel at (x, y) of the raster, its angle in sector `s`, drawn at word `at` (where true
+// motion places it).
+#[inline(always)]
+fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(
+    b: &Bindings,
+    s: &Unpacked,
+    x: u32,
+    y: u32,
+    at: usize,
+    angle: u32,
+    ring: u32,
+) {
+    let params = b.params;
+    let mut word = interpolate::<INTERP>(s, angle, ring, b.despeckled.words);
     // The trail's memory: the ground cell (true trails) or the pixel itself.
     let mut g = 0;
     if TRUE_TRAILS {
-        g = ground_cell(params, t.x, t.y) as usize;
+        g = ground_cell(params, x, y) as usize;
     }
     if TRAILS {
         let old = if TRUE_TRAILS { b.ground.get(g) } else { b.raster.get(at) };
@@ -314,7 +411,7 @@ fn draw<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, const PL
         b.ground.set(g, word);
     }
     b.raster.set(at, word);
-    paint(b.palette, b.image, params.size, p.x, p.y, word);
+    paint(b.palette, b.image, at, word);
 }
 
 #[cfg(test)]
@@ -342,21 +439,26 @@ mod tests {
             .collect()
     }
 
-    /// The lookup table finds the one sector holding an angle, or none, for groups spaced
-    /// evenly round the whole turn, crossing angle 0 with gaps, one sector alone, and fifty
-    /// narrow sectors crowded into one bin before a wide one (where the walk takes many steps).
-    #[test]
-    fn the_lookup_finds_the_sector_holding_the_angle() {
+    /// Groups spaced evenly round the whole turn, crossing angle 0 with gaps, one sector alone,
+    /// and fifty narrow sectors crowded into one bin before a wide one (where the walk takes
+    /// many steps), as (start, reach): the arc (start, start + reach + 1], sorted clockwise
+    /// from the first.
+    fn groups() -> [Vec<(u32, u32)>; 4] {
         let step = 1u32 << 21; // 2048 sectors round the turn
-        let turn: Vec<(u32, u32)> = (0..2048).map(|k| (k * step + 7, step - 1)).collect();
+        let turn = (0..2048).map(|k| (k * step + 7, step - 1)).collect();
         let mut crowded: Vec<(u32, u32)> = (0..50).map(|k| (100 + 10 * k, 9)).collect();
         crowded.push((600, 1 << 31));
-        // (start, reach): the arc (start, start + reach + 1], sorted clockwise from the first.
-        let across_0 = [(1000, 499), (1500, 999), (9000, 99), (u32::MAX - 2000, 1500), (u32::MAX - 499, 1200)];
-        for arcs in [&turn[..], &across_0[..], &across_0[2..3], &crowded[..]] {
+        let across_0 = vec![(1000, 499), (1500, 999), (9000, 99), (u32::MAX - 2000, 1500), (u32::MAX - 499, 1200)];
+        [turn, across_0.clone(), across_0[2..3].to_vec(), crowded]
+    }
+
+    /// The lookup table finds the one sector holding an angle, or none, for each of `groups`.
+    #[test]
+    fn the_lookup_finds_the_sector_holding_the_angle() {
+        for arcs in &groups() {
             let sectors = sectors_of(arcs);
             let (g, lut) = group_of(&sectors);
-            let unpacked = unpack(&sectors, 1);
+            let unpacked = unpack(&sectors, 1, (0, 0));
             for angle in angles_near(&sectors) {
                 let want = sectors.iter().position(|s| s.holds(angle)).map(|k| k as u32);
                 assert_eq!(
@@ -365,6 +467,33 @@ mod tests {
                     "{} sectors, angle {angle}",
                     arcs.len()
                 );
+            }
+        }
+    }
+
+    /// Walked in key order as a tile's pixels are, the cursor finds the sector the lookup
+    /// finds for every angle of the lookup test's groups (their first sector borrowed), and
+    /// where the tile is the group's for its own sectors only, none in a borrowed sector; past
+    /// the groups' end (`end_of`) the lookup finds none.
+    #[test]
+    fn the_walk_in_key_order_finds_the_sectors_the_lookup_finds() {
+        for arcs in &groups() {
+            let mut sectors = sectors_of(arcs);
+            sectors[0].rings_shift |= SECTOR_BORROWED;
+            let (g, lut) = group_of(&sectors);
+            let unpacked = unpack(&sectors, 1, (0, 0));
+            let key_of = sectors[0].start.wrapping_add(1);
+            let mut keys: Vec<u32> = angles_near(&sectors).iter().map(|a| a.wrapping_sub(key_of)).collect();
+            keys.sort_unstable();
+            for own_only in [false, true] {
+                let mut cursor = Cursor::at(&unpacked, last_starting(&g, &unpacked, &lut, keys[0]), own_only);
+                for &key in &keys {
+                    let found = sector_of(&g, &unpacked, sectors[0].start, &lut, key.wrapping_add(key_of));
+                    let want = found.filter(|&m| !(own_only && unpacked[m as usize].borrowed));
+                    let got = cursor.holding(key).map(|s| s.start);
+                    assert_eq!(got, want.map(|m| sectors[m as usize].start), "{} sectors, key {key}", arcs.len());
+                    assert!(key <= end_of(&unpacked) || found.is_none(), "{} sectors, key {key}", arcs.len());
+                }
             }
         }
     }

@@ -44,22 +44,7 @@ impl Words {
         self.0[i].store(word, Relaxed)
     }
 
-    /// Words from `from` on, as a shader binds a uniform window at a dynamic offset (to the
-    /// buffer's end: the CPU has no window size to keep to).
-    pub fn window(&self, from: usize) -> Window<'_> {
-        Window(&self.0[from..])
-    }
-
     pub fn to_vec(&self) -> Vec<u32> {
         self.0.iter().map(|w| w.load(Relaxed)).collect()
-    }
-}
-
-/// A read-only window of `Words` (`Words::window`).
-pub struct Window<'a>(&'a [AtomicU32]);
-
-impl Window<'_> {
-    pub fn get(&self, i: usize) -> u32 {
-        self.0[i].load(Relaxed)
     }
 }

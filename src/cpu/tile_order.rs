@@ -1,0 +1,136 @@
+//! The CPU's order for drawing a tile: its pixels inside the range circle sorted by angle,
+//! found once a display from `tile_pixels` (so each pixel is where, and on the ring, the
+//! shader's thread finds it). A shader thread looks its pixel's sector up in the group's table;
+//! walked in angle order, the CPU steps from one sector to the next instead, and stops where
+//! the group's sectors end, so a tile on a group's edge walks only its pixels in the group
+//! (`scan_convert::draw_tile`; docs/BENCHMARKS.md has the figures). The picture is the same: a
+//! pixel's word depends on its position, ring, angle and sector, not on the order of drawing.
+
+use super::tile::tile_pixels;
+use crate::layout::{Params, TILE_H, TILE_PIXELS, TILE_W};
+use crate::raster::PixelTable;
+use rayon::prelude::*;
+
+// An entry keeps the pixel's index in its tile in its low byte.
+const _: () = assert!(TILE_PIXELS <= 256);
+
+/// Each tile's inside pixels by angle (`TileOrder::tile`).
+pub(crate) struct TileOrder {
+    /// `TILE_PIXELS` entries a tile (in the table's order of tiles), the first `counts[tile]` of
+    /// them used: `ring << 8 | k` for pixel k of the tile (row by row), by the pixel's angle.
+    entries: Vec<Entry>,
+    counts: Vec<u16>,
+    across: u32,
+}
+
+/// A pixel of a tile in its order (`TileOrder::tile`).
+#[derive(Clone, Copy)]
+pub(crate) struct Entry(u32);
+
+impl Entry {
+    /// The pixel's index in its tile, row by row (the shader's pixel k).
+    pub(crate) fn k(self) -> usize {
+        (self.0 & 0xFF) as usize
+    }
+
+    pub(crate) fn ring(self) -> u32 {
+        self.0 >> 8
+    }
+
+    /// The pixel's word in a raster `size` words across, from its tile's first pixel's.
+    pub(crate) fn offset(self, size: u32) -> u32 {
+        let k = self.0 & 0xFF;
+        (k / TILE_W) * size + k % TILE_W
+    }
+
+    /// The pixel's column and row of the raster, in tile (tx, ty).
+    pub(crate) fn position(self, tx: u32, ty: u32) -> (u32, u32) {
+        let k = self.0 & 0xFF;
+        (tx * TILE_W + k % TILE_W, ty * TILE_H + k / TILE_W)
+    }
+}
+
+impl TileOrder {
+    /// Every tile's order, the tiles on all cores (a 2048² display's take about a third of
+    /// the time the pixel table's angles do).
+    pub(crate) fn new(params: &Params, table: &PixelTable) -> Self {
+        let (across, down) = table.grid();
+        let tiles = (across * down) as usize;
+        let mut entries = vec![Entry(0); tiles * TILE_PIXELS as usize];
+        let mut counts = vec![0; tiles];
+        let slots = entries.par_chunks_mut(TILE_PIXELS as usize).zip(counts.par_iter_mut());
+        slots.enumerate().for_each(|(tile, (slots, count))| {
+            *count = sorted(params, table, tile as u32 % across, tile as u32 / across, slots);
+        });
+        TileOrder { entries, counts, across }
+    }
+
+    /// Tile (tx, ty)'s pixels inside the circle by angle, and the tile's angles (the pixel
+    /// table's, by k). None past the table's grid.
+    pub(crate) fn tile<'a>(&'a self, table: &'a PixelTable, tx: u32, ty: u32) -> Option<(&'a [Entry], &'a [u32])> {
+        let tile = (ty * self.across + tx) as usize;
+        let first = tile * TILE_PIXELS as usize;
+        let count = *self.counts.get(tile)? as usize;
+        let entries = self.entries.get(first..first + count)?;
+        let angles = table.angles.get(first..first + TILE_PIXELS as usize)?;
+        Some((entries, angles))
+    }
+}
+
+/// Tile (tx, ty)'s pixels inside the circle into `slots` by angle; how many there are.
+fn sorted(params: &Params, table: &PixelTable, tx: u32, ty: u32, slots: &mut [Entry]) -> u16 {
+    let mut inside = Vec::with_capacity(TILE_PIXELS as usize);
+    tile_pixels(params, table, tx, ty, |t| {
+        if t.inside {
+            let k = (t.y - ty * TILE_H) * TILE_W + t.x - tx * TILE_W;
+            inside.push(u64::from(t.angle) << 32 | u64::from(t.ring << 8 | k));
+        }
+    });
+    // By angle: an entry below its angle, so that the sort compares single words.
+    inside.sort_unstable();
+    for (slot, &key) in slots.iter_mut().zip(&inside) {
+        *slot = Entry(key as u32);
+    }
+    inside.len() as u16
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cpu::place::four_r2;
+    use crate::cpu::tile::isqrt;
+    use crate::raster::RasterGeometry;
+
+    /// Every tile's order holds each of its pixels inside the circle once, where it is, on its
+    /// ring, by angle: odd and even sizes, and tiles cut by the raster's edge.
+    #[test]
+    fn each_tile_holds_its_inside_pixels_once_by_angle() {
+        for size in [1, 15, 16, 17, 255, 512] {
+            let geometry = RasterGeometry { size, display_range_m: 1000.0 };
+            let table = PixelTable::new(&geometry);
+            let params = Params { size, ..bytemuck::Zeroable::zeroed() };
+            let order = TileOrder::new(&params, &table);
+            let (across, down) = table.grid();
+            let mut seen = vec![0u32; (size * size) as usize];
+            for ty in 0..down {
+                for tx in 0..across {
+                    let (entries, angles) = order.tile(&table, tx, ty).expect("a tile of the grid");
+                    assert!(entries.windows(2).all(|w| angles[w[0].k()] <= angles[w[1].k()]), "size {size}");
+                    for e in entries {
+                        let (x, y) = e.position(tx, ty);
+                        let q = four_r2(&params, x, y, 0, 0);
+                        assert!(x < size && y < size && q < size * size, "size {size} pixel ({x}, {y})");
+                        assert_eq!(e.ring(), isqrt(q) / 2, "size {size} pixel ({x}, {y})");
+                        assert_eq!(e.offset(size), (y - ty * TILE_H) * size + x - tx * TILE_W);
+                        seen[(y * size + x) as usize] += 1;
+                    }
+                }
+            }
+            for (i, &n) in seen.iter().enumerate() {
+                let (x, y) = (i as u32 % size, i as u32 / size);
+                let inside = four_r2(&params, x, y, 0, 0) < size * size;
+                assert_eq!(n, inside as u32, "size {size} pixel ({x}, {y})");
+            }
+        }
+    }
+}
