@@ -22,17 +22,18 @@ fn raw_sample(params: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u3
 // The shader's `despeckle_sample` for sample n of value v at or above the threshold: v where a
 // sample of its window is too (its adjacent samples always read), else the smaller of the
 // adjacent samples; past either end of the sweep there is nothing (0). The shader has n1, n2
-// and the mode as pipeline constants; here they are the Params' fields. A call of its own:
-// most samples never come here (`despeckled_samples`).
+// and the mode as pipeline constants; here they are the Params' fields. The shader reads its
+// window from the raw ring (`raw_sample`); here `sweep` is the job's own sweep as bytes, read
+// once (`despeckled_samples`). A call of its own: most samples never come here.
 #[inline(never)]
-fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32, v: u32) -> u32 {
+fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, sweep: &[u8], n: u32, v: u32) -> u32 {
     let last = job.samples - 1;
     let mut left = 0;
     let mut right = 0;
     let mut neighbour = false;
     for k in 1..=params.n1.max(1) {
         // Read at the clamped index (as every lane of the shader does), used where it is in the sweep.
-        let s = raw_sample(params, raw, job, job.raw_slot, n.max(k) - k);
+        let s = sweep[(n.max(k) - k) as usize] as u32;
         if k <= n {
             if k == 1 {
                 left = s;
@@ -41,7 +42,7 @@ fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32, v:
         }
     }
     for k in 1..=params.n2.max(1) {
-        let s = raw_sample(params, raw, job, job.raw_slot, (n + k).min(last));
+        let s = sweep[(n + k).min(last) as usize] as u32;
         if n + k <= last {
             if k == 1 {
                 right = s;
@@ -71,19 +72,32 @@ fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, n: u32, v:
 fn despeckled_samples(params: &Params, raw: &[u32], job: &DespeckleJob, count: u32) -> Vec<u8> {
     // With despeckle off no sample is tested: none is at or above a threshold past 255.
     let threshold = if params.despeckle_mode == DESPECKLE_OFF { 256 } else { params.threshold };
-    let first = ((job.raw_base + job.raw_slot) * params.sweep_words) as usize;
-    let mut clean = vec![0; count as usize];
-    for (four, word) in clean.chunks_mut(4).zip(&raw[first..]) {
-        for (c, v) in four.iter_mut().zip(word.to_le_bytes()) {
-            *c = v;
-        }
-    }
+    let sweep = sweep_bytes(params, raw, job);
+    let mut clean = sweep[..count as usize].to_vec();
     for (n, c) in clean.iter_mut().enumerate() {
         if *c as u32 >= threshold {
-            *c = solitary_or_kept(params, raw, job, n as u32, *c as u32) as u8;
+            *c = solitary_or_kept(params, raw, job, &sweep, n as u32, *c as u32) as u8;
         }
     }
     clean
+}
+
+/// The job's sweep, its samples a byte each, as `raw_sample` reads them from its slot.
+fn sweep_bytes(params: &Params, raw: &[u32], job: &DespeckleJob) -> Vec<u8> {
+    let first = ((job.raw_base + job.raw_slot) * params.sweep_words) as usize;
+    let words = &raw[first..];
+    let mut sweep = vec![0; job.samples as usize];
+    let mut fours = sweep.chunks_exact_mut(4);
+    for (four, word) in (&mut fours).zip(words) {
+        four.copy_from_slice(&word.to_le_bytes());
+    }
+    // The last word's first samples, where the count is not a multiple of four.
+    let rest = fours.into_remainder();
+    if let Some(word) = words.get(job.samples as usize / 4) {
+        let len = rest.len();
+        rest.copy_from_slice(&word.to_le_bytes()[..len]);
+    }
+    sweep
 }
 
 /// WGSL's u32(ceil(x)), saturating as it does: the integer part, and one more where x has a
@@ -104,7 +118,6 @@ struct Feed {
     lo: u32,
     hi: u32,
     f: u32,
-    magnified: bool,
 }
 
 fn feed(scale: f32, samples: u32, ring: u32, first: u32) -> Feed {
@@ -122,7 +135,7 @@ fn feed(scale: f32, samples: u32, ring: u32, first: u32) -> Feed {
         hi = (lo + 1).min(samples - 1);
         f = at & 0xFF;
     }
-    Feed { lo, hi, f, magnified }
+    Feed { lo, hi, f }
 }
 
 /// The most samples any of a sweep's `rings` takes (hi − lo + 1): the GPU backend runs each
@@ -140,15 +153,15 @@ pub(crate) fn ring_samples(scale: f32, samples: u32, rings: u32) -> u32 {
 }
 
 // Ring ρ from its sweep's samples despeckled (`clean`), those that feed it (`c`): the
-// strongest whose cell meets the ring (scale ≥ 1), or the two nearest sample centres
-// interpolated at the ring's centre.
-fn resampled(clean: &[u8], c: &Feed) -> u32 {
+// strongest whose cell meets the ring (scale ≥ 1), or, magnified, the two nearest sample
+// centres interpolated at the ring's centre.
+fn resampled<const MAGNIFIED: bool>(clean: &[u8], c: &Feed) -> u32 {
     let feeding = &clean[c.lo as usize..=c.hi as usize];
-    if c.magnified {
+    if MAGNIFIED {
         let (v0, v1) = (feeding[0] as u32, feeding[feeding.len() - 1] as u32);
         return (v0 * (256 - c.f) + v1 * c.f + 128) >> 8;
     }
-    feeding.iter().copied().max().unwrap_or(0) as u32
+    feeding.iter().fold(0, |peak, &v| peak.max(v)) as u32
 }
 
 /// The feeds of the rings a sweep's samples reach, for the sweeps of one range (scale and
@@ -203,17 +216,23 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
             return; // every job's range is among them
         };
         let clean = despeckled_samples(params, raw, job, range.feeding);
-        for w in 0..params.slot_words {
-            let mut word = 0;
-            for k in 0..4 {
-                // A ring past the sweep's samples (or the raster's) has none.
-                if let Some(c) = range.rings.get((4 * w + k) as usize) {
-                    word |= resampled(&clean, c) << (8 * k);
-                }
-            }
-            despeckled.set((despeckled_slot(params, job.slot) + w) as usize, word);
+        // Magnified or not is the range's (scale < 1), so it is chosen once a job.
+        if range.scale < 1.0 {
+            write_rings(params, job, range, despeckled, |c| resampled::<true>(&clean, c));
+        } else {
+            write_rings(params, job, range, despeckled, |c| resampled::<false>(&clean, c));
         }
     });
+}
+
+// The job's slot from its rings, `ring(feed)` each: word w packs rings 4w … 4w + 3, and a ring
+// past the sweep's samples (or the raster's) has none.
+fn write_rings(params: &Params, job: &DespeckleJob, range: &RangeFeeds, out: &Words, ring: impl Fn(&Feed) -> u32) {
+    let slot = despeckled_slot(params, job.slot) as usize;
+    let mut words = range.rings.chunks(4).map(|four| (0..4).zip(four).fold(0, |w, (k, c)| w | ring(c) << (8 * k)));
+    for w in 0..params.slot_words as usize {
+        out.set(slot + w, words.next().unwrap_or(0));
+    }
 }
 
 /// The rings of a sweep of `samples` samples at `scale` that its samples reach, of `rings`:
