@@ -107,6 +107,15 @@ impl Ppi {
         Ppi { planner: Planner::new(&config, window_slots), params, config, table, backend }
     }
 
+    /// The CPU backend, for the CPU's own tests.
+    #[cfg(test)]
+    pub(crate) fn cpu_mut(&mut self) -> Option<&mut CpuBackend> {
+        match &mut self.backend {
+            Backend::Cpu(cpu) => Some(cpu),
+            Backend::Gpu(_) => None,
+        }
+    }
+
     /// Own ship's place for true motion and true trails (`PpiConfig::motion`): `origin_px`,
     /// where the radar's origin is drawn, in pixels from the raster's centre (x right, y down;
     /// true motion), and `ground_px`, own ship's displacement over the ground in pixels (x

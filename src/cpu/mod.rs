@@ -11,6 +11,7 @@ pub mod despeckle;
 pub(crate) mod full_redraw;
 pub mod motion;
 pub mod place;
+pub(crate) mod prefetch;
 pub mod pulse_pair;
 pub mod scan_convert;
 pub mod tile;
@@ -35,6 +36,9 @@ pub(crate) struct CpuBackend {
     palette: Box<colorize::Palette>,
     /// The tiles' pixels in the order scan conversion draws them.
     order: tile_order::TileOrder,
+    /// Whether scan conversion may draw eight pixels at a time (`scan_convert::simd`): always,
+    /// but for the test that compares it with the scalar loop.
+    simd: bool,
     /// The picture, a pixel a word (RGBA8, low byte first).
     image: Words,
 }
@@ -51,6 +55,7 @@ impl CpuBackend {
             ground: Words::zeroed(crate::layout::ground_words(&params)),
             palette: colorize::palette_table(&palette),
             order: tile_order::TileOrder::new(&params, table),
+            simd: true,
             image: Words::zeroed((size * size) as usize),
         }
     }
@@ -71,6 +76,7 @@ impl CpuBackend {
                 lut: &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
                 table,
                 order: &self.order,
+                simd: self.simd,
                 despeckled: self.windows(group.first_slot),
                 raster: &self.raster,
                 ground: &self.ground,
@@ -119,5 +125,47 @@ impl CpuBackend {
     /// Raster words (bit 8 = data, bits 0–7 amplitude), row-major: for tests and measurement.
     pub fn raster(&self) -> Vec<u32> {
         self.raster.to_vec()
+    }
+}
+
+#[cfg(all(test, feature = "sim"))]
+mod tests {
+    use crate::{Interpolation, PaletteKind, Ppi, PpiConfig, Scenario, Simulator};
+
+    /// The SIMD pixel loop draws what the scalar loop draws, bit for bit: the bench scene (land,
+    /// sea clutter, a target, noise) over a rotation and a half, every fifth sweep cut to two
+    /// thirds of its range (so a sector's two sweeps reach different rings), at each
+    /// interpolation, at a display range equal to the radar's, shorter (rings magnified) and
+    /// longer (outer rings with no data), and at a size that is not a multiple of the tile.
+    #[test]
+    fn the_simd_loop_draws_what_the_scalar_loop_draws() {
+        let scenario = Scenario::parse(include_str!("../../assets/scenarios/bench.toml")).expect("the bench scene");
+        let mut sim = Simulator::new(scenario);
+        let per = sim.sweeps_per_rotation();
+        let mut sweeps = sim.take(per + per / 2);
+        let samples = sweeps[0].amplitude.len() as u32;
+        for sweep in sweeps.iter_mut().step_by(5) {
+            sweep.amplitude.truncate(2 * samples as usize / 3);
+            sweep.range_m *= 2.0 / 3.0;
+        }
+        for interpolation in [Interpolation::Linear, Interpolation::Hold, Interpolation::Average] {
+            for (size, range_m) in [(512, 3000.0), (777, 1200.0), (640, 4500.0)] {
+                let mut config = PpiConfig::new(size, range_m, samples);
+                config.palette = PaletteKind::Night;
+                config.interpolation = interpolation;
+                let draw = |simd: bool| {
+                    let mut ppi = Ppi::new_cpu(config.clone()).expect("a valid display");
+                    ppi.cpu_mut().expect("a CPU display").simd = simd;
+                    ppi.push(&sweeps);
+                    (ppi.raster().expect("the raster"), ppi.image().expect("the picture"))
+                };
+                let (raster, image) = draw(true);
+                let drawn = raster.iter().filter(|&&w| w & crate::layout::RASTER_VALID != 0).count();
+                assert!(drawn > (size * size / 4) as usize, "{interpolation:?} {size}: {drawn} pixels drawn");
+                let (scalar_raster, scalar_image) = draw(false);
+                assert!(raster == scalar_raster, "{interpolation:?} {size}: the rasters differ");
+                assert!(image == scalar_image, "{interpolation:?} {size}: the pictures differ");
+            }
+        }
     }
 }

@@ -1,12 +1,18 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
-//! tile by tile, each pixel of a tile finding its sector through the group's lookup table,
-//! painted as it is written (with its trail when trails are on), drawn where true motion
-//! places it, its trail from the ground memory with true trails. What the shader works out at
-//! every pixel and is the same for many, the CPU works out once: a dispatch's sectors unpacked
-//! (`Unpacked`), and whether a tile lands wholly inside the raster (`placed_inside`).
+//! tile by tile, each pixel of a tile drawn from the sector holding its angle, painted as it is
+//! written (with its trail when trails are on), drawn where true motion places it, its trail
+//! from the ground memory with true trails. What the shader works out at every pixel and is the
+//! same for many, the CPU works out once: a dispatch's sectors unpacked (`Unpacked`), and
+//! whether a tile lands wholly inside the raster (`placed_inside`). Where each shader thread
+//! looks its pixel's sector up in the group's table, the CPU walks a tile's pixels in angle
+//! order (`TileOrder`), stepping from sector to sector (`Cursor`), and draws each sector's run
+//! of them eight at a time where it can (`simd`); the picture is the same bit for bit.
+
+mod simd;
 
 use super::colorize::{Palette, paint};
 use super::place::{ground_cell, place};
+use super::prefetch;
 use super::tile_order::{Entry, TileOrder};
 use super::words::Words;
 use super::words::dispatch;
@@ -193,17 +199,22 @@ fn next_from(sectors: &[Unpacked], m: usize) -> u64 {
     sectors.get(m + 1).map_or(u64::MAX, |next| next.from.into())
 }
 
-/// Touches the first word each row of tile (tx, ty) is drawn to in `words`, before the tile
-/// is drawn (CPU only: a GPU hides memory latency with other threads). In a display paced at
-/// 20 fps every frame's pixels are cold, and a tile's rows lie a raster row apart, where the
-/// CPU's prefetcher cannot guess them; touched first, their cache misses overlap instead of
-/// stalling the drawing row after row (about 5 % of the paced CPU cost, docs/BENCHMARKS.md).
-fn touch_rows(params: &Params, tx: u32, ty: u32, words: &[&Words]) {
+/// Asks for what tile `w` will read and write (`prefetch`): its pixel order, its angles and the
+/// first word of each of its rows in the raster and the picture (a tile's row is a cache line
+/// of each where the tile is drawn inside the raster, the whole row being drawn or not). In a
+/// display paced at 20 fps every frame's pixels are cold.
+fn prefetch_tile(b: &Bindings, w: &TileWork) {
+    let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
+    if let Some((entries, angles)) = b.order.tile(b.table, tx, ty) {
+        prefetch::lines(entries);
+        prefetch::lines(angles);
+    }
     for row in 0..TILE_H {
-        let p = place(params, tx * TILE_W, ty * TILE_H + row);
+        let p = place(b.params, tx * TILE_W, ty * TILE_H + row);
         if p.inside {
-            for w in words {
-                w.touch((p.y * params.size + p.x) as usize);
+            let at = (p.y * b.params.size + p.x) as usize;
+            for words in [b.raster, b.image] {
+                prefetch::lines(words.cells().get(at..at + 1).unwrap_or_default());
             }
         }
     }
@@ -220,6 +231,8 @@ pub(crate) struct Bindings<'a> {
     pub(crate) lut: &'a [u32],
     pub(crate) table: &'a PixelTable,
     pub(crate) order: &'a TileOrder,
+    /// Whether runs of pixels may go to the SIMD loop (`simd`).
+    pub(crate) simd: bool,
     pub(crate) despeckled: Windows<'a>,
     pub(crate) raster: &'a Words,
     pub(crate) ground: &'a Words,
@@ -257,6 +270,8 @@ struct Walk {
     /// The first sector's start + 1: an angle's key is the angle less this.
     key_of: u32,
     end: u32,
+    /// Whether runs of pixels go to the SIMD loop (`simd::available`).
+    simd: bool,
 }
 
 impl Walk {
@@ -264,7 +279,7 @@ impl Walk {
         let windows = (b.despeckled.even, b.despeckled.odd);
         let sectors = unpack(&b.sectors[..b.group.sector_count as usize], b.params.slot_words, windows);
         let first = sectors.first()?.start;
-        Some(Walk { key_of: first.wrapping_add(1), end: end_of(&sectors), sectors })
+        Some(Walk { key_of: first.wrapping_add(1), end: end_of(&sectors), sectors, simd: b.simd && simd::available() })
     }
 }
 
@@ -283,7 +298,10 @@ fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b:
     dispatch(b.group.tile_count, PARALLEL_TILES, |wid| {
         let w = &b.tiles[wid as usize];
         let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
-        touch_rows(b.params, tx, ty, &[b.raster, b.image]);
+        // The next tile of the group, most often drawn next on this core.
+        if let Some(next) = b.tiles.get(wid as usize + 1).filter(|_| wid + 1 < b.group.tile_count) {
+            prefetch_tile(b, next);
+        }
         if placed_inside(b.params, tx, ty) {
             draw_tile::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &walk, w);
         } else {
@@ -313,39 +331,65 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
     let Some((entries, angles)) = b.order.tile(b.table, tx, ty) else {
         return;
     };
-    let key = |e: &Entry| angles[e.k()].wrapping_sub(walk.key_of);
+    let key_of = |e: &Entry| angles[e.k()].wrapping_sub(walk.key_of);
     // By key, the pixels run from the first whose angle is past the first sector's start, on
     // round the turn.
     let past = entries.partition_point(|e| angles[e.k()] < walk.key_of);
     let Some(first) = entries.get(past).or(entries.first()) else {
         return;
     };
-    let m = last_starting(b.group, &walk.sectors, b.lut, key(first));
+    let m = last_starting(b.group, &walk.sectors, b.lut, key_of(first));
     let mut cursor = Cursor::at(&walk.sectors, m, w.own_only != 0);
     // Where the tile's first pixel is drawn, if the tile is drawn inside the raster.
     let params = b.params;
     let (x0, y0) = ((tx * TILE_W) as i32 + params.origin_x, (ty * TILE_H) as i32 + params.origin_y);
     let tile_at = (y0 * params.size as i32 + x0) as u32;
+    let one = |e: &Entry, s: &Unpacked| {
+        let (x, y) = e.position(tx, ty);
+        let at = if PLACED_INSIDE {
+            tile_at + e.offset(params.size)
+        } else {
+            let p = place(params, x, y);
+            if !p.inside {
+                return;
+            }
+            p.y * params.size + p.x
+        };
+        draw::<INTERP, TRAILS, TRUE_TRAILS>(b, s, x, y, at as usize, angles[e.k()], e.ring());
+    };
+    // Without trails, a tile drawn inside the raster draws its runs eight pixels at a time
+    // where the CPU can (`simd`).
+    let lanes = (!TRAILS && !TRUE_TRAILS && PLACED_INSIDE && walk.simd).then(|| simd::Run {
+        angles,
+        despeckled: b.despeckled.words.cells(),
+        palette: b.palette,
+        raster: b.raster.cells(),
+        image: b.image.cells(),
+        tile_at,
+        size: params.size,
+    });
     for part in [&entries[past..], &entries[..past]] {
-        for e in part {
-            let key = key(e);
+        let mut j = 0;
+        while let Some(e) = part.get(j) {
+            let key = key_of(e);
             if key > walk.end {
                 return;
             }
             let Some(s) = cursor.holding(key) else {
+                j += 1;
                 continue;
             };
-            let (x, y) = e.position(tx, ty);
-            let at = if PLACED_INSIDE {
-                tile_at + e.offset(params.size)
-            } else {
-                let p = place(params, x, y);
-                if !p.inside {
-                    continue;
+            if let Some(run) = &lanes {
+                let len = cursor.run(&part[j..], key_of);
+                let pixels = &part[j..j + len];
+                if !simd::draw_run::<INTERP>(run, s, pixels) {
+                    pixels.iter().for_each(|e| one(e, s));
                 }
-                p.y * params.size + p.x
-            };
-            draw::<INTERP, TRAILS, TRUE_TRAILS>(b, s, x, y, at as usize, angles[e.k()], e.ring());
+                j += len;
+            } else {
+                one(e, s);
+                j += 1;
+            }
         }
     }
 }
@@ -381,6 +425,17 @@ impl<'a> Cursor<'a> {
         }
         let s = &self.sectors[self.m];
         (u64::from(key).wrapping_sub(self.lo) <= u64::from(s.reach)).then_some(s)
+    }
+
+    /// How many of `entries`, the first of them drawn in this cursor's sector, are drawn in it
+    /// too: the run up to the first whose key (`key_of`) is past its end, or the next's start.
+    fn run(&self, entries: &[Entry], key_of: impl Fn(&Entry) -> u32) -> usize {
+        let reach = u64::from(self.sectors[self.m].reach);
+        let drawn = |e: &Entry| {
+            let key = u64::from(key_of(e));
+            key < self.next && key.wrapping_sub(self.lo) <= reach
+        };
+        entries.iter().take_while(|e| drawn(e)).count()
     }
 }
 

@@ -23,8 +23,10 @@ pub(crate) struct TileOrder {
     across: u32,
 }
 
-/// A pixel of a tile in its order (`TileOrder::tile`).
+/// A pixel of a tile in its order (`TileOrder::tile`). A word, so that the SIMD pixel loop
+/// (`scan_convert::simd`) loads eight at once.
 #[derive(Clone, Copy)]
+#[repr(transparent)]
 pub(crate) struct Entry(u32);
 
 impl Entry {

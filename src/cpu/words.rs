@@ -32,16 +32,14 @@ impl Words {
         self.0[i].load(Relaxed)
     }
 
-    /// Reads word `i` (if there is one) for its cache line's sake only (see
-    /// `scan_convert::touch_rows`).
-    pub fn touch(&self, i: usize) {
-        if let Some(w) = self.0.get(i) {
-            std::hint::black_box(w.load(Relaxed));
-        }
-    }
-
     pub fn set(&self, i: usize, word: u32) {
         self.0[i].store(word, Relaxed)
+    }
+
+    /// The words themselves, for the SIMD pixel loop's gathers and stores
+    /// (`scan_convert::simd`).
+    pub fn cells(&self) -> &[AtomicU32] {
+        &self.0
     }
 
     pub fn to_vec(&self) -> Vec<u32> {

@@ -1,0 +1,31 @@
+//! Cache-line prefetches for the CPU's scan conversion: while one tile draws, the next tile's
+//! pixel order, angles and raster rows are asked for, so that their misses (the tables are
+//! read once a rotation, from memory, and a tile's rows lie a raster row apart, where the
+//! CPU's own prefetcher cannot guess them) overlap the drawing instead of stalling it. A GPU
+//! hides the same latency with other threads. On x86-64 a prefetch instruction; elsewhere
+//! nothing.
+
+/// A cache line's bytes.
+const LINE: usize = 64;
+
+/// Asks for every cache line of `data`.
+pub(crate) fn lines<T>(data: &[T]) {
+    let bytes = std::mem::size_of_val(data);
+    let first = data.as_ptr() as *const u8;
+    for offset in (0..bytes).step_by(LINE) {
+        line(first.wrapping_add(offset));
+    }
+}
+
+/// Asks for the cache line holding `at`. A prefetch reads nothing and cannot fault, whatever
+/// the address.
+fn line(at: *const u8) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE is part of x86-64, and a prefetch has no effect but on the caches.
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>(at as *const i8)
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = at;
+}
