@@ -139,6 +139,10 @@ mod tests {
     /// longer (outer rings with no data), and at a size that is not a multiple of the tile.
     #[test]
     fn the_simd_loop_draws_what_the_scalar_loop_draws() {
+        if !super::scan_convert::simd_available() {
+            eprintln!("this CPU has no SIMD loop (x86-64 with AVX2): nothing to compare the scalar loop with");
+            return;
+        }
         let scenario = Scenario::parse(include_str!("../../assets/scenarios/bench.toml")).expect("the bench scene");
         let mut sim = Simulator::new(scenario);
         let per = sim.sweeps_per_rotation();

@@ -8,12 +8,12 @@
 /// A cache line's bytes.
 const LINE: usize = 64;
 
-/// Asks for every cache line of `data`.
+/// Asks for every cache line `data` lies in (its first need not start one).
 pub(crate) fn lines<T>(data: &[T]) {
-    let bytes = std::mem::size_of_val(data);
     let first = data.as_ptr() as *const u8;
-    for offset in (0..bytes).step_by(LINE) {
-        line(first.wrapping_add(offset));
+    let skew = first as usize % LINE;
+    for offset in (0..skew + std::mem::size_of_val(data)).step_by(LINE) {
+        line(first.wrapping_add(offset).wrapping_sub(skew));
     }
 }
 

@@ -199,10 +199,9 @@ fn next_from(sectors: &[Unpacked], m: usize) -> u64 {
     sectors.get(m + 1).map_or(u64::MAX, |next| next.from.into())
 }
 
-/// Asks for what tile `w` will read and write (`prefetch`): its pixel order, its angles and the
-/// first word of each of its rows in the raster and the picture (a tile's row is a cache line
-/// of each where the tile is drawn inside the raster, the whole row being drawn or not). In a
-/// display paced at 20 fps every frame's pixels are cold.
+/// Asks for what tile `w` will read and write (`prefetch`): its pixel order, its angles and its
+/// rows in the raster and the picture. In a display paced at 20 fps every frame's pixels are
+/// cold.
 fn prefetch_tile(b: &Bindings, w: &TileWork) {
     let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
     if let Some((entries, angles)) = b.order.tile(b.table, tx, ty) {
@@ -212,9 +211,11 @@ fn prefetch_tile(b: &Bindings, w: &TileWork) {
     for row in 0..TILE_H {
         let p = place(b.params, tx * TILE_W, ty * TILE_H + row);
         if p.inside {
+            // The row to the raster's edge, where it ends inside the tile.
             let at = (p.y * b.params.size + p.x) as usize;
+            let end = at + (TILE_W.min(b.params.size - p.x)) as usize;
             for words in [b.raster, b.image] {
-                prefetch::lines(words.cells().get(at..at + 1).unwrap_or_default());
+                prefetch::lines(words.cells().get(at..end).unwrap_or_default());
             }
         }
     }
@@ -261,6 +262,13 @@ fn with_interp<const INTERP: u32>(b: &Bindings) {
         (false, true) => draw_tiles::<INTERP, false, true>(b),
         (true, true) => draw_tiles::<INTERP, true, true>(b),
     }
+}
+
+/// Whether this CPU draws runs of pixels eight at a time (`simd`), for the test that compares
+/// that loop with the scalar one.
+#[cfg(test)]
+pub(crate) fn simd_available() -> bool {
+    simd::available()
 }
 
 /// A dispatch's sectors as its tiles walk them: unpacked, and the key of each pixel's angle
@@ -367,6 +375,7 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
         image: b.image.cells(),
         tile_at,
         size: params.size,
+        rings: b.order.rings(),
     });
     for part in [&entries[past..], &entries[..past]] {
         let mut j = 0;

@@ -21,6 +21,8 @@ pub(crate) struct TileOrder {
     entries: Vec<Entry>,
     counts: Vec<u16>,
     across: u32,
+    /// One past the largest ring of any entry.
+    rings: u32,
 }
 
 /// A pixel of a tile in its order (`TileOrder::tile`). A word, so that the SIMD pixel loop
@@ -64,7 +66,14 @@ impl TileOrder {
         slots.enumerate().for_each(|(tile, (slots, count))| {
             *count = sorted(params, table, tile as u32 % across, tile as u32 / across, slots);
         });
-        TileOrder { entries, counts, across }
+        let rings = entries.iter().map(|e| e.ring() + 1).max().unwrap_or(0);
+        TileOrder { entries, counts, across, rings }
+    }
+
+    /// One past the largest ring of any tile's pixels: the SIMD loop's bound on the ring
+    /// words its gathers read (`scan_convert::simd`).
+    pub(crate) fn rings(&self) -> u32 {
+        self.rings
     }
 
     /// Tile (tx, ty)'s pixels inside the circle by angle, and the tile's angles (the pixel

@@ -6,12 +6,11 @@
 //! The loads are gathered; the stores go a lane at a time (AVX2 has no scatter), to the same
 //! shared words as the scalar loop's. Elsewhere (no AVX2, or not x86-64) the scalar loop runs.
 
-use super::{INTERP_AVERAGE, INTERP_HOLD, Unpacked};
+use super::Unpacked;
 use crate::cpu::colorize::Palette;
 use crate::cpu::tile_order::Entry;
-use crate::layout::{RASTER_VALID, TILE_PIXELS};
-use crate::palette::NO_DATA;
-use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+use crate::layout::TILE_PIXELS;
+use std::sync::atomic::AtomicU32;
 
 // A pixel's row and column in its tile are k's high and low four bits.
 const _: () = assert!(crate::layout::TILE_W == 16);
@@ -20,7 +19,9 @@ const _: () = assert!(crate::layout::TILE_W == 16);
 pub(super) const LANES: usize = 8;
 
 /// What a run's pixels read and write besides their sector: the tile's angles (the pixel
-/// table's, by k), the despeckled ring, the palette, the raster and the picture.
+/// table's, by k), the despeckled ring, the palette, the raster and the picture. (Off x86-64
+/// only `draw_run`'s checks read it.)
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(super) struct Run<'a> {
     pub(super) angles: &'a [u32],
     pub(super) despeckled: &'a [AtomicU32],
@@ -30,6 +31,8 @@ pub(super) struct Run<'a> {
     /// The raster word of the tile's first pixel, and the raster's width.
     pub(super) tile_at: u32,
     pub(super) size: u32,
+    /// One past the largest ring of the tile order's pixels (`TileOrder::rings`).
+    pub(super) rings: u32,
 }
 
 /// Whether this CPU runs the loop.
@@ -43,11 +46,11 @@ pub(super) fn available() -> bool {
 /// Draws `entries`, at least `LANES` of them and every one in sector `s`, `LANES` at a time;
 /// where their count is not a multiple of it, the last lanes overlap the ones before (those
 /// pixels are drawn twice, the same). False, drawing none, where it cannot: the CPU has no AVX2
-/// (`available` said so first), or a gather could read past its buffer, which the scalar loop's
-/// checked reads would find instead.
+/// (`available` said so first), or a gather could read past its buffer (where the scalar loop's
+/// checked reads would stop).
 pub(super) fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[Entry]) -> bool {
-    // A ring is at most size / 2 (`TileOrder`): its word is within this many of ring 0's.
-    let last_word = (s.a_at.max(s.b_at) as usize).saturating_add(run.size as usize / 8 + 1);
+    // Every ring the entries hold is below `run.rings`: its word is within this many of ring 0's.
+    let last_word = (s.a_at.max(s.b_at) as usize).saturating_add(run.rings as usize / 4);
     let in_bounds = run.angles.len() >= TILE_PIXELS as usize
         && last_word < run.despeckled.len()
         && run.despeckled.len() <= i32::MAX as usize;
@@ -66,8 +69,12 @@ pub(super) fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[En
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
+    use super::super::{INTERP_AVERAGE, INTERP_HOLD};
     use super::*;
+    use crate::layout::RASTER_VALID;
+    use crate::palette::NO_DATA;
     use std::arch::x86_64::*;
+    use std::sync::atomic::Ordering::Relaxed;
 
     /// A sector's fields in every lane.
     struct Lanes {
