@@ -21,7 +21,8 @@ use crate::layout::{
 };
 use crate::raster::PixelTable;
 
-/// Tiles from which a dispatch runs on every core (about 10 ms of work on one).
+/// Tiles from which a dispatch runs on every core; fewer, as a paced frame's are, stay on one
+/// (`words::dispatch` says why).
 const PARALLEL_TILES: u32 = 1024;
 
 pub(crate) const INTERP_LINEAR: u32 = 0;

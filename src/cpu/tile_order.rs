@@ -14,7 +14,7 @@ use rayon::prelude::*;
 // An entry keeps the pixel's index in its tile in its low byte.
 const _: () = assert!(TILE_PIXELS <= 256);
 
-/// Each tile's inside pixels by angle (`TileOrder::tile`).
+/// Each tile's inside pixels by angle (`TileOrder::tile`): four bytes a raster pixel.
 pub(crate) struct TileOrder {
     /// `TILE_PIXELS` entries a tile (in the table's order of tiles), the first `counts[tile]` of
     /// them used: `ring << 8 | k` for pixel k of the tile (row by row), by the pixel's angle.
@@ -37,6 +37,7 @@ impl Entry {
         (self.0 & 0xFF) as usize
     }
 
+    /// The pixel's ring, ⌊r⌋ (the shader's `TilePixel::ring`).
     pub(crate) fn ring(self) -> u32 {
         self.0 >> 8
     }

@@ -4,7 +4,8 @@
 //! Relaxed atomics, so sharing them needs no `unsafe` (on x86 and ARM they are plain loads and
 //! stores). The stages keep the shaders' own rule — no two invocations of one dispatch write
 //! one word, and none reads a word another writes — so the result is the same in any order
-//! and the same as the GPU's.
+//! and the same as the GPU's. The one reader that is not an atomic load, scan_convert's SIMD
+//! loop gathering the despeckled ring (`cells`), reads words no stage writes while it runs.
 
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
