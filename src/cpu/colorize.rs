@@ -24,7 +24,7 @@ pub(crate) fn palette_table(colours: &[u32]) -> Box<Palette> {
 
 /// `image` holds a pixel a word (RGBA8, low byte first, as the palette); `at` is the pixel's.
 /// The colour's index chosen first, the palette read once (as the shader does).
-pub fn paint(palette: &Palette, image: &Words, at: usize, word: u32) {
+pub(crate) fn paint(palette: &Palette, image: &Words, at: usize, word: u32) {
     let mut i = NO_DATA;
     if word & RASTER_VALID != 0 {
         let level = (word & 0xFF) as usize;
@@ -36,7 +36,7 @@ pub fn paint(palette: &Palette, image: &Words, at: usize, word: u32) {
 
 /// Repaints every pixel the table draws, a tile at a time (the shader's grid of workgroups, on
 /// all cores).
-pub fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &Palette, image: &Words) {
+pub(crate) fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &Palette, image: &Words) {
     let (across, down) = table.grid();
     dispatch(down, 2, |ty| {
         for tx in 0..across {

@@ -44,7 +44,7 @@ pub(crate) struct CpuBackend {
 }
 
 impl CpuBackend {
-    pub fn new(params: Params, ring_capacity: u32, palette: Vec<u32>, table: &PixelTable) -> Self {
+    pub(crate) fn new(params: Params, ring_capacity: u32, palette: Vec<u32>, table: &PixelTable) -> Self {
         let size = params.size;
         CpuBackend {
             params,

@@ -20,7 +20,7 @@ fn passed(s: u32, before: i32, after: i32, n: u32) -> bool {
     (s + n - wrap(lo, n)) % n < span
 }
 
-pub fn motion(params: &Params, raster: &Words, ground: &Words, palette: &Palette, image: &Words) {
+pub(crate) fn motion(params: &Params, raster: &Words, ground: &Words, palette: &Palette, image: &Words) {
     let n = params.size;
     for y in 0..n {
         for x in 0..n {

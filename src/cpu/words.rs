@@ -39,7 +39,7 @@ impl Words {
 
     /// The words themselves, for the SIMD pixel loop's gathers and stores
     /// (`scan_convert::simd`).
-    pub fn cells(&self) -> &[AtomicU32] {
+    pub(crate) fn cells(&self) -> &[AtomicU32] {
         &self.0
     }
 
