@@ -796,8 +796,16 @@ fn pack_slot(words: &mut Vec<u32>, samples: &[u8], width: usize) {
     words.resize(end, 0);
 }
 
+// Whole words as one little-endian load each (byte by byte, the packing was about a tenth of
+// a CPU rotation's time on one core), then the last samples, if their count is not a
+// multiple of four.
 fn pack_into(words: &mut Vec<u32>, samples: &[u8]) {
-    words.extend(samples.chunks(4).map(|c| c.iter().enumerate().fold(0u32, |w, (i, &v)| w | (v as u32) << (8 * i))));
+    let fours = samples.chunks_exact(4);
+    let rest = fours.remainder();
+    words.extend(fours.map(|four| u32::from_le_bytes([four[0], four[1], four[2], four[3]])));
+    if !rest.is_empty() {
+        words.push(rest.iter().rev().fold(0, |w, &v| w << 8 | u32::from(v)));
+    }
 }
 
 #[cfg(test)]
@@ -816,6 +824,21 @@ mod tests {
         let unpacked = crate::cpu::scan_convert::unpack(group, 1, (0, 0));
         let k = crate::cpu::scan_convert::sector_of(g, &unpacked, group[0].start, lut, angle)? as usize;
         (w.own_only == 0 || !borrowed(&group[k])).then_some(k)
+    }
+
+    /// Samples pack four to a word, sample 4w + i in byte i of word w, and the last word's
+    /// bytes past the samples are 0: every count up to three words, so every remainder.
+    #[test]
+    fn samples_pack_four_to_a_word_low_byte_first() {
+        for count in 0..=12usize {
+            let samples: Vec<u8> = (0..count).map(|n| 0xA0 + n as u8).collect();
+            let words = pack_samples(&samples);
+            assert_eq!(words.len(), count.div_ceil(4), "{count} samples");
+            for n in 0..4 * words.len() {
+                let byte = (words[n / 4] >> (8 * (n % 4))) as u8;
+                assert_eq!(byte, samples.get(n).copied().unwrap_or(0), "{count} samples, sample {n}");
+            }
+        }
     }
 
     fn borrowed(s: &Sector) -> bool {

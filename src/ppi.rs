@@ -213,7 +213,7 @@ impl Ppi {
             return;
         }
         match &mut self.backend {
-            Backend::Cpu(b) => b.execute(&self.table, plan),
+            Backend::Cpu(b) => b.execute(plan),
             Backend::Gpu(b) => b.execute(plan),
         }
     }

@@ -74,13 +74,23 @@ fn despeckled_samples(params: &Params, raw: &[u32], job: &DespeckleJob, count: u
     let threshold = if params.despeckle_mode == DESPECKLE_OFF { 256 } else { params.threshold };
     let sweep = sweep_bytes(params, raw, job);
     let mut clean = sweep[..count as usize].to_vec();
-    for (n, c) in clean.iter_mut().enumerate() {
-        if *c as u32 >= threshold {
-            *c = solitary_or_kept(params, raw, job, &sweep, n as u32, *c as u32) as u8;
+    // A chunk's strongest sample is one vector reduction; in most chunks it is below the
+    // threshold, and none of their samples is tested one by one.
+    for (chunk, first) in clean.chunks_mut(CHUNK).zip((0..).step_by(CHUNK)) {
+        if u32::from(chunk.iter().fold(0, |peak, &v| peak.max(v))) < threshold {
+            continue;
+        }
+        for (c, n) in chunk.iter_mut().zip(first..) {
+            if *c as u32 >= threshold {
+                *c = solitary_or_kept(params, raw, job, &sweep, n, *c as u32) as u8;
+            }
         }
     }
     clean
 }
+
+/// Samples whose strongest `despeckled_samples` tests against the threshold at once.
+const CHUNK: usize = 32;
 
 /// The job's sweep, its samples a byte each, as `raw_sample` reads them from its slot.
 fn sweep_bytes(params: &Params, raw: &[u32], job: &DespeckleJob) -> Vec<u8> {
@@ -175,6 +185,9 @@ struct RangeFeeds {
     rings: Vec<Feed>,
     /// The samples that feed any of them: 0 up to the last ring's last.
     feeding: u32,
+    /// Whether each ring is fed by its own sample alone (ring ρ by sample ρ: a scale of 1, the
+    /// radar's range the display's, a sample a pixel), so that the rings are the samples.
+    one_to_one: bool,
 }
 
 impl RangeFeeds {
@@ -183,7 +196,9 @@ impl RangeFeeds {
         let rings = (0..reached).map(|ring| feed(job.scale, job.samples, ring, (ring as f32 * job.scale) as u32));
         let rings: Vec<Feed> = rings.collect();
         let feeding = rings.last().map_or(0, |c| c.hi + 1);
-        RangeFeeds { scale: job.scale, samples: job.samples, rings, feeding }
+        let own = |(ring, c): (usize, &Feed)| c.lo as usize == ring && c.hi as usize == ring;
+        let one_to_one = job.scale >= 1.0 && rings.iter().enumerate().all(own);
+        RangeFeeds { scale: job.scale, samples: job.samples, rings, feeding, one_to_one }
     }
 
     fn of(&self, job: &DespeckleJob) -> bool {
@@ -217,12 +232,28 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
         };
         let clean = despeckled_samples(params, raw, job, range.feeding);
         // Magnified or not is the range's (scale < 1), so it is chosen once a job.
-        if range.scale < 1.0 {
+        if range.one_to_one {
+            write_samples(params, job, &clean, despeckled);
+        } else if range.scale < 1.0 {
             write_rings(params, job, range, despeckled, |c| resampled::<true>(&clean, c));
         } else {
             write_rings(params, job, range, despeckled, |c| resampled::<false>(&clean, c));
         }
     });
+}
+
+// The job's slot where each ring is its own sample (`RangeFeeds::one_to_one`): its clean
+// samples four to a word, as `write_rings` packs them, without a feed a ring.
+fn write_samples(params: &Params, job: &DespeckleJob, clean: &[u8], out: &Words) {
+    let slot = despeckled_slot(params, job.slot) as usize;
+    let mut words = clean.chunks(4).map(|four| {
+        let mut bytes = [0; 4];
+        bytes[..four.len()].copy_from_slice(four);
+        u32::from_le_bytes(bytes)
+    });
+    for w in 0..params.slot_words as usize {
+        out.set(slot + w, words.next().unwrap_or(0));
+    }
 }
 
 // The job's slot from its rings, `ring(feed)` each: word w packs rings 4w … 4w + 3, and a ring

@@ -60,7 +60,7 @@ impl CpuBackend {
         }
     }
 
-    pub fn execute(&mut self, table: &PixelTable, plan: &BatchPlan) {
+    pub fn execute(&mut self, plan: &BatchPlan) {
         let words = self.params.sweep_words as usize;
         for upload in &plan.uploads {
             let base = upload.slot as usize * words;
@@ -74,7 +74,6 @@ impl CpuBackend {
                 sectors: &plan.sectors[group.first_sector as usize..],
                 tiles: &plan.tiles[group.first_tile as usize..],
                 lut: &plan.luts[group.first_lut as usize..(group.first_lut + group.lut_bins) as usize],
-                table,
                 order: &self.order,
                 simd: self.simd,
                 despeckled: self.windows(group.first_slot),

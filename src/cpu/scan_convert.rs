@@ -13,13 +13,12 @@ mod simd;
 use super::colorize::{Palette, paint};
 use super::place::{ground_cell, place};
 use super::prefetch;
-use super::tile_order::{Entry, TileOrder};
+use super::tile_order::TileOrder;
 use super::words::Words;
 use super::words::dispatch;
 use crate::layout::{
     Group, MOTION_TRUE_TRAILS, Params, RASTER_VALID, SECTOR_BORROWED, Sector, TILE_H, TILE_W, TRAIL_SHIFT, TileWork,
 };
-use crate::raster::PixelTable;
 
 /// Tiles from which a dispatch runs on every core; fewer, as a paced frame's are, stay on one
 /// (`words::dispatch` says why).
@@ -205,9 +204,9 @@ fn next_from(sectors: &[Unpacked], m: usize) -> u64 {
 /// cold.
 fn prefetch_tile(b: &Bindings, w: &TileWork) {
     let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
-    if let Some((entries, angles)) = b.order.tile(b.table, tx, ty) {
-        prefetch::lines(entries);
-        prefetch::lines(angles);
+    if let Some(tile) = b.order.tile(tx, ty) {
+        prefetch::lines(tile.entries);
+        prefetch::lines(tile.angles);
     }
     for row in 0..TILE_H {
         let p = place(b.params, tx * TILE_W, ty * TILE_H + row);
@@ -231,7 +230,6 @@ pub(crate) struct Bindings<'a> {
     pub(crate) sectors: &'a [Sector],
     pub(crate) tiles: &'a [TileWork],
     pub(crate) lut: &'a [u32],
-    pub(crate) table: &'a PixelTable,
     pub(crate) order: &'a TileOrder,
     /// Whether runs of pixels may go to the SIMD loop (`simd`).
     pub(crate) simd: bool,
@@ -279,7 +277,8 @@ struct Walk {
     /// The first sector's start + 1: an angle's key is the angle less this.
     key_of: u32,
     end: u32,
-    /// Whether runs of pixels go to the SIMD loop (`simd::available`).
+    /// Whether runs of pixels go to the SIMD loop (`simd::available`; the tiles' rings in
+    /// their blocks, `TileOrder::blocks_hold_rings`).
     simd: bool,
 }
 
@@ -288,7 +287,12 @@ impl Walk {
         let windows = (b.despeckled.even, b.despeckled.odd);
         let sectors = unpack(&b.sectors[..b.group.sector_count as usize], b.params.slot_words, windows);
         let first = sectors.first()?.start;
-        Some(Walk { key_of: first.wrapping_add(1), end: end_of(&sectors), sectors, simd: b.simd && simd::available() })
+        Some(Walk {
+            key_of: first.wrapping_add(1),
+            end: end_of(&sectors),
+            sectors,
+            simd: b.simd && simd::available() && b.order.blocks_hold_rings(),
+        })
     }
 }
 
@@ -337,23 +341,24 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
     w: &TileWork,
 ) {
     let (tx, ty) = (w.tile & 0xFFFF, w.tile >> 16);
-    let Some((entries, angles)) = b.order.tile(b.table, tx, ty) else {
+    let Some(tile) = b.order.tile(tx, ty) else {
         return;
     };
-    let key_of = |e: &Entry| angles[e.k()].wrapping_sub(walk.key_of);
+    let (entries, angles) = (tile.entries, tile.angles);
     // By key, the pixels run from the first whose angle is past the first sector's start, on
-    // round the turn.
-    let past = entries.partition_point(|e| angles[e.k()] < walk.key_of);
-    let Some(first) = entries.get(past).or(entries.first()) else {
+    // round the turn: keys rise through each part.
+    let past = angles.partition_point(|&a| a < walk.key_of);
+    let Some(first) = angles.get(past).or(angles.first()) else {
         return;
     };
-    let m = last_starting(b.group, &walk.sectors, b.lut, key_of(first));
+    let m = last_starting(b.group, &walk.sectors, b.lut, first.wrapping_sub(walk.key_of));
     let mut cursor = Cursor::at(&walk.sectors, m, w.own_only != 0);
     // Where the tile's first pixel is drawn, if the tile is drawn inside the raster.
     let params = b.params;
     let (x0, y0) = ((tx * TILE_W) as i32 + params.origin_x, (ty * TILE_H) as i32 + params.origin_y);
     let tile_at = (y0 * params.size as i32 + x0) as u32;
-    let one = |e: &Entry, s: &Unpacked| {
+    let one = |j: usize, s: &Unpacked| {
+        let e = entries[j];
         let (x, y) = e.position(tx, ty);
         let at = if PLACED_INSIDE {
             tile_at + e.offset(params.size)
@@ -364,24 +369,23 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
             }
             p.y * params.size + p.x
         };
-        draw::<INTERP, TRAILS, TRUE_TRAILS>(b, s, x, y, at as usize, angles[e.k()], e.ring());
+        draw::<INTERP, TRAILS, TRUE_TRAILS>(b, s, x, y, at as usize, angles[j], e.ring());
     };
     // Without trails, a tile drawn inside the raster draws its runs eight pixels at a time
     // where the CPU can (`simd`).
     let lanes = (!TRAILS && !TRUE_TRAILS && PLACED_INSIDE && walk.simd).then(|| simd::Run {
-        angles,
         despeckled: b.despeckled.words.cells(),
         palette: b.palette,
         raster: b.raster.cells(),
         image: b.image.cells(),
         tile_at,
         size: params.size,
-        rings: b.order.rings(),
+        first_word: tile.first_word,
     });
-    for part in [&entries[past..], &entries[..past]] {
-        let mut j = 0;
-        while let Some(e) = part.get(j) {
-            let key = key_of(e);
+    for part in [past..entries.len(), 0..past] {
+        let mut j = part.start;
+        while j < part.end {
+            let key = angles[j].wrapping_sub(walk.key_of);
             if key > walk.end {
                 return;
             }
@@ -390,14 +394,13 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
                 continue;
             };
             if let Some(run) = &lanes {
-                let len = cursor.run(&part[j..], key_of);
-                let pixels = &part[j..j + len];
-                if !simd::draw_run::<INTERP>(run, s, pixels) {
-                    pixels.iter().for_each(|e| one(e, s));
+                let pixels = j..j + cursor.run(&angles[j..part.end], walk.key_of);
+                if !simd::draw_run::<INTERP>(run, s, &entries[pixels.clone()], &angles[pixels.clone()]) {
+                    pixels.clone().for_each(|j| one(j, s));
                 }
-                j += len;
+                j = pixels.end;
             } else {
-                one(e, s);
+                one(j, s);
                 j += 1;
             }
         }
@@ -437,15 +440,25 @@ impl<'a> Cursor<'a> {
         (u64::from(key).wrapping_sub(self.lo) <= u64::from(s.reach)).then_some(s)
     }
 
-    /// How many of `entries`, the first of them drawn in this cursor's sector, are drawn in it
-    /// too: the run up to the first whose key (`key_of`) is past its end, or the next's start.
-    fn run(&self, entries: &[Entry], key_of: impl Fn(&Entry) -> u32) -> usize {
-        let reach = u64::from(self.sectors[self.m].reach);
-        let drawn = |e: &Entry| {
-            let key = u64::from(key_of(e));
-            key < self.next && key.wrapping_sub(self.lo) <= reach
+    /// How many of `angles`, rising from one drawn in this cursor's sector, are drawn in it
+    /// too: those whose key (the angle less `key_of`) is below the sector's end and the next's
+    /// start, counted eight at a time (the count of a fixed eight is a vector compare).
+    fn run(&self, angles: &[u32], key_of: u32) -> usize {
+        let end = self.lo + u64::from(self.sectors[self.m].reach) + 1;
+        let Ok(bound) = u32::try_from(end.min(self.next)) else {
+            return angles.len(); // every key is below it
         };
-        entries.iter().take_while(|e| drawn(e)).count()
+        let below = |a: &u32| a.wrapping_sub(key_of) < bound;
+        let mut chunks = angles.chunks_exact(8);
+        let mut n = 0;
+        for chunk in &mut chunks {
+            let drawn = chunk.iter().filter(|a| below(a)).count();
+            n += drawn;
+            if drawn < 8 {
+                return n;
+            }
+        }
+        n + chunks.remainder().iter().take_while(|a| below(a)).count()
     }
 }
 

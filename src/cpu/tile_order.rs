@@ -14,16 +14,34 @@ use rayon::prelude::*;
 // An entry keeps the pixel's index in its tile in its low byte.
 const _: () = assert!(TILE_PIXELS <= 256);
 
-/// Each tile's inside pixels by angle (`TileOrder::tile`): four bytes a raster pixel.
+/// Each tile's inside pixels by angle (`TileOrder::tile`): eight bytes a raster pixel.
 pub(crate) struct TileOrder {
     /// `TILE_PIXELS` entries a tile (in the table's order of tiles), the first `counts[tile]` of
     /// them used: `ring << 8 | k` for pixel k of the tile (row by row), by the pixel's angle.
     entries: Vec<Entry>,
+    /// The entries' angles (the pixel table's), beside them: read in order, where the table's
+    /// by k would be gathered.
+    angles: Vec<u32>,
     counts: Vec<u16>,
+    /// Each tile's lowest ring's word (ring / 4).
+    first_words: Vec<u16>,
+    blocks_hold_rings: bool,
     across: u32,
-    /// One past the largest ring of any entry.
-    rings: u32,
 }
+
+/// A tile's pixels inside the circle by angle (`TileOrder::tile`).
+pub(crate) struct Tile<'a> {
+    pub(crate) entries: &'a [Entry],
+    /// Each entry's angle.
+    pub(crate) angles: &'a [u32],
+    /// The word of a sweep's samples holding the tile's lowest ring: every ring of the tile
+    /// lies in the `BLOCK_WORDS` from it (`TileOrder::blocks_hold_rings`).
+    pub(crate) first_word: u32,
+}
+
+/// Words of a sweep's samples that hold every ring of a tile: the rings of a 16×16 tile span
+/// at most its diagonal, 15·√2 < 22 of them, so at most seven words.
+pub(crate) const BLOCK_WORDS: u32 = 8;
 
 /// A pixel of a tile in its order (`TileOrder::tile`). A word, so that the SIMD pixel loop
 /// (`scan_convert::simd`) loads eight at once.
@@ -44,13 +62,13 @@ impl Entry {
 
     /// The pixel's word in a raster `size` words across, from its tile's first pixel's.
     pub(crate) fn offset(self, size: u32) -> u32 {
-        let k = self.0 & 0xFF;
+        let k = self.k() as u32;
         (k / TILE_W) * size + k % TILE_W
     }
 
     /// The pixel's column and row of the raster, in tile (tx, ty).
     pub(crate) fn position(self, tx: u32, ty: u32) -> (u32, u32) {
-        let k = self.0 & 0xFF;
+        let k = self.k() as u32;
         (tx * TILE_W + k % TILE_W, ty * TILE_H + k / TILE_W)
     }
 }
@@ -62,35 +80,42 @@ impl TileOrder {
         let (across, down) = table.grid();
         let tiles = (across * down) as usize;
         let mut entries = vec![Entry(0); tiles * TILE_PIXELS as usize];
+        let mut angles = vec![0; tiles * TILE_PIXELS as usize];
         let mut counts = vec![0; tiles];
-        let slots = entries.par_chunks_mut(TILE_PIXELS as usize).zip(counts.par_iter_mut());
-        slots.enumerate().for_each(|(tile, (slots, count))| {
-            *count = sorted(params, table, tile as u32 % across, tile as u32 / across, slots);
+        let slots = entries.par_chunks_mut(TILE_PIXELS as usize).zip(angles.par_chunks_mut(TILE_PIXELS as usize));
+        slots.zip(counts.par_iter_mut()).enumerate().for_each(|(tile, ((slots, angles), count))| {
+            *count = sorted(params, table, tile as u32 % across, tile as u32 / across, slots, angles);
         });
-        let rings = entries.iter().map(|e| e.ring() + 1).max().unwrap_or(0);
-        TileOrder { entries, counts, across, rings }
+        let used = |tile: usize| &entries[tile * TILE_PIXELS as usize..][..counts[tile] as usize];
+        let first_words = (0..tiles).map(|tile| used(tile).iter().map(|e| e.ring() / 4).min().unwrap_or(0) as u16);
+        let first_words: Vec<u16> = first_words.collect();
+        let held =
+            (0..tiles).all(|tile| used(tile).iter().all(|e| e.ring() / 4 - u32::from(first_words[tile]) < BLOCK_WORDS));
+        TileOrder { entries, angles, counts, first_words, blocks_hold_rings: held, across }
     }
 
-    /// One past the largest ring of any tile's pixels: the SIMD loop's bound on the ring
-    /// words its gathers read (`scan_convert::simd`).
-    pub(crate) fn rings(&self) -> u32 {
-        self.rings
+    /// Whether every tile's rings lie in the `BLOCK_WORDS` from its first word (`Tile`), as
+    /// they do in any 16×16 tile; the SIMD loop reads its sweeps' words so where they do.
+    pub(crate) fn blocks_hold_rings(&self) -> bool {
+        self.blocks_hold_rings
     }
 
-    /// Tile (tx, ty)'s pixels inside the circle by angle, and the tile's angles (the pixel
-    /// table's, by k). None past the table's grid.
-    pub(crate) fn tile<'a>(&'a self, table: &'a PixelTable, tx: u32, ty: u32) -> Option<(&'a [Entry], &'a [u32])> {
+    /// Tile (tx, ty)'s pixels inside the circle by angle. None past the table's grid.
+    pub(crate) fn tile(&self, tx: u32, ty: u32) -> Option<Tile<'_>> {
         let tile = (ty * self.across + tx) as usize;
         let first = tile * TILE_PIXELS as usize;
         let count = *self.counts.get(tile)? as usize;
-        let entries = self.entries.get(first..first + count)?;
-        let angles = table.angles.get(first..first + TILE_PIXELS as usize)?;
-        Some((entries, angles))
+        Some(Tile {
+            entries: self.entries.get(first..first + count)?,
+            angles: self.angles.get(first..first + count)?,
+            first_word: self.first_words[tile].into(),
+        })
     }
 }
 
-/// Tile (tx, ty)'s pixels inside the circle into `slots` by angle; how many there are.
-fn sorted(params: &Params, table: &PixelTable, tx: u32, ty: u32, slots: &mut [Entry]) -> u16 {
+/// Tile (tx, ty)'s pixels inside the circle into `slots` by angle, their angles into
+/// `angles`; how many there are.
+fn sorted(params: &Params, table: &PixelTable, tx: u32, ty: u32, slots: &mut [Entry], angles: &mut [u32]) -> u16 {
     let mut inside = Vec::with_capacity(TILE_PIXELS as usize);
     tile_pixels(params, table, tx, ty, |t| {
         if t.inside {
@@ -100,8 +125,9 @@ fn sorted(params: &Params, table: &PixelTable, tx: u32, ty: u32, slots: &mut [En
     });
     // By angle: an entry below its angle, so that the sort compares single words.
     inside.sort_unstable();
-    for (slot, &key) in slots.iter_mut().zip(&inside) {
+    for ((slot, angle), &key) in slots.iter_mut().zip(angles.iter_mut()).zip(&inside) {
         *slot = Entry(key as u32);
+        *angle = (key >> 32) as u32;
     }
     inside.len() as u16
 }
@@ -114,7 +140,8 @@ mod tests {
     use crate::raster::RasterGeometry;
 
     /// Every tile's order holds each of its pixels inside the circle once, where it is, on its
-    /// ring, by angle: odd and even sizes, and tiles cut by the raster's edge.
+    /// ring, by angle, with its angle, and its rings in the block from its first word: odd and
+    /// even sizes, and tiles cut by the raster's edge.
     #[test]
     fn each_tile_holds_its_inside_pixels_once_by_angle() {
         for size in [1, 15, 16, 17, 255, 512] {
@@ -126,9 +153,14 @@ mod tests {
             let mut seen = vec![0u32; (size * size) as usize];
             for ty in 0..down {
                 for tx in 0..across {
-                    let (entries, angles) = order.tile(&table, tx, ty).expect("a tile of the grid");
-                    assert!(entries.windows(2).all(|w| angles[w[0].k()] <= angles[w[1].k()]), "size {size}");
-                    for e in entries {
+                    let tile = order.tile(tx, ty).expect("a tile of the grid");
+                    assert!(tile.angles.is_sorted(), "size {size}");
+                    let first = (ty * across + tx) as usize * TILE_PIXELS as usize;
+                    let words = tile.entries.iter().map(|e| e.ring() / 4);
+                    assert!(tile.entries.is_empty() || words.clone().min() == Some(tile.first_word));
+                    assert!(words.clone().all(|w| w - tile.first_word < BLOCK_WORDS), "size {size}");
+                    for (e, &angle) in tile.entries.iter().zip(tile.angles) {
+                        assert_eq!(angle, table.angles[first + e.k()], "size {size}");
                         let (x, y) = e.position(tx, ty);
                         let q = four_r2(&params, x, y, 0, 0);
                         assert!(x < size && y < size && q < size * size, "size {size} pixel ({x}, {y})");
@@ -143,6 +175,7 @@ mod tests {
                 let inside = four_r2(&params, x, y, 0, 0) < size * size;
                 assert_eq!(n, inside as u32, "size {size} pixel ({x}, {y})");
             }
+            assert!(order.blocks_hold_rings(), "size {size}");
         }
     }
 }

@@ -5,7 +5,8 @@
 //! stores). The stages keep the shaders' own rule — no two invocations of one dispatch write
 //! one word, and none reads a word another writes — so the result is the same in any order
 //! and the same as the GPU's. The one reader that is not an atomic load, scan_convert's SIMD
-//! loop gathering the despeckled ring (`cells`), reads words no stage writes while it runs.
+//! loop loading blocks of the despeckled ring (`cells`), reads words no stage writes while it
+//! runs.
 
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
@@ -37,7 +38,7 @@ impl Words {
         self.0[i].store(word, Relaxed)
     }
 
-    /// The words themselves, for the SIMD pixel loop's gathers and stores
+    /// The words themselves, for the SIMD pixel loop's block loads and stores
     /// (`scan_convert::simd`).
     pub(crate) fn cells(&self) -> &[AtomicU32] {
         &self.0

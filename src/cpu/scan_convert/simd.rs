@@ -3,13 +3,18 @@
 //! display without trails whose tile is drawn inside the raster. Each lane does for its pixel
 //! what the scalar loop (`interpolate`, `paint`) does, in the same integer arithmetic with the
 //! same wrapping, so the picture is the same bit for bit; `cpu::tests` draws scenes both ways.
-//! The loads are gathered; the stores go a lane at a time (AVX2 has no scatter), to the same
-//! shared words as the scalar loop's. Elsewhere (no AVX2, or not x86-64) the scalar loop runs.
+//! The entries and their angles are loaded eight at once, in order (`TileOrder` keeps the
+//! angles beside the entries); each sweep's words for the tile's rings are loaded once a run,
+//! as one block (`Tile::first_word`), and a lane's word is permuted out of it. The stores go a
+//! lane at a time (AVX2 has no scatter), each colour read from the palette as it is stored, to
+//! the same shared words as the scalar loop's. Elsewhere (no AVX2, or not x86-64) the scalar
+//! loop runs.
 
 use super::Unpacked;
 use crate::cpu::colorize::Palette;
+use crate::cpu::tile_order::BLOCK_WORDS;
 use crate::cpu::tile_order::Entry;
-use crate::layout::TILE_PIXELS;
+use crate::layout::{TILE_H, TILE_W};
 use std::sync::atomic::AtomicU32;
 
 // A pixel's row and column in its tile are k's high and low four bits.
@@ -18,12 +23,11 @@ const _: () = assert!(crate::layout::TILE_W == 16);
 /// The lanes of the loop.
 pub(super) const LANES: usize = 8;
 
-/// What a run's pixels read and write besides their sector: the tile's angles (the pixel
-/// table's, by k), the despeckled ring, the palette, the raster and the picture. (Off x86-64
-/// only `draw_run`'s checks read it.)
+/// What a run's pixels read and write besides their sector and their angles: the despeckled
+/// ring, the palette, the raster and the picture. (Off x86-64 only `draw_run`'s checks read
+/// it.)
 #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(super) struct Run<'a> {
-    pub(super) angles: &'a [u32],
     pub(super) despeckled: &'a [AtomicU32],
     pub(super) palette: &'a Palette,
     pub(super) raster: &'a [AtomicU32],
@@ -31,8 +35,9 @@ pub(super) struct Run<'a> {
     /// The raster word of the tile's first pixel, and the raster's width.
     pub(super) tile_at: u32,
     pub(super) size: u32,
-    /// One past the largest ring of the tile order's pixels (`TileOrder::rings`).
-    pub(super) rings: u32,
+    /// The sweeps' word holding the tile's lowest ring (`Tile::first_word`): a sweep's words
+    /// from it, `BLOCK_WORDS` of them, hold all the tile's rings.
+    pub(super) first_word: u32,
 }
 
 /// Whether this CPU runs the loop.
@@ -43,26 +48,27 @@ pub(super) fn available() -> bool {
     return false;
 }
 
-/// Draws `entries`, at least `LANES` of them and every one in sector `s`, `LANES` at a time;
-/// where their count is not a multiple of it, the last lanes overlap the ones before (those
-/// pixels are drawn twice, the same). False, drawing none, where it cannot: the CPU has no AVX2
-/// (`available` said so first), or a gather could read past its buffer (where the scalar loop's
-/// checked reads would stop).
-pub(super) fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[Entry]) -> bool {
-    // Every ring the entries hold is below `run.rings`: its word is within this many of ring 0's.
-    let last_word = (s.a_at.max(s.b_at) as usize).saturating_add(run.rings as usize / 4);
-    let in_bounds = run.angles.len() >= TILE_PIXELS as usize
-        && last_word < run.despeckled.len()
-        && run.despeckled.len() <= i32::MAX as usize;
+/// Draws `entries` (with their `angles`), at least `LANES` of them and every one in sector
+/// `s`, `LANES` at a time; where their count is not a multiple of it, the last lanes overlap
+/// the ones before (those pixels are drawn twice, the same). False, drawing none, where it
+/// cannot: the CPU has no AVX2 (`available` said so first), or a read or write could fall
+/// outside its buffer (where the scalar loop's checked ones would stop).
+pub(super) fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[Entry], angles: &[u32]) -> bool {
+    // The two sweeps' blocks of the tile's rings, and the tile's last pixel (k = 255).
+    let block_end = (s.a_at.max(s.b_at) as usize).saturating_add((run.first_word + BLOCK_WORDS) as usize);
+    let last_pixel = run.tile_at as usize + (TILE_H as usize - 1) * run.size as usize + TILE_W as usize - 1;
+    let in_bounds = block_end <= run.despeckled.len()
+        && last_pixel < run.raster.len().min(run.image.len())
+        && angles.len() == entries.len();
     if entries.len() < LANES || !in_bounds || !available() {
         return false;
     }
     #[cfg(target_arch = "x86_64")]
-    // SAFETY: AVX2 is available (checked above), and every gather is within its buffer: a
-    // pixel's k is below TILE_PIXELS, its ring's word within `last_word`, a palette index at
-    // most NO_DATA.
+    // SAFETY: AVX2 is available (checked above), and every read and write is within its
+    // buffer: the blocks end at `block_end`, a palette index is at most NO_DATA, and a pixel's
+    // k is below TILE_PIXELS, so its word is at most `last_pixel`.
     unsafe {
-        avx2::draw_run::<INTERP>(run, s, entries)
+        avx2::draw_run::<INTERP>(run, s, entries, angles)
     };
     cfg!(target_arch = "x86_64")
 }
@@ -80,8 +86,11 @@ mod avx2 {
     struct Lanes {
         start: __m256i,
         halfway: __m256i,
-        a_at: __m256i,
-        b_at: __m256i,
+        /// Sweep a's and sweep b's words from the tile's first (`Run::first_word`), and that
+        /// word in every lane.
+        a_block: __m256i,
+        b_block: __m256i,
+        first_word: __m256i,
         rings_a: __m256i,
         rings_b: __m256i,
         n: __m256i,
@@ -92,14 +101,20 @@ mod avx2 {
         shift_less_1: __m128i,
     }
 
+    /// Safety: the caller's (`super::draw_run`).
     #[target_feature(enable = "avx2")]
-    fn lanes(s: &Unpacked) -> Lanes {
+    unsafe fn lanes(run: &Run, s: &Unpacked) -> Lanes {
         let all = |v: u32| _mm256_set1_epi32(v as i32);
+        // SAFETY: `BLOCK_WORDS` (eight) words from each, within the ring (the caller's check).
+        let block = |at: u32| unsafe {
+            _mm256_loadu_si256(run.despeckled.as_ptr().add((at + run.first_word) as usize) as *const __m256i)
+        };
         Lanes {
             start: all(s.start),
             halfway: all(s.halfway),
-            a_at: all(s.a_at),
-            b_at: all(s.b_at),
+            a_block: block(s.a_at),
+            b_block: block(s.b_at),
+            first_word: all(run.first_word),
             rings_a: all(s.rings_a),
             rings_b: all(s.rings_b),
             n: all(s.n),
@@ -112,15 +127,19 @@ mod avx2 {
 
     /// `draw_run`'s loop. Safety: the caller's (`super::draw_run`).
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[Entry]) {
-        let sector = lanes(s);
+    pub(super) unsafe fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[Entry], angles: &[u32]) {
+        // SAFETY: the caller's.
+        let sector = unsafe { lanes(run, s) };
         let mut from = 0;
         loop {
             let at = from.min(entries.len() - LANES);
-            // SAFETY: `LANES` entries from `at`, a u32 each (`Entry` is transparent).
-            let e = unsafe { _mm256_loadu_si256(entries[at..at + LANES].as_ptr() as *const __m256i) };
+            // SAFETY: `LANES` entries and angles from `at`, a u32 each (`Entry` is transparent).
+            let (e, angle) = unsafe {
+                let load = |p: *const u32| _mm256_loadu_si256(p as *const __m256i);
+                (load(entries[at..at + LANES].as_ptr() as *const u32), load(angles[at..at + LANES].as_ptr()))
+            };
             // SAFETY: the caller's.
-            unsafe { draw_eight::<INTERP>(run, &sector, e) };
+            unsafe { draw_eight::<INTERP>(run, &sector, e, angle) };
             if at + LANES == entries.len() {
                 return;
             }
@@ -135,23 +154,21 @@ mod avx2 {
         _mm256_cmpgt_epi32(_mm256_xor_si256(b, sign), _mm256_xor_si256(a, sign))
     }
 
-    /// Eight pixels (entries `e`): `interpolate` and `paint`, lane by lane. Safety: the
-    /// caller's.
+    /// Eight pixels (entries `e`, angles `angle`): `interpolate` and `paint`, lane by lane.
+    /// Safety: the caller's.
     #[target_feature(enable = "avx2")]
-    unsafe fn draw_eight<const INTERP: u32>(run: &Run, c: &Lanes, e: __m256i) {
+    unsafe fn draw_eight<const INTERP: u32>(run: &Run, c: &Lanes, e: __m256i, angle: __m256i) {
         let all = |v: u32| _mm256_set1_epi32(v as i32);
         let k = _mm256_and_si256(e, all(0xFF));
         let ring = _mm256_srli_epi32::<8>(e);
-        // SAFETY (each gather): the caller's.
-        let angle = unsafe { _mm256_i32gather_epi32::<4>(run.angles.as_ptr() as *const i32, k) };
         // Past a sweep's samples it has no data: the other's is drawn, or none.
         let has_a = _mm256_cmpgt_epi32(c.rings_a, ring);
         let has_b = _mm256_cmpgt_epi32(c.rings_b, ring);
-        let word = _mm256_srli_epi32::<2>(ring);
+        // A ring's word in the tile's blocks (below `BLOCK_WORDS`: `TileOrder::blocks_hold_rings`).
+        let word = _mm256_sub_epi32(_mm256_srli_epi32::<2>(ring), c.first_word);
         let byte = _mm256_slli_epi32::<3>(_mm256_and_si256(ring, all(3)));
-        let despeckled = run.despeckled.as_ptr() as *const i32;
-        let a_word = unsafe { _mm256_i32gather_epi32::<4>(despeckled, _mm256_add_epi32(c.a_at, word)) };
-        let b_word = unsafe { _mm256_i32gather_epi32::<4>(despeckled, _mm256_add_epi32(c.b_at, word)) };
+        let a_word = _mm256_permutevar8x32_epi32(c.a_block, word);
+        let b_word = _mm256_permutevar8x32_epi32(c.b_block, word);
         let mut a = _mm256_and_si256(_mm256_srlv_epi32(a_word, byte), all(0xFF));
         let mut b = _mm256_and_si256(_mm256_srlv_epi32(b_word, byte), all(0xFF));
         a = _mm256_blendv_epi8(b, a, has_a);
@@ -181,26 +198,29 @@ mod avx2 {
         let word = _mm256_and_si256(drawn, _mm256_or_si256(v, all(RASTER_VALID)));
         // No trails: a drawn pixel's colour is its level's, one with no data NO_DATA's.
         let index = _mm256_blendv_epi8(all(NO_DATA as u32), v, drawn);
-        let colour = unsafe { _mm256_i32gather_epi32::<4>(run.palette.as_ptr() as *const i32, index) };
         let row = _mm256_mullo_epi32(_mm256_srli_epi32::<4>(k), all(run.size));
         let at = _mm256_add_epi32(all(run.tile_at), _mm256_add_epi32(row, _mm256_and_si256(k, all(15))));
-        store(run, at, word, colour);
+        // SAFETY: the caller's.
+        unsafe { store(run, at, word, index) };
     }
 
     /// The eight pixels' words into the raster and their colours into the picture, a lane at
-    /// a time.
+    /// a time. Safety: the caller's.
     #[target_feature(enable = "avx2")]
-    fn store(run: &Run, at: __m256i, word: __m256i, colour: __m256i) {
+    unsafe fn store(run: &Run, at: __m256i, word: __m256i, index: __m256i) {
         let lanes = |v: __m256i| {
             let mut out = [0u32; LANES];
             // SAFETY: `out` holds the eight lanes.
             unsafe { _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, v) };
             out
         };
-        let (at, word, colour) = (lanes(at), lanes(word), lanes(colour));
+        let (at, word, index) = (lanes(at), lanes(word), lanes(index));
         for lane in 0..LANES {
-            run.raster[at[lane] as usize].store(word[lane], Relaxed);
-            run.image[at[lane] as usize].store(colour[lane], Relaxed);
+            // SAFETY: at most the tile's last pixel, within both (the caller's check).
+            let (raster, image) =
+                unsafe { (run.raster.get_unchecked(at[lane] as usize), run.image.get_unchecked(at[lane] as usize)) };
+            raster.store(word[lane], Relaxed);
+            image.store(run.palette[(index[lane] as usize).min(NO_DATA)], Relaxed);
         }
     }
 }
