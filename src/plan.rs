@@ -796,16 +796,18 @@ fn pack_slot(words: &mut Vec<u32>, samples: &[u8], width: usize) {
     words.resize(end, 0);
 }
 
-// Whole words as one little-endian load each (byte by byte, the packing was about a tenth of
-// a CPU rotation's time on one core), then the last samples, if their count is not a
-// multiple of four.
 fn pack_into(words: &mut Vec<u32>, samples: &[u8]) {
+    words.extend(packed(samples));
+}
+
+/// `samples` four to a word, low byte first, the last word's bytes past them 0. Whole words as
+/// one little-endian load each (byte by byte, the packing was about a tenth of a CPU rotation's
+/// time on one core), then the last samples, if their count is not a multiple of four.
+pub(crate) fn packed(samples: &[u8]) -> impl Iterator<Item = u32> + '_ {
     let fours = samples.chunks_exact(4);
     let rest = fours.remainder();
-    words.extend(fours.map(|four| u32::from_le_bytes([four[0], four[1], four[2], four[3]])));
-    if !rest.is_empty() {
-        words.push(rest.iter().rev().fold(0, |w, &v| w << 8 | u32::from(v)));
-    }
+    let last = (!rest.is_empty()).then(|| rest.iter().rev().fold(0, |w, &v| w << 8 | u32::from(v)));
+    fours.map(|four| u32::from_le_bytes([four[0], four[1], four[2], four[3]])).chain(last)
 }
 
 #[cfg(test)]

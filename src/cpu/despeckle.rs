@@ -5,96 +5,56 @@
 use super::words::{Words, dispatch};
 use crate::config::DespeckleConfig;
 use crate::layout::{DespeckleJob, NO_SLOT, Params, despeckled_slot};
-use crate::plan::pack_samples;
+use crate::plan::{pack_samples, packed};
 
 pub(crate) const DESPECKLE_OFF: u32 = 0;
 pub(crate) const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
 
-// Sample n of the job's window slot `slot`, read as the shader's storage variant reads it (its
-// uniform window starts at raw_base, so it reads the same word). Inlined: with the job an
-// argument the compiler left it a call, and a paced frame cost 3 % more.
-#[inline(always)]
-fn raw_sample(params: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u32) -> u32 {
-    let word = raw[((job.raw_base + slot) * params.sweep_words + n / 4) as usize];
-    (word >> (8 * (n % 4))) & 0xFF
-}
-
-// The shader's `despeckle_sample` for sample n of value v at or above the threshold: v where a
-// sample of its window is too (its adjacent samples always read), else the smaller of the
-// adjacent samples; past either end of the sweep there is nothing (0). The shader has n1, n2
-// and the mode as pipeline constants; here they are the Params' fields. The shader reads its
-// window from the raw ring (`raw_sample`); here `sweep` is the job's own sweep as bytes, read
-// once (`despeckled_samples`). A call of its own: most samples never come here.
-#[inline(never)]
-fn solitary_or_kept(params: &Params, raw: &[u32], job: &DespeckleJob, sweep: &[u8], n: u32, v: u32) -> u32 {
-    let last = job.samples - 1;
-    let mut left = 0;
-    let mut right = 0;
-    let mut neighbour = false;
-    for k in 1..=params.n1.max(1) {
-        // Read at the clamped index (as every lane of the shader does), used where it is in the sweep.
-        let s = sweep[(n.max(k) - k) as usize] as u32;
-        if k <= n {
-            if k == 1 {
-                left = s;
-            }
-            neighbour = neighbour || (k <= params.n1 && s >= params.threshold);
-        }
+/// Samples 0 … count − 1 of a job's sweep despeckled: the shader's `despeckle_sample` for
+/// each, worked out for the whole sweep at once where each shader thread works out its own
+/// samples one by one. A sample at or above the threshold is kept where a sample of its window
+/// is too (its adjacent samples always read; with along-azimuth, the same sample of the sweep
+/// before or after), else it becomes the smaller of its adjacent samples; past either end of
+/// the sweep there is nothing (0). As whole-sweep masks the loops have no branch a sample, and
+/// the compiler makes them vector code: tested one by one, the samples at or above the
+/// threshold were a fifth of a CPU rotation's instructions (docs/BENCHMARKS.md).
+fn despeckled_samples(params: &Params, raw: &[u32], job: &DespeckleJob, count: u32) -> Vec<u8> {
+    let sweep = slot_bytes(params, raw, job, job.raw_slot);
+    if params.despeckle_mode == DESPECKLE_OFF {
+        return sweep[..count as usize].to_vec();
     }
-    for k in 1..=params.n2.max(1) {
-        let s = sweep[(n + k).min(last) as usize] as u32;
-        if n + k <= last {
-            if k == 1 {
-                right = s;
-            }
-            neighbour = neighbour || (k <= params.n2 && s >= params.threshold);
-        }
+    let above = |v: u8| u8::from(u32::from(v) >= params.threshold);
+    // Whether each sample is at or above the threshold, none past the sweep's ends (`pad`).
+    let pad = params.n1.max(params.n2).max(1) as usize;
+    let mut strong = vec![0; sweep.len() + 2 * pad];
+    strong[pad..pad + sweep.len()].iter_mut().zip(&sweep).for_each(|(a, &v)| *a = above(v));
+    // Whether a sample's window has one: k = 1 … n1 before it, 1 … n2 after.
+    let mut neighbour = vec![0; count as usize];
+    for k in 1..=params.n1 as usize {
+        neighbour.iter_mut().zip(&strong[pad - k..]).for_each(|(n, &a)| *n |= a);
+    }
+    for k in 1..=params.n2 as usize {
+        neighbour.iter_mut().zip(&strong[pad + k..]).for_each(|(n, &a)| *n |= a);
     }
     if params.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
-        if job.raw_prev != NO_SLOT && raw_sample(params, raw, job, job.raw_prev, n) >= params.threshold {
-            neighbour = true;
-        }
-        if job.raw_next != NO_SLOT && raw_sample(params, raw, job, job.raw_next, n) >= params.threshold {
-            neighbour = true;
+        for slot in [job.raw_prev, job.raw_next].into_iter().filter(|&slot| slot != NO_SLOT) {
+            let beside = slot_bytes(params, raw, job, slot);
+            neighbour.iter_mut().zip(&beside).for_each(|(n, &v)| *n |= above(v));
         }
     }
-    if neighbour {
-        return v;
-    }
-    left.min(right)
+    // The adjacent samples: sample n − 1 is `padded[n]`, n + 1 is `padded[n + 2]`.
+    let mut padded = vec![0; sweep.len() + 2];
+    padded[1..=sweep.len()].copy_from_slice(&sweep);
+    let adjacent = padded.iter().zip(&padded[2..]).map(|(&left, &right)| left.min(right));
+    let tested = sweep.iter().zip(&neighbour).zip(adjacent);
+    tested.map(|((&v, &n), smaller)| if above(v) == 1 && n == 0 { smaller } else { v }).collect()
 }
 
-/// Samples 0 … count − 1 of a job's sweep despeckled, each once, where each shader thread
-/// despeckles every sample its rings take as it reads it (`despeckle_sample`, and neighbouring
-/// rings share samples): most are below the threshold and are as they were, the rest are
-/// tested (`solitary_or_kept`). Together with `resampled` reading them, a CPU rotation took 5 %
-/// fewer instructions (docs/BENCHMARKS.md).
-fn despeckled_samples(params: &Params, raw: &[u32], job: &DespeckleJob, count: u32) -> Vec<u8> {
-    // With despeckle off no sample is tested: none is at or above a threshold past 255.
-    let threshold = if params.despeckle_mode == DESPECKLE_OFF { 256 } else { params.threshold };
-    let sweep = sweep_bytes(params, raw, job);
-    let mut clean = sweep[..count as usize].to_vec();
-    // A chunk's strongest sample is one vector reduction; in most chunks it is below the
-    // threshold, and none of their samples is tested one by one.
-    for (chunk, first) in clean.chunks_mut(CHUNK).zip((0..).step_by(CHUNK)) {
-        if u32::from(chunk.iter().fold(0, |peak, &v| peak.max(v))) < threshold {
-            continue;
-        }
-        for (c, n) in chunk.iter_mut().zip(first..) {
-            if *c as u32 >= threshold {
-                *c = solitary_or_kept(params, raw, job, &sweep, n, *c as u32) as u8;
-            }
-        }
-    }
-    clean
-}
-
-/// Samples whose strongest `despeckled_samples` tests against the threshold at once.
-const CHUNK: usize = 32;
-
-/// The job's sweep, its samples a byte each, as `raw_sample` reads them from its slot.
-fn sweep_bytes(params: &Params, raw: &[u32], job: &DespeckleJob) -> Vec<u8> {
-    let first = ((job.raw_base + job.raw_slot) * params.sweep_words) as usize;
+/// A sweep of the job's raw window, slot `slot` of it, its samples a byte each: the job's
+/// sample count of them, as the shader's `raw_sample` reads them (the slot's words, low byte
+/// first).
+fn slot_bytes(params: &Params, raw: &[u32], job: &DespeckleJob, slot: u32) -> Vec<u8> {
+    let first = ((job.raw_base + slot) * params.sweep_words) as usize;
     let words = &raw[first..];
     let mut sweep = vec![0; job.samples as usize];
     let mut fours = sweep.chunks_exact_mut(4);
@@ -246,11 +206,7 @@ pub fn despeckle(params: &Params, jobs: &[DespeckleJob], raw: &[u32], despeckled
 // samples four to a word, as `write_rings` packs them, without a feed a ring.
 fn write_samples(params: &Params, job: &DespeckleJob, clean: &[u8], out: &Words) {
     let slot = despeckled_slot(params, job.slot) as usize;
-    let mut words = clean.chunks(4).map(|four| {
-        let mut bytes = [0; 4];
-        bytes[..four.len()].copy_from_slice(four);
-        u32::from_le_bytes(bytes)
-    });
+    let mut words = packed(clean);
     for w in 0..params.slot_words as usize {
         out.set(slot + w, words.next().unwrap_or(0));
     }
@@ -304,9 +260,89 @@ pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
 
 #[cfg(test)]
 mod tests {
-    use super::{ceil_u32, despeckle, ring_samples, rings_reached};
+    use super::rings_reached;
+    use super::{DESPECKLE_OFF, DESPECKLE_RANGE_AZIMUTH, ceil_u32, despeckle, despeckled_samples, ring_samples};
     use crate::cpu::words::Words;
     use crate::layout::{DespeckleJob, NO_SLOT, Params};
+
+    /// Sample n of sweep `slot` (`raw_sample`), and sample n despeckled as the shader's
+    /// `despeckle_sample` finds it, one sample alone: the reference the whole-sweep masks are
+    /// tested against.
+    fn sample(p: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u32) -> u32 {
+        (raw[((job.raw_base + slot) * p.sweep_words + n / 4) as usize] >> (8 * (n % 4))) & 0xFF
+    }
+
+    fn despeckle_sample(p: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
+        let (last, v) = (job.samples - 1, sample(p, raw, job, job.raw_slot, n));
+        if p.despeckle_mode == DESPECKLE_OFF || v < p.threshold {
+            return v;
+        }
+        let (mut left, mut right, mut neighbour) = (0, 0, false);
+        for k in 1..=p.n1.max(1) {
+            let s = sample(p, raw, job, job.raw_slot, n.max(k) - k);
+            if k <= n {
+                left = if k == 1 { s } else { left };
+                neighbour |= k <= p.n1 && s >= p.threshold;
+            }
+        }
+        for k in 1..=p.n2.max(1) {
+            let s = sample(p, raw, job, job.raw_slot, (n + k).min(last));
+            if n + k <= last {
+                right = if k == 1 { s } else { right };
+                neighbour |= k <= p.n2 && s >= p.threshold;
+            }
+        }
+        if p.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
+            for slot in [job.raw_prev, job.raw_next].into_iter().filter(|&s| s != NO_SLOT) {
+                neighbour |= sample(p, raw, job, slot, n) >= p.threshold;
+            }
+        }
+        if neighbour { v } else { left.min(right) }
+    }
+
+    /// The whole-sweep masks despeckle every sample as the shader's per-sample rule does:
+    /// sparse and dense echoes, windows from none to past the sweep's length, thresholds 0
+    /// (every sample strong, where only the sweep's own samples count as neighbours) to 255,
+    /// along range and along azimuth with a sweep on either side or one, sample counts not a
+    /// multiple of four, and a count of samples despeckled short of the sweep's.
+    #[test]
+    fn the_whole_sweep_masks_are_the_shaders_rule_sample_by_sample() {
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for case in 0..400 {
+            let samples = 1 + (next() % 40) as u32;
+            let sweep_words = samples.div_ceil(4);
+            let density = next() % 4;
+            let raw: Vec<u32> =
+                (0..3 * sweep_words).map(|_| if next() % 4 < density { next() as u32 } else { 0x0105_0300 }).collect();
+            let mode = (next() % 3) as u32;
+            let p = Params {
+                sweep_words,
+                despeckle_mode: mode,
+                threshold: [0, 1, 32, 200, 255][(next() % 5) as usize],
+                n1: (next() % 6) as u32,
+                n2: (next() % 6) as u32,
+                ..bytemuck::Zeroable::zeroed()
+            };
+            let prev = if next() % 2 == 0 { 0 } else { NO_SLOT };
+            let job = DespeckleJob {
+                raw_base: 0,
+                raw_slot: 1,
+                raw_prev: prev,
+                raw_next: 2,
+                samples,
+                ..DespeckleJob::new(0, 0, 0, 1.0, samples)
+            };
+            let count = samples - (next() % 2) as u32 * (samples / 3);
+            let want: Vec<u8> = (0..count).map(|n| despeckle_sample(&p, &raw, &job, n) as u8).collect();
+            assert_eq!(despeckled_samples(&p, &raw, &job, count), want, "case {case}: {p:?} {job:?}");
+        }
+    }
 
     /// Sweeps of three ranges in one dispatch (a radar changing range mid-batch) are each
     /// resampled at their own scale and sample count: every slot as when its job is

@@ -214,8 +214,9 @@ fn prefetch_tile(b: &Bindings, w: &TileWork) {
             // The row to the raster's edge, where it ends inside the tile.
             let at = (p.y * b.params.size + p.x) as usize;
             let end = at + (TILE_W.min(b.params.size - p.x)) as usize;
-            for words in [b.raster, b.image] {
-                prefetch::lines(words.cells().get(at..end).unwrap_or_default());
+            if let (Some(raster), Some(image)) = (b.raster.cells().get(at..end), b.image.cells().get(at..end)) {
+                prefetch::lines(raster);
+                prefetch::lines(image);
             }
         }
     }
@@ -394,15 +395,15 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
                 continue;
             };
             if let Some(run) = &lanes {
-                let pixels = j..j + cursor.run(&angles[j..part.end], walk.key_of);
-                if !simd::draw_run::<INTERP>(run, s, &entries[pixels.clone()], &angles[pixels.clone()]) {
-                    pixels.clone().for_each(|j| one(j, s));
+                let span = simd::Span { from: j, end: part.end, key_of: walk.key_of, last_key: cursor.last_key() };
+                let drawn = simd::draw_span::<INTERP>(run, s, tile.readable, span);
+                if drawn > 0 {
+                    j += drawn;
+                    continue;
                 }
-                j = pixels.end;
-            } else {
-                one(j, s);
-                j += 1;
             }
+            one(j, s);
+            j += 1;
         }
     }
 }
@@ -440,25 +441,11 @@ impl<'a> Cursor<'a> {
         (u64::from(key).wrapping_sub(self.lo) <= u64::from(s.reach)).then_some(s)
     }
 
-    /// How many of `angles`, rising from one drawn in this cursor's sector, are drawn in it
-    /// too: those whose key (the angle less `key_of`) is below the sector's end and the next's
-    /// start, counted eight at a time (the count of a fixed eight is a vector compare).
-    fn run(&self, angles: &[u32], key_of: u32) -> usize {
-        let end = self.lo + u64::from(self.sectors[self.m].reach) + 1;
-        let Ok(bound) = u32::try_from(end.min(self.next)) else {
-            return angles.len(); // every key is below it
-        };
-        let below = |a: &u32| a.wrapping_sub(key_of) < bound;
-        let mut chunks = angles.chunks_exact(8);
-        let mut n = 0;
-        for chunk in &mut chunks {
-            let drawn = chunk.iter().filter(|a| below(a)).count();
-            n += drawn;
-            if drawn < 8 {
-                return n;
-            }
-        }
-        n + chunks.remainder().iter().take_while(|a| below(a)).count()
+    /// The last key this cursor's sector draws, where it draws one: its end, or the key before
+    /// the next sector's start.
+    fn last_key(&self) -> u32 {
+        let end = self.lo + u64::from(self.sectors[self.m].reach);
+        end.min(self.next - 1).min(u32::MAX.into()) as u32
     }
 }
 

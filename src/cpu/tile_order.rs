@@ -34,10 +34,17 @@ pub(crate) struct Tile<'a> {
     pub(crate) entries: &'a [Entry],
     /// Each entry's angle.
     pub(crate) angles: &'a [u32],
+    /// The entries and angles and `READ_PAST` slots after them, which may be read (as the SIMD
+    /// loop's lanes past a run's last pixel are) but hold none of the tile's pixels.
+    pub(crate) readable: (&'a [Entry], &'a [u32]),
     /// The word of a sweep's samples holding the tile's lowest ring: every ring of the tile
     /// lies in the `BLOCK_WORDS` from it (`TileOrder::blocks_hold_rings`).
     pub(crate) first_word: u32,
 }
+
+/// Slots past any tile's last pixel that can be read: the SIMD loop loads eight lanes from
+/// any of a tile's pixels (`scan_convert::simd`). The last tile's are the order's own.
+pub(crate) const READ_PAST: usize = 8;
 
 /// Words of a sweep's samples that hold every ring of a tile: the rings of a 16×16 tile span
 /// at most its diagonal, 15·√2 < 22 of them, so at most seven words.
@@ -79,10 +86,11 @@ impl TileOrder {
     pub(crate) fn new(params: &Params, table: &PixelTable) -> Self {
         let (across, down) = table.grid();
         let tiles = (across * down) as usize;
-        let mut entries = vec![Entry(0); tiles * TILE_PIXELS as usize];
-        let mut angles = vec![0; tiles * TILE_PIXELS as usize];
+        let (whole, per_tile) = (tiles * TILE_PIXELS as usize, TILE_PIXELS as usize);
+        let mut entries = vec![Entry(0); whole + READ_PAST];
+        let mut angles = vec![0; whole + READ_PAST];
         let mut counts = vec![0; tiles];
-        let slots = entries.par_chunks_mut(TILE_PIXELS as usize).zip(angles.par_chunks_mut(TILE_PIXELS as usize));
+        let slots = entries[..whole].par_chunks_mut(per_tile).zip(angles[..whole].par_chunks_mut(per_tile));
         slots.zip(counts.par_iter_mut()).enumerate().for_each(|(tile, ((slots, angles), count))| {
             *count = sorted(params, table, tile as u32 % across, tile as u32 / across, slots, angles);
         });
@@ -108,6 +116,10 @@ impl TileOrder {
         Some(Tile {
             entries: self.entries.get(first..first + count)?,
             angles: self.angles.get(first..first + count)?,
+            readable: (
+                self.entries.get(first..first + count + READ_PAST)?,
+                self.angles.get(first..first + count + READ_PAST)?,
+            ),
             first_word: self.first_words[tile].into(),
         })
     }

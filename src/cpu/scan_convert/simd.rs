@@ -24,7 +24,7 @@ const _: () = assert!(crate::layout::TILE_W == 16);
 pub(super) const LANES: usize = 8;
 
 /// What a run's pixels read and write besides their sector and their angles: the despeckled
-/// ring, the palette, the raster and the picture. (Off x86-64 only `draw_run`'s checks read
+/// ring, the palette, the raster and the picture. (Off x86-64 only `draw_span`'s checks read
 /// it.)
 #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(super) struct Run<'a> {
@@ -48,29 +48,42 @@ pub(super) fn available() -> bool {
     return false;
 }
 
-/// Draws `entries` (with their `angles`), at least `LANES` of them and every one in sector
-/// `s`, `LANES` at a time; where their count is not a multiple of it, the last lanes overlap
-/// the ones before (those pixels are drawn twice, the same). False, drawing none, where it
-/// cannot: the CPU has no AVX2 (`available` said so first), or a read or write could fall
-/// outside its buffer (where the scalar loop's checked ones would stop).
-pub(super) fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[Entry], angles: &[u32]) -> bool {
+/// The pixels of a tile's walk one sector may draw from pixel `from` on: those before `end`
+/// (the end of the part of the walk it is in, whose keys rise) whose key, the angle less
+/// `key_of`, is at most `last_key` (`Cursor::last_key`).
+pub(super) struct Span {
+    pub(super) from: usize,
+    pub(super) end: usize,
+    pub(super) key_of: u32,
+    pub(super) last_key: u32,
+}
+
+/// Draws the pixels of `span`, every one in sector `s`, `LANES` at a time from a tile's
+/// `readable` entries and angles (`Tile::readable`): each eight's keys say which of its lanes
+/// are the sector's, and the first that is not ends the span. How many it drew: none where
+/// it cannot (the CPU has no AVX2, which `available` said first, or a read or write could
+/// fall outside its buffer, where the scalar loop's checked ones would stop) or where the
+/// first pixel's key is past `last_key`.
+pub(super) fn draw_span<const INTERP: u32>(run: &Run, s: &Unpacked, readable: (&[Entry], &[u32]), span: Span) -> usize {
     // The two sweeps' blocks of the tile's rings, and the tile's last pixel (k = 255).
     let block_end = (s.a_at.max(s.b_at) as usize).saturating_add((run.first_word + BLOCK_WORDS) as usize);
     let last_pixel = run.tile_at as usize + (TILE_H as usize - 1) * run.size as usize + TILE_W as usize - 1;
+    // Eight lanes from any pixel before the end.
+    let lanes_end = span.end + LANES - 1;
     let in_bounds = block_end <= run.despeckled.len()
         && last_pixel < run.raster.len().min(run.image.len())
-        && angles.len() == entries.len();
-    if entries.len() < LANES || !in_bounds || !available() {
-        return false;
+        && lanes_end <= readable.0.len().min(readable.1.len());
+    if span.from >= span.end || !in_bounds || !available() {
+        return 0;
     }
     #[cfg(target_arch = "x86_64")]
     // SAFETY: AVX2 is available (checked above), and every read and write is within its
-    // buffer: the blocks end at `block_end`, a palette index is at most NO_DATA, and a pixel's
-    // k is below TILE_PIXELS, so its word is at most `last_pixel`.
-    unsafe {
-        avx2::draw_run::<INTERP>(run, s, entries, angles)
-    };
-    cfg!(target_arch = "x86_64")
+    // buffer: the lanes within `lanes_end`, the blocks end at `block_end`, a palette index is
+    // at most NO_DATA, and a pixel's k is below TILE_PIXELS, so its word is at most
+    // `last_pixel`.
+    return unsafe { avx2::draw_span::<INTERP>(run, s, readable, span) };
+    #[cfg(not(target_arch = "x86_64"))]
+    return 0;
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -101,7 +114,7 @@ mod avx2 {
         shift_less_1: __m128i,
     }
 
-    /// Safety: the caller's (`super::draw_run`).
+    /// Safety: the caller's (`super::draw_span`).
     #[target_feature(enable = "avx2")]
     unsafe fn lanes(run: &Run, s: &Unpacked) -> Lanes {
         let all = |v: u32| _mm256_set1_epi32(v as i32);
@@ -125,25 +138,36 @@ mod avx2 {
         }
     }
 
-    /// `draw_run`'s loop. Safety: the caller's (`super::draw_run`).
+    /// `draw_span`'s loop. Safety: the caller's (`super::draw_span`).
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn draw_run<const INTERP: u32>(run: &Run, s: &Unpacked, entries: &[Entry], angles: &[u32]) {
+    pub(super) unsafe fn draw_span<const INTERP: u32>(
+        run: &Run,
+        s: &Unpacked,
+        readable: (&[Entry], &[u32]),
+        span: Span,
+    ) -> usize {
         // SAFETY: the caller's.
         let sector = unsafe { lanes(run, s) };
-        let mut from = 0;
+        let (key_of, last_key) = (_mm256_set1_epi32(span.key_of as i32), _mm256_set1_epi32(span.last_key as i32));
+        let mut at = span.from;
         loop {
-            let at = from.min(entries.len() - LANES);
-            // SAFETY: `LANES` entries and angles from `at`, a u32 each (`Entry` is transparent).
+            // SAFETY: `LANES` entries and angles from `at`, a u32 each (`Entry` is transparent),
+            // within `readable` (the caller's).
             let (e, angle) = unsafe {
                 let load = |p: *const u32| _mm256_loadu_si256(p as *const __m256i);
-                (load(entries[at..at + LANES].as_ptr() as *const u32), load(angles[at..at + LANES].as_ptr()))
+                (load(readable.0.as_ptr().add(at) as *const u32), load(readable.1.as_ptr().add(at)))
             };
+            // The lanes whose key is at most the last: a first few, as the keys rise.
+            let key = _mm256_sub_epi32(angle, key_of);
+            let drawn = _mm256_cmpeq_epi32(_mm256_min_epu32(key, last_key), key);
+            let mask = _mm256_movemask_ps(_mm256_castsi256_ps(drawn)) as u32;
+            let count = ((!mask).trailing_zeros() as usize).min(span.end - at);
             // SAFETY: the caller's.
-            unsafe { draw_eight::<INTERP>(run, &sector, e, angle) };
-            if at + LANES == entries.len() {
-                return;
+            unsafe { draw_eight::<INTERP>(run, &sector, e, angle, count) };
+            at += count;
+            if count < LANES || at == span.end {
+                return at - span.from;
             }
-            from += LANES;
         }
     }
 
@@ -154,10 +178,10 @@ mod avx2 {
         _mm256_cmpgt_epi32(_mm256_xor_si256(b, sign), _mm256_xor_si256(a, sign))
     }
 
-    /// Eight pixels (entries `e`, angles `angle`): `interpolate` and `paint`, lane by lane.
-    /// Safety: the caller's.
+    /// Eight pixels (entries `e`, angles `angle`): `interpolate` and `paint`, lane by lane,
+    /// the first `count` of them stored. Safety: the caller's.
     #[target_feature(enable = "avx2")]
-    unsafe fn draw_eight<const INTERP: u32>(run: &Run, c: &Lanes, e: __m256i, angle: __m256i) {
+    unsafe fn draw_eight<const INTERP: u32>(run: &Run, c: &Lanes, e: __m256i, angle: __m256i, count: usize) {
         let all = |v: u32| _mm256_set1_epi32(v as i32);
         let k = _mm256_and_si256(e, all(0xFF));
         let ring = _mm256_srli_epi32::<8>(e);
@@ -201,13 +225,13 @@ mod avx2 {
         let row = _mm256_mullo_epi32(_mm256_srli_epi32::<4>(k), all(run.size));
         let at = _mm256_add_epi32(all(run.tile_at), _mm256_add_epi32(row, _mm256_and_si256(k, all(15))));
         // SAFETY: the caller's.
-        unsafe { store(run, at, word, index) };
+        unsafe { store(run, at, word, index, count) };
     }
 
-    /// The eight pixels' words into the raster and their colours into the picture, a lane at
-    /// a time. Safety: the caller's.
+    /// The first `count` pixels' words into the raster and their colours into the picture, a
+    /// lane at a time. Safety: the caller's.
     #[target_feature(enable = "avx2")]
-    unsafe fn store(run: &Run, at: __m256i, word: __m256i, index: __m256i) {
+    unsafe fn store(run: &Run, at: __m256i, word: __m256i, index: __m256i, count: usize) {
         let lanes = |v: __m256i| {
             let mut out = [0u32; LANES];
             // SAFETY: `out` holds the eight lanes.
@@ -215,7 +239,7 @@ mod avx2 {
             out
         };
         let (at, word, index) = (lanes(at), lanes(word), lanes(index));
-        for lane in 0..LANES {
+        for lane in 0..count.min(LANES) {
             // SAFETY: at most the tile's last pixel, within both (the caller's check).
             let (raster, image) =
                 unsafe { (run.raster.get_unchecked(at[lane] as usize), run.image.get_unchecked(at[lane] as usize)) };
