@@ -323,6 +323,9 @@ impl BatchPlan {
 
 /// A tile listed by the open group, crossed by its own sector `number`: listed once in it, and
 /// taken from the group before where that one's sectors crossing it are all borrowed (`Marks`).
+/// Inlined into the loop over a bin's tiles: most calls find the tile listed already, and the
+/// call was most of their cost.
+#[inline(always)]
 fn list_tile(tiles: &mut Vec<TileWork>, marks: &mut Marks, table: &PixelTable, t: u32, number: u32) {
     let i = t as usize;
     if marks.seen[i] == marks.stamp {
