@@ -260,87 +260,89 @@ pub(crate) fn along_range(amplitude: &[u8], d: &DespeckleConfig) -> Vec<u8> {
 
 #[cfg(test)]
 mod tests {
-    use super::rings_reached;
-    use super::{DESPECKLE_OFF, DESPECKLE_RANGE_AZIMUTH, ceil_u32, despeckle, despeckled_samples, ring_samples};
+    use super::{ceil_u32, despeckle, ring_samples, rings_reached};
     use crate::cpu::words::Words;
     use crate::layout::{DespeckleJob, NO_SLOT, Params};
 
-    /// Sample n of sweep `slot` (`raw_sample`), and sample n despeckled as the shader's
-    /// `despeckle_sample` finds it, one sample alone: the reference the whole-sweep masks are
-    /// tested against.
-    fn sample(p: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u32) -> u32 {
-        (raw[((job.raw_base + slot) * p.sweep_words + n / 4) as usize] >> (8 * (n % 4))) & 0xFF
-    }
+    /// The whole-sweep masks against the shader's rule, on sweeps from the simulator's generator.
+    #[cfg(feature = "sim")]
+    mod whole_sweep {
+        use super::super::{DESPECKLE_OFF, DESPECKLE_RANGE_AZIMUTH, despeckled_samples};
+        use crate::layout::{DespeckleJob, NO_SLOT, Params};
 
-    fn despeckle_sample(p: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
-        let (last, v) = (job.samples - 1, sample(p, raw, job, job.raw_slot, n));
-        if p.despeckle_mode == DESPECKLE_OFF || v < p.threshold {
-            return v;
+        /// Sample n of sweep `slot` (`raw_sample`), and sample n despeckled as the shader's
+        /// `despeckle_sample` finds it, one sample alone: the reference the whole-sweep masks are
+        /// tested against.
+        fn sample(p: &Params, raw: &[u32], job: &DespeckleJob, slot: u32, n: u32) -> u32 {
+            (raw[((job.raw_base + slot) * p.sweep_words + n / 4) as usize] >> (8 * (n % 4))) & 0xFF
         }
-        let (mut left, mut right, mut neighbour) = (0, 0, false);
-        for k in 1..=p.n1.max(1) {
-            let s = sample(p, raw, job, job.raw_slot, n.max(k) - k);
-            if k <= n {
-                left = if k == 1 { s } else { left };
-                neighbour |= k <= p.n1 && s >= p.threshold;
-            }
-        }
-        for k in 1..=p.n2.max(1) {
-            let s = sample(p, raw, job, job.raw_slot, (n + k).min(last));
-            if n + k <= last {
-                right = if k == 1 { s } else { right };
-                neighbour |= k <= p.n2 && s >= p.threshold;
-            }
-        }
-        if p.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
-            for slot in [job.raw_prev, job.raw_next].into_iter().filter(|&s| s != NO_SLOT) {
-                neighbour |= sample(p, raw, job, slot, n) >= p.threshold;
-            }
-        }
-        if neighbour { v } else { left.min(right) }
-    }
 
-    /// The whole-sweep masks despeckle every sample as the shader's per-sample rule does:
-    /// sparse and dense echoes, windows from none to past the sweep's length, thresholds 0
-    /// (every sample strong, where only the sweep's own samples count as neighbours) to 255,
-    /// along range and along azimuth with a sweep on either side or one, sample counts not a
-    /// multiple of four, and a count of samples despeckled short of the sweep's.
-    #[test]
-    fn the_whole_sweep_masks_are_the_shaders_rule_sample_by_sample() {
-        let mut seed = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
-        for case in 0..400 {
-            let samples = 1 + (next() % 40) as u32;
-            let sweep_words = samples.div_ceil(4);
-            let density = next() % 4;
-            let raw: Vec<u32> =
-                (0..3 * sweep_words).map(|_| if next() % 4 < density { next() as u32 } else { 0x0105_0300 }).collect();
-            let mode = (next() % 3) as u32;
-            let p = Params {
-                sweep_words,
-                despeckle_mode: mode,
-                threshold: [0, 1, 32, 200, 255][(next() % 5) as usize],
-                n1: (next() % 6) as u32,
-                n2: (next() % 6) as u32,
-                ..bytemuck::Zeroable::zeroed()
-            };
-            let prev = if next() % 2 == 0 { 0 } else { NO_SLOT };
-            let job = DespeckleJob {
-                raw_base: 0,
-                raw_slot: 1,
-                raw_prev: prev,
-                raw_next: 2,
-                samples,
-                ..DespeckleJob::new(0, 0, 0, 1.0, samples)
-            };
-            let count = samples - (next() % 2) as u32 * (samples / 3);
-            let want: Vec<u8> = (0..count).map(|n| despeckle_sample(&p, &raw, &job, n) as u8).collect();
-            assert_eq!(despeckled_samples(&p, &raw, &job, count), want, "case {case}: {p:?} {job:?}");
+        fn despeckle_sample(p: &Params, raw: &[u32], job: &DespeckleJob, n: u32) -> u32 {
+            let (last, v) = (job.samples - 1, sample(p, raw, job, job.raw_slot, n));
+            if p.despeckle_mode == DESPECKLE_OFF || v < p.threshold {
+                return v;
+            }
+            let (mut left, mut right, mut neighbour) = (0, 0, false);
+            for k in 1..=p.n1.max(1) {
+                let s = sample(p, raw, job, job.raw_slot, n.max(k) - k);
+                if k <= n {
+                    left = if k == 1 { s } else { left };
+                    neighbour |= k <= p.n1 && s >= p.threshold;
+                }
+            }
+            for k in 1..=p.n2.max(1) {
+                let s = sample(p, raw, job, job.raw_slot, (n + k).min(last));
+                if n + k <= last {
+                    right = if k == 1 { s } else { right };
+                    neighbour |= k <= p.n2 && s >= p.threshold;
+                }
+            }
+            if p.despeckle_mode == DESPECKLE_RANGE_AZIMUTH {
+                for slot in [job.raw_prev, job.raw_next].into_iter().filter(|&s| s != NO_SLOT) {
+                    neighbour |= sample(p, raw, job, slot, n) >= p.threshold;
+                }
+            }
+            if neighbour { v } else { left.min(right) }
+        }
+
+        /// The whole-sweep masks despeckle every sample as the shader's per-sample rule does:
+        /// sparse and dense echoes, windows from none to past the sweep's length, thresholds 0
+        /// (every sample strong, where only the sweep's own samples count as neighbours) to 255,
+        /// along range and along azimuth with a sweep on either side or one, sample counts not a
+        /// multiple of four, and a count of samples despeckled short of the sweep's.
+        #[test]
+        fn the_whole_sweep_masks_are_the_shaders_rule_sample_by_sample() {
+            let mut rng = crate::sim::rng::Rng::new(13);
+            let mut next = move || rng.next_u64();
+            for case in 0..400 {
+                let samples = 1 + (next() % 40) as u32;
+                let sweep_words = samples.div_ceil(4);
+                let density = next() % 4;
+                let raw: Vec<u32> = (0..3 * sweep_words)
+                    .map(|_| if next() % 4 < density { next() as u32 } else { 0x0105_0300 })
+                    .collect();
+                let mode = (next() % 3) as u32;
+                let p = Params {
+                    sweep_words,
+                    despeckle_mode: mode,
+                    threshold: [0, 1, 32, 200, 255][(next() % 5) as usize],
+                    n1: (next() % 6) as u32,
+                    n2: (next() % 6) as u32,
+                    ..bytemuck::Zeroable::zeroed()
+                };
+                let prev = if next() % 2 == 0 { 0 } else { NO_SLOT };
+                let job = DespeckleJob {
+                    raw_base: 0,
+                    raw_slot: 1,
+                    raw_prev: prev,
+                    raw_next: 2,
+                    samples,
+                    ..DespeckleJob::new(0, 0, 0, 1.0, samples)
+                };
+                let count = samples - (next() % 2) as u32 * (samples / 3);
+                let want: Vec<u8> = (0..count).map(|n| despeckle_sample(&p, &raw, &job, n) as u8).collect();
+                assert_eq!(despeckled_samples(&p, &raw, &job, count), want, "case {case}: {p:?} {job:?}");
+            }
         }
     }
 

@@ -129,13 +129,16 @@ impl CpuBackend {
 
 #[cfg(all(test, feature = "sim"))]
 mod tests {
+    use crate::config::Motion;
     use crate::{Interpolation, PaletteKind, Ppi, PpiConfig, Scenario, Simulator};
 
     /// The SIMD pixel loop draws what the scalar loop draws, bit for bit: the bench scene (land,
     /// sea clutter, a target, noise) over a rotation and a half, every fifth sweep cut to two
     /// thirds of its range (so a sector's two sweeps reach different rings), at each
     /// interpolation, at a display range equal to the radar's, shorter (rings magnified) and
-    /// longer (outer rings with no data), and at a size that is not a multiple of the tile.
+    /// longer (outer rings with no data), at a size that is not a multiple of the tile, and in
+    /// true motion with own ship off centre (tiles the SIMD loop draws next to tiles over the
+    /// raster's edge, which the scalar loop draws).
     #[test]
     fn the_simd_loop_draws_what_the_scalar_loop_draws() {
         if !super::scan_convert::simd_available() {
@@ -151,23 +154,28 @@ mod tests {
             sweep.amplitude.truncate(2 * samples as usize / 3);
             sweep.range_m *= 2.0 / 3.0;
         }
+        let centred = [(512, 3000.0), (777, 1200.0), (640, 4500.0)].map(|(size, range)| (size, range, [0, 0]));
+        let off_centre = [[-7, 3], [37, -21], [-200, 150], [150, 0]].map(|origin| (300, 2000.0, origin));
         for interpolation in [Interpolation::Linear, Interpolation::Hold, Interpolation::Average] {
-            for (size, range_m) in [(512, 3000.0), (777, 1200.0), (640, 4500.0)] {
+            for &(size, range_m, origin) in centred.iter().chain(&off_centre) {
                 let mut config = PpiConfig::new(size, range_m, samples);
                 config.palette = PaletteKind::Night;
                 config.interpolation = interpolation;
+                config.motion = if origin == [0, 0] { Motion::Relative } else { Motion::True };
                 let draw = |simd: bool| {
                     let mut ppi = Ppi::new_cpu(config.clone()).expect("a valid display");
                     ppi.cpu_mut().expect("a CPU display").simd = simd;
+                    ppi.set_motion(origin, [0, 0]);
                     ppi.push(&sweeps);
                     (ppi.raster().expect("the raster"), ppi.image().expect("the picture"))
                 };
                 let (raster, image) = draw(true);
                 let drawn = raster.iter().filter(|&&w| w & crate::layout::RASTER_VALID != 0).count();
-                assert!(drawn > (size * size / 4) as usize, "{interpolation:?} {size}: {drawn} pixels drawn");
+                let case = format!("{interpolation:?} {size} own ship at {origin:?}");
+                assert!(drawn > (size * size / 16) as usize, "{case}: {drawn} pixels drawn");
                 let (scalar_raster, scalar_image) = draw(false);
-                assert!(raster == scalar_raster, "{interpolation:?} {size}: the rasters differ");
-                assert!(image == scalar_image, "{interpolation:?} {size}: the pictures differ");
+                assert!(raster == scalar_raster, "{case}: the rasters differ");
+                assert!(image == scalar_image, "{case}: the pictures differ");
             }
         }
     }

@@ -50,7 +50,9 @@ pub(super) fn available() -> bool {
 
 /// The pixels of a tile's walk one sector may draw from pixel `from` on: those before `end`
 /// (the end of the part of the walk it is in, whose keys rise) whose key, the angle less
-/// `key_of`, is at most `last_key` (`Cursor::last_key`).
+/// `key_of`, is at most `last_key` (`Cursor::last_key`). (Off x86-64 only `draw_span`'s checks
+/// read it.)
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(super) struct Span {
     pub(super) from: usize,
     pub(super) end: usize,
