@@ -17,7 +17,7 @@ pub(crate) const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
 /// before or after), else it becomes the smaller of its adjacent samples; past either end of
 /// the sweep there is nothing (0). As whole-sweep masks the loops have no branch a sample, and
 /// the compiler makes them vector code: tested one by one, the samples at or above the
-/// threshold were a fifth of a CPU rotation's instructions (docs/BENCHMARKS.md).
+/// threshold were about 15 % of a CPU rotation's instructions (docs/BENCHMARKS.md).
 fn despeckled_samples(params: &Params, raw: &[u32], job: &DespeckleJob, count: u32) -> Vec<u8> {
     let sweep = slot_bytes(params, raw, job, job.raw_slot);
     if params.despeckle_mode == DESPECKLE_OFF {

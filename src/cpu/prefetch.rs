@@ -13,7 +13,7 @@ pub(crate) fn lines<T>(data: &[T]) {
     let first = data.as_ptr() as *const u8;
     let skew = first as usize % LINE;
     // From the first line's start, a line at a time while one starts within the data (a
-    // plain loop: `step_by`'s was a prefetch's own cost again).
+    // plain loop: with `step_by` the loop cost as much again as the prefetches).
     let (mut offset, end) = (0, skew + std::mem::size_of_val(data));
     while offset < end {
         line(first.wrapping_add(offset).wrapping_sub(skew));

@@ -46,8 +46,8 @@ pub(crate) struct Tile<'a> {
 /// any of a tile's pixels (`scan_convert::simd`). The last tile's are the order's own.
 pub(crate) const READ_PAST: usize = 8;
 
-/// Words of a sweep's samples that hold every ring of a tile: the rings of a 16×16 tile span
-/// at most its diagonal, 15·√2 < 22 of them, so at most seven words.
+/// Words of a sweep's samples that hold every ring of a tile: a 16×16 tile's rings differ by
+/// at most 22 (its diagonal, 15·√2, and one for taking ⌊r⌋), so they lie in at most seven.
 pub(crate) const BLOCK_WORDS: u32 = 8;
 
 /// A pixel of a tile in its order (`TileOrder::tile`). A word, so that the SIMD pixel loop
@@ -103,7 +103,8 @@ impl TileOrder {
     }
 
     /// Whether every tile's rings lie in the `BLOCK_WORDS` from its first word (`Tile`), as
-    /// they do in any 16×16 tile; the SIMD loop reads its sweeps' words so where they do.
+    /// they do in any 16×16 tile; the SIMD loop, which reads a sweep's words as that block,
+    /// runs only where they do.
     pub(crate) fn blocks_hold_rings(&self) -> bool {
         self.blocks_hold_rings
     }
