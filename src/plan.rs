@@ -787,20 +787,14 @@ fn wrap180(d: f64) -> f64 {
 
 /// Packs u8 samples four to a word, low byte first (the ring layout `raw_sample` reads).
 pub fn pack_samples(samples: &[u8]) -> Vec<u32> {
-    let mut words = Vec::with_capacity(samples.len().div_ceil(4));
-    pack_into(&mut words, samples);
-    words
+    packed(samples).collect()
 }
 
 /// Packs a sweep into a ring slot of `width` words, zeros after its own samples.
 fn pack_slot(words: &mut Vec<u32>, samples: &[u8], width: usize) {
     let end = words.len() + width;
-    pack_into(words, samples);
-    words.resize(end, 0);
-}
-
-fn pack_into(words: &mut Vec<u32>, samples: &[u8]) {
     words.extend(packed(samples));
+    words.resize(end, 0);
 }
 
 /// `samples` four to a word, low byte first, the last word's bytes past them 0. Whole words as

@@ -19,9 +19,10 @@ pub(crate) const DESPECKLE_RANGE_AZIMUTH: u32 = 2;
 /// the compiler makes them vector code: tested one by one, the samples at or above the
 /// threshold were about 15 % of a CPU rotation's instructions (docs/BENCHMARKS.md).
 fn despeckled_samples(params: &Params, raw: &[u32], job: &DespeckleJob, count: u32) -> Vec<u8> {
-    let sweep = slot_bytes(params, raw, job, job.raw_slot);
+    let mut sweep = slot_bytes(params, raw, job, job.raw_slot);
     if params.despeckle_mode == DESPECKLE_OFF {
-        return sweep[..count as usize].to_vec();
+        sweep.truncate(count as usize);
+        return sweep;
     }
     let above = |v: u8| u8::from(u32::from(v) >= params.threshold);
     // Whether each sample is at or above the threshold, none past the sweep's ends (`pad`).
