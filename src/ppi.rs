@@ -174,11 +174,30 @@ impl Ppi {
 
     /// Feeds sweeps in arrival order. Bad ones are counted (see `counters`) and skipped.
     pub fn push(&mut self, sweeps: &[Sweep]) {
-        let mut rest = sweeps;
+        if sweeps.is_empty() {
+            return;
+        }
+        let (mut plan, consumed) = self.planner.plan(&self.table, sweeps);
+        let mut rest = &sweeps[consumed..];
         while !rest.is_empty() {
-            let (plan, consumed) = self.planner.plan(&self.table, rest);
-            self.run(&plan);
-            rest = &rest[consumed..];
+            let (next, consumed) = self.run_planning(&plan, rest);
+            (plan, rest) = (next, &rest[consumed..]);
+        }
+        self.run(&plan);
+    }
+
+    /// Runs a batch's plan and plans the next batch from `rest`. On the CPU reference both at
+    /// once: the planner is serial, so while it plans on one core the batch's tiles take the
+    /// others (rayon), where in turn a core would idle through each plan. The plans are the
+    /// same, and each batch still draws after the one before, so the picture is too.
+    fn run_planning(&mut self, plan: &BatchPlan, rest: &[Sweep]) -> (BatchPlan, usize) {
+        let (planner, table) = (&mut self.planner, &self.table);
+        match &mut self.backend {
+            Backend::Cpu(b) if !plan.is_empty() => rayon::join(|| b.execute(plan), || planner.plan(table, rest)).1,
+            _ => {
+                self.run(plan);
+                self.planner.plan(&self.table, rest)
+            }
         }
     }
 
