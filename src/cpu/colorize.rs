@@ -1,6 +1,7 @@
 //! CPU twin of shaders/colorize.wgsl (repaint after a palette change) and of
 //! shaders/paint.wgsl (a raster word through the palette into the image).
 
+use super::pitch::row_pitch;
 use super::place::place;
 use super::tile::tile_pixels;
 use super::words::Words;
@@ -46,7 +47,7 @@ pub(crate) fn colorize(params: &Params, table: &PixelTable, raster: &Words, pale
                 }
                 let p = place(params, t.x, t.y);
                 if p.inside {
-                    let at = (p.y * params.size + p.x) as usize;
+                    let at = (p.y * row_pitch(params.size) + p.x) as usize;
                     paint(palette, image, at, raster.get(at));
                 }
             });

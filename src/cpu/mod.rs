@@ -1,7 +1,9 @@
 //! CPU reference backend: the same stages as shaders/, one file each, written to read side by
 //! side with the WGSL (index loops, same binding order, same integer arithmetic). A dispatch's
 //! workgroups run on all cores (rayon) over shared words (`words.rs`), as on a GPU: no two
-//! write one word, so the picture is the same bit for bit in any order.
+//! write one word, so the picture is the same bit for bit in any order. The raster's and the
+//! picture's rows lie a few words further apart than the GPU's (`pitch.rs` says why); what the
+//! backend hands out has the GPU's layout.
 //!
 //! It is the source of the golden images and the `--backend cpu` renderer.
 
@@ -10,6 +12,7 @@ pub mod despeckle;
 #[cfg(feature = "sim")]
 pub(crate) mod full_redraw;
 pub mod motion;
+pub(crate) mod pitch;
 pub mod place;
 pub(crate) mod prefetch;
 pub mod pulse_pair;
@@ -30,6 +33,7 @@ pub(crate) struct CpuBackend {
     ring_capacity: u32,
     raw: Vec<u32>,
     despeckled: Words,
+    /// Raster words, rows `pitch::row_pitch` apart (as the picture's).
     raster: Words,
     /// True trails' ground memory (raster-sized, wrapping).
     ground: Words,
@@ -39,24 +43,24 @@ pub(crate) struct CpuBackend {
     /// Whether scan conversion may draw eight pixels at a time (`scan_convert::simd`): always,
     /// but for the test that compares it with the scalar loop.
     simd: bool,
-    /// The picture, a pixel a word (RGBA8, low byte first).
+    /// The picture, a pixel a word (RGBA8, low byte first), rows `pitch::row_pitch` apart.
     image: Words,
 }
 
 impl CpuBackend {
     pub(crate) fn new(params: Params, ring_capacity: u32, palette: Vec<u32>, table: &PixelTable) -> Self {
-        let size = params.size;
+        let (size, pitch) = (params.size, pitch::row_pitch(params.size));
         CpuBackend {
             params,
             ring_capacity,
             raw: vec![0; crate::layout::raw_ring_words(&params, ring_capacity)],
             despeckled: Words::zeroed(crate::layout::despeckled_words(&params)),
-            raster: Words::zeroed((size * size) as usize),
+            raster: Words::zeroed((size * pitch) as usize),
             ground: Words::zeroed(crate::layout::ground_words(&params)),
             palette: colorize::palette_table(&palette),
             order: tile_order::TileOrder::new(&params, table),
             simd: true,
-            image: Words::zeroed((size * size) as usize),
+            image: Words::zeroed((size * pitch) as usize),
         }
     }
 
@@ -112,7 +116,8 @@ impl CpuBackend {
 
     pub fn image(&self) -> RgbaImage {
         let size = self.params.size;
-        let bytes = self.image.to_vec().into_iter().flat_map(u32::to_le_bytes).collect();
+        let words = pitch::unpitched(&self.image.to_vec(), size);
+        let bytes = words.into_iter().flat_map(u32::to_le_bytes).collect();
         RgbaImage::from_raw(size, size, bytes).expect("a size² image holds size² pixels")
     }
 
@@ -123,7 +128,7 @@ impl CpuBackend {
 
     /// Raster words (bit 8 = data, bits 0–7 amplitude), row-major: for tests and measurement.
     pub fn raster(&self) -> Vec<u32> {
-        self.raster.to_vec()
+        pitch::unpitched(&self.raster.to_vec(), self.params.size)
     }
 }
 

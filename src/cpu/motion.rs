@@ -3,6 +3,7 @@
 //! ground memory that came into view.
 
 use super::colorize::{Palette, paint};
+use super::pitch::row_pitch;
 use super::place::{covered, wrap};
 use super::words::Words;
 use crate::layout::{MOTION_TRUE_TRAILS, Params};
@@ -27,7 +28,7 @@ pub(crate) fn motion(params: &Params, raster: &Words, ground: &Words, palette: &
             if params.motion == MOTION_TRUE {
                 let was = covered(params, x, y, params.prev_origin_x, params.prev_origin_y);
                 if was && !covered(params, x, y, params.origin_x, params.origin_y) {
-                    let at = (y * n + x) as usize;
+                    let at = (y * row_pitch(n) + x) as usize;
                     raster.set(at, 0);
                     paint(palette, image, at, 0);
                 }

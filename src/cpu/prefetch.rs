@@ -21,6 +21,21 @@ pub(crate) fn lines<T>(data: &[T]) {
     }
 }
 
+/// Asks for the lines of `count` rows of `data`, `width` items each, `stride` items apart from
+/// item `first` (a tile's rows in the raster), where a row's bytes fit in a line: its first and
+/// last byte's lines are all it lies in. Addresses only are formed, none checked against
+/// `data` (a prefetch cannot fault): a row past it is asked for and never read.
+pub(crate) fn rows<T>(data: &[T], first: usize, count: usize, stride: usize, width: usize) {
+    let bytes = width * std::mem::size_of::<T>();
+    debug_assert!(bytes <= LINE, "a row of {bytes} bytes fills more than two lines");
+    let base = data.as_ptr() as *const u8;
+    for row in 0..count {
+        let at = base.wrapping_add((first + row * stride) * std::mem::size_of::<T>());
+        line(at);
+        line(at.wrapping_add(bytes.saturating_sub(1)));
+    }
+}
+
 /// Asks for the cache line holding `at`. A prefetch reads nothing and cannot fault, whatever
 /// the address.
 fn line(at: *const u8) {

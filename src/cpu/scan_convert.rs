@@ -1,6 +1,7 @@
 //! CPU twin of shaders/scan_convert.wgsl: azimuth-interpolated scan conversion of one group,
 //! tile by tile, each pixel of a tile drawn from the sector holding its angle, painted as it is
-//! written (with its trail when trails are on), drawn where true motion places it, its trail
+//! written (with its trail when trails are on), drawn where true motion places it (in rows
+//! `pitch::row_pitch` apart, where the shader's are the display's width apart), its trail
 //! from the ground memory with true trails. What the shader works out at every pixel and is the
 //! same for many, the CPU works out once: a dispatch's sectors unpacked (`Unpacked`), and
 //! whether a tile lands wholly inside the raster (`placed_inside`). Where each shader thread
@@ -11,6 +12,7 @@
 mod simd;
 
 use super::colorize::{Palette, paint};
+use super::pitch::row_pitch;
 use super::place::{ground_cell, place};
 use super::prefetch;
 use super::tile_order::TileOrder;
@@ -208,12 +210,20 @@ fn prefetch_tile(b: &Bindings, w: &TileWork) {
         prefetch::lines(tile.entries);
         prefetch::lines(tile.angles);
     }
+    let (size, pitch) = (b.params.size, row_pitch(b.params.size));
+    if placed_inside(b.params, tx, ty) {
+        // Nearly every tile: its rows a raster row apart from its first pixel, no row tested.
+        let at = tile_at(b.params, tx, ty) as usize;
+        prefetch::rows(b.raster.cells(), at, TILE_H as usize, pitch as usize, TILE_W as usize);
+        prefetch::rows(b.image.cells(), at, TILE_H as usize, pitch as usize, TILE_W as usize);
+        return;
+    }
     for row in 0..TILE_H {
         let p = place(b.params, tx * TILE_W, ty * TILE_H + row);
         if p.inside {
             // The row to the raster's edge, where it ends inside the tile.
-            let at = (p.y * b.params.size + p.x) as usize;
-            let end = at + (TILE_W.min(b.params.size - p.x)) as usize;
+            let at = (p.y * pitch + p.x) as usize;
+            let end = at + (TILE_W.min(size - p.x)) as usize;
             if let (Some(raster), Some(image)) = (b.raster.cells().get(at..end), b.image.cells().get(at..end)) {
                 prefetch::lines(raster);
                 prefetch::lines(image);
@@ -317,7 +327,7 @@ fn draw_tiles<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool>(b:
             prefetch_tile(b, next);
         }
         if placed_inside(b.params, tx, ty) {
-            draw_tile::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &walk, w);
+            simd::compiled_for_simd(|| draw_tile::<INTERP, TRAILS, TRUE_TRAILS, true>(b, &walk, w));
         } else {
             draw_tile::<INTERP, TRAILS, TRUE_TRAILS, false>(b, &walk, w);
         }
@@ -333,9 +343,18 @@ fn placed_inside(params: &Params, tx: u32, ty: u32) -> bool {
     first.inside && last.inside
 }
 
+/// The raster word where tile (tx, ty)'s first pixel is drawn, for a tile drawn inside the
+/// raster (`placed_inside`).
+fn tile_at(params: &Params, tx: u32, ty: u32) -> u32 {
+    let (x0, y0) = ((tx * TILE_W) as i32 + params.origin_x, (ty * TILE_H) as i32 + params.origin_y);
+    (y0 * row_pitch(params.size) as i32 + x0) as u32
+}
+
 /// A tile's pixels drawn in angle order (`TileOrder`): each pixel's sector is the one before's
 /// or one of the few after it (`Cursor`), where the shader looks it up in the group's table at
-/// every pixel, and past the group's last sector the tile is done.
+/// every pixel, and past the group's last sector the tile is done. Inlined, so that a tile
+/// drawn inside the raster is compiled for the SIMD loop (`simd::compiled_for_simd`).
+#[inline(always)]
 fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, const PLACED_INSIDE: bool>(
     b: &Bindings,
     walk: &Walk,
@@ -354,21 +373,20 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
     };
     let m = last_starting(b.group, &walk.sectors, b.lut, first.wrapping_sub(walk.key_of));
     let mut cursor = Cursor::at(&walk.sectors, m, w.own_only != 0);
+    let (params, pitch) = (b.params, row_pitch(b.params.size));
     // Where the tile's first pixel is drawn, if the tile is drawn inside the raster.
-    let params = b.params;
-    let (x0, y0) = ((tx * TILE_W) as i32 + params.origin_x, (ty * TILE_H) as i32 + params.origin_y);
-    let tile_at = (y0 * params.size as i32 + x0) as u32;
+    let tile_at = tile_at(params, tx, ty);
     let one = |j: usize, s: &Unpacked| {
         let e = entries[j];
         let (x, y) = e.position(tx, ty);
         let at = if PLACED_INSIDE {
-            tile_at + e.offset(params.size)
+            tile_at + e.offset(pitch)
         } else {
             let p = place(params, x, y);
             if !p.inside {
                 return;
             }
-            p.y * params.size + p.x
+            p.y * pitch + p.x
         };
         draw::<INTERP, TRAILS, TRUE_TRAILS>(b, s, x, y, at as usize, angles[j], e.ring());
     };
@@ -380,7 +398,7 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
         raster: b.raster.cells(),
         image: b.image.cells(),
         tile_at,
-        size: params.size,
+        pitch,
         first_word: tile.first_word,
     });
     for part in [past..entries.len(), 0..past] {

@@ -7,7 +7,8 @@
 //! angles beside the entries); each sweep's words for the tile's rings are loaded once a run,
 //! as one block (`Tile::first_word`), and a lane's word is permuted out of it. The stores go a
 //! lane at a time (AVX2 has no scatter), each colour read from the palette as it is stored, to
-//! the same shared words as the scalar loop's. Elsewhere (no AVX2, or not x86-64) the scalar
+//! the same shared words as the scalar loop's. The tile's walk is compiled for AVX2 with the
+//! loop inlined into it (`compiled_for_simd`). Elsewhere (no AVX2, or not x86-64) the scalar
 //! loop runs.
 
 use super::Unpacked;
@@ -32,9 +33,10 @@ pub(super) struct Run<'a> {
     pub(super) palette: &'a Palette,
     pub(super) raster: &'a [AtomicU32],
     pub(super) image: &'a [AtomicU32],
-    /// The raster word of the tile's first pixel, and the raster's width.
+    /// The raster word of the tile's first pixel, and the words from a row to the next
+    /// (`pitch::row_pitch`).
     pub(super) tile_at: u32,
-    pub(super) size: u32,
+    pub(super) pitch: u32,
     /// The sweeps' word holding the tile's lowest ring (`Tile::first_word`): a sweep's words
     /// from it, `BLOCK_WORDS` of them, hold all the tile's rings.
     pub(super) first_word: u32,
@@ -65,11 +67,13 @@ pub(super) struct Span {
 /// are the sector's, and the first that is not ends the span. How many it drew: none where
 /// it cannot (the CPU has no AVX2, which `available` said first, or a read or write could
 /// fall outside its buffer, where the scalar loop's checked ones would stop) or where the
-/// first pixel's key is past `last_key`.
+/// first pixel's key is past `last_key`. Inlined, with the loop, into the walk
+/// (`compiled_for_simd`).
+#[inline(always)]
 pub(super) fn draw_span<const INTERP: u32>(run: &Run, s: &Unpacked, readable: (&[Entry], &[u32]), span: Span) -> usize {
     // The two sweeps' blocks of the tile's rings, and the tile's last pixel (k = 255).
     let block_end = (s.a_at.max(s.b_at) as usize).saturating_add((run.first_word + BLOCK_WORDS) as usize);
-    let last_pixel = run.tile_at as usize + (TILE_H as usize - 1) * run.size as usize + TILE_W as usize - 1;
+    let last_pixel = run.tile_at as usize + (TILE_H as usize - 1) * run.pitch as usize + TILE_W as usize - 1;
     // Eight lanes from any pixel before the end.
     let lanes_end = span.end + LANES - 1;
     let in_bounds = block_end <= run.despeckled.len()
@@ -86,6 +90,20 @@ pub(super) fn draw_span<const INTERP: u32>(run: &Run, s: &Unpacked, readable: (&
     return unsafe { avx2::draw_span::<INTERP>(run, s, readable, span) };
     #[cfg(not(target_arch = "x86_64"))]
     return 0;
+}
+
+/// Runs `walk`, a tile's walk whose runs go to `draw_span`, compiled for AVX2 where the CPU
+/// has it: the walk and the eight-pixel loop are then one function, whose constants stay in
+/// registers from run to run where each call set them up again (docs/BENCHMARKS.md).
+#[inline(always)]
+pub(super) fn compiled_for_simd(walk: impl FnOnce()) {
+    #[cfg(target_arch = "x86_64")]
+    if available() {
+        // SAFETY: AVX2 is available.
+        unsafe { avx2::walk(walk) };
+        return;
+    }
+    walk()
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -140,8 +158,15 @@ mod avx2 {
         }
     }
 
+    /// `compiled_for_simd`'s body. Safety: the CPU has AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn walk(walk: impl FnOnce()) {
+        walk()
+    }
+
     /// `draw_span`'s loop. Safety: the caller's (`super::draw_span`).
     #[target_feature(enable = "avx2")]
+    #[inline]
     pub(super) unsafe fn draw_span<const INTERP: u32>(
         run: &Run,
         s: &Unpacked,
@@ -224,7 +249,7 @@ mod avx2 {
         let word = _mm256_and_si256(drawn, _mm256_or_si256(v, all(RASTER_VALID)));
         // No trails: a drawn pixel's colour is its level's, one with no data NO_DATA's.
         let index = _mm256_blendv_epi8(all(NO_DATA as u32), v, drawn);
-        let row = _mm256_mullo_epi32(_mm256_srli_epi32::<4>(k), all(run.size));
+        let row = _mm256_mullo_epi32(_mm256_srli_epi32::<4>(k), all(run.pitch));
         let at = _mm256_add_epi32(all(run.tile_at), _mm256_add_epi32(row, _mm256_and_si256(k, all(15))));
         // SAFETY: the caller's.
         unsafe { store(run, at, word, index, count) };
