@@ -795,7 +795,7 @@ fn view(args: &[String]) -> ExitCode {
 
 /// Why `--backend auto` passes a software adapter by.
 const SOFTWARE_CHOICE: &str = "the GPU adapter is a software rasteriser: working on the CPU reference, the faster on it \
-(radar-ppi bench on two cores: about 3× the spokes/s of lavapipe, at a fifth of its CPU time a radar-second); \
+(radar-ppi bench on two cores: about 4× the spokes/s of lavapipe, at a fifth of its CPU time a radar-second); \
 --backend gpu uses the adapter anyway";
 
 fn adapter() -> Result<(), Failure> {

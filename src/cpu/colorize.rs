@@ -39,6 +39,7 @@ pub(crate) fn paint(palette: &Palette, image: &Words, at: usize, word: u32) {
 /// all cores).
 pub(crate) fn colorize(params: &Params, table: &PixelTable, raster: &Words, palette: &Palette, image: &Words) {
     let (across, down) = table.grid();
+    let pitch = row_pitch(params.size);
     dispatch(down, 2, |ty| {
         for tx in 0..across {
             tile_pixels(params, table, tx, ty, |t| {
@@ -47,7 +48,7 @@ pub(crate) fn colorize(params: &Params, table: &PixelTable, raster: &Words, pale
                 }
                 let p = place(params, t.x, t.y);
                 if p.inside {
-                    let at = (p.y * row_pitch(params.size) + p.x) as usize;
+                    let at = (p.y * pitch + p.x) as usize;
                     paint(palette, image, at, raster.get(at));
                 }
             });

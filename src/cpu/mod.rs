@@ -27,7 +27,8 @@ use crate::raster::PixelTable;
 use image::RgbaImage;
 use words::Words;
 
-/// The CPU backend's buffers: the same ones the GPU backend allocates.
+/// The CPU backend's buffers: the same ones the GPU backend allocates, but for the raster's and
+/// the picture's padded rows.
 pub(crate) struct CpuBackend {
     params: Params,
     ring_capacity: u32,
@@ -35,7 +36,7 @@ pub(crate) struct CpuBackend {
     despeckled: Words,
     /// Raster words, rows `pitch::row_pitch` apart (as the picture's).
     raster: Words,
-    /// True trails' ground memory (raster-sized, wrapping).
+    /// True trails' ground memory (size² cells, wrapping; not padded).
     ground: Words,
     palette: Box<colorize::Palette>,
     /// The tiles' pixels in the order scan conversion draws them.
@@ -116,8 +117,7 @@ impl CpuBackend {
 
     pub fn image(&self) -> RgbaImage {
         let size = self.params.size;
-        let words = pitch::unpitched(&self.image.to_vec(), size);
-        let bytes = words.into_iter().flat_map(u32::to_le_bytes).collect();
+        let bytes = pitch::unpitched(&self.image, size).into_iter().flat_map(u32::to_le_bytes).collect();
         RgbaImage::from_raw(size, size, bytes).expect("a size² image holds size² pixels")
     }
 
@@ -128,7 +128,7 @@ impl CpuBackend {
 
     /// Raster words (bit 8 = data, bits 0–7 amplitude), row-major: for tests and measurement.
     pub fn raster(&self) -> Vec<u32> {
-        pitch::unpitched(&self.raster.to_vec(), self.params.size)
+        pitch::unpitched(&self.raster, self.params.size)
     }
 }
 

@@ -22,13 +22,13 @@ fn passed(s: u32, before: i32, after: i32, n: u32) -> bool {
 }
 
 pub(crate) fn motion(params: &Params, raster: &Words, ground: &Words, palette: &Palette, image: &Words) {
-    let n = params.size;
+    let (n, pitch) = (params.size, row_pitch(params.size));
     for y in 0..n {
         for x in 0..n {
             if params.motion == MOTION_TRUE {
                 let was = covered(params, x, y, params.prev_origin_x, params.prev_origin_y);
                 if was && !covered(params, x, y, params.origin_x, params.origin_y) {
-                    let at = (y * row_pitch(n) + x) as usize;
+                    let at = (y * pitch + x) as usize;
                     raster.set(at, 0);
                     paint(palette, image, at, 0);
                 }

@@ -27,7 +27,7 @@ pub(crate) fn lines<T>(data: &[T]) {
 /// `data` (a prefetch cannot fault): a row past it is asked for and never read.
 pub(crate) fn rows<T>(data: &[T], first: usize, count: usize, stride: usize, width: usize) {
     let bytes = width * std::mem::size_of::<T>();
-    debug_assert!(bytes <= LINE, "a row of {bytes} bytes fills more than two lines");
+    debug_assert!(bytes <= LINE, "a row of {bytes} bytes is longer than a line");
     let base = data.as_ptr() as *const u8;
     for row in 0..count {
         let at = base.wrapping_add((first + row * stride) * std::mem::size_of::<T>());

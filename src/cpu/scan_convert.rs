@@ -213,7 +213,7 @@ fn prefetch_tile(b: &Bindings, w: &TileWork) {
     let (size, pitch) = (b.params.size, row_pitch(b.params.size));
     if placed_inside(b.params, tx, ty) {
         // Nearly every tile: its rows a raster row apart from its first pixel, no row tested.
-        let at = tile_at(b.params, tx, ty) as usize;
+        let at = tile_origin(b.params, tx, ty) as usize;
         prefetch::rows(b.raster.cells(), at, TILE_H as usize, pitch as usize, TILE_W as usize);
         prefetch::rows(b.image.cells(), at, TILE_H as usize, pitch as usize, TILE_W as usize);
         return;
@@ -345,7 +345,7 @@ fn placed_inside(params: &Params, tx: u32, ty: u32) -> bool {
 
 /// The raster word where tile (tx, ty)'s first pixel is drawn, for a tile drawn inside the
 /// raster (`placed_inside`).
-fn tile_at(params: &Params, tx: u32, ty: u32) -> u32 {
+fn tile_origin(params: &Params, tx: u32, ty: u32) -> u32 {
     let (x0, y0) = ((tx * TILE_W) as i32 + params.origin_x, (ty * TILE_H) as i32 + params.origin_y);
     (y0 * row_pitch(params.size) as i32 + x0) as u32
 }
@@ -375,7 +375,7 @@ fn draw_tile<const INTERP: u32, const TRAILS: bool, const TRUE_TRAILS: bool, con
     let mut cursor = Cursor::at(&walk.sectors, m, w.own_only != 0);
     let (params, pitch) = (b.params, row_pitch(b.params.size));
     // Where the tile's first pixel is drawn, if the tile is drawn inside the raster.
-    let tile_at = tile_at(params, tx, ty);
+    let tile_at = tile_origin(params, tx, ty);
     let one = |j: usize, s: &Unpacked| {
         let e = entries[j];
         let (x, y) = e.position(tx, ty);

@@ -67,10 +67,11 @@ impl Entry {
         self.0 >> 8
     }
 
-    /// The pixel's word in a raster `size` words across, from its tile's first pixel's.
-    pub(crate) fn offset(self, size: u32) -> u32 {
+    /// The pixel's word in a raster whose rows are `pitch` words apart, from its tile's first
+    /// pixel's.
+    pub(crate) fn offset(self, pitch: u32) -> u32 {
         let k = self.k() as u32;
-        (k / TILE_W) * size + k % TILE_W
+        (k / TILE_W) * pitch + k % TILE_W
     }
 
     /// The pixel's column and row of the raster, in tile (tx, ty).
