@@ -26,17 +26,42 @@ pub struct Sweep {
 }
 
 /// Which stream a sweep belongs to: the address (multicast group or host, and port) it was
-/// sent to. A dual-range radar (Navico 4G, HALO) sends range A and range B to two groups,
-/// two radars send to two more. `None` for an input that holds one stream only (the
-/// simulator, a recording written from one source, a CAT240 file).
+/// sent to, and which of a dual-range radar's two ranges it is. A Navico 4G or HALO sends
+/// range A and range B to two groups; a Garmin xHD or a Furuno sends both to one group and
+/// marks each spoke's range in its header; two radars send to two more. No address for an
+/// input that holds one stream only (the simulator, a recording written from one source, a
+/// CAT240 file).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct SourceId(pub Option<std::net::SocketAddrV4>);
+pub struct SourceId(pub Option<std::net::SocketAddrV4>, pub Range);
+
+/// Which of a dual-range radar's ranges a sweep is, where both come on one address.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Range {
+    /// Range A, and every single-range radar's one range.
+    #[default]
+    A,
+    /// Range B of a radar that sends both ranges to the same address.
+    B,
+}
+
+impl SourceId {
+    /// The stream sent to `address` (its range A).
+    pub fn at(address: std::net::SocketAddrV4) -> Self {
+        SourceId(Some(address), Range::A)
+    }
+
+    /// The same address's range B.
+    pub fn range_b(self) -> Self {
+        SourceId(self.0, Range::B)
+    }
+}
 
 impl std::fmt::Display for SourceId {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.0 {
-            Some(a) => write!(f, "{a}"),
-            None => f.write_str("the input's one stream"),
+        match (self.0, self.1) {
+            (Some(a), Range::A) => write!(f, "{a}"),
+            (Some(a), Range::B) => write!(f, "{a}/B"),
+            (None, _) => f.write_str("the input's one stream"),
         }
     }
 }

@@ -56,7 +56,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
     let mut events = Vec::new();
     let mut received = 0;
     while let Ok(Some(d)) = listener.next(Duration::from_millis(500)) {
-        decoder.datagram(d.time_s, SourceId(Some(d.endpoint)), &d.payload, &mut events);
+        decoder.datagram(d.time_s, SourceId::at(d.endpoint), &d.payload, &mut events);
         received += 1;
     }
     assert_eq!(received, frames.len() + frames.len().div_ceil(8) + 1, "every datagram arrived");
@@ -71,7 +71,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
     // Spokes carry their own heading (296°), and the group they came on as their source.
     let sweeps: Vec<_> = events.iter().filter_map(|e| if let Event::Sweep(s) = e { Some(s) } else { None }).collect();
     assert!(sweeps.iter().all(|s| (s.heading_deg.unwrap() - 296.0).abs() < 0.1));
-    assert!(sweeps.iter().all(|s| s.source == SourceId(Some(endpoints[0]))));
+    assert!(sweeps.iter().all(|s| s.source == SourceId::at(endpoints[0])));
     assert!(sweeps.windows(2).all(|w| w[1].time_s >= w[0].time_s), "receive times in order");
 }
 
@@ -131,7 +131,7 @@ fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
 
 /// Spokes in these spoke frames, as the decoder reads them.
 fn spokes_in(frames: &[Vec<u8>]) -> usize {
-    frames.iter().map(|f| navico::decode_frame(f, 0.0, false).0.len()).sum()
+    frames.iter().map(|f| navico::decode_frame(f, 0.0, None).0.len()).sum()
 }
 
 /// Waits for a command that was to succeed; its stderr.

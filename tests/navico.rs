@@ -198,7 +198,7 @@ fn random_bytes_never_panic_the_parsers() {
             b[..24].copy_from_slice(&real[..24]); // a valid header, garbage after it
         }
         let _ = capture::parse(&b);
-        let _ = decode_frame(&b, 0.0, true);
+        let _ = decode_frame(&b, 0.0, Some(radar_ppi::ingest::navico::Model::Halo));
         // A real capture with bytes flipped.
         let mut m = real[..real.len().min(200_000)].to_vec();
         for _ in 0..20 {
@@ -207,4 +207,18 @@ fn random_bytes_never_panic_the_parsers() {
         }
         let _ = capture::parse(&m);
     }
+}
+
+/// A BR24's range is its own: radar_pi's and mayara's `raw · 10 / √2` on the 24-bit field at
+/// bytes 12–14, not the 4G's `large · small / 512` (0.65 % short). The BR24 capture's spokes
+/// carry raw 12 and 18 (84.85 m and 127.28 m), and no 03 C4 report: the BR24 is told by the
+/// mark its headers carry where a 4G's large range is.
+#[test]
+fn br24_spokes_take_the_br24_range_formula() {
+    let (c, sweeps) = capture("br24_davy.pcapng.gz");
+    assert_eq!(c.stats.navico_model, None);
+    assert!(sweeps.len() > 3000, "{} spokes", sweeps.len());
+    let expected = |raw: f64| (raw * 10.0 / 2f64.sqrt()) as f32;
+    assert!(sweeps.iter().all(|s| s.range_m == expected(12.0) || s.range_m == expected(18.0)));
+    assert!(sweeps.iter().any(|s| s.range_m == expected(18.0)) && sweeps.iter().any(|s| s.range_m == expected(12.0)));
 }

@@ -31,7 +31,7 @@ fn events() -> Vec<Event> {
                 Vec::new()
             },
             // Two streams, one after the other: the recording keeps which is which.
-            source: SourceId((k >= 20).then(|| "236.6.7.13:6657".parse().unwrap())),
+            source: if k >= 20 { SourceId::at("236.6.7.13:6657".parse().unwrap()) } else { SourceId::default() },
         }));
         if k % 4 == 0 {
             out.push(Event::Attitude(Attitude { t_s: t, roll_deg: 3.5, pitch_deg: -1.25 }));

@@ -11,7 +11,7 @@ fuzz_target!(|data: &[u8]| {
         let mut decoder = Decoder::new(AttitudeSigns::default());
         let mut events = Vec::new();
         for d in &datagrams {
-            decoder.datagram(d.time_s, SourceId(Some(d.destination())), &d.payload, &mut events);
+            decoder.datagram(d.time_s, SourceId::at(d.destination()), &d.payload, &mut events);
         }
     }
 });

@@ -37,8 +37,9 @@ pub struct InputArgs {
     #[arg(long, value_name = "R,P", value_parser = parse_signs, allow_hyphen_values = true)]
     pub attitude_signs: Option<AttitudeSigns>,
     /// Which source to draw: A or B (range A or B of a dual-range radar, or two radars, in
-    /// the order they appear), or the GROUP:PORT its sweeps are sent to.
-    #[arg(long, value_name = "A|B|GROUP:PORT", default_value = "A")]
+    /// the order they appear), or the GROUP:PORT its sweeps are sent to (GROUP:PORT/B: range
+    /// B of a radar that sends both ranges there, a Garmin xHD or a Furuno).
+    #[arg(long, value_name = "A|B|GROUP:PORT[/B]", default_value = "A")]
     pub radar: SourceChoice,
 }
 

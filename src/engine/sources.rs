@@ -6,7 +6,7 @@
 //! second. A Navico 4G or HALO sends range A and range B to their own groups, and a capture
 //! or a live listener sees both; `--radar 236.6.7.13:6657` names one by its address instead.
 
-use crate::sweep::SourceId;
+use crate::sweep::{Range, SourceId};
 use std::net::SocketAddrV4;
 use std::str::FromStr;
 
@@ -15,8 +15,8 @@ use std::str::FromStr;
 pub enum SourceChoice {
     /// The n-th source to appear (0 = A, 1 = B, …).
     Nth(usize),
-    /// The source sent to this address.
-    Address(SocketAddrV4),
+    /// The source sent to this address (its range B, where one address carries both).
+    Address(SocketAddrV4, Range),
 }
 
 impl Default for SourceChoice {
@@ -28,15 +28,19 @@ impl Default for SourceChoice {
 impl FromStr for SourceChoice {
     type Err = String;
 
-    /// `A`, `B` (… up to `H`), or `GROUP:PORT`.
+    /// `A`, `B` (… up to `H`), `GROUP:PORT`, or `GROUP:PORT/B` (range B where one address
+    /// carries both).
     fn from_str(s: &str) -> Result<Self, String> {
         let letter = s.len() == 1 && s.as_bytes()[0].to_ascii_uppercase().is_ascii_uppercase();
+        let (address, range) = match s.strip_suffix("/B").or_else(|| s.strip_suffix("/b")) {
+            Some(a) => (a, Range::B),
+            None => (s, Range::A),
+        };
         match s.to_ascii_uppercase().as_bytes() {
             [c @ b'A'..=b'H'] if letter => Ok(SourceChoice::Nth((c - b'A') as usize)),
-            _ => s
-                .parse()
-                .map(SourceChoice::Address)
-                .map_err(|_| format!("'{s}': expected A, B (range A or B, in the order they appear) or GROUP:PORT")),
+            _ => address.parse().map(|a| SourceChoice::Address(a, range)).map_err(|_| {
+                format!("'{s}': expected A, B (range A or B, in the order they appear), GROUP:PORT or GROUP:PORT/B")
+            }),
         }
     }
 }
@@ -45,7 +49,7 @@ impl std::fmt::Display for SourceChoice {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             SourceChoice::Nth(n) => write!(f, "{}", (b'A' + (*n as u8).min(25)) as char),
-            SourceChoice::Address(a) => write!(f, "{a}"),
+            SourceChoice::Address(a, r) => write!(f, "{}", SourceId(Some(*a), *r)),
         }
     }
 }
@@ -85,7 +89,7 @@ impl Sources {
                 let n = self.seen.len();
                 let drawn = match self.choice {
                     SourceChoice::Nth(k) => k == n,
-                    SourceChoice::Address(a) => id.0 == Some(a),
+                    SourceChoice::Address(a, r) => id == SourceId(Some(a), r),
                 };
                 self.seen.push(SeenSource { id, sweeps: 0, drawn });
                 n
@@ -137,7 +141,7 @@ mod tests {
     use super::*;
 
     fn id(port: u16) -> SourceId {
-        SourceId(Some(SocketAddrV4::new([236, 6, 7, 8].into(), port)))
+        SourceId::at(SocketAddrV4::new([236, 6, 7, 8].into(), port))
     }
 
     #[test]
@@ -149,6 +153,10 @@ mod tests {
         assert!(s.summary().contains("B 236.6.7.8:2 (3 sweeps, drawn)"), "{}", s.summary());
         let mut by_address = Sources::new("236.6.7.8:1".parse().unwrap());
         assert!(!by_address.admit(id(2)) && by_address.admit(id(1)));
+        // One address carrying both ranges (a Garmin xHD, a Furuno): `/B` picks range B.
+        let mut range_b = Sources::new("236.6.7.8:1/B".parse().unwrap());
+        assert!(!range_b.admit(id(1)) && range_b.admit(id(1).range_b()));
+        assert!(range_b.summary().contains("B 236.6.7.8:1/B (1 sweeps, drawn)"), "{}", range_b.summary());
         assert!("Q".parse::<SourceChoice>().is_err() && "1.2.3".parse::<SourceChoice>().is_err());
     }
 }

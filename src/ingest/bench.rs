@@ -76,7 +76,7 @@ pub fn run(path: &Path, runs: usize, step: &mut dyn FnMut(u64, u64)) -> Result<I
         for d in reader.by_ref() {
             first.get_or_insert(d.time_s);
             last = d.time_s;
-            decoder.datagram(d.time_s, SourceId(Some(d.destination())), &d.payload, &mut events);
+            decoder.datagram(d.time_s, SourceId::at(d.destination()), &d.payload, &mut events);
             spokes += events.iter().filter(|e| matches!(e, Event::Sweep(_))).count();
             events.clear();
         }

@@ -1,11 +1,16 @@
 //! Datagrams to events, the same for a capture and for live UDP: each payload is told by
-//! its shape — a Navico spoke frame, ASTERIX CAT240 blocks, or NMEA text — and decoded;
-//! anything else is counted. A Navico 03 C4 report names the radar's model, which says
+//! its content — a Navico spoke frame by its shape; Garmin, Raymarine and Furuno messages by
+//! the port they were sent to and their own framing (type words, lengths that agree);
+//! ASTERIX CAT240 blocks; NMEA text — and decoded; anything else is counted. A Navico 03 C4 report names the radar's model, which says
 //! whether its spokes carry Doppler codes (`navico`). `IngestStats` gathers what every parser skipped into one line.
 
 use super::asterix::{self, AsterixStats, Message};
 use super::capture::PcapStats;
+use super::furuno;
+use super::garmin;
 use super::navico;
+use super::raymarine;
+use super::vendor::VendorStats;
 use super::nmea::{self, AttitudeSigns, NmeaStats};
 use super::recording::RecordingStats;
 use crate::event::Event;
@@ -26,6 +31,12 @@ pub struct IngestStats {
     pub navico_magnetic: u64,
     /// The Navico model the last 03 C4 report named (Doppler marks are read from a HALO only).
     pub navico_model: Option<navico::Model>,
+    /// Garmin xHD, Fantom and HD spokes and reports.
+    pub garmin: VendorStats,
+    /// Raymarine Quantum and RD spokes, status reports and beacons.
+    pub raymarine: VendorStats,
+    /// Furuno spoke frames and model reports.
+    pub furuno: VendorStats,
     /// ASTERIX CAT240 blocks and messages read and skipped.
     pub asterix: AsterixStats,
     /// NMEA 0183 sentences read and skipped.
@@ -63,6 +74,9 @@ impl IngestStats {
                 self.navico_spokes, self.navico_bad
             ));
         }
+        parts.extend(self.garmin.summary("garmin"));
+        parts.extend(self.raymarine.summary("raymarine"));
+        parts.extend(self.furuno.summary("furuno"));
         if self.asterix.blocks + self.asterix.malformed > 0 {
             parts.push(format!("asterix: {}", self.asterix.summary()));
         }
@@ -87,6 +101,9 @@ impl IngestStats {
         let rec = self.recording.map_or(0, |r| r.malformed + r.truncated + r.damaged);
         pcap + rec
             + self.navico_bad
+            + self.garmin.bad
+            + self.raymarine.bad
+            + self.furuno.bad
             + self.asterix.malformed
             + self.nmea.bad_checksum
             + self.nmea.malformed
@@ -100,8 +117,12 @@ pub struct Decoder {
     /// What the datagrams so far held and what was skipped.
     pub stats: IngestStats,
     asterix: asterix::Decoder,
+    garmin: garmin::Decoder,
+    raymarine: raymarine::Decoder,
+    furuno: furuno::Decoder,
     signs: AttitudeSigns,
     messages: Vec<Message>,
+    sweeps: Vec<Sweep>,
     /// The last magnetic heading passed on: (time, degrees).
     last_magnetic: Option<(f64, f32)>,
 }
@@ -116,8 +137,12 @@ impl Decoder {
         Decoder {
             stats: IngestStats::default(),
             asterix: asterix::Decoder::new(),
+            garmin: garmin::Decoder::default(),
+            raymarine: raymarine::Decoder::default(),
+            furuno: furuno::Decoder::default(),
             signs,
             messages: Vec::new(),
+            sweeps: Vec::new(),
             last_magnetic: None,
         }
     }
@@ -137,9 +162,27 @@ impl Decoder {
 
     /// One datagram received at `time_s`, sent to `source` (its sweeps carry it).
     pub fn datagram(&mut self, time_s: f64, source: SourceId, payload: &[u8], out: &mut Vec<Event>) {
+        let port = source.0.map_or(0, |a| a.port());
+        self.sweeps.clear();
+        if garmin::is_garmin(port, payload) {
+            self.garmin.datagram(time_s, source, payload, &mut self.sweeps);
+            self.stats.garmin = self.garmin.stats.clone();
+        } else if raymarine::is_raymarine(port, payload) {
+            self.raymarine.datagram(time_s, source, payload, &mut self.sweeps);
+            self.stats.raymarine = self.raymarine.stats.clone();
+        } else if furuno::is_furuno(port, payload) {
+            self.furuno.datagram(time_s, source, payload, &mut self.sweeps);
+            self.stats.furuno = self.furuno.stats.clone();
+        } else {
+            self.other(time_s, source, payload, out);
+        }
+        out.extend(self.sweeps.drain(..).map(Event::Sweep));
+    }
+
+    /// A datagram of no vendor port: Navico, CAT240, NMEA or unknown, told by its shape.
+    fn other(&mut self, time_s: f64, source: SourceId, payload: &[u8], out: &mut Vec<Event>) {
         if navico::is_spoke_frame(payload) {
-            let halo = self.stats.navico_model == Some(navico::Model::Halo);
-            let (spokes, bad) = navico::decode_frame(payload, time_s, halo);
+            let (spokes, bad) = navico::decode_frame(payload, time_s, self.stats.navico_model);
             self.stats.navico_spokes += spokes.len() as u64;
             self.stats.navico_magnetic += spokes.iter().filter(|s| s.heading_true == Some(false)).count() as u64;
             self.stats.navico_bad += bad as u64;

@@ -285,7 +285,7 @@ impl Input {
             Stream::Capture { reader, decoder } => match reader.next() {
                 Some(d) => {
                     let mut out = Vec::new();
-                    decoder.datagram(d.time_s, SourceId(Some(d.destination())), &d.payload, &mut out);
+                    decoder.datagram(d.time_s, SourceId::at(d.destination()), &d.payload, &mut out);
                     queue.extend(out);
                     Fill::More
                 }
@@ -303,7 +303,7 @@ impl Input {
             Stream::Udp { listener, decoder } => match listener.next(wait) {
                 Ok(Some(d)) => {
                     let mut out = Vec::new();
-                    decoder.datagram(d.time_s, SourceId(Some(d.endpoint)), &d.payload, &mut out);
+                    decoder.datagram(d.time_s, SourceId::at(d.endpoint), &d.payload, &mut out);
                     queue.extend(out);
                     Fill::More
                 }

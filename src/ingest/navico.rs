@@ -5,7 +5,10 @@
 //! Spoke header (little-endian): 0 header length (24), 1 status, 6–7 large range, 8–9 angle
 //! 0..4095 of a turn from the bow, 10–11 heading (valid when no bit outside 0x4FFF is set;
 //! 0x4000 = true rather than magnetic; low 12 bits of a turn), 12–13 small range. Range of the
-//! last sample: `large == 0x80 ? small / 4 : large · small / 512` metres.
+//! last sample: `large == 0x80 ? small / 4 : large · small / 512` metres (3G, 4G, HALO). A BR24
+//! has no large range there but a fixed mark (bytes 6–7 = 0x0D 0x0E) and a 24-bit raw range
+//! in bytes 12–14: `raw · 10 / √2` metres, as radar_pi and mayara read it (the 4G formula on
+//! those bytes would be 0.65 % short).
 //! HALO VelocityTrack marks Doppler samples with codes 0x0E (receding) and 0x0F (approaching):
 //! they become the sweep's Doppler marks (and stay in the video at their level) — but only
 //! from a radar known to be a HALO. To any other Navico radar levels 14 and 15 are just
@@ -64,10 +67,28 @@ pub fn is_spoke_frame(payload: &[u8]) -> bool {
         && payload[FRAME_HEADER] as usize == SPOKE_HEADER
 }
 
-/// Decodes every spoke of a frame received at `time_s`; `velocity_track`: the radar is a HALO,
-/// so levels 14 and 15 are Doppler codes too. Spokes with a bad header length are skipped and
-/// counted in the second value.
-pub fn decode_frame(payload: &[u8], time_s: f64, velocity_track: bool) -> (Vec<Spoke>, u32) {
+/// Bytes 6–7 of a BR24 spoke header: a constant where later models put the large range.
+const BR24_MARK: [u8; 2] = [0x0D, 0x0E];
+
+/// The range of a spoke's last sample in metres, from its header `s`; `model`: what the
+/// radar's last report said it is (a BR24 is also told by its mark, for a capture without
+/// reports).
+fn range_m(s: &[u8], model: Option<Model>) -> f32 {
+    let le = |k: usize| u16::from_le_bytes([s[k], s[k + 1]]);
+    let br24 = model == Some(Model::Br24) || (model.is_none() && s[6..8] == BR24_MARK);
+    if br24 {
+        let raw = u32::from_le_bytes([s[12], s[13], s[14], 0]);
+        return (raw as f64 * 10.0 / std::f64::consts::SQRT_2) as f32;
+    }
+    let (large, small) = (le(6), le(12));
+    if large == 0x80 { small as f32 / 4.0 } else { large as f32 * small as f32 / 512.0 }
+}
+
+/// Decodes every spoke of a frame received at `time_s`; `model`: what the radar's last 03 C4
+/// report said it is — a HALO's levels 14 and 15 are Doppler codes too, a BR24's range is its
+/// own. Spokes with a bad header length are skipped and counted in the second value.
+pub fn decode_frame(payload: &[u8], time_s: f64, model: Option<Model>) -> (Vec<Spoke>, u32) {
+    let velocity_track = model == Some(Model::Halo);
     let mut spokes = Vec::new();
     let mut bad = 0;
     if payload.len() < FRAME_HEADER {
@@ -79,8 +100,8 @@ pub fn decode_frame(payload: &[u8], time_s: f64, velocity_track: bool) -> (Vec<S
             continue;
         }
         let le = |k: usize| u16::from_le_bytes([s[k], s[k + 1]]);
-        let (large, angle, heading, small) = (le(6), le(8), le(10), le(12));
-        let range_m = if large == 0x80 { small as f32 / 4.0 } else { large as f32 * small as f32 / 512.0 };
+        let (angle, heading) = (le(8), le(10));
+        let range_m = range_m(s, model);
         let heading_ok = heading & !0x4FFF == 0;
         let mut marks = Vec::new();
         let mut amplitude = Vec::with_capacity(SAMPLES);

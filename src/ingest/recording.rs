@@ -15,8 +15,9 @@
 //! kind 3  heading:  f64 time · f64 degrees true
 //! kind 4  velocity: f64 time · f64 speed m/s · f64 course degrees true
 //! kind 5  radar:    f64 time · f64 frequency Hz · f64 PRF Hz · f64 beamwidth degrees
-//! kind 6  source:   u8 has address (0/1) · u8 ipv4[4] · u16 port — the stream the sweeps
-//!                   after it came from (none before the first such record)
+//! kind 6  source:   u8 has address (0 none, 1 yes, 2 yes and range B) · u8 ipv4[4] · u16
+//!                   port — the stream the sweeps after it came from (none before the first
+//!                   such record)
 //! kind 7  position: f64 time · f64 latitude · f64 longitude (degrees)
 //! kind 8  magnetic heading: f64 time · f64 degrees magnetic
 //! kind 9  variation: f64 time · f64 degrees east
@@ -31,7 +32,7 @@
 
 use crate::event::{Event, RadarInfo};
 use crate::motion::Attitude;
-use crate::sweep::{DopplerMark, Motion, SourceId, Sweep};
+use crate::sweep::{DopplerMark, Motion, Range, SourceId, Sweep};
 use std::io::{self, Read, Write};
 
 /// The first bytes of every recording.
@@ -155,7 +156,11 @@ impl<W: Write> Writer<W> {
         let b = &mut self.buf;
         b.clear();
         let (ip, port) = source.0.map_or(([0; 4], 0), |a| (a.ip().octets(), a.port()));
-        b.push(source.0.is_some() as u8);
+        b.push(match source {
+            SourceId(None, _) => 0,
+            SourceId(Some(_), Range::A) => 1,
+            SourceId(Some(_), Range::B) => 2,
+        });
         b.extend_from_slice(&ip);
         b.extend_from_slice(&port.to_le_bytes());
         self.record(SOURCE)
@@ -454,9 +459,10 @@ fn decode(kind: u8, payload: &[u8]) -> Decoded {
     let mut f = Fields(payload);
     if kind == SOURCE {
         return match (f.take::<1>(), f.take::<4>(), f.take::<2>()) {
-            (Some([has]), Some(ip), Some(port)) if f.0.is_empty() && has <= 1 => Decoded::Source(SourceId(
-                (has == 1).then(|| std::net::SocketAddrV4::new(ip.into(), u16::from_le_bytes(port))),
-            )),
+            (Some([has]), Some(ip), Some(port)) if f.0.is_empty() && has <= 2 => {
+                let address = (has >= 1).then(|| std::net::SocketAddrV4::new(ip.into(), u16::from_le_bytes(port)));
+                Decoded::Source(SourceId(address, if has == 2 { Range::B } else { Range::A }))
+            }
             _ => Decoded::Malformed,
         };
     }
