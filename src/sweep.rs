@@ -14,6 +14,10 @@ pub struct Sweep {
     pub heading_deg: Option<f32>,
     /// Range of the end of the last sample in metres: sample n of N covers [n·L/N, (n+1)·L/N).
     pub range_m: f32,
+    /// The range the operator selected on the radar, metres, where the radar says it and its
+    /// samples reach past it (a Garmin xHD's 1852 m with samples to 2093 m, a Quantum's 2 NM
+    /// with samples to 8.3 km): the display's range follows this one. None: `range_m` is it.
+    pub selected_range_m: Option<f32>,
     /// Amplitude samples, 0–255 (4-bit radars are scaled ×17 before they get here).
     pub amplitude: Vec<u8>,
     /// Optional coherent samples (I, Q), one per amplitude sample.

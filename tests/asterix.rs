@@ -116,6 +116,7 @@ fn a_sweep_survives_the_trip_through_cat240() {
         azimuth_deg: 123.456,
         heading_deg: Some(10.0),
         range_m: 1852.0,
+        selected_range_m: None,
         amplitude: (0..1024).map(|k| (k * 7 % 256) as u8).collect(),
         iq: None,
         doppler: Vec::new(),

@@ -282,3 +282,29 @@ fn damaged_vendor_datagrams_are_counted_and_never_panic() {
         assert!(kept as f64 >= good as f64 * 0.90, "{file}: {kept} of {good} spokes kept");
     }
 }
+
+/// The engine's display shows the range the operator selected on the radar, as the radar's
+/// own display does — not the farther reach of its samples (13 % for a Garmin, 1.5–2.2 times
+/// for a Quantum, twice for an RD) — and follows the radar's range changes (the NZ Quantum
+/// ends at 1 NM).
+#[test]
+fn the_engine_displays_each_radars_selected_range() {
+    use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig};
+    for (file, selected_m) in [
+        ("garmin/xhd-txon-txoff.pcap.gz", 1852.0),
+        ("raymarine/quantum2-solent-doppler.pcap.gz", 3704.0),
+        ("raymarine/quantum2-nz-to-1nm.pcap.gz", 1852.0),
+        ("raymarine/rd-e120-mfd.pcap.gz", 463.0),
+    ] {
+        let mut setup = DisplaySetup::new(128, DisplayBackend::Cpu);
+        setup.config.orientation = Orientation::HeadUp;
+        let mut engine = Engine::new(EngineConfig::default()).with_display(setup);
+        let p = common::repo(&format!("../shared/data/{file}"));
+        for event in Input::open(&p, &AttitudeSigns::default()).unwrap() {
+            engine.push(event).unwrap();
+        }
+        engine.finish().unwrap();
+        let shown = engine.display_settings().unwrap().display_range_m;
+        assert_eq!(shown, selected_m, "{file}");
+    }
+}

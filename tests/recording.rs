@@ -20,6 +20,7 @@ fn events() -> Vec<Event> {
             azimuth_deg: k as f32 * 0.7,
             heading_deg: (k % 3 != 0).then_some(12.5),
             range_m: 1500.0,
+            selected_range_m: (k % 4 == 1).then_some(1250.0),
             amplitude: (0..n).map(|_| (rng.next_u64() & 0xFF) as u8).collect(),
             iq: (k % 2 == 0).then(|| (0..n).map(|_| [rng.uniform() as f32, -rng.uniform() as f32]).collect()),
             doppler: if k % 5 == 0 {

@@ -285,6 +285,7 @@ pub unsafe extern "C" fn rpp_push_spoke(
             azimuth_deg,
             heading_deg: heading_deg.is_finite().then_some(heading_deg),
             range_m,
+            selected_range_m: None,
             amplitude,
             iq: None,
             doppler: Vec::new(),

@@ -6,7 +6,7 @@
 
 use super::heading::{HeadingChange, North};
 use super::own_motion::OwnMotion;
-use crate::config::{MAX_SAMPLES, Motion, Orientation, PpiConfig};
+use crate::config::{MAX_RANGE_M, MAX_SAMPLES, Motion, Orientation, PpiConfig};
 use crate::gpu::GpuContext;
 use crate::gpu::GpuError;
 use crate::plan::sound;
@@ -131,9 +131,10 @@ impl Display {
             return Ok(());
         }
         if sound(&sweep) {
+            let range = display_range(&sweep);
             self.radar_range = match self.radar_range {
-                Some((r, n)) if r == sweep.range_m => Some((r, n.saturating_add(1))),
-                _ => Some((sweep.range_m, 1)),
+                Some((r, n)) if r == range => Some((r, n.saturating_add(1))),
+                _ => Some((range, 1)),
             };
         }
         // At most a long rotation's worth: an antenna that never passes the bow (a sector
@@ -160,7 +161,7 @@ impl Display {
             let mut config = self.setup.config.clone();
             config.samples = n;
             if self.setup.range_from_input {
-                config.display_range_m = sweep.range_m;
+                config.display_range_m = display_range(sweep);
             }
             return match self.build(config) {
                 Ok(ppi) => {
@@ -415,4 +416,11 @@ fn push_turned(ppi: &mut Ppi, sweeps: &[Sweep], up_deg: f64) {
 /// A copy of the sweep with its heading turned by `up_deg`.
 fn turned(s: &Sweep, up_deg: f64) -> Sweep {
     Sweep { heading_deg: s.heading_deg.map(|h| (h as f64 - up_deg).rem_euclid(360.0) as f32), ..s.clone() }
+}
+
+/// The range a display of this sweep's radar shows: the one the operator selected where the
+/// radar says it (and it is plausible), else the range of the sweep's last sample.
+fn display_range(sweep: &Sweep) -> f32 {
+    let plausible = |r: &f32| *r > 0.0 && *r <= MAX_RANGE_M;
+    sweep.selected_range_m.filter(plausible).unwrap_or(sweep.range_m)
 }

@@ -116,6 +116,7 @@ mod tests {
             azimuth_deg: 0.0,
             heading_deg: heading,
             range_m: 100.0,
+            selected_range_m: None,
             amplitude: vec![0; 4],
             iq: None,
             doppler: Vec::new(),

@@ -525,6 +525,7 @@ pub fn sweep_from_video(v: &Video, time_s: f64) -> Option<Sweep> {
         azimuth_deg: v.start_az as f32 * 360.0 / 65_536.0,
         heading_deg: None,
         range_m: (n as f64 * cell_m) as f32,
+        selected_range_m: None,
         amplitude,
         iq: None,
         doppler: Vec::new(),

@@ -68,6 +68,8 @@ struct Header {
     encoding: u8,
     /// The range of the last sample, metres.
     range_m: f32,
+    /// The range selected, metres (the first `scale` samples).
+    selected_m: f32,
     heading_valid: bool,
     range_b: bool,
 }
@@ -90,6 +92,7 @@ fn header(p: &[u8]) -> Option<Header> {
         samples,
         encoding: (p[11] >> 3) & 0x03,
         range_m: nm * 1852.0 * samples as f32 / scale as f32,
+        selected_m: nm * 1852.0,
         heading_valid: (p[15] >> 4) & 0x03 == 1,
         range_b: p[15] & 0x40 != 0,
     })
@@ -136,6 +139,7 @@ impl Decoder {
                 azimuth_deg: angle as f32 * 360.0 / TURN,
                 heading_deg: h.heading_valid.then(|| heading as f32 * 360.0 / TURN),
                 range_m: h.range_m,
+                selected_range_m: Some(h.selected_m),
                 amplitude,
                 iq: None,
                 doppler: Vec::new(),
@@ -234,7 +238,7 @@ mod tests {
     use super::*;
 
     fn header_for(encoding: u8, samples: usize) -> Header {
-        Header { spokes: 2, samples, encoding, range_m: 1000.0, heading_valid: false, range_b: false }
+        Header { spokes: 2, samples, encoding, range_m: 1000.0, selected_m: 561.0, heading_valid: false, range_b: false }
     }
 
     /// Each of the four encodings, on a spoke and the one after it (copy runs read it).

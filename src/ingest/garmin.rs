@@ -6,7 +6,8 @@
 //! - xHD / Fantom spokes (type 0x0998, UDP 50102): one spoke a datagram, a 36-byte header and
 //!   one byte a sample; angle in 1/32° (1440 spokes a turn, from the bow: no heading); the
 //!   range of the last sample is the header's *display* range (offset 20), not its selected
-//!   range (offset 16) — the samples reach about 13 % past it; byte 24 says range A or B.
+//!   range (offset 16), which the display shows — the samples reach about 13 % past it;
+//!   byte 24 says range A or B.
 //! - Reports (UDP 50100): a Fantom is told by its capability report 0x09B1; its MotionScope
 //!   mode (0x0960 range A, 0x0961 range B) says whether levels 0xF0–0xF7 (approaching) and
 //!   0xF8–0xFF (receding) are Doppler codes. An xHD's strong echoes reach those levels too
@@ -113,7 +114,8 @@ impl Decoder {
         if p.len() < XHD_HEADER {
             return None;
         }
-        let (angle, display_m, range_b, n) = (le16(p, 12), le32(p, 20), p[24], le16(p, 26) as usize);
+        let (angle, selected_m, display_m) = (le16(p, 12), le32(p, 16), le32(p, 20));
+        let (range_b, n) = (p[24], le16(p, 26) as usize);
         if p.len() != XHD_HEADER + n || le32(p, 30) as usize != n || angle >= 11_520 || range_b > 1 || display_m == 0 {
             return None;
         }
@@ -124,6 +126,7 @@ impl Decoder {
             azimuth_deg: angle as f32 / 32.0,
             heading_deg: None,
             range_m: display_m as f32,
+            selected_range_m: (selected_m > 0).then_some(selected_m as f32),
             amplitude,
             iq: None,
             doppler,
@@ -154,6 +157,8 @@ fn hd_spokes(time_s: f64, source: SourceId, p: &[u8]) -> Option<Vec<Sweep>> {
         return None;
     }
     let (angle, bytes, display_m) = (le16(p, 8) as usize, le16(p, 10) as usize, le32(p, 12));
+    // The selected range less one metre, as both peers read it.
+    let selected_m = le32(p, 16);
     if bytes == 0 || !bytes.is_multiple_of(4) || p.len() != HD_HEADER + bytes || angle >= 360 || display_m == 0 {
         return None;
     }
@@ -165,6 +170,7 @@ fn hd_spokes(time_s: f64, source: SourceId, p: &[u8]) -> Option<Vec<Sweep>> {
             azimuth_deg: ((2 * angle + j) % 720) as f32 * 0.5,
             heading_deg: None,
             range_m: display_m as f32,
+            selected_range_m: Some(selected_m as f32 + 1.0),
             amplitude,
             iq: None,
             doppler: Vec::new(),

@@ -125,6 +125,7 @@ pub fn decode_frame(payload: &[u8], time_s: f64, model: Option<Model>) -> (Vec<S
                 azimuth_deg: (angle % 4096) as f32 * 360.0 / 4096.0,
                 heading_deg: heading_ok.then(|| (heading & 0x0FFF) as f32 * 360.0 / 4096.0),
                 range_m,
+                selected_range_m: None,
                 amplitude,
                 iq: None,
                 doppler: marks,

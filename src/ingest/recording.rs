@@ -9,8 +9,9 @@
 //!           u32 CRC-32 (IEEE) of kind, length and payload      (all little-endian)
 //! v1      = the same records without sync word and CRC (still read)
 //! kind 1  sweep:    f64 time · f32 azimuth · f32 heading (NaN = none) · f32 range · u32 n ·
-//!                   u8 flags (1 = I/Q, 2 = Doppler marks) · u8 amplitude[n] ·
-//!                   [f32 i, f32 q][n] if I/Q · u32 m · (u16 sample, u8 motion)[m] if marks
+//!                   u8 flags (1 = I/Q, 2 = Doppler marks, 4 = selected range) · u8
+//!                   amplitude[n] · [f32 i, f32 q][n] if I/Q · u32 m · (u16 sample, u8
+//!                   motion)[m] if marks · f32 selected range if flagged
 //! kind 2  attitude: f64 time · f64 roll · f64 pitch
 //! kind 3  heading:  f64 time · f64 degrees true
 //! kind 4  velocity: f64 time · f64 speed m/s · f64 course degrees true
@@ -55,6 +56,7 @@ const MAGNETIC_HEADING: u8 = 8;
 const VARIATION: u8 = 9;
 const FLAG_IQ: u8 = 1;
 const FLAG_MARKS: u8 = 2;
+const FLAG_SELECTED: u8 = 4;
 /// Largest record accepted: a sweep of 65 536 samples with I/Q and marks fits.
 const MAX_RECORD: usize = 1 << 20;
 
@@ -98,8 +100,9 @@ impl<W: Write> Writer<W> {
                 b.extend_from_slice(&s.heading_deg.unwrap_or(f32::NAN).to_le_bytes());
                 b.extend_from_slice(&s.range_m.to_le_bytes());
                 b.extend_from_slice(&(s.amplitude.len() as u32).to_le_bytes());
-                let flags =
-                    if s.iq.is_some() { FLAG_IQ } else { 0 } | if s.doppler.is_empty() { 0 } else { FLAG_MARKS };
+                let flags = if s.iq.is_some() { FLAG_IQ } else { 0 }
+                    | if s.doppler.is_empty() { 0 } else { FLAG_MARKS }
+                    | if s.selected_range_m.is_some() { FLAG_SELECTED } else { 0 };
                 b.push(flags);
                 b.extend_from_slice(&s.amplitude);
                 for [i, q] in s.iq.iter().flatten() {
@@ -115,6 +118,9 @@ impl<W: Write> Writer<W> {
                             Motion::Receding => 2,
                         });
                     }
+                }
+                if let Some(r) = s.selected_range_m {
+                    b.extend_from_slice(&r.to_le_bytes());
                 }
                 SWEEP
             }
@@ -510,7 +516,7 @@ fn sweep(f: &mut Fields) -> Option<Sweep> {
     let range_m = f.f32()?;
     let n = f.u32()? as usize;
     let [flags] = f.take::<1>()?;
-    if !(time_s.is_finite() && azimuth_deg.is_finite() && range_m.is_finite()) || flags & !(FLAG_IQ | FLAG_MARKS) != 0 {
+    if !(time_s.is_finite() && azimuth_deg.is_finite() && range_m.is_finite()) || flags & !(FLAG_IQ | FLAG_MARKS | FLAG_SELECTED) != 0 {
         return None;
     }
     let amplitude = f.bytes(n)?.to_vec();
@@ -543,11 +549,17 @@ fn sweep(f: &mut Fields) -> Option<Sweep> {
             doppler.push(DopplerMark { sample, motion });
         }
     }
+    // A selected range that is not finite makes the record malformed, as any such value does.
+    let selected_range_m = match flags & FLAG_SELECTED {
+        0 => None,
+        _ => Some(f.f32().filter(|r| r.is_finite())?),
+    };
     Some(Sweep {
         time_s,
         azimuth_deg,
         heading_deg: heading.is_finite().then_some(heading),
         range_m,
+        selected_range_m,
         amplitude,
         iq,
         doppler,

@@ -331,6 +331,7 @@ impl Simulator {
             azimuth_deg: self.encoded(antenna_deg) as f32,
             heading_deg: Some(self.gyro(own.heading_deg, t) as f32),
             range_m: r.range_m as f32,
+            selected_range_m: None,
             amplitude,
             iq,
             doppler: Vec::new(),

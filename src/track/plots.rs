@@ -365,6 +365,7 @@ mod tests {
                 azimuth_deg: az as f32,
                 heading_deg: Some(0.0),
                 range_m: 1000.0,
+                selected_range_m: None,
                 amplitude,
                 iq: None,
                 doppler: Vec::new(),

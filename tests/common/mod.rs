@@ -55,6 +55,7 @@ pub fn flat(time_s: f64, azimuth_deg: f32, heading_deg: f32, samples: usize, val
         azimuth_deg,
         heading_deg: Some(heading_deg),
         range_m: 1000.0,
+        selected_range_m: None,
         amplitude: vec![value; samples],
         iq: None,
         doppler: Vec::new(),
