@@ -9,6 +9,28 @@ seconds=${2:-900}
 shared=../../shared/data
 corpus=corpus/$target
 bin=../target/release/radar-ppi
+# The first datagrams of a shared capture sent to PORTS (a comma list), in the vendor
+# targets' framing: a byte giving the port's place in the list, a u16 length, the payload.
+datagrams() {
+    python3 - "$shared/$1.pcap.gz" "$2" <<'PY'
+import gzip, struct, sys
+data, ports = gzip.open(sys.argv[1]).read(), [int(p) for p in sys.argv[2].split(",")]
+out, at, kept = bytearray(), 24, 0
+while at + 16 <= len(data) and kept < 60:
+    n = struct.unpack_from("<I", data, at + 8)[0]
+    frame, at = data[at + 16:at + 16 + n], at + 16 + n
+    ip = frame[14:]
+    if frame[12:14] != b"\x08\x00" or ip[9] != 17:
+        continue
+    udp = ip[(ip[0] & 15) * 4:]
+    port = struct.unpack_from(">H", udp, 2)[0]
+    if port in ports:
+        payload = udp[8:]
+        out += bytes([ports.index(port)]) + struct.pack("<H", len(payload)) + payload
+        kept += 1
+sys.stdout.buffer.write(out)
+PY
+}
 seed() {
     mkdir -p "$corpus"
     [ -n "$(ls -A "$corpus")" ] && return
@@ -26,6 +48,11 @@ seed() {
         nmea) printf '$GPHDT,296.0,T*32\r\n$GPVTG,12.0,T,,M,5.2,N,9.6,K,A*2F\r\n$PRDID,1.2,-0.5,296.0*55\r\n' >"$corpus/lines" ;;
         mat) head -c 30000 $shared/ipix/ipix_19980205_185421.mat >"$corpus/ipix" ;;
         scenario) cp ../assets/scenarios/*.toml "$corpus/" ;;
+        garmin) datagrams garmin/xhd-txon-txoff 50102,50100 >"$corpus/xhd" ;;
+        raymarine) datagrams raymarine/quantum2-nz-to-1nm 2574,2566,5800 >"$corpus/quantum"
+                   datagrams raymarine/rd-e120-mfd 2574,2566,5800 >"$corpus/rd" ;;
+        furuno) datagrams furuno/drs4d-nxt-heading 10024,10010 >"$corpus/nxt"
+                datagrams furuno/drs4w-wifi-short 10024,10010 >"$corpus/drs4w" ;;
         cli) printf 'render\0--scenario\0x.toml\0--out\0x.png\0--size\x00512' >"$corpus/render"
              printf 'doppler\0--scans\x003\0--format\0json' >"$corpus/doppler" ;;
     esac

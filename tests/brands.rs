@@ -308,3 +308,35 @@ fn the_engine_displays_each_radars_selected_range() {
         assert_eq!(shown, selected_m, "{file}");
     }
 }
+
+/// `convert` of each brand to a recording draws the same picture as the capture, pixel for
+/// pixel; to CAT240 (8-bit video, the range to the microsecond of its cells) at least 99 % of
+/// the same pixels at a fixed range, and back to a recording as the CAT240 draws.
+#[test]
+fn each_brand_converts_to_a_recording_and_to_cat240_and_back() {
+    let dir = common::scratch("brands");
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_radar-ppi")).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(out.status.success(), "{args:?}: {err}");
+    };
+    let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    let render = |input: &str, png: &str| {
+        run(&["render", "--input", input, "--out", png, "--size", "256", "--range", "1500", "--backend", "cpu"]);
+        image::open(png).unwrap().to_rgba8()
+    };
+    for file in ["garmin/xhd-txon-txoff", "raymarine/quantum2-solent-doppler", "furuno/drs4d-nxt-heading"] {
+        let capture = common::repo(&format!("../shared/data/{file}.pcap.gz")).to_string_lossy().into_owned();
+        let name = file.replace('/', "-");
+        let (rppi, cat, back) = (path(&format!("{name}.rppi")), path(&format!("{name}-cat.pcap")), path(&format!("{name}-back.rppi")));
+        run(&["convert", "--input", &capture, "--out", &rppi]);
+        run(&["convert", "--input", &capture, "--out", &cat]);
+        run(&["convert", "--input", &cat, "--out", &back]);
+        let original = render(&capture, &path(&format!("{name}.png")));
+        assert_eq!(render(&rppi, &path(&format!("{name}-rppi.png"))), original, "{file}: the recording");
+        let converted = render(&cat, &path(&format!("{name}-cat.png")));
+        let same = original.pixels().zip(converted.pixels()).filter(|(a, b)| a == b).count();
+        assert!(same as f64 > 0.99 * (256 * 256) as f64, "{file}: {same} of {} pixels the same", 256 * 256);
+        assert_eq!(render(&back, &path(&format!("{name}-back.png"))), converted, "{file}: CAT240 back to a recording");
+    }
+}

@@ -142,3 +142,53 @@ fn finished(mut child: std::process::Child) -> String {
     assert!(status.success(), "{err}");
     err
 }
+
+/// The first `n` datagrams of a shared capture sent to `port`, in order.
+fn vendor_datagrams(path: &str, port: u16, n: usize) -> Vec<Vec<u8>> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../shared/data/{path}"));
+    assert!(path.exists(), "the capture is needed at {}", path.display());
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(std::fs::File::open(&path).unwrap()), &mut bytes)
+        .unwrap();
+    let (datagrams, _) = capture::parse(&bytes).unwrap();
+    datagrams.into_iter().filter(|d| d.dst_port == port).map(|d| d.payload).take(n).collect()
+}
+
+/// Garmin, Raymarine and Furuno live: each radar's datagrams sent on loopback to its own port
+/// — the Garmin's and the Quantum's to a multicast group of our own, the Furuno's (a
+/// broadcast radar) to 127.0.0.1 — arrive and decode spoke for spoke as the capture does.
+/// The ports are the radars' own: the decoder tells a brand by its port and framing.
+#[test]
+fn garmin_raymarine_and_furuno_spokes_sent_on_loopback_decode_as_their_captures() {
+    for (path, port, to) in [
+        ("garmin/xhd-txon-txoff.pcap.gz", 50102, "239.254.51.21"),
+        ("raymarine/quantum2-solent-doppler.pcap.gz", 2574, "239.254.51.22"),
+        ("furuno/drs4w-wifi-short.pcap.gz", 10024, "127.0.0.1"),
+    ] {
+        let datagrams = vendor_datagrams(path, port, 400);
+        let endpoint: std::net::SocketAddrV4 = format!("{to}:{port}").parse().unwrap();
+        let listener = Listener::open(&[endpoint], Ipv4Addr::LOCALHOST).unwrap();
+        let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
+        for (k, d) in datagrams.iter().enumerate() {
+            sender.send_to(d, endpoint).unwrap();
+            if k % 16 == 0 {
+                std::thread::sleep(Duration::from_millis(2));
+            }
+        }
+        let (mut live, mut captured) = (Decoder::new(AttitudeSigns::default()), Decoder::new(AttitudeSigns::default()));
+        let (mut got, mut expected) = (Vec::new(), Vec::new());
+        while let Ok(Some(d)) = listener.next(Duration::from_millis(500)) {
+            live.datagram(0.0, SourceId::at(d.endpoint), &d.payload, &mut got);
+        }
+        for d in &datagrams {
+            captured.datagram(0.0, SourceId::at(endpoint), d, &mut expected);
+        }
+        let amplitudes = |e: &[Event]| -> Vec<Vec<u8>> {
+            e.iter().filter_map(|e| if let Event::Sweep(s) = e { Some(s.amplitude.clone()) } else { None }).collect()
+        };
+        let (got, expected) = (amplitudes(&got), amplitudes(&expected));
+        assert!(expected.len() > 100, "{path}: {} spokes in the first 400 datagrams", expected.len());
+        assert_eq!(got, expected, "{path}: every spoke arrives and decodes as from the capture");
+        assert_eq!(live.stats.bad(), 0, "{path}: {}", live.stats.summary());
+    }
+}
