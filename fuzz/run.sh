@@ -9,14 +9,14 @@ seconds=${2:-900}
 shared=../../shared/data
 corpus=corpus/$target
 bin=../target/release/radar-ppi
-# The first datagrams of a shared capture sent to PORTS (a comma list), in the vendor
+# The first 30 datagrams to each of PORTS (a comma list) of a shared capture, in the vendor
 # targets' framing: a byte giving the port's place in the list, a u16 length, the payload.
 datagrams() {
     python3 - "$shared/$1.pcap.gz" "$2" <<'PY'
 import gzip, struct, sys
 data, ports = gzip.open(sys.argv[1]).read(), [int(p) for p in sys.argv[2].split(",")]
-out, at, kept = bytearray(), 24, 0
-while at + 16 <= len(data) and kept < 60:
+out, at, kept = bytearray(), 24, dict.fromkeys(ports, 0)
+while at + 16 <= len(data) and min(kept.values()) < 30:
     n = struct.unpack_from("<I", data, at + 8)[0]
     frame, at = data[at + 16:at + 16 + n], at + 16 + n
     ip = frame[14:]
@@ -24,10 +24,10 @@ while at + 16 <= len(data) and kept < 60:
         continue
     udp = ip[(ip[0] & 15) * 4:]
     port = struct.unpack_from(">H", udp, 2)[0]
-    if port in ports:
+    if port in ports and kept[port] < 30:
         payload = udp[8:]
         out += bytes([ports.index(port)]) + struct.pack("<H", len(payload)) + payload
-        kept += 1
+        kept[port] += 1
 sys.stdout.buffer.write(out)
 PY
 }

@@ -275,7 +275,7 @@ fn render(a: RenderArgs) -> Result<(), Failure> {
                 radar_ppi::overlay::draw_doppler_marks(&mut image, &geometry, orientation, engine.radar_marks());
             if drawn == 0 {
                 return Err(run_err(format!(
-                    "--doppler: the {kind} has no Doppler-marked samples (HALO VelocityTrack) to draw"
+                    "--doppler: the {kind} has no Doppler-marked samples (a HALO's VelocityTrack, a Quantum's or a Fantom's Doppler codes) inside the display's range to draw"
                 )));
             }
             eprintln!("doppler: {drawn} radar-marked samples drawn");

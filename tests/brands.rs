@@ -340,3 +340,51 @@ fn each_brand_converts_to_a_recording_and_to_cat240_and_back() {
         assert_eq!(render(&back, &path(&format!("{name}-back.png"))), converted, "{file}: CAT240 back to a recording");
     }
 }
+
+/// Pixels inside the display's circle whose raster word has data, and all of them.
+fn with_data(ppi: &Ppi, from_deg: f64, to_deg: f64) -> (usize, usize) {
+    let g = ppi.geometry();
+    let raster = ppi.raster().unwrap();
+    let (mut data, mut all) = (0, 0);
+    for y in 0..g.size {
+        for x in 0..g.size {
+            let (r, theta) = g.pixel_polar(x, y);
+            let inside = r < g.display_range_m as f64 * 0.98 && r > g.metres_per_px() * 2.0;
+            if inside && (from_deg..to_deg).contains(&theta) {
+                all += 1;
+                data += (raster[(y * g.size + x) as usize] & 0x100 != 0) as usize;
+            }
+        }
+    }
+    (data, all)
+}
+
+/// The DRS4W's WiFi drops whole frames (up to three, 10.6°, in a turn): interpolation between
+/// the real spokes either side fills the picture whole. A gap wider than the display's limit
+/// (30°, here 40° of spokes taken out) is drawn as no data, not filled with a guess.
+#[test]
+fn furuno_wifi_gaps_come_out_whole_where_narrow_and_as_no_data_where_wide() {
+    let (sweeps, _) = capture("furuno/drs4w-wifi.pcap.gz");
+    let (_, passes) = rotations(&sweeps);
+    let gap = |w: &[Sweep]| (w[1].azimuth_deg - w[0].azimuth_deg).rem_euclid(360.0);
+    let k = (0..passes.len() - 1)
+        .find(|&k| sweeps[passes[k]..=passes[k + 1]].windows(2).any(|w| (5.0..30.0).contains(&gap(w))))
+        .expect("a turn with frames lost");
+    let ppi = rotation(&sweeps, k, 256, Orientation::HeadUp);
+    let (data, all) = with_data(&ppi, 0.0, 360.0);
+    assert_eq!(data, all, "every pixel of a turn with WiFi gaps drawn");
+    assert_eq!(ppi.counters().gaps_no_data, 0);
+    // Spokes between 100° and 140° taken out: a 40° gap.
+    let turn: Vec<Sweep> =
+        sweeps[passes[k]..=passes[k + 1]].iter().filter(|s| !(100.0..140.0).contains(&s.azimuth_deg)).cloned().collect();
+    let samples = turn.iter().map(|s| s.amplitude.len()).max().unwrap() as u32;
+    let mut config = PpiConfig::new(256, turn[0].range_m, samples);
+    config.orientation = Orientation::HeadUp;
+    config.despeckle.enabled = false;
+    let mut wide = Ppi::new_cpu(config).unwrap();
+    wide.push(&turn);
+    assert_eq!(wide.counters().gaps_no_data, 1);
+    assert_eq!(with_data(&wide, 102.0, 138.0).0, 0, "the wide gap is no data");
+    let (outside, all) = with_data(&wide, 145.0, 360.0);
+    assert_eq!(outside, all, "the rest is drawn");
+}
