@@ -142,7 +142,14 @@ fn raymarine_quantum_range_changes_are_followed() {
     eprintln!("{ranges:?}");
     // The table's ranges (1.852 m a thousandth of a mile, cut to whole metres) times scan
     // length over returns per range.
-    let expected = [463.0 * 173.0 / 115.0, 231.0 * 86.0 / 57.0, 116.0 * 43.0 / 29.0, 694.0 * 130.0 / 87.0, 926.0 * 173.0 / 115.0, 1852.0 * 231.0 / 154.0];
+    let expected = [
+        463.0 * 173.0 / 115.0,
+        231.0 * 86.0 / 57.0,
+        116.0 * 43.0 / 29.0,
+        694.0 * 130.0 / 87.0,
+        926.0 * 173.0 / 115.0,
+        1852.0 * 231.0 / 154.0,
+    ];
     let got: Vec<f32> = ranges.iter().map(|(r, _)| *r).collect();
     assert_eq!(got.len(), expected.len(), "{got:?}");
     for (g, e) in got.iter().zip(expected) {
@@ -328,7 +335,8 @@ fn each_brand_converts_to_a_recording_and_to_cat240_and_back() {
     for file in ["garmin/xhd-txon-txoff", "raymarine/quantum2-solent-doppler", "furuno/drs4d-nxt-heading"] {
         let capture = common::repo(&format!("../shared/data/{file}.pcap.gz")).to_string_lossy().into_owned();
         let name = file.replace('/', "-");
-        let (rppi, cat, back) = (path(&format!("{name}.rppi")), path(&format!("{name}-cat.pcap")), path(&format!("{name}-back.rppi")));
+        let (rppi, cat, back) =
+            (path(&format!("{name}.rppi")), path(&format!("{name}-cat.pcap")), path(&format!("{name}-back.rppi")));
         run(&["convert", "--input", &capture, "--out", &rppi]);
         run(&["convert", "--input", &capture, "--out", &cat]);
         run(&["convert", "--input", &cat, "--out", &back]);
@@ -375,8 +383,11 @@ fn furuno_wifi_gaps_come_out_whole_where_narrow_and_as_no_data_where_wide() {
     assert_eq!(data, all, "every pixel of a turn with WiFi gaps drawn");
     assert_eq!(ppi.counters().gaps_no_data, 0);
     // Spokes between 100° and 140° taken out: a 40° gap.
-    let turn: Vec<Sweep> =
-        sweeps[passes[k]..=passes[k + 1]].iter().filter(|s| !(100.0..140.0).contains(&s.azimuth_deg)).cloned().collect();
+    let turn: Vec<Sweep> = sweeps[passes[k]..=passes[k + 1]]
+        .iter()
+        .filter(|s| !(100.0..140.0).contains(&s.azimuth_deg))
+        .cloned()
+        .collect();
     let samples = turn.iter().map(|s| s.amplitude.len()).max().unwrap() as u32;
     let mut config = PpiConfig::new(256, turn[0].range_m, samples);
     config.orientation = Orientation::HeadUp;

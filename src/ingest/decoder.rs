@@ -9,10 +9,10 @@ use super::capture::PcapStats;
 use super::furuno;
 use super::garmin;
 use super::navico;
-use super::raymarine;
-use super::vendor::VendorStats;
 use super::nmea::{self, AttitudeSigns, NmeaStats};
+use super::raymarine;
 use super::recording::RecordingStats;
+use super::vendor::VendorStats;
 use crate::event::Event;
 use crate::sweep::{SourceId, Sweep};
 

@@ -238,7 +238,15 @@ mod tests {
     use super::*;
 
     fn header_for(encoding: u8, samples: usize) -> Header {
-        Header { spokes: 2, samples, encoding, range_m: 1000.0, selected_m: 561.0, heading_valid: false, range_b: false }
+        Header {
+            spokes: 2,
+            samples,
+            encoding,
+            range_m: 1000.0,
+            selected_m: 561.0,
+            heading_valid: false,
+            range_b: false,
+        }
     }
 
     /// Each of the four encodings, on a spoke and the one after it (copy runs read it).

@@ -164,7 +164,8 @@ fn hd_spokes(time_s: f64, source: SourceId, p: &[u8]) -> Option<Vec<Sweep>> {
     }
     let per_spoke = bytes / 4;
     let spokes = p[HD_HEADER..].chunks(per_spoke).enumerate().map(|(j, packed)| {
-        let amplitude = packed.iter().flat_map(|&b| (0..8).map(move |bit| if b >> bit & 1 == 1 { 255 } else { 0 })).collect();
+        let amplitude =
+            packed.iter().flat_map(|&b| (0..8).map(move |bit| if b >> bit & 1 == 1 { 255 } else { 0 })).collect();
         Sweep {
             time_s,
             azimuth_deg: ((2 * angle + j) % 720) as f32 * 0.5,
@@ -232,7 +233,8 @@ mod tests {
         let spokes = hd_spokes(1.0, SourceId::default(), &framed(HD_SPOKE, &body)).unwrap();
         assert_eq!(spokes.iter().map(|s| s.azimuth_deg).collect::<Vec<_>>(), [10.0, 10.5, 11.0, 11.5]);
         assert_eq!(spokes[0].amplitude.len(), 16);
-        let lit = |s: &Sweep| s.amplitude.iter().enumerate().filter(|(_, a)| **a == 255).map(|(k, _)| k).collect::<Vec<_>>();
+        let lit =
+            |s: &Sweep| s.amplitude.iter().enumerate().filter(|(_, a)| **a == 255).map(|(k, _)| k).collect::<Vec<_>>();
         assert_eq!(lit(&spokes[0]), [0, 15]);
         assert_eq!(lit(&spokes[2]), (0..8).collect::<Vec<_>>());
         assert_eq!(lit(&spokes[3]), [9]);

@@ -516,7 +516,9 @@ fn sweep(f: &mut Fields) -> Option<Sweep> {
     let range_m = f.f32()?;
     let n = f.u32()? as usize;
     let [flags] = f.take::<1>()?;
-    if !(time_s.is_finite() && azimuth_deg.is_finite() && range_m.is_finite()) || flags & !(FLAG_IQ | FLAG_MARKS | FLAG_SELECTED) != 0 {
+    if !(time_s.is_finite() && azimuth_deg.is_finite() && range_m.is_finite())
+        || flags & !(FLAG_IQ | FLAG_MARKS | FLAG_SELECTED) != 0
+    {
         return None;
     }
     let amplitude = f.bytes(n)?.to_vec();
