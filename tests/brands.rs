@@ -399,3 +399,49 @@ fn furuno_wifi_gaps_come_out_whole_where_narrow_and_as_no_data_where_wide() {
     let (outside, all) = with_data(&wide, 145.0, 360.0);
     assert_eq!(outside, all, "the rest is drawn");
 }
+
+/// A Garmin xHD in dual range sends both ranges to one group, each spoke marked A or B (byte
+/// 24): they are two sources, never mixed in one picture. The capture's spokes, every other
+/// one marked range B (at half the range), drawn through the engine: range A alone by
+/// default, range B with `--radar GROUP:PORT/B`.
+#[test]
+fn a_dual_range_garmin_keeps_range_a_and_range_b_apart() {
+    use radar_ppi::engine::{DisplayBackend, DisplaySetup, Engine, EngineConfig, SourceChoice};
+    use radar_ppi::ingest::capture;
+    use radar_ppi::ingest::decoder::Decoder;
+    use radar_ppi::sweep::SourceId;
+    let file = std::fs::File::open(common::repo("../shared/data/garmin/xhd-txon-txoff.pcap.gz")).unwrap();
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(file), &mut bytes).unwrap();
+    let (datagrams, _) = capture::parse(&bytes).unwrap();
+    let mut decoder = Decoder::new(AttitudeSigns::default());
+    let mut events = Vec::new();
+    let mut spoke = 0;
+    for d in &datagrams {
+        let mut p = d.payload.clone();
+        if d.dst_port == 50102 && p.len() > 36 {
+            spoke += 1;
+            if spoke % 2 == 0 {
+                p[24] = 1;
+                p[16..20].copy_from_slice(&926u32.to_le_bytes());
+            }
+        }
+        decoder.datagram(d.time_s, SourceId::at(d.destination()), &p, &mut events);
+    }
+    let group: std::net::SocketAddrV4 = "239.254.2.0:50102".parse().unwrap();
+    for (choice, selected) in [(SourceChoice::Nth(0), 1852.0), (format!("{group}/B").parse().unwrap(), 926.0)] {
+        let mut setup = DisplaySetup::new(128, DisplayBackend::Cpu);
+        setup.config.orientation = Orientation::HeadUp;
+        let config = EngineConfig { source: choice, ..EngineConfig::default() };
+        let mut engine = Engine::new(config).with_display(setup);
+        for e in &events {
+            engine.push_ref(e).unwrap();
+        }
+        engine.finish().unwrap();
+        let seen = engine.sources().seen();
+        assert_eq!(seen.len(), 2, "{}", engine.sources().summary());
+        assert_eq!((seen[0].id, seen[1].id), (SourceId::at(group), SourceId::at(group).range_b()));
+        assert!(seen.iter().all(|s| s.sweeps as usize * 2 >= spoke - 1));
+        assert_eq!(engine.display_settings().unwrap().display_range_m, selected, "{choice}");
+    }
+}

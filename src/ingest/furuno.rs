@@ -98,9 +98,10 @@ fn header(p: &[u8]) -> Option<Header> {
     })
 }
 
-/// True when a datagram sent to `port` is a Furuno spoke frame or model report.
+/// True when a datagram sent to `port` is Furuno's: anything on the spoke port (a damaged
+/// frame is counted as Furuno's), a model report on the report port.
 pub fn is_furuno(port: u16, payload: &[u8]) -> bool {
-    (port == SPOKE_PORT && header(payload).is_some()) || (port == REPORT_PORT && payload.len() == MODEL_REPORT)
+    port == SPOKE_PORT || (port == REPORT_PORT && payload.len() == MODEL_REPORT)
 }
 
 /// Furuno's datagrams to sweeps; the previous spoke of each source.

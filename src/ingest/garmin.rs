@@ -15,7 +15,7 @@
 //! - HD spokes (type 0x02A3, UDP 50100): four spokes a datagram, 720 a turn, one bit a sample
 //!   (least significant first), an echo drawn at 255.
 
-use super::vendor::VendorStats;
+use super::vendor::{VendorStats, le16, le32};
 use crate::sweep::{DopplerMark, Motion, Range, SourceId, Sweep};
 
 /// Where an xHD sends its spokes; its reports (and an HD's spokes) go to `REPORT_PORT`.
@@ -43,24 +43,15 @@ pub struct Decoder {
     motionscope: [bool; 2],
 }
 
-/// A little-endian u16 at `k`.
-fn le16(b: &[u8], k: usize) -> u16 {
-    u16::from_le_bytes([b[k], b[k + 1]])
-}
-
-/// A little-endian u32 at `k`.
-fn le32(b: &[u8], k: usize) -> u32 {
-    u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]])
-}
-
 /// A Garmin message's type, when `payload` is framed as one (its length field agrees).
 fn message_type(payload: &[u8]) -> Option<u32> {
     (payload.len() >= 8 && le32(payload, 4) as usize == payload.len() - 8).then(|| le32(payload, 0))
 }
 
-/// True when a datagram sent to `port` is Garmin's: a Garmin port and a framed message.
+/// True when a datagram sent to `port` is Garmin's: anything on the spoke port (a damaged
+/// spoke is counted as Garmin's), a framed message on the report port.
 pub fn is_garmin(port: u16, payload: &[u8]) -> bool {
-    (port == SPOKE_PORT || port == REPORT_PORT) && message_type(payload).is_some()
+    port == SPOKE_PORT || (port == REPORT_PORT && message_type(payload).is_some())
 }
 
 impl Decoder {

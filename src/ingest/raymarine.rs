@@ -16,7 +16,7 @@
 //! - Both peers turn the azimuth half a turn: the spoke's zero is astern.
 //! - Beacons on 224.0.0.1:5800 name the radar's data group and port; the summary says it.
 
-use super::vendor::VendorStats;
+use super::vendor::{VendorStats, le16, le32};
 use crate::sweep::{DopplerMark, Motion, SourceId, Sweep};
 use std::collections::HashMap;
 use std::net::SocketAddrV4;
@@ -99,14 +99,6 @@ pub struct Decoder {
     /// What was read and skipped.
     pub stats: VendorStats,
     ranges: HashMap<SourceId, RangeState>,
-}
-
-fn le16(b: &[u8], k: usize) -> u16 {
-    u16::from_le_bytes([b[k], b[k + 1]])
-}
-
-fn le32(b: &[u8], k: usize) -> u32 {
-    u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]])
 }
 
 impl Decoder {

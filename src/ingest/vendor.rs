@@ -1,6 +1,7 @@
 //! What each vendor's decoder (`garmin`, `raymarine`, `furuno`) read and skipped, in one shape,
-//! so the input summary and the engine's callers read every brand the same way. (Navico keeps
-//! its own fields in `IngestStats`: its magnetic headings and model enum came first.)
+//! so the input summary and the engine's callers read every brand the same way (Navico keeps
+//! its own fields in `IngestStats`: its magnetic headings and model enum came first); and the
+//! little-endian reads their formats share.
 
 /// One vendor decoder's counts, and the model its radar named.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -39,4 +40,14 @@ impl VendorStats {
             self.spokes, self.bad, self.reports
         ))
     }
+}
+
+/// A little-endian u16 at `k` (the caller has checked the length).
+pub(crate) fn le16(b: &[u8], k: usize) -> u16 {
+    u16::from_le_bytes([b[k], b[k + 1]])
+}
+
+/// A little-endian u32 at `k` (the caller has checked the length).
+pub(crate) fn le32(b: &[u8], k: usize) -> u32 {
+    u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]])
 }
