@@ -257,7 +257,12 @@ fn damaged_vendor_datagrams_are_counted_and_never_panic() {
     use radar_ppi::sim::rng::Rng;
     use radar_ppi::sweep::SourceId;
     let mut rng = Rng::new(32);
-    for file in ["garmin/xhd-txon-txoff.pcap.gz", "raymarine/rd-e120-mfd.pcap.gz", "furuno/drs4w-wifi-short.pcap.gz"] {
+    for file in [
+        "garmin/xhd-txon-txoff.pcap.gz",
+        "raymarine/quantum2-nz-to-24nm.pcap.gz",
+        "raymarine/rd-e120-mfd.pcap.gz",
+        "furuno/drs4w-wifi-short.pcap.gz",
+    ] {
         let file_bytes = std::fs::File::open(common::repo(&format!("../shared/data/{file}"))).unwrap();
         let mut bytes = Vec::new();
         std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(file_bytes), &mut bytes).unwrap();
@@ -287,6 +292,7 @@ fn damaged_vendor_datagrams_are_counted_and_never_panic() {
         // the spoke before it, so a damaged one can cost its successor's copied samples, not
         // the spoke).
         assert!(kept as f64 >= good as f64 * 0.90, "{file}: {kept} of {good} spokes kept");
+        assert!(damaged.stats.bad() > 0 && clean.stats.bad() == 0, "{file}: the damage is counted");
     }
 }
 

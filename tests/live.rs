@@ -12,7 +12,16 @@ use radar_ppi::ingest::udp::{Listener, multicast_sender};
 use radar_ppi::ingest::{capture, navico};
 use radar_ppi::sweep::SourceId;
 use std::net::Ipv4Addr;
+use std::sync::Mutex;
 use std::time::Duration;
+
+/// One loopback test at a time: each sends a burst a receiver must take whole, and two at
+/// once on a loaded two-core machine lost the tail of one.
+static LOOPBACK: Mutex<()> = Mutex::new(());
+
+fn loopback() -> std::sync::MutexGuard<'static, ()> {
+    LOOPBACK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
 
 /// The first `n` spoke frames of the HALO capture.
 fn halo_frames(n: usize) -> Vec<Vec<u8>> {
@@ -34,6 +43,7 @@ fn send_paced(frames: &[Vec<u8>], group: &str) {
 
 #[test]
 fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
+    let _one_at_a_time = loopback();
     let frames = halo_frames(64);
     // Ports of our own, so a radar on the test machine's network cannot interfere.
     let port = 47_000 + (std::process::id() % 1000) as u16;
@@ -77,6 +87,7 @@ fn spokes_and_nmea_sent_to_groups_on_loopback_arrive_whole() {
 
 #[test]
 fn record_udp_keeps_what_arrives_in_a_recording() {
+    let _one_at_a_time = loopback();
     let frames = halo_frames(32);
     let port = 48_000 + (std::process::id() % 1000) as u16;
     let group = format!("239.254.51.9:{port}");
@@ -102,6 +113,7 @@ fn record_udp_keeps_what_arrives_in_a_recording() {
 #[cfg(unix)]
 #[test]
 fn render_udp_draws_as_spokes_arrive_and_writes_the_picture_at_ctrl_c() {
+    let _one_at_a_time = loopback();
     let frames = halo_frames(80);
     let port = 46_000 + (std::process::id() % 1000) as u16;
     let group = format!("239.254.51.11:{port}");
@@ -143,15 +155,14 @@ fn finished(mut child: std::process::Child) -> String {
     err
 }
 
-/// The first `n` datagrams of a shared capture sent to `port`, in order.
+/// The first `n` datagrams of a shared capture sent to `port`, in order (read only as far as
+/// they go).
 fn vendor_datagrams(path: &str, port: u16, n: usize) -> Vec<Vec<u8>> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../shared/data/{path}"));
     assert!(path.exists(), "the capture is needed at {}", path.display());
-    let mut bytes = Vec::new();
-    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(std::fs::File::open(&path).unwrap()), &mut bytes)
-        .unwrap();
-    let (datagrams, _) = capture::parse(&bytes).unwrap();
-    datagrams.into_iter().filter(|d| d.dst_port == port).map(|d| d.payload).take(n).collect()
+    let gz = flate2::read::GzDecoder::new(std::fs::File::open(&path).unwrap());
+    let reader = capture::CaptureReader::new(gz).unwrap();
+    reader.filter(|d| d.dst_port == port).map(|d| d.payload).take(n).collect()
 }
 
 /// Garmin, Raymarine and Furuno live: each radar's datagrams sent on loopback to its own port
@@ -160,6 +171,7 @@ fn vendor_datagrams(path: &str, port: u16, n: usize) -> Vec<Vec<u8>> {
 /// The ports are the radars' own: the decoder tells a brand by its port and framing.
 #[test]
 fn garmin_raymarine_and_furuno_spokes_sent_on_loopback_decode_as_their_captures() {
+    let _one_at_a_time = loopback();
     for (path, port, to) in [
         ("garmin/xhd-txon-txoff.pcap.gz", 50102, "239.254.51.21"),
         ("raymarine/quantum2-solent-doppler.pcap.gz", 2574, "239.254.51.22"),

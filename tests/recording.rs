@@ -31,8 +31,14 @@ fn events() -> Vec<Event> {
             } else {
                 Vec::new()
             },
-            // Two streams, one after the other: the recording keeps which is which.
-            source: if k >= 20 { SourceId::at("236.6.7.13:6657".parse().unwrap()) } else { SourceId::default() },
+            // Streams one after the other — none, an address, its range B, range B of none —:
+            // the recording keeps which is which.
+            source: match k / 10 {
+                0 => SourceId::default(),
+                1 => SourceId::at("236.6.7.13:6657".parse().unwrap()),
+                2 => SourceId::at("236.6.7.13:6657".parse().unwrap()).range_b(),
+                _ => SourceId::default().range_b(),
+            },
         }));
         if k % 4 == 0 {
             out.push(Event::Attitude(Attitude { t_s: t, roll_deg: 3.5, pitch_deg: -1.25 }));
@@ -72,8 +78,8 @@ fn everything_written_is_read_back_in_any_chunking() {
         let mut r = Reader::new(Trickle(&bytes, chunk)).unwrap();
         let back: Vec<Event> = r.by_ref().map(Result::unwrap).collect();
         assert_eq!(back, events, "read {chunk} bytes at a time");
-        // Every event, and one source record where the stream changes.
-        assert_eq!((r.stats.records, r.stats.malformed, r.stats.truncated), (events.len() as u64 + 1, 0, 0));
+        // Every event, and a source record at each of the three changes of stream.
+        assert_eq!((r.stats.records, r.stats.malformed, r.stats.truncated), (events.len() as u64 + 3, 0, 0));
     }
 }
 
@@ -136,9 +142,9 @@ fn unknown_kinds_are_skipped_and_newer_versions_refused() {
     assert_eq!(r.stats.unknown, 1);
 
     let mut newer = write(&events[..1]);
-    newer[8] = 3;
+    newer[8] = 4;
     let err = Reader::new(&newer[..]).err().unwrap();
-    assert!(err.contains("version 3"), "{err}");
+    assert!(err.contains("version 4"), "{err}");
     assert!(Reader::new(&b"RIFF0000WAVEfmt "[..]).is_err());
 }
 

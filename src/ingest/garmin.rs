@@ -39,8 +39,8 @@ const FANTOM_BITS: [usize; 4] = [0xA3, 0xA4, 0xC3, 0xC4];
 pub struct Decoder {
     /// What was read and skipped.
     pub stats: VendorStats,
-    /// Whether range A's and range B's highest levels are Doppler codes now.
-    motionscope: [bool; 2],
+    /// Range A's and range B's MotionScope mode: 0 off, 1 approaching only, 2 both.
+    motionscope: [u8; 2],
 }
 
 /// A Garmin message's type, when `payload` is framed as one (its length field agrees).
@@ -69,7 +69,7 @@ impl Decoder {
             Some(HD_SPOKE) => match hd_spokes(time_s, source, payload) {
                 Some(spokes) => {
                     self.stats.spokes += spokes.len() as u64;
-                    self.stats.model = Some("GMR HD");
+                    self.stats.model.get_or_insert("GMR HD");
                     out.extend(spokes);
                 }
                 None => self.stats.bad += 1,
@@ -93,7 +93,7 @@ impl Decoder {
             }
             MOTIONSCOPE_A | MOTIONSCOPE_B => {
                 if let Some(&mode) = value.first() {
-                    self.motionscope[(kind - MOTIONSCOPE_A) as usize] = matches!(mode, 1 | 2);
+                    self.motionscope[(kind - MOTIONSCOPE_A) as usize] = if mode <= 2 { mode } else { 0 };
                 }
             }
             _ => {}
@@ -111,7 +111,7 @@ impl Decoder {
             return None;
         }
         let amplitude = p[XHD_HEADER..].to_vec();
-        let doppler = if self.motionscope[range_b as usize] { motionscope_marks(&amplitude) } else { Vec::new() };
+        let doppler = motionscope_marks(&amplitude, self.motionscope[range_b as usize]);
         Some(Sweep {
             time_s,
             azimuth_deg: angle as f32 / 32.0,
@@ -126,13 +126,14 @@ impl Decoder {
     }
 }
 
-/// A Fantom's Doppler codes as marks: 0xF0–0xF7 approaching, 0xF8–0xFF receding. The sample
-/// stays in the video at its level (a strong echo), as a Navico HALO's does.
-fn motionscope_marks(amplitude: &[u8]) -> Vec<DopplerMark> {
+/// A Fantom's Doppler codes as marks in MotionScope `mode`: 0xF0–0xF7 approaching (modes 1
+/// and 2), 0xF8–0xFF receding (mode 2); none in mode 0. The sample stays in the video at its
+/// level (a strong echo), as a Navico HALO's does.
+fn motionscope_marks(amplitude: &[u8], mode: u8) -> Vec<DopplerMark> {
     let mark = |(k, &a): (usize, &u8)| {
-        let motion = match a {
-            0xF0..=0xF7 => Motion::Approaching,
-            0xF8..=0xFF => Motion::Receding,
+        let motion = match (a, mode) {
+            (0xF0..=0xF7, 1 | 2) => Motion::Approaching,
+            (0xF8..=0xFF, 2) => Motion::Receding,
             _ => return None,
         };
         Some(DopplerMark { sample: k as u16, motion })
@@ -162,7 +163,7 @@ fn hd_spokes(time_s: f64, source: SourceId, p: &[u8]) -> Option<Vec<Sweep>> {
             azimuth_deg: ((2 * angle + j) % 720) as f32 * 0.5,
             heading_deg: None,
             range_m: display_m as f32,
-            selected_range_m: Some(selected_m as f32 + 1.0),
+            selected_range_m: (selected_m > 0).then_some(selected_m as f32 + 1.0),
             amplitude,
             iq: None,
             doppler: Vec::new(),
@@ -212,6 +213,10 @@ mod tests {
         assert_eq!((out[1].azimuth_deg, out[1].range_m, out[1].amplitude[1]), (0.25, 2093.0, 0xF3));
         assert!(out[2].doppler.is_empty(), "range B's MotionScope is off");
         assert_eq!(out[2].source, SourceId::at(port).range_b());
+        // Mode 1: approaching only.
+        d.datagram(0.4, SourceId::at(port), &framed(MOTIONSCOPE_B, &[1]), &mut out);
+        d.datagram(0.5, SourceId::at(port), &xhd(24, 1, &[0, 0xF3, 0xFC, 0x80]), &mut out);
+        assert_eq!(out[3].doppler, expected[..1]);
     }
 
     #[test]

@@ -78,6 +78,14 @@ impl RangeState {
         }
     }
 
+    /// The range now, a pending one taken up at once.
+    fn take_up(&mut self) -> Option<f32> {
+        if let Some((range_m, _)) = self.pending.take() {
+            self.range_m = Some(range_m);
+        }
+        self.range_m
+    }
+
     /// The range for a spoke of these lengths, from a radar of `spokes` a turn.
     fn for_spoke(&mut self, lengths: (u16, u16), spokes: u32) -> Option<f32> {
         if let Some((range_m, seen)) = self.pending {
@@ -195,7 +203,9 @@ impl Decoder {
             return false;
         }
         let count = le32(p, 12);
-        let range_m = self.ranges.get(&source).and_then(|s| s.range_m);
+        // An RD's spokes carry no lengths that change with the range: a new range holds from
+        // the report on.
+        let range_m = self.ranges.get_mut(&source).and_then(RangeState::take_up);
         let mut at = 32;
         for _ in 0..count {
             let Some((spoke, next)) = rd_spoke(p, at) else { return false };
@@ -232,7 +242,7 @@ struct RdSpoke {
 /// The RD spoke whose blocks start at `at`, and where the next starts; None when its blocks
 /// are not where they must be or run past the frame.
 fn rd_spoke(p: &[u8], mut at: usize) -> Option<(RdSpoke, usize)> {
-    let word = |k: usize| p.get(k..k + 4).map(|b| le32(b, 0));
+    let word = |k: usize| p.get(k..)?.get(..4).map(|b| le32(b, 0));
     if word(at)? != 1 || word(at + 4)? != 40 {
         return None;
     }
@@ -246,7 +256,8 @@ fn rd_spoke(p: &[u8], mut at: usize) -> Option<(RdSpoke, usize)> {
         return None;
     }
     let (block, data) = (word(at + 4)? as usize, word(at + 8)? as usize);
-    let code = p.get(at + 12..(at + 12).checked_add(data)?)?;
+    let start = at.checked_add(12)?;
+    let code = p.get(start..start.checked_add(data)?)?;
     if azimuth >= RD_SPOKES as u32 || block < 12 + data {
         return None;
     }
@@ -255,7 +266,7 @@ fn rd_spoke(p: &[u8], mut at: usize) -> Option<(RdSpoke, usize)> {
     } else {
         unrun(code, 256).iter().flat_map(|&b| [(b & 0x0F) * 17, (b >> 4) * 17]).collect()
     };
-    Some((RdSpoke { azimuth, amplitude }, at + block))
+    Some((RdSpoke { azimuth, amplitude }, at.checked_add(block)?))
 }
 
 /// Undoes the run-length code into exactly `n` values: a run past `n` is cut, a code that
@@ -317,6 +328,9 @@ mod tests {
         s.report(926.0);
         let ranges: Vec<_> = (0..252).map(|_| s.for_spoke((86, 57), 250).unwrap()).collect();
         assert_eq!((ranges[249], ranges[250]), (231.0, 926.0), "same lengths: a turn later");
+        // An RD's spokes have no lengths to show it: a new range holds from the report on.
+        s.report(463.0);
+        assert_eq!(s.take_up(), Some(463.0));
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! written and read one at a time.
 //!
 //! ```text
-//! file    = magic "RPPIREC\n" · u16 version (2) · u16 reserved (0) · record*
+//! file    = magic "RPPIREC\n" · u16 version (3) · u16 reserved (0) · record*
 //! record  = sync A5 52 50 52 · u8 kind · u32 length · payload[length] ·
 //!           u32 CRC-32 (IEEE) of kind, length and payload      (all little-endian)
 //! v1      = the same records without sync word and CRC (still read)
@@ -16,9 +16,9 @@
 //! kind 3  heading:  f64 time · f64 degrees true
 //! kind 4  velocity: f64 time · f64 speed m/s · f64 course degrees true
 //! kind 5  radar:    f64 time · f64 frequency Hz · f64 PRF Hz · f64 beamwidth degrees
-//! kind 6  source:   u8 has address (0 none, 1 yes, 2 yes and range B) · u8 ipv4[4] · u16
-//!                   port — the stream the sweeps after it came from (none before the first
-//!                   such record)
+//! kind 6  source:   u8 address and range (0 none, 1 an address; 2 an address, range B; 3
+//!                   none, range B) · u8 ipv4[4] · u16 port — the stream the sweeps after it
+//!                   came from (none before the first such record)
 //! kind 7  position: f64 time · f64 latitude · f64 longitude (degrees)
 //! kind 8  magnetic heading: f64 time · f64 degrees magnetic
 //! kind 9  variation: f64 time · f64 degrees east
@@ -38,9 +38,10 @@ use std::io::{self, Read, Write};
 
 /// The first bytes of every recording.
 pub const MAGIC: &[u8; 8] = b"RPPIREC\n";
-/// The format version this writer writes (the reader also reads version 1).
-pub const VERSION: u16 = 2;
-/// The start of every version 2 record.
+/// The format version this writer writes (the reader also reads versions 1 and 2). Version 3
+/// added a sweep's selected range (flag 4) and range B to the source record.
+pub const VERSION: u16 = 3;
+/// The start of every version 2 and 3 record.
 const SYNC: [u8; 4] = [0xA5, b'R', b'P', b'R'];
 /// Bytes read from the input at a time.
 const CHUNK: usize = 65_536;
@@ -163,9 +164,10 @@ impl<W: Write> Writer<W> {
         b.clear();
         let (ip, port) = source.0.map_or(([0; 4], 0), |a| (a.ip().octets(), a.port()));
         b.push(match source {
-            SourceId(None, _) => 0,
+            SourceId(None, Range::A) => 0,
             SourceId(Some(_), Range::A) => 1,
             SourceId(Some(_), Range::B) => 2,
+            SourceId(None, Range::B) => 3,
         });
         b.extend_from_slice(&ip);
         b.extend_from_slice(&port.to_le_bytes());
@@ -396,13 +398,13 @@ fn put_f64s(b: &mut Vec<u8>, values: &[f64]) {
     }
 }
 
-/// A version 2 record's kind and length, as they are written and checked.
+/// A version 2 or 3 record's kind and length, as they are written and checked.
 fn record_head(kind: u8, len: usize) -> [u8; 5] {
     let l = (len as u32).to_le_bytes();
     [kind, l[0], l[1], l[2], l[3]]
 }
 
-/// The CRC-32 a version 2 record carries: of its kind, length and payload.
+/// The CRC-32 a version 2 or 3 record carries: of its kind, length and payload.
 fn crc(head: &[u8], payload: &[u8]) -> u32 {
     let mut h = crc32fast::Hasher::new();
     h.update(head);
@@ -465,9 +467,10 @@ fn decode(kind: u8, payload: &[u8]) -> Decoded {
     let mut f = Fields(payload);
     if kind == SOURCE {
         return match (f.take::<1>(), f.take::<4>(), f.take::<2>()) {
-            (Some([has]), Some(ip), Some(port)) if f.0.is_empty() && has <= 2 => {
-                let address = (has >= 1).then(|| std::net::SocketAddrV4::new(ip.into(), u16::from_le_bytes(port)));
-                Decoded::Source(SourceId(address, if has == 2 { Range::B } else { Range::A }))
+            (Some([has]), Some(ip), Some(port)) if f.0.is_empty() && has <= 3 => {
+                let address =
+                    matches!(has, 1 | 2).then(|| std::net::SocketAddrV4::new(ip.into(), u16::from_le_bytes(port)));
+                Decoded::Source(SourceId(address, if has >= 2 { Range::B } else { Range::A }))
             }
             _ => Decoded::Malformed,
         };
