@@ -17,6 +17,9 @@ TMPDIR=$scratch cargo test --release --locked --workspace "$@"
 # wrapping: a count taken from input that could wrap fails here.
 TMPDIR=$scratch cargo test --locked -p radar-ppi --test damage --test recording --test navico --test asterix \
     --test nmea --test streaming --test geometry
+# The vendor decoders likewise, on damaged datagrams of every brand (decoding only: the brands'
+# pictures are drawn in the optimised run).
+TMPDIR=$scratch cargo test --locked -p radar-ppi --test brands damaged_vendor_datagrams
 if [ -n "$(ls -A "$scratch")" ]; then
     echo "the tests left files behind in $scratch: $(ls -A "$scratch" | head -5 | tr '\n' ' ')" >&2
     exit 1
