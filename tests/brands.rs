@@ -81,6 +81,7 @@ fn garmin_xhd_capture_turns_1440_spokes_at_its_display_range() {
     assert_eq!(sweeps.len(), 2227);
     assert_eq!((stats.garmin.spokes, stats.garmin.bad, stats.garmin.model), (2227, 0, Some("GMR xHD")));
     assert!(stats.summary().contains("garmin: 2227 spokes, 0 bad skipped"), "{}", stats.summary());
+    assert_eq!(stats.radar().as_deref(), Some("Garmin GMR xHD"));
     assert!(sweeps.iter().all(|s| s.range_m == 2093.0 && s.amplitude.len() == 698 && s.heading_deg.is_none()));
     assert!(sweeps.iter().all(|s| s.doppler.is_empty()), "an xHD's levels 0xF0–0xFF are echoes, not Doppler");
     let (tracker, _) = rotations(&sweeps);
@@ -105,6 +106,7 @@ fn garmin_xhd_capture_turns_1440_spokes_at_its_display_range() {
 fn raymarine_quantum_capture_draws_the_coast_at_its_range_from_the_status_report() {
     let (sweeps, stats) = capture("raymarine/quantum2-solent-doppler.pcap.gz");
     assert_eq!(stats.raymarine.model, Some("Quantum"));
+    assert_eq!(stats.radar().as_deref(), Some("Raymarine Quantum"));
     assert_eq!(stats.raymarine.announced, Some("232.1.215.1:2574".parse().unwrap()));
     assert_eq!(stats.raymarine.bad, 0);
     assert!(stats.raymarine.unready < 250, "at most a turn before the first status: {}", stats.raymarine.unready);
@@ -182,6 +184,7 @@ fn raymarine_rd_capture_turns_2048_spokes_of_4_bit_samples() {
 fn furuno_nxt_capture_draws_its_target_north_up_from_the_spokes_heading() {
     let (sweeps, stats) = capture("furuno/drs4d-nxt-heading.pcap.gz");
     assert_eq!((stats.furuno.model, stats.furuno.bad), (Some("DRS4D-NXT"), 0));
+    assert_eq!(stats.radar().as_deref(), Some("Furuno DRS4D-NXT"));
     assert!(sweeps.iter().all(|s| s.amplitude.len() == 884));
     let heading: Vec<f32> = sweeps.iter().filter_map(|s| s.heading_deg).collect();
     assert_eq!(heading.len(), sweeps.len());

@@ -95,6 +95,15 @@ impl IngestStats {
         if parts.is_empty() { "input: nothing read".into() } else { format!("input: {}", parts.join("; ")) }
     }
 
+    /// The radar the input's reports or spokes named, brand and model ("Garmin GMR xHD",
+    /// "Furuno DRS4D-NXT"); None when none did.
+    pub fn radar(&self) -> Option<String> {
+        let navico = self.navico_model.map(|m| format!("Navico {m:?}"));
+        let vendors = [("Garmin", &self.garmin), ("Raymarine", &self.raymarine), ("Furuno", &self.furuno)];
+        let vendor = vendors.into_iter().find_map(|(brand, v)| v.model.map(|m| format!("{brand} {m}")));
+        navico.or(vendor)
+    }
+
     /// Input items refused as bad (not counting unused NMEA kinds or unknown datagrams).
     pub fn bad(&self) -> u64 {
         let pcap = self.pcap.map_or(0, |p| p.truncated + p.resynced + p.malformed + p.incomplete);

@@ -266,6 +266,8 @@ pub struct ViewerApp {
     pub lever_arm: glam::DVec3,
     pub ingest_summary: String,
     pub ingest_bad: u64,
+    /// The radar the input named (brand and model), for the status bar.
+    pub radar: Option<String>,
     pub attitude: VecDeque<Attitude>,
     pub series: AttitudeSeries,
     pub ownship: Ownship,
@@ -326,6 +328,7 @@ impl ViewerApp {
             lever_arm: info.lever_arm,
             ingest_summary: info.ingest_summary,
             ingest_bad: info.ingest_bad,
+            radar: info.radar,
             attitude: VecDeque::new(),
             series: AttitudeSeries::new(),
             ownship: Ownship::default(),
@@ -522,7 +525,7 @@ impl ViewerApp {
                 if let Ok(p) = l.progress.lock() {
                     self.finished = p.finished;
                     if !p.ingest.0.is_empty() {
-                        (self.ingest_summary, self.ingest_bad) = p.ingest.clone();
+                        (self.ingest_summary, self.ingest_bad, self.radar) = p.ingest.clone();
                     }
                     if let Some(e) = &p.error {
                         self.error = Some(e.clone());
@@ -541,7 +544,7 @@ impl ViewerApp {
                 }
                 self.finished = feed.finished();
                 let stats = feed.input().stats();
-                (self.ingest_summary, self.ingest_bad) = (stats.summary(), stats.bad());
+                (self.ingest_summary, self.ingest_bad, self.radar) = (stats.summary(), stats.bad(), stats.radar());
                 b
             }
         };
@@ -800,6 +803,7 @@ pub struct FeedInfo {
     pub lever_arm: glam::DVec3,
     pub ingest_summary: String,
     pub ingest_bad: u64,
+    pub radar: Option<String>,
     /// The adapter the engine draws on.
     pub adapter: String,
 }
@@ -821,6 +825,7 @@ impl FeedInfo {
             lever_arm,
             ingest_summary: stats.summary(),
             ingest_bad: stats.bad(),
+            radar: stats.radar(),
             adapter,
         })
     }

@@ -249,8 +249,8 @@ pub struct Progress {
     pub produced_s: f64,
     pub finished: bool,
     pub error: Option<String>,
-    /// What reading the input skipped so far, and how many items were bad.
-    pub ingest: (String, u64),
+    /// What reading the input skipped so far, how many items were bad, the radar it named.
+    pub ingest: (String, u64, Option<String>),
 }
 
 /// A `Feed` on a thread of its own, paced by the wall clock.
@@ -351,7 +351,7 @@ fn run(feed: &mut Feed, tx: &SyncSender<Batch>, control: &Mutex<Control>, progre
             p.produced_s = feed.time_s;
             p.finished = feed.finished();
             let stats = feed.input().stats();
-            p.ingest = (stats.summary(), stats.bad());
+            p.ingest = (stats.summary(), stats.bad(), stats.radar());
             if let Err(e) = &result {
                 p.error = Some(e.clone());
             }

@@ -455,6 +455,10 @@ pub fn status_bar(app: &ViewerApp, ui: &mut egui::Ui) {
         }
         ui.separator();
         ui.label(format!("dropped {}", app.dropped_sweeps() + app.ingest_bad)).on_hover_text(&app.ingest_summary);
+        if let Some(radar) = &app.radar {
+            ui.separator();
+            ui.label(radar);
+        }
         if let Some((range, bearing)) = app.cursor {
             ui.separator();
             let unit = app.heading.bearing_unit(app.ownship.heading_deg.is_some());
