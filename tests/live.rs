@@ -165,22 +165,22 @@ fn vendor_datagrams(path: &str, port: u16, n: usize) -> Vec<Vec<u8>> {
     reader.filter(|d| d.dst_port == port).map(|d| d.payload).take(n).collect()
 }
 
-/// Garmin, Raymarine and Furuno live: each radar's datagrams sent on loopback to its own port
-/// — the Garmin's and the Quantum's to a multicast group of our own, the Furuno's (a
-/// broadcast radar) to 127.0.0.1 — arrive and decode spoke for spoke as the capture does.
-/// The ports are the radars' own: the decoder tells a brand by its port and framing.
+/// Garmin, Raymarine and Furuno live: each radar's datagrams sent to 127.0.0.1 on its own
+/// port (a broadcast or multicast radar's capture replayed to loopback, never to its own
+/// group) arrive and decode spoke for spoke as the capture does. The ports are the radars'
+/// own: the decoder tells a brand by its port and framing.
 #[test]
 fn garmin_raymarine_and_furuno_spokes_sent_on_loopback_decode_as_their_captures() {
     let _one_at_a_time = loopback();
-    for (path, port, to) in [
-        ("garmin/xhd-txon-txoff.pcap.gz", 50102, "239.254.51.21"),
-        ("raymarine/quantum2-solent-doppler.pcap.gz", 2574, "239.254.51.22"),
-        ("furuno/drs4w-wifi-short.pcap.gz", 10024, "127.0.0.1"),
+    for (path, port) in [
+        ("garmin/xhd-txon-txoff.pcap.gz", 50102),
+        ("raymarine/quantum2-solent-doppler.pcap.gz", 2574),
+        ("furuno/drs4w-wifi-short.pcap.gz", 10024),
     ] {
         let datagrams = vendor_datagrams(path, port, 400);
-        let endpoint: std::net::SocketAddrV4 = format!("{to}:{port}").parse().unwrap();
+        let endpoint = std::net::SocketAddrV4::new(Ipv4Addr::LOCALHOST, port);
         let listener = Listener::open(&[endpoint], Ipv4Addr::LOCALHOST).unwrap();
-        let sender = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
+        let sender = std::net::UdpSocket::bind((Ipv4Addr::LOCALHOST, 0)).unwrap();
         for (k, d) in datagrams.iter().enumerate() {
             sender.send_to(d, endpoint).unwrap();
             if k % 16 == 0 {

@@ -15,8 +15,8 @@
 //! - HD spokes (type 0x02A3, UDP 50100): four spokes a datagram, 720 a turn, one bit a sample
 //!   (least significant first), an echo drawn at 255.
 
-use super::vendor::{VendorStats, le16, le32};
-use crate::sweep::{DopplerMark, Motion, Range, SourceId, Sweep};
+use super::vendor::{VendorStats, doppler_marks, le16, le32};
+use crate::sweep::{Motion, Range, SourceId, Sweep};
 
 /// Where an xHD sends its spokes; its reports (and an HD's spokes) go to `REPORT_PORT`.
 pub const SPOKE_PORT: u16 = 50102;
@@ -111,7 +111,8 @@ impl Decoder {
             return None;
         }
         let amplitude = p[XHD_HEADER..].to_vec();
-        let doppler = motionscope_marks(&amplitude, self.motionscope[range_b as usize]);
+        let mode = self.motionscope[range_b as usize];
+        let doppler = doppler_marks(&amplitude, |level| motionscope(level, mode));
         Some(Sweep {
             time_s,
             azimuth_deg: angle as f32 / 32.0,
@@ -126,19 +127,14 @@ impl Decoder {
     }
 }
 
-/// A Fantom's Doppler codes as marks in MotionScope `mode`: 0xF0–0xF7 approaching (modes 1
-/// and 2), 0xF8–0xFF receding (mode 2); none in mode 0. The sample stays in the video at its
-/// level (a strong echo), as a Navico HALO's does.
-fn motionscope_marks(amplitude: &[u8], mode: u8) -> Vec<DopplerMark> {
-    let mark = |(k, &a): (usize, &u8)| {
-        let motion = match (a, mode) {
-            (0xF0..=0xF7, 1 | 2) => Motion::Approaching,
-            (0xF8..=0xFF, 2) => Motion::Receding,
-            _ => return None,
-        };
-        Some(DopplerMark { sample: k as u16, motion })
-    };
-    amplitude.iter().enumerate().filter_map(mark).collect()
+/// A Fantom's Doppler codes in MotionScope `mode`: 0xF0–0xF7 approaching (modes 1 and 2),
+/// 0xF8–0xFF receding (mode 2); none in mode 0.
+fn motionscope(level: u8, mode: u8) -> Option<Motion> {
+    match (level, mode) {
+        (0xF0..=0xF7, 1 | 2) => Some(Motion::Approaching),
+        (0xF8..=0xFF, 2) => Some(Motion::Receding),
+        _ => None,
+    }
 }
 
 /// An HD datagram's four spokes; None when its lengths or fields disagree. Each spoke is a
@@ -176,6 +172,7 @@ fn hd_spokes(time_s: f64, source: SourceId, p: &[u8]) -> Option<Vec<Sweep>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep::DopplerMark;
 
     fn framed(kind: u32, body: &[u8]) -> Vec<u8> {
         let mut p = kind.to_le_bytes().to_vec();

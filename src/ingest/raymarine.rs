@@ -16,8 +16,8 @@
 //! - Both peers turn the azimuth half a turn: the spoke's zero is astern.
 //! - Beacons on 224.0.0.1:5800 name the radar's data group and port; the summary says it.
 
-use super::vendor::{VendorStats, le16, le32};
-use crate::sweep::{DopplerMark, Motion, SourceId, Sweep};
+use super::vendor::{VendorStats, doppler_marks, le16, le32};
+use crate::sweep::{Motion, SourceId, Sweep};
 use std::collections::HashMap;
 use std::net::SocketAddrV4;
 
@@ -186,7 +186,7 @@ impl Decoder {
             heading_deg: None,
             range_m: range_m * scan as f32 / per_range as f32,
             selected_range_m: Some(range_m),
-            doppler: doppler_marks(&amplitude),
+            doppler: doppler_marks(&amplitude, quantum_doppler),
             amplitude,
             iq: None,
             source,
@@ -289,18 +289,14 @@ fn unrun(code: &[u8], n: usize) -> Vec<u8> {
     out
 }
 
-/// A Quantum's Doppler codes as marks: 0xFF approaching, 0xFE receding (mayara's reading;
-/// the shared capture's rain cell moving away is 98 % 0xFE). The samples stay in the video.
-fn doppler_marks(amplitude: &[u8]) -> Vec<DopplerMark> {
-    let mark = |(k, &a): (usize, &u8)| {
-        let motion = match a {
-            0xFF => Motion::Approaching,
-            0xFE => Motion::Receding,
-            _ => return None,
-        };
-        Some(DopplerMark { sample: k as u16, motion })
-    };
-    amplitude.iter().enumerate().filter_map(mark).collect()
+/// A Quantum's Doppler codes: 0xFF approaching, 0xFE receding (mayara's reading; the shared
+/// capture's rain cell moving away is 98 % 0xFE).
+fn quantum_doppler(level: u8) -> Option<Motion> {
+    match level {
+        0xFF => Some(Motion::Approaching),
+        0xFE => Some(Motion::Receding),
+        _ => None,
+    }
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! What each vendor's decoder (`garmin`, `raymarine`, `furuno`) read and skipped, in one shape,
 //! so the input summary and the engine's callers read every brand the same way (Navico keeps
 //! its own fields in `IngestStats`: its magnetic headings and model enum came first); and the
-//! little-endian reads their formats share.
+//! little-endian reads and Doppler-code marking their formats share.
 
 /// One vendor decoder's counts, and the model its radar named.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -50,4 +50,14 @@ pub(crate) fn le16(b: &[u8], k: usize) -> u16 {
 /// A little-endian u32 at `k` (the caller has checked the length).
 pub(crate) fn le32(b: &[u8], k: usize) -> u32 {
     u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]])
+}
+
+/// A spoke's Doppler-coded samples as marks, `code` saying which way a level means (None: an
+/// echo). The samples stay in the video at their level, as a Navico HALO's do.
+pub(crate) fn doppler_marks(
+    amplitude: &[u8],
+    code: impl Fn(u8) -> Option<crate::sweep::Motion>,
+) -> Vec<crate::sweep::DopplerMark> {
+    let mark = |(k, &a): (usize, &u8)| code(a).map(|motion| crate::sweep::DopplerMark { sample: k as u16, motion });
+    amplitude.iter().enumerate().filter_map(mark).collect()
 }
